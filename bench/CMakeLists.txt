@@ -1,0 +1,5 @@
+file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(bench_srcs)
+  add_executable(fxr_bench ${bench_srcs})
+  target_link_libraries(fxr_bench PRIVATE fxr_model benchmark::benchmark)
+endif()

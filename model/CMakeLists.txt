@@ -1,0 +1,35 @@
+# One static library per pipeline block (model/src/<block>/), linked in pipeline order, so that
+# each block builds and is tested on its own. fxr_model links them all.
+function(fxr_block name)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
+  if(NOT srcs)  # a block with no sources yet is headers only
+    add_library(fxr_${name} INTERFACE)
+    target_include_directories(fxr_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(fxr_${name} INTERFACE ${ARGN})
+    return()
+  endif()
+  add_library(fxr_${name} STATIC ${srcs})
+  target_include_directories(fxr_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(fxr_${name} PUBLIC ${ARGN})
+endfunction()
+
+fxr_block(common fixedpoint)
+fxr_block(depth fxr_common)
+fxr_block(setup fxr_common fxr_depth)
+fxr_block(raster fxr_setup)
+fxr_block(interp fxr_setup)
+fxr_block(scene fxr_common glm::glm nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader)
+fxr_block(vertex fxr_scene glm::glm)
+fxr_block(clip fxr_common)
+fxr_block(pipeline fxr_vertex fxr_clip fxr_setup fxr_raster fxr_interp fxr_depth)
+fxr_block(reference fxr_scene fxr_pipeline glm::glm)
+fxr_block(io fxr_pipeline fxr_reference OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+target_compile_definitions(fxr_common PRIVATE FXR_GIT_VERSION="${FXR_GIT_VERSION}")
+
+add_library(fxr_model INTERFACE)
+target_link_libraries(fxr_model INTERFACE fxr_io fxr_reference fxr_pipeline fxr_scene)
+
+file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(fxraster ${cli_srcs})
+target_link_libraries(fxraster PRIVATE fxr_model CLI11::CLI11)

@@ -1,0 +1,45 @@
+// fxr/clip/clip.hpp — homogeneous clipping and the viewport transform (FP32).
+//
+// Near and far planes (-w <= z <= w, or 0 <= z <= w for ClipDepth::ZeroToOne) and w > 0 are
+// always clipped. x and y are clipped only against the guard band: a triangle whose window
+// coordinates stay within +-(2^g - 1) pixels passes unclipped, so setup's fixed-point coordinates
+// never overflow; one that leaves it is clipped to it. Triangles wholly outside the view volume
+// are culled; non-finite coordinates are rejected and counted.
+// Follows the Vulkan spec `vertexpostproc` (primitive clipping, coordinate transformations).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "fxr/common/precision.hpp"
+#include "fxr/common/records.hpp"
+
+namespace fxr {
+
+struct ClipConfig {
+  Rect viewport{0, 0, 640, 480};
+  double depth_near = 0.0, depth_far = 1.0;
+  ViewportConvention convention = ViewportConvention::GL;
+  ClipDepth clip_depth = ClipDepth::NegOneToOne;
+  int guard_band_bits = 13;
+};
+
+struct ClipStats {
+  std::uint64_t triangles_in = 0;
+  std::uint64_t trivially_accepted = 0;  // no plane crossed
+  std::uint64_t clipped = 0;             // crossed near/far/w or the guard band
+  std::uint64_t culled = 0;              // wholly outside the view volume
+  std::uint64_t rejected_nonfinite = 0;  // NaN or Inf in a position
+  std::uint64_t triangles_out = 0;       // window triangles produced
+  ClipStats& operator+=(const ClipStats& o);
+};
+
+// Clip one triangle and transform the result to window coordinates; appends to `out`
+// (a clipped polygon becomes a fan from its first vertex, in order).
+void clip_triangle(const ClipConfig& cfg, const ClipTriangle& tri,
+                   std::vector<WindowTriangle>& out, ClipStats& stats);
+
+// Perspective divide and viewport transform of one vertex (no clipping).
+WindowVertex to_window(const ClipConfig& cfg, const ClipVertex& v, int num_attributes);
+
+}  // namespace fxr

@@ -1,0 +1,120 @@
+// fxr/common/precision.hpp — every precision knob of the raster core, and the bit budgets
+// derived from them.
+//
+// The scene's `precision` block and the CLI's `--set precision.KEY=VALUE` fill a
+// PrecisionConfig; derive_budgets() proves that every integer datapath fits its width for that
+// configuration, or refuses it with a message naming the key. The derivations are written out in
+// docs/formats.md; the tests in tests/setup and tests/depth drive each budget to its limit.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fixedpoint/core.hpp"
+
+namespace fxr {
+
+// Error in a configuration or input, carrying the path of the offending key ("precision.x").
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(std::string path, const std::string& msg)
+      : std::runtime_error(path.empty() ? msg : path + ": " + msg), path_(std::move(path)) {}
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// Which edges own the samples that lie exactly on them.
+enum class TieRule : std::uint8_t {
+  TopLeft,       // D3D11 / Vulkan top-left rule in framebuffer memory order (row 0 first):
+                 // in GL's y-up window coordinates, left and bottom edges are inclusive.
+  TopLeftYUp,    // top-left rule read in y-up window coordinates: left and top edges inclusive.
+  BottomRight,   // the mirror of TopLeft: right and top edges inclusive (y-up).
+  AllInclusive,  // every edge inclusive: shared-edge samples are drawn twice (for study).
+  AllExclusive,  // every edge exclusive: shared-edge samples are dropped (for study).
+};
+
+enum class CullMode : std::uint8_t { None, Back, Front };
+enum class DepthFormat : std::uint8_t { D16, D24, D32F };
+enum class DepthFunc : std::uint8_t { Never, Less, Equal, LEqual, Greater, NotEqual, GEqual, Always };
+enum class InterpMode : std::uint8_t { Perspective, Affine };
+enum class ViewportConvention : std::uint8_t {
+  GL,         // x_w = (x_n + 1) * W/2 + x0 (pixel centres at half-integers)
+  SeedMinus1  // the seed's x_w = x_n * W/2 + (W-1)/2 + x0
+};
+enum class ClipDepth : std::uint8_t {
+  NegOneToOne,  // GL: z_w = (z_n + 1)/2 mapped into the depth range
+  ZeroToOne     // Vulkan / D3D: z_w = z_n mapped into the depth range
+};
+
+const char* name(TieRule);
+const char* name(CullMode);
+const char* name(DepthFormat);
+const char* name(DepthFunc);
+const char* name(InterpMode);
+const char* name(ViewportConvention);
+const char* name(ClipDepth);
+bool parse(const std::string&, TieRule&);
+bool parse(const std::string&, CullMode&);
+bool parse(const std::string&, DepthFormat&);
+bool parse(const std::string&, DepthFunc&);
+bool parse(const std::string&, InterpMode&);
+bool parse(const std::string&, ViewportConvention&);
+bool parse(const std::string&, ClipDepth&);
+// The names parse() accepts for an enum, joined with ", " (for error messages and --help).
+template <class E>
+std::string names_of();
+
+struct PrecisionConfig {
+  // -- setup / snapping --
+  int subpixel_bits = 8;                         // S, 0..16
+  fxp::Quant snap_rounding = fxp::Quant::RndConv;
+  TieRule tie_rule = TieRule::TopLeft;
+  int guard_band_bits = 13;   // window x, y are clipped to [-2^g + 1, 2^g - 1] pixels
+  int max_viewport_bits = 12; // viewport extent and origin + extent at most 2^v pixels (v <= g)
+
+  // -- rasterizer --
+  std::vector<int> tile_levels{64, 16, 4};  // powers of two, decreasing, each dividing the one
+                                            // before; the last >= 2; 2x2 quads inside the last
+
+  // -- depth --
+  DepthFormat depth_format = DepthFormat::D24;
+  fxp::Quant depth_rounding = fxp::Quant::RndConv;  // UNORM conversion: rnd_conv or trn
+  int depth_vertex_frac_bits = 32;  // ZF: FP32 window z is quantized to u0.ZF per vertex
+  int depth_plane_guard_bits = 4;   // k: plane coefficients carry enough bits that the plane's
+                                    // error at any sample is below 2^-k output LSB
+
+  // -- interpolators --
+  InterpMode interpolation = InterpMode::Perspective;
+  int inv_w_bits = 30;          // QF: 1/w per vertex as a block-normalized u0.QF
+  int bary_frac_bits = 16;      // BF: perspective barycentrics as u1.BF
+  int attr_frac_bits = 16;      // AF: attributes as s15.AF
+  int recip_input_bits = 24;    // M: reciprocal unit input mantissa fraction bits
+  int recip_table_bits = 8;     // T: seed table index bits
+  int recip_iterations = 1;     // Newton-Raphson steps after the seed
+  int recip_output_bits = 24;   // R: reciprocal output fraction bits
+};
+
+// Widths that a configuration needs, derived (and checked) by derive_budgets().
+struct Budgets {
+  int coord_bits = 0;       // signed width of internal vertex coordinates (units 2^-(S+1) px)
+  int edge_coef_bits = 0;   // signed width of A and B
+  int edge_value_bits = 0;  // signed width of E = A*x + B*y + C and of C
+  int edge_accum_bits = 0;  // chosen accumulator width (32 or 64)
+  int depth_out_bits = 0;   // n for UNORM, ZF for D32F (the plane's integer scale)
+  int depth_plane_frac = 0; // P: fraction bits of the depth plane below the output LSB
+  int depth_coef_bits = 0;  // signed width of the depth plane coefficients dz/dx, dz/dy
+  int depth_eval_bits = 0;  // widest partial sum of the plane evaluation (must be <= 127)
+  int depth_num_bits = 0;   // widest intermediate of depth plane setup (must be <= 127)
+  int persp_sum_bits = 0;   // width of sum(E_i * q_i)
+  std::string str() const;  // one line per budget, for `fxraster info`
+};
+
+// Checks ranges and budgets; throws ConfigError naming "precision.KEY" when the configuration
+// is out of range or no supported width fits.
+Budgets derive_budgets(const PrecisionConfig& cfg);
+
+}  // namespace fxr

@@ -1,0 +1,55 @@
+// fxr/common/records.hpp — the records that travel between the blocks of the pipeline.
+//
+// vertex --ClipTriangle--> clip --WindowTriangle--> setup --SetupTriangle--> raster --Quad-->
+// interp/depth/ROP. Each block reads only the record it is handed and its own Config; the
+// records are plain data so that vector files and the RTL harness can carry them unchanged.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace fxr {
+
+// Attribute channels carried per vertex (colour RGBA is channels 0..3 when present).
+inline constexpr int kMaxAttributes = 16;
+
+// Post-vertex-shader vertex in homogeneous clip space (FP32, as a shader core produces it).
+struct ClipVertex {
+  std::array<float, 4> pos{};  // x, y, z, w
+  std::array<float, kMaxAttributes> attr{};
+};
+
+struct ClipTriangle {
+  std::array<ClipVertex, 3> v{};
+  int num_attributes = 0;
+  std::uint32_t id = 0;  // primitive id, in submission order
+  // Flat colour (RGBA8) used when the triangle carries no colour attributes.
+  std::array<std::uint8_t, 4> flat_rgba{255, 255, 255, 255};
+};
+
+// Vertex after perspective divide and viewport transform (FP32): window coordinates in pixels
+// (GL convention: origin bottom-left, pixel centres at half-integers), window depth in the depth
+// range, 1/w of the clip-space vertex for perspective-correct interpolation.
+struct WindowVertex {
+  float x = 0, y = 0, z = 0;
+  float inv_w = 1;
+  std::array<float, kMaxAttributes> attr{};
+};
+
+struct WindowTriangle {
+  std::array<WindowVertex, 3> v{};
+  int num_attributes = 0;
+  std::uint32_t id = 0;
+  // Flat colour (RGBA8) used when the triangle carries no colour attributes.
+  std::array<std::uint8_t, 4> flat_rgba{255, 255, 255, 255};
+};
+
+// Axis-aligned pixel rectangle [x0, x1) x [y0, y1) in window pixels.
+struct Rect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+  int width() const { return x1 - x0; }
+  int height() const { return y1 - y0; }
+};
+
+}  // namespace fxr

@@ -1,0 +1,50 @@
+// fxr/interp/interp.hpp — fixed-point barycentrics from the edge values and perspective-correct
+// (or affine) interpolation of the attribute channels through the reciprocal unit.
+//
+// lambda_i = E_i * q_i / sum_j(E_j * q_j), q_i the block-normalized 1/w of vertex i (affine:
+// all q_i equal). The sum is normalized to a mantissa m in [1, 2) with M fraction bits, the
+// reciprocal unit gives r ~ 1/m, and lambda_1, lambda_2 are rounded to u1.BF, clamped so that
+// lambda_0 = 1 - lambda_1 - lambda_2 >= 0: every result is a convex combination of the vertex
+// values, so it stays within their range whatever the w ratio.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "fxr/common/precision.hpp"
+#include "fxr/interp/reciprocal.hpp"
+#include "fxr/setup/setup.hpp"
+
+namespace fxr {
+
+struct InterpConfig {
+  PrecisionConfig precision;
+};
+
+struct InterpStats {
+  std::uint64_t fragments = 0;
+  std::uint64_t reciprocals = 0;
+  InterpStats& operator+=(const InterpStats& o);
+};
+
+class Interpolator {
+ public:
+  explicit Interpolator(const InterpConfig& cfg);
+  // Barycentrics at the centre of pixel (px, py): u1.BF each, summing to exactly 2^BF.
+  std::array<std::int64_t, 3> barycentrics(const SetupTriangle& tri, int px, int py,
+                                           InterpStats& stats) const;
+  // Attribute channels (s15.AF) at the pixel, from barycentrics.
+  void attributes(const SetupTriangle& tri, const std::array<std::int64_t, 3>& bary,
+                  std::array<std::int32_t, kMaxAttributes>& out) const;
+  const Reciprocal& reciprocal() const { return recip_; }
+
+ private:
+  InterpConfig cfg_;
+  Reciprocal recip_;
+};
+
+// RGBA8 from colour attributes 0..3 (s15.AF): round-half-even of clamp(c, 0, 1) * 255.
+std::array<std::uint8_t, 4> pack_rgba8(const std::array<std::int32_t, kMaxAttributes>& attr,
+                                       int attr_frac_bits);
+
+}  // namespace fxr

@@ -1,0 +1,32 @@
+// fxr/interp/reciprocal.hpp — the bit-accurate reciprocal unit: a seed table indexed by the top
+// T fraction bits of a normalized mantissa, then k Newton-Raphson steps r' = r * (2 - m * r),
+// each product rounded to the output format. The error bound is in docs/formats.md and is
+// tested exhaustively over every input of small configurations (tests/interp).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace fxr {
+
+struct RecipConfig {
+  int input_bits = 24;   // M: m = 1.f with M fraction bits, as an integer in [2^M, 2^(M+1))
+  int table_bits = 8;    // T
+  int iterations = 1;    // k
+  int output_bits = 24;  // R: r ~ 1/m in (0.5, 1] as an integer with R fraction bits
+};
+
+class Reciprocal {
+ public:
+  explicit Reciprocal(const RecipConfig& cfg);
+  const RecipConfig& config() const { return cfg_; }
+  // m_raw in [2^M, 2^(M+1)); returns r with R fraction bits, r in [2^(R-1), 2^R].
+  std::uint64_t operator()(std::uint64_t m_raw) const;
+  const std::vector<std::uint64_t>& table() const { return table_; }
+
+ private:
+  RecipConfig cfg_;
+  std::vector<std::uint64_t> table_;
+};
+
+}  // namespace fxr

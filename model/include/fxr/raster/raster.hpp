@@ -1,0 +1,59 @@
+// fxr/raster/raster.hpp — hierarchical tile walk with trivial reject / trivial accept, emitting
+// 2x2 quads with coverage masks. Integer only.
+//
+// Each level's tiles are tested against the three edges at their extreme sample positions
+// (the edge functions are linear, so the extremes over a tile's pixel centres are at its corner
+// samples): all-outside for some edge -> rejected; all-inside for every edge and inside the
+// bounding box -> accepted whole (its quads need no per-pixel test); else partial -> descend.
+// Below the last level, 2x2 quads are evaluated per pixel. Pixels outside the bounding box
+// (viewport ∩ scissor ∩ triangle bounds) are never covered.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "fxr/setup/setup.hpp"
+
+namespace fxr {
+
+struct RasterConfig {
+  int subpixel_bits = 8;
+  std::vector<int> tile_levels{64, 16, 4};
+};
+
+struct RasterLevelStats {
+  int tile_size = 0;
+  std::uint64_t tested = 0, rejected = 0, accepted = 0, partial = 0;
+  RasterLevelStats& operator+=(const RasterLevelStats& o);
+};
+
+struct RasterStats {
+  std::vector<RasterLevelStats> levels;  // one per tile level, in order
+  std::uint64_t quads = 0;               // quads emitted with a non-empty mask
+  std::uint64_t fragments = 0;           // covered samples
+  std::uint64_t triangles = 0;
+  RasterStats& operator+=(const RasterStats& o);
+};
+
+// A 2x2 quad: pixels (x, y), (x+1, y), (x, y+1), (x+1, y+1) are mask bits 0, 1, 2, 3.
+// x and y are even. A set bit means the pixel centre is covered.
+struct Quad {
+  std::int32_t x = 0, y = 0;
+  std::uint8_t mask = 0;
+};
+
+// Rasterize one triangle; appends its quads to `out` in walk order (tiles in row-major order
+// from the bottom-left, recursively). Deterministic.
+void rasterize(const RasterConfig& cfg, const SetupTriangle& tri, std::vector<Quad>& out,
+               RasterStats& stats);
+
+// The oracle: per-pixel evaluation of every pixel centre in the bounding box, no tiles.
+// Returns coverage as quads in the same layout (for tests and vector generation).
+void rasterize_brute_force(const RasterConfig& cfg, const SetupTriangle& tri,
+                           std::vector<Quad>& out);
+
+// Is the centre of pixel (px, py) covered by the triangle? (The per-sample test used by both.)
+bool covers(const SetupTriangle& tri, int px, int py, int subpixel_bits);
+
+}  // namespace fxr

@@ -1,0 +1,24 @@
+// fxr/vertex/vertex.hpp — the vertex stage in FP32 (as a shader core computes it, with GLM):
+// model, view (the seed's lookAt frame) and projection matrices, per-vertex lighting for Gouraud
+// shading and per-face lighting for flat shading. Produces clip-space triangles.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "fxr/common/records.hpp"
+#include "fxr/scene/scene.hpp"
+
+namespace fxr {
+
+struct VertexStats {
+  std::uint64_t vertices = 0;   // vertices transformed
+  std::uint64_t triangles = 0;  // triangles assembled
+  VertexStats& operator+=(const VertexStats& o);
+};
+
+// Transform every object of the scene; triangles are numbered in submission order.
+// Gouraud objects carry colour RGBA in attributes 0..3; flat objects carry none (flat_rgba).
+std::vector<ClipTriangle> run_vertex_stage(const Scene& scene, VertexStats& stats);
+
+}  // namespace fxr

@@ -1,0 +1,133 @@
+// derive_budgets(): range checks of the precision block, and the bit budgets of every integer
+// datapath (derivations in docs/formats.md; each bound below is computed exactly in 128 bits).
+#include "fxr/common/precision.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+namespace fxr {
+namespace {
+
+void check_range(const std::string& key, long long v, long long lo, long long hi) {
+  if (v < lo || v > hi) {
+    throw ConfigError("precision." + key, "value " + std::to_string(v) + " is out of range [" +
+                                              std::to_string(lo) + ", " + std::to_string(hi) +
+                                              "]");
+  }
+}
+
+int signed_bits_for(fxp::i128 magnitude) {  // two's complement width holding [-m, m]
+  return fxp::bit_length(static_cast<fxp::u128>(magnitude)) + 1;
+}
+
+}  // namespace
+
+Budgets derive_budgets(const PrecisionConfig& c) {
+  check_range("subpixel_bits", c.subpixel_bits, 0, 16);
+  check_range("guard_band_bits", c.guard_band_bits, 4, 20);
+  check_range("max_viewport_bits", c.max_viewport_bits, 1, 16);
+  if (c.max_viewport_bits > c.guard_band_bits) {
+    throw ConfigError("precision.max_viewport_bits",
+                      "the viewport (2^" + std::to_string(c.max_viewport_bits) +
+                          " pixels) must fit inside the guard band (2^" +
+                          std::to_string(c.guard_band_bits) + ")");
+  }
+  if (c.tile_levels.empty()) throw ConfigError("precision.tile_levels", "needs at least one level");
+  for (std::size_t i = 0; i < c.tile_levels.size(); ++i) {
+    const int t = c.tile_levels[i];
+    const std::string key = "precision.tile_levels[" + std::to_string(i) + "]";
+    if (t < 2 || t > 1024 || (t & (t - 1)) != 0)
+      throw ConfigError(key, "tile size " + std::to_string(t) + " must be a power of two in [2, 1024]");
+    if (i > 0 && (t >= c.tile_levels[i - 1] || c.tile_levels[i - 1] % t != 0))
+      throw ConfigError(key, "tile size " + std::to_string(t) +
+                                 " must be smaller than and divide the level before (" +
+                                 std::to_string(c.tile_levels[i - 1]) + ")");
+  }
+  if (c.depth_rounding != fxp::Quant::RndConv && c.depth_rounding != fxp::Quant::Trn)
+    throw ConfigError("precision.depth_rounding", "must be rnd_conv or trn");
+  check_range("depth_vertex_frac_bits", c.depth_vertex_frac_bits, 8, 60);
+  check_range("depth_plane_guard_bits", c.depth_plane_guard_bits, 1, 16);
+  check_range("inv_w_bits", c.inv_w_bits, 8, 40);
+  check_range("bary_frac_bits", c.bary_frac_bits, 4, 30);
+  check_range("attr_frac_bits", c.attr_frac_bits, 4, 16);
+  check_range("recip_input_bits", c.recip_input_bits, 4, 40);
+  check_range("recip_table_bits", c.recip_table_bits, 1, std::min(16, c.recip_input_bits));
+  check_range("recip_iterations", c.recip_iterations, 0, 4);
+  check_range("recip_output_bits", c.recip_output_bits, 4, 40);
+
+  using fxp::i128;
+  const int S = c.subpixel_bits, g = c.guard_band_bits, v = c.max_viewport_bits;
+  Budgets b;
+  // Snapped vertices: |x_w| <= 2^g pixels, X = 2 * round(x_w * 2^S)  =>  |X| <= 2^(g+S+1).
+  const i128 xmax = i128(1) << (g + S + 1);
+  b.coord_bits = signed_bits_for(xmax);
+  // A = Y_j - Y_k, B = X_k - X_j:  |A|, |B| <= 2 * xmax.
+  const i128 amax = 2 * xmax;
+  b.edge_coef_bits = signed_bits_for(amax);
+  // Samples are visited inside the viewport plus, at tile corners, up to one top-level tile
+  // beyond it: |x_s| <= (2^v + T0) * 2^(S+1).
+  const i128 smax = (i128(1) << v) + c.tile_levels.front();
+  const i128 xs = smax << (S + 1);
+  // E = A*(x_s - X_j) + B*(y_s - Y_j)  =>  |E| <= 2 * amax * (xs + xmax); C = E(0, 0) likewise.
+  const i128 emax = 2 * amax * (std::max(xs, xmax) + xmax);
+  b.edge_value_bits = signed_bits_for(emax);
+  if (b.edge_value_bits > 64) {
+    throw ConfigError("precision.subpixel_bits",
+                      "edge functions need " + std::to_string(b.edge_value_bits) +
+                          " bits (subpixel_bits=" + std::to_string(S) +
+                          ", guard_band_bits=" + std::to_string(g) +
+                          "); the widest supported accumulator is 64 bits: lower one of them");
+  }
+  b.edge_accum_bits = b.edge_value_bits <= 32 ? 32 : 64;
+
+  // Depth plane (docs/formats.md, "Depth"): output scale 2^n - 1 (UNORM) or 2^ZF (D32F),
+  // P = (g + S + 3) + k fraction bits below the output LSB. A covered sample is within
+  // 2^(g+S+2) internal units of vertex 0 in x and in y, so the coefficient rounding (<= 1/2 unit
+  // each) and z0's (<= 1/2) add up to at most 2^(g+S+2) + 1/2 < 2^(P-k) units.
+  const int ZF = c.depth_vertex_frac_bits;
+  b.depth_out_bits = c.depth_format == DepthFormat::D16   ? 16
+                     : c.depth_format == DepthFormat::D24 ? 24
+                                                          : ZF;
+  b.depth_plane_frac = (g + S + 3) + c.depth_plane_guard_bits;
+  // Coefficient numerator: (2^n - 1) * sum(A_i * (Zv_i - Zv_0)) * 2^max(P - ZF, 0), with
+  // |sum| <= 2 * amax * 2^ZF.
+  b.depth_num_bits = b.depth_out_bits + b.edge_coef_bits + 1 + ZF +
+                     std::max(b.depth_plane_frac - ZF, 0) + 1;
+  // Coefficients: dz/dx = (2^n - 1) * sum(A_i * dZ_i) / area2 with area2 >= 1, so
+  // |dz/dx| <= 2^n * 2 * amax * 2^P (a sliver's slope). Evaluation adds dz/dx * dx with
+  // |dx| <= 2 * xmax: the partial sums cancel to a value in range, but must fit on the way.
+  b.depth_coef_bits = b.depth_out_bits + b.depth_plane_frac + b.edge_coef_bits + 2;
+  b.depth_eval_bits = b.depth_coef_bits + b.coord_bits + 2;
+  if (b.depth_num_bits > 127 || b.depth_eval_bits > 127) {
+    throw ConfigError("precision.depth_vertex_frac_bits",
+                      "depth plane needs " + std::to_string(std::max(b.depth_num_bits,
+                                                                     b.depth_eval_bits)) +
+                          " bits; the widest supported intermediate is 127: lower "
+                          "depth_vertex_frac_bits, depth_plane_guard_bits or subpixel_bits");
+  }
+  // Perspective interpolation: sum of three E_i * q_i with E_i >= 0, q_i < 2^QF.
+  b.persp_sum_bits = (b.edge_value_bits - 1) + c.inv_w_bits + 2;
+  if (b.persp_sum_bits > 126) {
+    throw ConfigError("precision.inv_w_bits", "perspective sum needs " +
+                                                  std::to_string(b.persp_sum_bits) +
+                                                  " bits; the widest supported is 126");
+  }
+  return b;
+}
+
+std::string Budgets::str() const {
+  std::ostringstream o;
+  o << "vertex coordinate      s" << coord_bits - 1 << " (" << coord_bits << " bits)\n"
+    << "edge coefficient A, B  " << edge_coef_bits << " bits\n"
+    << "edge value E, C        " << edge_value_bits << " bits (accumulator " << edge_accum_bits
+    << ")\n"
+    << "depth output scale     " << depth_out_bits << " bits, plane fraction P = "
+    << depth_plane_frac << "\n"
+    << "depth plane setup      " << depth_num_bits << " bits (of 127)\n"
+    << "depth plane slope      " << depth_coef_bits << " bits, evaluation " << depth_eval_bits
+    << " bits (of 127)\n"
+    << "perspective sum        " << persp_sum_bits << " bits (of 126)\n";
+  return o.str();
+}
+
+}  // namespace fxr

@@ -1,0 +1,1 @@
+# SystemVerilog reference units and their Verilator harness arrive with the RTL issue.

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Install fxraster's build dependencies from Debian packages. Idempotent: packages already
+# installed are skipped, and nothing is done when all are present.
+set -euo pipefail
+pkgs=(build-essential cmake git pkg-config libglm-dev libopenimageio-dev libgtest-dev libgmock-dev
+      libbenchmark-dev nlohmann-json3-dev libcli11-dev libtinyobjloader-dev verilator)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#pkgs[@]} packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+$SUDO apt-get update
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"

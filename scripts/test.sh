@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Build and run the whole test suite. `scripts/test.sh --sanitize` does the same in a separate
+# ASan+UBSan build (build-asan/).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=build
+flags=(-DCMAKE_BUILD_TYPE=Release)
+if [ "${1:-}" = "--sanitize" ]; then
+  build=build-asan
+  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFXR_SANITIZE=ON -DFXR_BUILD_BENCH=OFF)
+fi
+cmake -S . -B "$build" "${flags[@]}" >/dev/null
+cmake --build "$build" -j2
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
+ctest --test-dir "$build" --output-on-failure -j2
