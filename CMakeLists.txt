@@ -22,6 +22,17 @@ endif()
 
 find_package(glm REQUIRED)
 find_package(OpenImageIO REQUIRED)
+# Debian's OpenImageIO config lists /usr/include/opencv4 even where OpenCV is not installed, and
+# CMake refuses to generate targets that link it; drop that directory when it does not exist.
+if(NOT EXISTS /usr/include/opencv4)
+  foreach(_prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
+    get_target_property(_dirs OpenImageIO::OpenImageIO ${_prop})
+    if(_dirs)
+      list(FILTER _dirs EXCLUDE REGEX "^/usr/include/opencv4$")
+      set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${_prop} "${_dirs}")
+    endif()
+  endforeach()
+endif()
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED)

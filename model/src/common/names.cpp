@@ -54,60 +54,88 @@ bool lookup(const Table<E, N>& t, const std::string& s, E& out) {
 template <class E, std::size_t N>
 std::string join(const Table<E, N>& t) {
   std::string s;
-  for (const auto& [v, n] : t) s += (s.empty() ? "" : ", ") + std::string(n);
+  for (const auto& [v, n] : t)
+    s += (s.empty() ? "" : ", ") + std::string(n);
   return s;
 }
 
 }  // namespace
 
-const char* name(TieRule e) { return lookup(kTie, e); }
-bool parse(const std::string& s, TieRule& out) { return lookup(kTie, s, out); }
+const char* name(TieRule e) {
+  return lookup(kTie, e);
+}
+bool parse(const std::string& s, TieRule& out) {
+  return lookup(kTie, s, out);
+}
 template <>
 std::string names_of<TieRule>() {
   return join(kTie);
 }
 
-const char* name(CullMode e) { return lookup(kCull, e); }
-bool parse(const std::string& s, CullMode& out) { return lookup(kCull, s, out); }
+const char* name(CullMode e) {
+  return lookup(kCull, e);
+}
+bool parse(const std::string& s, CullMode& out) {
+  return lookup(kCull, s, out);
+}
 template <>
 std::string names_of<CullMode>() {
   return join(kCull);
 }
 
-const char* name(DepthFormat e) { return lookup(kDepthFormat, e); }
-bool parse(const std::string& s, DepthFormat& out) { return lookup(kDepthFormat, s, out); }
+const char* name(DepthFormat e) {
+  return lookup(kDepthFormat, e);
+}
+bool parse(const std::string& s, DepthFormat& out) {
+  return lookup(kDepthFormat, s, out);
+}
 template <>
 std::string names_of<DepthFormat>() {
   return join(kDepthFormat);
 }
 
-const char* name(DepthFunc e) { return lookup(kDepthFunc, e); }
-bool parse(const std::string& s, DepthFunc& out) { return lookup(kDepthFunc, s, out); }
+const char* name(DepthFunc e) {
+  return lookup(kDepthFunc, e);
+}
+bool parse(const std::string& s, DepthFunc& out) {
+  return lookup(kDepthFunc, s, out);
+}
 template <>
 std::string names_of<DepthFunc>() {
   return join(kDepthFunc);
 }
 
-const char* name(InterpMode e) { return lookup(kInterp, e); }
-bool parse(const std::string& s, InterpMode& out) { return lookup(kInterp, s, out); }
+const char* name(InterpMode e) {
+  return lookup(kInterp, e);
+}
+bool parse(const std::string& s, InterpMode& out) {
+  return lookup(kInterp, s, out);
+}
 template <>
 std::string names_of<InterpMode>() {
   return join(kInterp);
 }
 
-const char* name(ViewportConvention e) { return lookup(kViewport, e); }
-bool parse(const std::string& s, ViewportConvention& out) { return lookup(kViewport, s, out); }
+const char* name(ViewportConvention e) {
+  return lookup(kViewport, e);
+}
+bool parse(const std::string& s, ViewportConvention& out) {
+  return lookup(kViewport, s, out);
+}
 template <>
 std::string names_of<ViewportConvention>() {
   return join(kViewport);
 }
 
-const char* name(ClipDepth e) { return lookup(kClipDepth, e); }
-bool parse(const std::string& s, ClipDepth& out) { return lookup(kClipDepth, s, out); }
+const char* name(ClipDepth e) {
+  return lookup(kClipDepth, e);
+}
+bool parse(const std::string& s, ClipDepth& out) {
+  return lookup(kClipDepth, s, out);
+}
 template <>
 std::string names_of<ClipDepth>() {
   return join(kClipDepth);
 }
-
 
 }  // namespace fxr

@@ -11,8 +11,7 @@ namespace {
 void check_range(const std::string& key, long long v, long long lo, long long hi) {
   if (v < lo || v > hi) {
     throw ConfigError("precision." + key, "value " + std::to_string(v) + " is out of range [" +
-                                              std::to_string(lo) + ", " + std::to_string(hi) +
-                                              "]");
+                                              std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
 }
 
@@ -37,7 +36,8 @@ Budgets derive_budgets(const PrecisionConfig& c) {
     const int t = c.tile_levels[i];
     const std::string key = "precision.tile_levels[" + std::to_string(i) + "]";
     if (t < 2 || t > 1024 || (t & (t - 1)) != 0)
-      throw ConfigError(key, "tile size " + std::to_string(t) + " must be a power of two in [2, 1024]");
+      throw ConfigError(key,
+                        "tile size " + std::to_string(t) + " must be a power of two in [2, 1024]");
     if (i > 0 && (t >= c.tile_levels[i - 1] || c.tile_levels[i - 1] % t != 0))
       throw ConfigError(key, "tile size " + std::to_string(t) +
                                  " must be smaller than and divide the level before (" +
@@ -64,12 +64,13 @@ Budgets derive_budgets(const PrecisionConfig& c) {
   // A = Y_j - Y_k, B = X_k - X_j:  |A|, |B| <= 2 * xmax.
   const i128 amax = 2 * xmax;
   b.edge_coef_bits = signed_bits_for(amax);
-  // Samples are visited inside the viewport plus, at tile corners, up to one top-level tile
-  // beyond it: |x_s| <= (2^v + T0) * 2^(S+1).
+  // Samples are visited inside the viewport [0, 2^v) plus, at tile corners and one step past
+  // a tile, up to one top-level tile beyond it: 0 <= x_s < (2^v + T0) * 2^(S+1) = xs.
   const i128 smax = (i128(1) << v) + c.tile_levels.front();
   const i128 xs = smax << (S + 1);
-  // E = A*(x_s - X_j) + B*(y_s - Y_j)  =>  |E| <= 2 * amax * (xs + xmax); C = E(0, 0) likewise.
-  const i128 emax = 2 * amax * (std::max(xs, xmax) + xmax);
+  // E = A*x_s + B*y_s + C with C = -(A*X_j + B*Y_j), |C| <= 2 * amax * xmax, so every partial
+  // sum of the evaluation, and E - bias, is bounded by |E| <= 2 * amax * (xs + xmax).
+  const i128 emax = 2 * amax * (xs + xmax);
   b.edge_value_bits = signed_bits_for(emax);
   if (b.edge_value_bits > 64) {
     throw ConfigError("precision.subpixel_bits",
@@ -91,17 +92,22 @@ Budgets derive_budgets(const PrecisionConfig& c) {
   b.depth_plane_frac = (g + S + 3) + c.depth_plane_guard_bits;
   // Coefficient numerator: (2^n - 1) * sum(A_i * (Zv_i - Zv_0)) * 2^max(P - ZF, 0), with
   // |sum| <= 2 * amax * 2^ZF.
-  b.depth_num_bits = b.depth_out_bits + b.edge_coef_bits + 1 + ZF +
-                     std::max(b.depth_plane_frac - ZF, 0) + 1;
-  // Coefficients: dz/dx = (2^n - 1) * sum(A_i * dZ_i) / area2 with area2 >= 1, so
-  // |dz/dx| <= 2^n * 2 * amax * 2^P (a sliver's slope). Evaluation adds dz/dx * dx with
-  // |dx| <= 2 * xmax: the partial sums cancel to a value in range, but must fit on the way.
-  b.depth_coef_bits = b.depth_out_bits + b.depth_plane_frac + b.edge_coef_bits + 2;
-  b.depth_eval_bits = b.depth_coef_bits + b.coord_bits + 2;
+  b.depth_num_bits =
+      b.depth_out_bits + b.edge_coef_bits + 1 + ZF + std::max(b.depth_plane_frac - ZF, 0) + 1;
+  // Slopes: dz/dx = scale * 2^P * sum(A_i * dZ_i) / (area2 * 2^ZF) rounded, with
+  // |sum| <= 2 * amax * 2^ZF and area2 >= 4 (snapped coordinates are even, so area2 is a
+  // non-zero multiple of 4): |dz/dx| <= 2^n * 2^P * 2 * 2^(g+S+2) / 4 + 1 <= 2^(n+P+g+S+2).
+  const int slope_mag_bits = b.depth_out_bits + b.depth_plane_frac + g + S + 2;
+  b.depth_coef_bits = slope_mag_bits + 1;
+  // Evaluation z0 + dzdx*dx + dzdy*dy at any sample of the guard band, |dx|, |dy| <= 2 * xmax =
+  // 2^(g+S+2): each term < 2^(slope_mag_bits + g+S+2), z0 <= 2^(n+P), so every partial sum is
+  // below 2^(slope_mag_bits + g+S+4). (A sliver's terms cancel to a value in range, but the
+  // partial sums must fit on the way.)
+  b.depth_eval_bits = slope_mag_bits + g + S + 5;
   if (b.depth_num_bits > 127 || b.depth_eval_bits > 127) {
     throw ConfigError("precision.depth_vertex_frac_bits",
-                      "depth plane needs " + std::to_string(std::max(b.depth_num_bits,
-                                                                     b.depth_eval_bits)) +
+                      "depth plane needs " +
+                          std::to_string(std::max(b.depth_num_bits, b.depth_eval_bits)) +
                           " bits; the widest supported intermediate is 127: lower "
                           "depth_vertex_frac_bits, depth_plane_guard_bits or subpixel_bits");
   }
@@ -121,8 +127,8 @@ std::string Budgets::str() const {
     << "edge coefficient A, B  " << edge_coef_bits << " bits\n"
     << "edge value E, C        " << edge_value_bits << " bits (accumulator " << edge_accum_bits
     << ")\n"
-    << "depth output scale     " << depth_out_bits << " bits, plane fraction P = "
-    << depth_plane_frac << "\n"
+    << "depth output scale     " << depth_out_bits
+    << " bits, plane fraction P = " << depth_plane_frac << "\n"
     << "depth plane setup      " << depth_num_bits << " bits (of 127)\n"
     << "depth plane slope      " << depth_coef_bits << " bits, evaluation " << depth_eval_bits
     << " bits (of 127)\n"

@@ -5,5 +5,7 @@
 #endif
 
 namespace fxr {
-const char* version() { return FXR_GIT_VERSION; }
+const char* version() {
+  return FXR_GIT_VERSION;
+}
 }  // namespace fxr

@@ -1,5 +1,9 @@
 // Depth plane setup: the plane through the snapped vertices, in output units with P fraction
-// bits (docs/formats.md, "Depth"). Integer only.
+// bits below the output LSB (docs/depth.md, "Plane setup" and "Bit budget"). Integer only.
+//
+// Z(x, y) = z0 + dzdx * (x - x0) + dzdy * (y - y0), where z0 is vertex 0's depth and the slopes
+// are the exact plane gradient rounded to nearest even. With P = g + S + 3 + k the plane's error
+// at any sample of the triangle's bounding box is below 2^-k output LSB (proof in docs/depth.md).
 #include <algorithm>
 
 #include "fxr/depth/depth.hpp"
@@ -21,21 +25,24 @@ DepthPlane make_depth_plane(const Budgets& budgets, const PrecisionConfig& p,
                             const std::array<std::int64_t, 3>& zv, std::int64_t area2) {
   const int P = budgets.depth_plane_frac;
   const int ZF = p.depth_vertex_frac_bits;
-  const i128 scale = p.depth_format == DepthFormat::D32F
-                         ? (i128(1) << ZF)
-                         : (i128(1) << budgets.depth_out_bits) - 1;
+  // Output scale: UNORM n bits stores round(z * (2^n - 1)); D32F keeps z * 2^ZF (the plane is
+  // then z * 2^(ZF + P) and depth_encode rounds it to a float).
+  const i128 scale = p.depth_format == DepthFormat::D32F ? (i128(1) << ZF)
+                                                         : (i128(1) << budgets.depth_out_bits) - 1;
   DepthPlane pl;
   pl.frac = P;
   pl.x_ref = x[0];
   pl.y_ref = y[0];
-  // Vertex values scale * zv / 2^ZF with P fraction bits (exact when P >= ZF).
+  // Vertex values scale * zv / 2^ZF with P fraction bits (exact when P >= ZF, otherwise rounded
+  // to nearest even: an error of at most 1/2 unit, counted in the bound).
   std::array<i128, 3> zvert{};
-  for (int i = 0; i < 3; ++i) zvert[i] = fxp::requantize(scale * zv[i], ZF, P, fxp::Quant::RndConv);
+  for (int i = 0; i < 3; ++i)
+    zvert[i] = fxp::requantize(scale * zv[i], ZF, P, fxp::Quant::RndConv);
   pl.z0 = zvert[0];
   pl.zmin = std::min({zvert[0], zvert[1], zvert[2]});
   pl.zmax = std::max({zvert[0], zvert[1], zvert[2]});
   // dz/dx = sum_i a_i * zv_i / area2 with a_i = dE_i/dx of the edge opposite vertex i; since
-  // sum_i a_i = 0 the vertex-0-relative form keeps the numerator small.
+  // sum_i a_i = 0 the vertex-0-relative form keeps the numerator small (|sum| <= 2^(ZF+1) amax).
   i128 sx = 0, sy = 0;
   for (int i = 0; i < 3; ++i) {
     const int j = (i + 1) % 3, k = (i + 2) % 3;
@@ -44,10 +51,12 @@ DepthPlane make_depth_plane(const Budgets& budgets, const PrecisionConfig& p,
     sx += a * (i128(zv[i]) - zv[0]);
     sy += b * (i128(zv[i]) - zv[0]);
   }
+  // Slopes in units of 2^-P output LSB per internal unit: scale * s * 2^(P - ZF) / area2, one
+  // rounding (the numerator width is Budgets::depth_num_bits <= 127).
   const int up = std::max(P - ZF, 0), down = std::max(ZF - P, 0);
-  const i128 den = i128(area2) << down;
-  pl.dzdx = fxp::div_round((scale * sx) << up, den, fxp::Quant::RndConv);
-  pl.dzdy = fxp::div_round((scale * sy) << up, den, fxp::Quant::RndConv);
+  const i128 den = i128(area2) * (i128(1) << down);
+  pl.dzdx = fxp::div_round(scale * sx * (i128(1) << up), den, fxp::Quant::RndConv);
+  pl.dzdy = fxp::div_round(scale * sy * (i128(1) << up), den, fxp::Quant::RndConv);
   return pl;
 }
 

@@ -1,10 +1,12 @@
 // fxr/clip/clip.hpp — homogeneous clipping and the viewport transform (FP32).
 //
-// Near and far planes (-w <= z <= w, or 0 <= z <= w for ClipDepth::ZeroToOne) and w > 0 are
-// always clipped. x and y are clipped only against the guard band: a triangle whose window
+// Near and far planes (-w <= z <= w, or 0 <= z <= w for ClipDepth::ZeroToOne) and w >= 2^-20
+// are always clipped. x and y are clipped only against the guard band: a triangle whose window
 // coordinates stay within +-(2^g - 1) pixels passes unclipped, so setup's fixed-point coordinates
 // never overflow; one that leaves it is clipped to it. Triangles wholly outside the view volume
-// are culled; non-finite coordinates are rejected and counted.
+// are culled; non-finite coordinates are rejected and counted. Every window vertex produced has
+// |x|, |y| <= 2^g - 1, z inside the depth range and a finite inv_w > 0 (w >= 2^-20 up to FP32
+// rounding; docs/vertex-clip.md).
 // Follows the Vulkan spec `vertexpostproc` (primitive clipping, coordinate transformations).
 #pragma once
 
@@ -36,8 +38,8 @@ struct ClipStats {
 
 // Clip one triangle and transform the result to window coordinates; appends to `out`
 // (a clipped polygon becomes a fan from its first vertex, in order).
-void clip_triangle(const ClipConfig& cfg, const ClipTriangle& tri,
-                   std::vector<WindowTriangle>& out, ClipStats& stats);
+void clip_triangle(const ClipConfig& cfg, const ClipTriangle& tri, std::vector<WindowTriangle>& out,
+                   ClipStats& stats);
 
 // Perspective divide and viewport transform of one vertex (no clipping).
 WindowVertex to_window(const ClipConfig& cfg, const ClipVertex& v, int num_attributes);

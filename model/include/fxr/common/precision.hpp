@@ -39,7 +39,16 @@ enum class TieRule : std::uint8_t {
 
 enum class CullMode : std::uint8_t { None, Back, Front };
 enum class DepthFormat : std::uint8_t { D16, D24, D32F };
-enum class DepthFunc : std::uint8_t { Never, Less, Equal, LEqual, Greater, NotEqual, GEqual, Always };
+enum class DepthFunc : std::uint8_t {
+  Never,
+  Less,
+  Equal,
+  LEqual,
+  Greater,
+  NotEqual,
+  GEqual,
+  Always
+};
 enum class InterpMode : std::uint8_t { Perspective, Affine };
 enum class ViewportConvention : std::uint8_t {
   GL,         // x_w = (x_n + 1) * W/2 + x0 (pixel centres at half-integers)
@@ -70,11 +79,11 @@ std::string names_of();
 
 struct PrecisionConfig {
   // -- setup / snapping --
-  int subpixel_bits = 8;                         // S, 0..16
+  int subpixel_bits = 8;  // S, 0..16
   fxp::Quant snap_rounding = fxp::Quant::RndConv;
   TieRule tie_rule = TieRule::TopLeft;
-  int guard_band_bits = 13;   // window x, y are clipped to [-2^g + 1, 2^g - 1] pixels
-  int max_viewport_bits = 12; // viewport extent and origin + extent at most 2^v pixels (v <= g)
+  int guard_band_bits = 13;    // window x, y are clipped to [-2^g + 1, 2^g - 1] pixels
+  int max_viewport_bits = 12;  // viewport extent and origin + extent at most 2^v pixels (v <= g)
 
   // -- rasterizer --
   std::vector<int> tile_levels{64, 16, 4};  // powers of two, decreasing, each dividing the one
@@ -89,28 +98,28 @@ struct PrecisionConfig {
 
   // -- interpolators --
   InterpMode interpolation = InterpMode::Perspective;
-  int inv_w_bits = 30;          // QF: 1/w per vertex as a block-normalized u0.QF
-  int bary_frac_bits = 16;      // BF: perspective barycentrics as u1.BF
-  int attr_frac_bits = 16;      // AF: attributes as s15.AF
-  int recip_input_bits = 24;    // M: reciprocal unit input mantissa fraction bits
-  int recip_table_bits = 8;     // T: seed table index bits
-  int recip_iterations = 1;     // Newton-Raphson steps after the seed
-  int recip_output_bits = 24;   // R: reciprocal output fraction bits
+  int inv_w_bits = 30;         // QF: 1/w per vertex as a block-normalized u0.QF
+  int bary_frac_bits = 16;     // BF: perspective barycentrics as u1.BF
+  int attr_frac_bits = 16;     // AF: attributes as s15.AF
+  int recip_input_bits = 24;   // M: reciprocal unit input mantissa fraction bits
+  int recip_table_bits = 8;    // T: seed table index bits
+  int recip_iterations = 1;    // Newton-Raphson steps after the seed
+  int recip_output_bits = 24;  // R: reciprocal output fraction bits
 };
 
 // Widths that a configuration needs, derived (and checked) by derive_budgets().
 struct Budgets {
-  int coord_bits = 0;       // signed width of internal vertex coordinates (units 2^-(S+1) px)
-  int edge_coef_bits = 0;   // signed width of A and B
-  int edge_value_bits = 0;  // signed width of E = A*x + B*y + C and of C
-  int edge_accum_bits = 0;  // chosen accumulator width (32 or 64)
-  int depth_out_bits = 0;   // n for UNORM, ZF for D32F (the plane's integer scale)
-  int depth_plane_frac = 0; // P: fraction bits of the depth plane below the output LSB
-  int depth_coef_bits = 0;  // signed width of the depth plane coefficients dz/dx, dz/dy
-  int depth_eval_bits = 0;  // widest partial sum of the plane evaluation (must be <= 127)
-  int depth_num_bits = 0;   // widest intermediate of depth plane setup (must be <= 127)
-  int persp_sum_bits = 0;   // width of sum(E_i * q_i)
-  std::string str() const;  // one line per budget, for `fxraster info`
+  int coord_bits = 0;        // signed width of internal vertex coordinates (units 2^-(S+1) px)
+  int edge_coef_bits = 0;    // signed width of A and B
+  int edge_value_bits = 0;   // signed width of E = A*x + B*y + C and of C
+  int edge_accum_bits = 0;   // chosen accumulator width (32 or 64)
+  int depth_out_bits = 0;    // n for UNORM, ZF for D32F (the plane's integer scale)
+  int depth_plane_frac = 0;  // P: fraction bits of the depth plane below the output LSB
+  int depth_coef_bits = 0;   // signed width of the depth plane coefficients dz/dx, dz/dy
+  int depth_eval_bits = 0;   // widest partial sum of the plane evaluation (must be <= 127)
+  int depth_num_bits = 0;    // widest intermediate of depth plane setup (must be <= 127)
+  int persp_sum_bits = 0;    // width of sum(E_i * q_i)
+  std::string str() const;   // one line per budget, for `fxraster info`
 };
 
 // Checks ranges and budgets; throws ConfigError naming "precision.KEY" when the configuration

@@ -4,7 +4,7 @@
 // Follows the Vulkan spec, `fundamentals` ("Fixed-Point Data Conversions": UNORM d = round(f *
 // (2^n - 1))) and `fragops` (depth test, depth comparison functions). The stored value is the
 // correctly rounded depth of the plane through the snapped vertices (vertex depth quantized to
-// u0.ZF) at the pixel centre, or at most 1 LSB from it; the proof is in docs/formats.md.
+// u0.ZF) at the pixel centre, or at most 1 LSB from it; the proof is in docs/depth.md.
 #pragma once
 
 #include <cstdint>
@@ -17,11 +17,11 @@ namespace fxr {
 
 struct DepthConfig {
   DepthFormat format = DepthFormat::D24;
-  fxp::Quant rounding = fxp::Quant::RndConv;
+  fxp::Quant rounding = fxp::Quant::RndConv;  // UNORM only; D32F always rounds to nearest even
   DepthFunc func = DepthFunc::Less;
-  bool write = true;        // depth write mask
-  double clear = 1.0;       // clear depth in [0, 1]
-  int vertex_frac_bits = 32;// ZF
+  bool write = true;          // depth write mask
+  double clear = 1.0;         // clear depth in [0, 1]
+  int vertex_frac_bits = 32;  // ZF
 };
 
 struct DepthStats {
@@ -31,15 +31,61 @@ struct DepthStats {
 
 // The largest stored value of an UNORM format (2^n - 1); for D32F the bits of 1.0f.
 std::uint32_t depth_max_value(DepthFormat f);
-// Stored value of a window depth d in [0, 1] (clamped), e.g. for the clear value:
-// UNORM: round(d * (2^n - 1)) by `rounding`, from d's exact binary value; D32F: float bits.
+// Stored value of a window depth d in [0, 1] (clamped; NaN gives 0), e.g. for the clear value:
+// UNORM: round(d * (2^n - 1)) by `rounding`, from d's exact binary value; D32F: the bits of the
+// float nearest to d (ties to even). Integer arithmetic only.
 std::uint32_t depth_from_double(DepthFormat f, fxp::Quant rounding, double d);
-// Window depth in [0, 1] that a stored value represents (exact for UNORM up to double rounding).
+// Window depth in [0, 1] that a stored value represents: UNORM stored / (2^n - 1) correctly
+// rounded to a double (built from integer division); D32F the float's value, exactly.
 double depth_to_double(DepthFormat f, std::uint32_t stored);
 
 // Stored depth at the centre of pixel (px, py), evaluated from the triangle's depth plane.
 std::uint32_t depth_at(const DepthConfig& cfg, const DepthPlane& plane, int px, int py,
                        int subpixel_bits);
+
+// The partial sums of one plane evaluation, in the order the datapath forms them (for the bit
+// budget tests: each must stay below 2^(Budgets::depth_eval_bits - 1) in magnitude).
+struct DepthEvalTrace {
+  fxp::i128 dx = 0, dy = 0;          // sample minus the plane's reference vertex (internal units)
+  fxp::i128 term_x = 0, term_y = 0;  // dzdx * dx, dzdy * dy
+  fxp::i128 sum_x = 0;               // z0 + term_x
+  fxp::i128 sum = 0;                 // z0 + term_x + term_y: the unclamped plane value
+};
+
+// Unclamped plane value at the internal-unit sample (xs, ys), with plane.frac fraction bits
+// below the output LSB. Throws fxp::OverflowError if a partial sum leaves 127 bits (a sample far
+// outside the range the budget covers); fills *trace when given.
+fxp::i128 depth_plane_value(const DepthPlane& plane, std::int64_t xs, std::int64_t ys,
+                            DepthEvalTrace* trace = nullptr);
+
+// Per-triangle state of the fragment path's depth evaluation. The plane is re-expressed per
+// pixel step from the bounding box origin: Z(px, py) = z_org + step_x*(px - x0) + step_y*(py - y0)
+// with step = slope * 2^(S+1), the same exact integers as depth_at. When the plane's values at
+// the four bounding-box corners lie within +-2^62, every partial sum inside the box does too (the
+// plane is linear), and the 64-bit path is proven bit-identical; otherwise 128 bits are used.
+struct DepthQuadEval {
+  bool narrow = false;
+  int x0 = 0, y0 = 0;  // bounding box origin (pixels)
+  fxp::i128 z_org = 0, step_x = 0, step_y = 0;
+  std::int64_t z_org64 = 0, step_x64 = 0, step_y64 = 0;
+  fxp::i128 zmin = 0, zmax = 0;
+  int frac = 0;
+};
+DepthQuadEval depth_quad_setup(const DepthPlane& plane, const Rect& bbox, int subpixel_bits);
+
+// Stored depth of the four pixels of the 2x2 quad whose first pixel is (qx, qy), in the mask bit
+// order of raster.hpp; equal to depth_at on each pixel (tests/depth checks it).
+void depth_quad(const DepthConfig& cfg, const DepthQuadEval& ev, int qx, int qy,
+                std::array<std::uint32_t, 4>& out);
+
+// Stored encoding of a plane value z >= 0 with `frac` fraction bits below the output LSB:
+// UNORM: round(z / 2^frac) by cfg.rounding, clamped to [0, 2^n - 1]; D32F: z is depth *
+// 2^(ZF + frac) and the result is the binary32 bits of its nearest float (ties to even).
+std::uint32_t depth_encode(const DepthConfig& cfg, fxp::i128 z, int frac);
+
+// IEEE-754 binary32 bits of the float nearest to v * 2^-frac (ties to even), for v >= 0 and
+// any frac: subnormal results and overflow to +inf included. Integer arithmetic only.
+std::uint32_t f32_bits_round(fxp::i128 v, int frac);
 
 // Setup's part: the plane through the snapped vertices in output units (called by setup).
 // zv are the vertex depths as u0.ZF; x, y the snapped vertices in internal units (ccw).
@@ -53,7 +99,27 @@ std::int64_t quantize_vertex_depth(float z, int vertex_frac_bits);
 
 // Does `incoming` pass against `stored` under func? (Both in the same stored encoding; D32F
 // values are compared as floats, which for non-negative floats equals unsigned bit order.)
-bool depth_test(DepthFunc func, std::uint32_t incoming, std::uint32_t stored);
+inline bool depth_test(DepthFunc func, std::uint32_t incoming, std::uint32_t stored) {
+  switch (func) {
+    case DepthFunc::Never:
+      return false;
+    case DepthFunc::Less:
+      return incoming < stored;
+    case DepthFunc::Equal:
+      return incoming == stored;
+    case DepthFunc::LEqual:
+      return incoming <= stored;
+    case DepthFunc::Greater:
+      return incoming > stored;
+    case DepthFunc::NotEqual:
+      return incoming != stored;
+    case DepthFunc::GEqual:
+      return incoming >= stored;
+    case DepthFunc::Always:
+      return true;
+  }
+  return false;
+}
 
 class DepthBuffer {
  public:
@@ -66,6 +132,7 @@ class DepthBuffer {
   std::uint32_t& at(int x, int y) { return data_[std::size_t(y) * width_ + x]; }
   std::uint32_t at(int x, int y) const { return data_[std::size_t(y) * width_ + x]; }
   const std::vector<std::uint32_t>& data() const { return data_; }
+  std::uint32_t* data_ptr() { return data_.data(); }
 
  private:
   int width_ = 0, height_ = 0;

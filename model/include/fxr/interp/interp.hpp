@@ -5,7 +5,8 @@
 // all q_i equal). The sum is normalized to a mantissa m in [1, 2) with M fraction bits, the
 // reciprocal unit gives r ~ 1/m, and lambda_1, lambda_2 are rounded to u1.BF, clamped so that
 // lambda_0 = 1 - lambda_1 - lambda_2 >= 0: every result is a convex combination of the vertex
-// values, so it stays within their range whatever the w ratio.
+// values, so it stays within their range whatever the w ratio. Formats, widths and the error
+// bound are in docs/interp.md.
 #pragma once
 
 #include <array>
@@ -24,23 +25,37 @@ struct InterpConfig {
 struct InterpStats {
   std::uint64_t fragments = 0;
   std::uint64_t reciprocals = 0;
+  // Samples outside the triangle (helper pixels) where the extrapolated sum(E_j * q_j) was <= 0
+  // and the negative edge values were clamped to 0 (docs/interp.md, "Samples outside").
+  std::uint64_t clamped_outside = 0;
   InterpStats& operator+=(const InterpStats& o);
 };
 
 class Interpolator {
  public:
+  // Throws ConfigError when the precision block is out of range (derive_budgets) or when the
+  // product E_i * q_i * r would need more than 128 bits ("precision.recip_output_bits").
   explicit Interpolator(const InterpConfig& cfg);
   // Barycentrics at the centre of pixel (px, py): u1.BF each, summing to exactly 2^BF.
   std::array<std::int64_t, 3> barycentrics(const SetupTriangle& tri, int px, int py,
                                            InterpStats& stats) const;
-  // Attribute channels (s15.AF) at the pixel, from barycentrics.
+  // Barycentrics from the three unbiased edge values at a sample and the per-vertex q (the
+  // datapath behind barycentrics(); q is ignored in affine mode).
+  std::array<std::int64_t, 3> barycentrics_from_edges(const std::array<fxp::i128, 3>& e,
+                                                      const std::array<std::int64_t, 3>& q,
+                                                      InterpStats& stats) const;
+  // Attribute channels (s15.AF) at the pixel, from barycentrics: round-half-even of
+  // sum(l_i * a_i) / 2^BF; channels at or above tri.num_attributes are set to 0.
   void attributes(const SetupTriangle& tri, const std::array<std::int64_t, 3>& bary,
                   std::array<std::int32_t, kMaxAttributes>& out) const;
   const Reciprocal& reciprocal() const { return recip_; }
+  // Signed width of the widest product E_i * q_i * r (at most 128).
+  int product_bits() const { return product_bits_; }
 
  private:
   InterpConfig cfg_;
   Reciprocal recip_;
+  int product_bits_ = 0;
 };
 
 // RGBA8 from colour attributes 0..3 (s15.AF): round-half-even of clamp(c, 0, 1) * 255.

@@ -22,8 +22,12 @@ struct Framebuffer {
   Framebuffer() = default;
   Framebuffer(int w, int h, DepthFormat fmt, std::array<std::uint8_t, 4> clear_rgba,
               std::uint32_t clear_depth)
-      : width(w), height(h), depth_format(fmt), color(std::size_t(w) * h, clear_rgba),
-        depth(w, h, clear_depth), coverage(std::size_t(w) * h, 0) {}
+      : width(w),
+        height(h),
+        depth_format(fmt),
+        color(std::size_t(w) * h, clear_rgba),
+        depth(w, h, clear_depth),
+        coverage(std::size_t(w) * h, 0) {}
   std::size_t index(int x, int y) const { return std::size_t(y) * width + x; }
 };
 

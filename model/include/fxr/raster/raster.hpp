@@ -48,6 +48,27 @@ struct Quad {
 void rasterize(const RasterConfig& cfg, const SetupTriangle& tri, std::vector<Quad>& out,
                RasterStats& stats);
 
+// rasterize() handing the quads of each top-level tile to `sink` as soon as that tile has been
+// walked (the same walk and order; `scratch` holds one tile's quads at a time and is left
+// empty), so that the back end consumes quads while they and their pixels are in cache.
+using QuadSink = std::function<void(const std::vector<Quad>&)>;
+void rasterize_streamed(const RasterConfig& cfg, const SetupTriangle& tri,
+                        std::vector<Quad>& scratch, RasterStats& stats, const QuadSink& sink);
+
+// One edge value the walk computed, for budget tests: edge index, the sample position in
+// internal units, and the value E(x, y) - bias as the int64 datapath produced it.
+struct EdgeSample {
+  int edge = 0;
+  std::int64_t x = 0, y = 0;
+  std::int64_t value = 0;
+};
+using EdgeProbe = std::function<void(const EdgeSample&)>;
+
+// rasterize() with every edge value it computes reported to `probe` (the same walk: one
+// template instantiated with and without the probe). Slow; for tests and studies.
+void rasterize_probed(const RasterConfig& cfg, const SetupTriangle& tri, std::vector<Quad>& out,
+                      RasterStats& stats, const EdgeProbe& probe);
+
 // The oracle: per-pixel evaluation of every pixel centre in the bounding box, no tiles.
 // Returns coverage as quads in the same layout (for tests and vector generation).
 void rasterize_brute_force(const RasterConfig& cfg, const SetupTriangle& tri,

@@ -22,7 +22,7 @@ struct Camera {  // the seed's camera frame: w = (eye - target)/|..|, u = up x w
 
 struct Projection {
   enum class Kind { Perspective, Frustum, Ortho } kind = Kind::Perspective;
-  double fovy_deg = 45, aspect = 0;  // aspect 0: viewport width / height
+  double fovy_deg = 45, aspect = 0;                   // aspect 0: viewport width / height
   double left = -1, right = 1, bottom = -1, top = 1;  // frustum / ortho
   double near = 0.1, far = 100;
 };
@@ -38,6 +38,7 @@ enum class Shading : std::uint8_t { Flat, Gouraud };
 
 struct Object {
   std::string name;
+  std::string type;  // mesh type as named in the JSON (plane, quad, cube, sphere, grid, obj)
   Mesh mesh;
   glm::dmat4 model{1.0};
   glm::dvec4 color{1, 1, 1, 1};
@@ -59,7 +60,8 @@ struct Outputs {
 };
 
 struct Scene {
-  std::string source;  // file it came from, for messages
+  std::string source;       // file it came from, for messages
+  std::string description;  // free text from the file (JSON has no comments)
   Camera camera;
   Projection projection;
   int width = 640, height = 480;  // framebuffer size
@@ -88,15 +90,25 @@ Scene parse_scene(const std::string& json_text, const std::string& source_name);
 // scene's JSON before parsing; unknown keys are errors like in the file.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides);
 
-// Built-in meshes (object "type" in the JSON), in object space.
-Mesh make_plane(int subdivisions);                 // the square [-1,1]^2 in z = 0, facing +z
-Mesh make_cube();                                  // [-1,1]^3, 12 triangles, outward ccw
-Mesh make_uv_sphere(int slices, int stacks);       // radius 1
-Mesh make_grid(int nx, int ny);                    // the square [-1,1]^2 as nx*ny*2 triangles
-Mesh load_obj(const std::string& path);            // through tinyobjloader; throws ConfigError
+// Built-in meshes (object "type" in the JSON), in object space. Every triangle is
+// counter-clockwise seen from the side its normal points to (outward for closed meshes).
+Mesh make_plane(int subdivisions);            // the square [-1,1]^2 in z = 0, facing +z
+Mesh make_cube();                             // [-1,1]^3, 24 vertices (4 per face), 12 triangles
+Mesh make_uv_sphere(int slices, int stacks);  // radius 1; 2 + slices*(stacks-1) vertices
+Mesh make_grid(int nx, int ny);          // the square [-1,1]^2 in y = 0, facing +y (a floor), as
+                                         // nx*ny*2 triangles: nx cells along x, ny along z
+Mesh load_obj(const std::string& path);  // through tinyobjloader; throws ConfigError
 
 // The matrices of the vertex stage (double here; the vertex stage rounds them to FP32).
 glm::dmat4 view_matrix(const Camera& c);
-glm::dmat4 projection_matrix(const Projection& p, double viewport_aspect);
+// GL conventions (camera looks down -z, NDC z in [-1, 1]); with ClipDepth::ZeroToOne the z row
+// maps the near plane to 0 and the far plane to 1 instead.
+glm::dmat4 projection_matrix(const Projection& p, double viewport_aspect,
+                             ClipDepth clip_depth = ClipDepth::NegOneToOne);
+// An object's transform: M = T(translate) * Rz * Ry * Rx * S(scale), angles in degrees, so a
+// point is scaled, then rotated about x, then y, then z (all about the object's origin, in the
+// fixed world axes), then translated.
+glm::dmat4 model_matrix(const glm::dvec3& translate, const glm::dvec3& rotate_deg,
+                        const glm::dvec3& scale);
 
 }  // namespace fxr

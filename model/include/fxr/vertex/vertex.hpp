@@ -18,7 +18,10 @@ struct VertexStats {
 };
 
 // Transform every object of the scene; triangles are numbered in submission order.
-// Gouraud objects carry colour RGBA in attributes 0..3; flat objects carry none (flat_rgba).
+// Gouraud objects carry colour RGBA in attributes 0..3; flat objects carry none (flat_rgba,
+// lit once per triangle with the face normal and the first vertex's colour). With a light,
+// c = k * (ambient + (1 - ambient) * max(N.L, 0)) * light colour, alpha = k.a
+// (docs/vertex-clip.md, "Vertex stage"). Throws ConfigError for a malformed mesh.
 std::vector<ClipTriangle> run_vertex_stage(const Scene& scene, VertexStats& stats);
 
 }  // namespace fxr

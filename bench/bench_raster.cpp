@@ -1,0 +1,147 @@
+// Throughput of the raster core (setup -> tile walk -> depth/ROP), single-threaded, and the first
+// table of what accuracy costs in time. Run: build/bench/fxr_bench (see docs/performance.md).
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "fxr/pipeline/pipeline.hpp"
+
+namespace {
+
+using fxr::WindowTriangle;
+
+WindowTriangle tri(float x0, float y0, float x1, float y1, float x2, float y2, float z,
+                   std::uint32_t id) {
+  WindowTriangle t;
+  t.v[0].x = x0, t.v[0].y = y0, t.v[1].x = x1, t.v[1].y = y1, t.v[2].x = x2, t.v[2].y = y2;
+  for (auto& v : t.v)
+    v.z = z;
+  t.v[1].z = z * 0.5f;
+  t.id = id;
+  t.flat_rgba = {std::uint8_t(id * 37), std::uint8_t(id * 91), std::uint8_t(id * 13), 255};
+  return t;
+}
+
+// A 1024x1024 grid mesh of 64x64 cells, two triangles each: 8192 triangles.
+std::vector<WindowTriangle> grid_mesh(int size, int cells) {
+  std::vector<WindowTriangle> out;
+  const float step = float(size) / float(cells);
+  for (int j = 0; j < cells; ++j) {
+    for (int i = 0; i < cells; ++i) {
+      const float x0 = i * step, y0 = j * step, x1 = x0 + step, y1 = y0 + step;
+      const float z = 0.25f + 0.5f * float(i + j) / float(2 * cells);
+      out.push_back(tri(x0, y0, x1, y0, x1, y1, z, std::uint32_t(out.size())));
+      out.push_back(tri(x0, y0, x1, y1, x0, y1, z, std::uint32_t(out.size())));
+    }
+  }
+  return out;
+}
+
+std::vector<WindowTriangle> tiny_triangles(int size, int count) {
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<float> pos(2.0f, float(size) - 4.0f), off(-1.5f, 1.5f);
+  std::vector<WindowTriangle> out;
+  for (int k = 0; k < count; ++k) {
+    const float x = pos(rng), y = pos(rng);
+    out.push_back(tri(x, y, x + 1.5f + off(rng) * 0.3f, y + off(rng) * 0.3f, x + off(rng) * 0.3f,
+                      y + 1.5f, 0.5f, std::uint32_t(k)));
+  }
+  return out;
+}
+
+void add_gouraud(std::vector<WindowTriangle>& tris) {
+  for (auto& t : tris) {
+    t.num_attributes = 4;
+    for (int i = 0; i < 3; ++i) {
+      t.v[i].inv_w = 1.0f / (1.0f + float(i));
+      for (int c = 0; c < 4; ++c)
+        t.v[i].attr[c] = 0.25f * float((i + c) % 4);
+    }
+  }
+}
+
+fxr::RasterCoreConfig config(int size) {
+  fxr::RasterCoreConfig c;
+  c.width = c.height = size;
+  c.viewport = {0, 0, size, size};
+  return c;
+}
+
+// Times the draw calls only: the framebuffer is allocated and cleared outside the timed region
+// (allocating 12 MB of render targets per iteration would dominate the small scenes).
+void run(benchmark::State& state, const std::vector<WindowTriangle>& tris,
+         const fxr::RasterCoreConfig& cfg) {
+  std::uint64_t frags = 0, triangles = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    fxr::RasterCore core(cfg);
+    state.ResumeTiming();
+    for (const WindowTriangle& t : tris)
+      core.draw(t);
+    benchmark::DoNotOptimize(core.framebuffer().color.data());
+    frags += core.stats().raster.fragments;
+    triangles += tris.size();
+  }
+  state.counters["covered_px/s"] = benchmark::Counter(double(frags), benchmark::Counter::kIsRate);
+  state.counters["tris/s"] = benchmark::Counter(double(triangles), benchmark::Counter::kIsRate);
+}
+
+void BM_GridMesh8192(benchmark::State& state) {
+  static const auto tris = grid_mesh(1024, 64);
+  run(state, tris, config(1024));
+}
+BENCHMARK(BM_GridMesh8192)->Unit(benchmark::kMillisecond);
+
+void BM_TwoFullScreen(benchmark::State& state) {
+  static const std::vector<WindowTriangle> tris{tri(0, 0, 1024, 0, 1024, 1024, 0.5f, 0),
+                                                tri(0, 0, 1024, 1024, 0, 1024, 0.5f, 1)};
+  run(state, tris, config(1024));
+}
+BENCHMARK(BM_TwoFullScreen)->Unit(benchmark::kMillisecond);
+
+void BM_Tiny100k(benchmark::State& state) {
+  static const auto tris = tiny_triangles(1024, 100000);
+  run(state, tris, config(1024));
+}
+BENCHMARK(BM_Tiny100k)->Unit(benchmark::kMillisecond);
+
+// What accuracy costs: the grid mesh against subpixel bits.
+void BM_GridSubpixelBits(benchmark::State& state) {
+  static const auto tris = grid_mesh(1024, 64);
+  auto cfg = config(1024);
+  cfg.precision.subpixel_bits = int(state.range(0));
+  run(state, tris, cfg);
+}
+BENCHMARK(BM_GridSubpixelBits)
+    ->Arg(0)
+    ->Arg(4)
+    ->Arg(8)
+    ->Arg(12)
+    ->Arg(16)
+    ->Unit(benchmark::kMillisecond);
+
+// ... against the depth format.
+void BM_GridDepthFormat(benchmark::State& state) {
+  static const auto tris = grid_mesh(1024, 64);
+  auto cfg = config(1024);
+  cfg.precision.depth_format = fxr::DepthFormat(state.range(0));  // 0 d16, 1 d24, 2 d32f
+  run(state, tris, cfg);
+}
+BENCHMARK(BM_GridDepthFormat)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// ... and, with Gouraud colour interpolated perspective-correctly, against reciprocal steps.
+void BM_GridGouraudRecipIterations(benchmark::State& state) {
+  static const auto tris = [] {
+    auto t = grid_mesh(1024, 64);
+    add_gouraud(t);
+    return t;
+  }();
+  auto cfg = config(1024);
+  cfg.precision.recip_iterations = int(state.range(0));
+  run(state, tris, cfg);
+}
+BENCHMARK(BM_GridGouraudRecipIterations)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,34 @@
+// fxr/io/triangles.hpp — raw triangle lists in plain text, the input of `fxraster raster` and of
+// hand-written hard cases. One triangle per line; `#` starts a comment (to the end of the line);
+// blank lines are skipped; fields are separated by spaces or tabs; CRLF line ends are accepted.
+//
+//   clip space:   x0 y0 z0 w0  x1 y1 z1 w1  x2 y2 z2 w2  r g b      (15 fields)
+//   window space: x0 y0 z0  x1 y1 z1  x2 y2 z2  r g b               (12 fields)
+//
+// Window x, y are pixels (GL convention: origin bottom-left, pixel centres at half-integers), z
+// is window depth in [0, 1], 1/w = 1. r, g, b are reals in [0, 1], stored as flat_rgba with
+// round(c * 255) half to even, computed exactly from the decimal value's binary double; alpha is
+// 255. Numbers are decimal (optional sign, fraction, exponent), rounded to the nearest FP32.
+// Clip-space positions may be nan or inf (so that hard cases can feed the clipper's rejection);
+// every other field must be finite. Triangles get ids 0, 1, 2, ... in file order.
+// Errors throw ConfigError with the message "FILE:LINE: field NAME: reason" (or
+// "FILE:LINE: reason" for a wrong field count); docs/outputs.md lists them.
+#pragma once
+
+#include <istream>
+#include <string>
+#include <vector>
+
+#include "fxr/common/precision.hpp"  // ConfigError
+#include "fxr/common/records.hpp"
+
+namespace fxr {
+
+std::vector<ClipTriangle> parse_clip_triangles(std::istream& in, const std::string& source);
+std::vector<WindowTriangle> parse_window_triangles(std::istream& in, const std::string& source);
+
+// Open and parse a file; ConfigError naming the file when it cannot be read.
+std::vector<ClipTriangle> load_clip_triangles(const std::string& path);
+std::vector<WindowTriangle> load_window_triangles(const std::string& path);
+
+}  // namespace fxr

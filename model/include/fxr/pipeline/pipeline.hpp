@@ -1,0 +1,106 @@
+// fxr/pipeline/pipeline.hpp — the raster unit composed from its blocks, in pipeline order:
+// vertex -> clip -> setup -> rasterizer -> interpolators -> depth/ROP.
+//
+// RasterCore owns the back end (setup onwards) and the framebuffer; render_scene() drives the
+// front end (vertex stage, clipping) into it. Only what a triangle uses is run: a triangle with
+// no attribute channels skips attribute setup and interpolation altogether (flat colour).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "fxr/clip/clip.hpp"
+#include "fxr/common/precision.hpp"
+#include "fxr/common/records.hpp"
+#include "fxr/depth/depth.hpp"
+#include "fxr/interp/interp.hpp"
+#include "fxr/pipeline/framebuffer.hpp"
+#include "fxr/raster/raster.hpp"
+#include "fxr/scene/scene.hpp"
+#include "fxr/setup/setup.hpp"
+#include "fxr/vertex/vertex.hpp"
+
+namespace fxr {
+
+// Host time spent per block (seconds, steady clock). Reported, never used by the model.
+struct HostTimes {
+  double vertex = 0, clip = 0, setup = 0;
+  double raster = 0;  // tile walk and the fragment back end it streams into
+  double total = 0;
+};
+
+struct PipelineStats {
+  VertexStats vertex;
+  ClipStats clip;
+  SetupStats setup;
+  RasterStats raster;
+  InterpStats interp;
+  DepthStats depth;
+  std::uint64_t pixels_written = 0;  // colour writes
+  HostTimes host;
+};
+
+struct RasterCoreConfig {
+  int width = 640, height = 480;  // framebuffer
+  Rect viewport{0, 0, 640, 480};
+  std::optional<Rect> scissor;
+  PrecisionConfig precision;
+  CullMode cull = CullMode::None;
+  bool front_ccw = true;
+  DepthFunc depth_func = DepthFunc::Less;
+  bool depth_write = true;
+  double clear_depth = 1.0;
+  std::array<std::uint8_t, 4> clear_rgba{0, 0, 0, 255};
+};
+
+class RasterCore {
+ public:
+  // Throws ConfigError when the precision block has no fitting width or the viewport does not
+  // fit the framebuffer or the precision's max viewport.
+  explicit RasterCore(const RasterCoreConfig& cfg);
+  void draw(const WindowTriangle& tri);
+  const Framebuffer& framebuffer() const { return fb_; }
+  Framebuffer& framebuffer() { return fb_; }
+  PipelineStats& stats() { return stats_; }
+  const Budgets& budgets() const { return setup_cfg_.budgets; }
+  const SetupConfig& setup_config() const { return setup_cfg_; }
+  const DepthConfig& depth_config() const { return depth_cfg_; }
+
+ private:
+  void shade_quads(const SetupTriangle& tri, const std::vector<Quad>& quads);
+
+  RasterCoreConfig cfg_;
+  SetupConfig setup_cfg_;
+  RasterConfig raster_cfg_;
+  DepthConfig depth_cfg_;
+  Interpolator interp_;
+  Framebuffer fb_;
+  PipelineStats stats_;
+  std::vector<Quad> quads_;   // scratch: one top-level tile's quads
+  DepthQuadEval depth_eval_;  // the current triangle's depth stepping
+};
+
+// The configuration of the back end that a scene implies.
+RasterCoreConfig raster_config_for(const Scene& scene);
+ClipConfig clip_config_for(const Scene& scene);
+
+struct RenderResult {
+  Framebuffer fb;
+  PipelineStats stats;
+  Budgets budgets;
+};
+
+// Render a whole scene: vertex stage, clipping, then the raster core, in submission order.
+RenderResult render_scene(const Scene& scene);
+
+// Clip-space triangles (raw lists) through clip and the raster core.
+RenderResult render_clip_triangles(const std::vector<ClipTriangle>& tris,
+                                   const RasterCoreConfig& cfg, const ClipConfig& clip);
+// Window-space triangles straight into the raster core (no clipping: window coordinates must
+// lie inside the guard band; those outside are dropped and counted by setup).
+RenderResult render_window_triangles(const std::vector<WindowTriangle>& tris,
+                                     const RasterCoreConfig& cfg);
+
+}  // namespace fxr

@@ -1,0 +1,92 @@
+// fxr/reference/reference.hpp — the float64 reference renderer: the scene rendered in double
+// precision by code that shares nothing with the fixed-point model but the Scene record and the
+// scene's matrices. It is the "exact" image the model's error is measured against
+// (fxr/reference/compare.hpp; definitions in docs/reference.md).
+//
+// What it computes, per object and triangle in submission order:
+//   clip = P * V * M * p in double (V = view_matrix, P = projection_matrix of scene.hpp);
+//   lighting c = k * (ambient + (1 - ambient) * max(N.L, 0)) * light colour, alpha = k.a,
+//   L = -normalize(light.direction), N = normalize(inverse-transpose(M) * normal), per vertex for
+//   Gouraud objects and once per triangle (face normal) for flat ones; no light: c = k;
+//   homogeneous clipping against the near and far planes and w > 0 only (Vulkan `vertexpostproc`
+//   clip volume; x and y need no clipping in double);
+//   the viewport transform of scene.viewport_convention, scene.clip_depth and the depth range;
+//   coverage of each pixel centre by double edge functions, samples exactly on an edge owned as
+//   scene.precision.tie_rule says (Vulkan `primsrast` / D3D11 3.4.2.1 for top_left);
+//   cull mode, scissor, the depth test on the exact window z (affine in screen space), and
+//   perspective-correct colour (attributes / w interpolated affinely, divided by 1 / w).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "fxr/common/precision.hpp"
+#include "fxr/scene/scene.hpp"
+
+namespace fxr {
+
+// The two matrices the reference uses (the model matrix is per object).
+struct ReferenceMatrices {
+  glm::dmat4 view{1.0};
+  glm::dmat4 projection{1.0};
+};
+
+struct ReferenceStats {
+  std::uint64_t triangles_in = 0;        // mesh triangles submitted
+  std::uint64_t rejected_nonfinite = 0;  // a clip-space coordinate was NaN or infinite
+  std::uint64_t clipped = 0;             // crossed the near, far or w plane
+  std::uint64_t culled_volume = 0;       // nothing left after clipping
+  std::uint64_t zero_area = 0;           // window-space area exactly zero
+  std::uint64_t culled_face = 0;         // dropped by the cull mode
+  std::uint64_t triangles_drawn = 0;     // window triangles rasterized (clipped fans count each)
+  std::uint64_t fragments = 0;           // covered pixel centres inside viewport and scissor
+  std::uint64_t depth_passed = 0;        // fragments that passed the depth test
+};
+
+// All per-pixel arrays have width*height entries, row-major, row 0 = the bottom row (GL window
+// coordinates), index y*width + x.
+struct ReferenceImage {
+  int width = 0, height = 0;
+  std::vector<std::array<double, 4>> rgba;  // colour in [0, 1]; the clear colour if unwritten
+  std::vector<double> depth;      // the depth buffer: window depth, clear depth if never written
+  std::vector<double> eye_depth;  // -z_eye of the fragment that last wrote the colour; NaN if none
+  std::vector<std::uint32_t> fragments;  // fragments generated per pixel (before the depth test)
+  std::vector<std::uint8_t> written;     // 1 where some fragment passed the depth test
+  ReferenceMatrices matrices;            // what the image was rendered with
+  ReferenceStats stats;
+  std::size_t index(int x, int y) const { return std::size_t(y) * width + x; }
+};
+
+// view_matrix(scene.camera) and projection_matrix(scene.projection, viewport aspect,
+// scene.clip_depth), as the vertex stage uses them.
+ReferenceMatrices reference_matrices(const Scene& scene);
+
+// render_reference(scene, reference_matrices(scene)).
+ReferenceImage render_reference(const Scene& scene);
+
+// Render with explicit view and projection matrices (studies of matrix precision, and tests
+// that need hand-made matrices). Throws std::invalid_argument for a malformed mesh (index out of
+// range, normals or colours not one per position).
+ReferenceImage render_reference(const Scene& scene, const ReferenceMatrices& matrices);
+
+// Eye-space depth (-z_eye, the distance along the view axis) from window depth, by inverting the
+// viewport depth mapping and the projection's z and w rows: with z_c = A z_e + B and
+// w_c = C z_e + D, z_e = (B - z_n D) / (z_n C - A). Exists only when the projection's z and w rows
+// do not depend on x_e, y_e (every frustum, perspective and ortho matrix) and the depth range is
+// not empty.
+class EyeDepthMap {
+ public:
+  static std::optional<EyeDepthMap> make(const glm::dmat4& projection, double depth_near,
+                                         double depth_far, ClipDepth clip_depth);
+  double operator()(double window_z) const;
+
+ private:
+  double a_ = 0, b_ = 0, c_ = 0, d_ = 0, n_ = 0, f_ = 1;
+  ClipDepth clip_depth_ = ClipDepth::NegOneToOne;
+};
+
+}  // namespace fxr

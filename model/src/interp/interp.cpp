@@ -1,0 +1,151 @@
+// Interpolators: perspective-correct (or affine) barycentrics through the reciprocal unit, the
+// attribute blend and the RGBA8 pack (docs/interp.md). Integer only.
+//
+// Follows the Vulkan spec, `primsrast` ("Basic Polygon Rasterization": perspective-correct
+// barycentrics a_i / w_i normalized by their sum; noperspective uses the screen-space ones) and
+// `fundamentals` ("Fixed-Point Data Conversions": UNORM8 = round(clamp(c, 0, 1) * 255)).
+#include "fxr/interp/interp.hpp"
+
+#include <algorithm>
+#include <string>
+
+namespace fxr {
+
+using fxp::i128;
+
+namespace {
+
+RecipConfig recip_config(const PrecisionConfig& p) {
+  return RecipConfig{p.recip_input_bits, p.recip_table_bits, p.recip_iterations,
+                     p.recip_output_bits};
+}
+
+}  // namespace
+
+InterpStats& InterpStats::operator+=(const InterpStats& o) {
+  fragments += o.fragments;
+  reciprocals += o.reciprocals;
+  clamped_outside += o.clamped_outside;
+  return *this;
+}
+
+Interpolator::Interpolator(const InterpConfig& cfg)
+    : cfg_(cfg), recip_(recip_config(cfg.precision)) {
+  const Budgets b = derive_budgets(cfg.precision);
+  // |E_i| < 2^(edge_value_bits - 1), q_i < 2^QF, r <= 2^R: E_i * q_i * r needs
+  // edge_value_bits + QF + R signed bits (= persp_sum_bits + R - 1).
+  product_bits_ = b.edge_value_bits + cfg.precision.inv_w_bits + cfg.precision.recip_output_bits;
+  if (product_bits_ > 128) {
+    throw ConfigError("precision.recip_output_bits",
+                      "the barycentric product E*q*r needs " + std::to_string(product_bits_) +
+                          " bits; the widest supported is 128: lower recip_output_bits or "
+                          "inv_w_bits");
+  }
+}
+
+std::array<std::int64_t, 3> Interpolator::barycentrics_from_edges(
+    const std::array<i128, 3>& e, const std::array<std::int64_t, 3>& q_in,
+    InterpStats& stats) const {
+  const PrecisionConfig& p = cfg_.precision;
+  const int M = p.recip_input_bits, R = p.recip_output_bits, BF = p.bary_frac_bits;
+  const bool affine = p.interpolation == InterpMode::Affine;
+  std::array<i128, 3> q{};
+  for (int i = 0; i < 3; ++i)
+    q[i] = affine ? i128(1) : i128(q_in[i]);
+
+  std::array<i128, 3> n{};
+  auto weigh = [&](bool clamp_negative) {
+    i128 s = 0;
+    for (int i = 0; i < 3; ++i) {
+      n[i] = (clamp_negative ? std::max(e[i], i128(0)) : e[i]) * q[i];
+      s += n[i];
+    }
+    return s;
+  };
+  i128 sum = weigh(false);
+  ++stats.fragments;
+  if (sum <= 0) {
+    // Only outside the triangle, where the extrapolated 1/w reaches 0. With negative edge values
+    // clamped, sum(E) >= area2 > 0; if every q is 0 as well, fall back to affine weights.
+    ++stats.clamped_outside;
+    sum = weigh(true);
+    if (sum <= 0) {
+      q = {1, 1, 1};
+      sum = weigh(true);
+    }
+    // No positive edge value at all (impossible for edge values of a triangle, whose sum is
+    // area2 > 0): vertex 0's value.
+    if (sum <= 0) return {std::int64_t(1) << BF, 0, 0};
+  }
+
+  // sum = m * 2^lead with m in [1, 2) as u1.M, rounded half-to-even.
+  int lead = fxp::bit_length(static_cast<fxp::u128>(sum)) - 1;
+  i128 m = 0;
+  if (lead > M) {
+    m = fxp::round_shift(sum, lead - M, fxp::Quant::RndConv);
+    if (m == (i128(2) << M)) {  // rounded up to 2: renormalize
+      m >>= 1;
+      ++lead;
+    }
+  } else {
+    m = sum << (M - lead);
+  }
+  const i128 r = i128(recip_(std::uint64_t(m)));  // ~ 2^R / m
+  ++stats.reciprocals;
+
+  // lambda_i * 2^BF = n_i / sum * 2^BF ~ n_i * r * 2^(BF - R - lead).
+  const i128 one = i128(1) << BF;
+  const int s = R + lead - BF;
+  auto lambda = [&](int i) -> i128 {
+    const i128 v = n[i] * r;  // |v| < 2^(product_bits - 1) <= 2^127
+    if (v <= 0) return 0;
+    if (s >= 0) return std::min(fxp::round_shift(v, s, fxp::Quant::RndConv), one);
+    // Scale up: a value of at least 2^(BF+1) before the shift clamps anyway.
+    if (fxp::bit_length(static_cast<fxp::u128>(v)) > BF + 1) return one;
+    return std::min(v << -s, one);
+  };
+  std::array<std::int64_t, 3> l{};
+  l[1] = std::int64_t(lambda(1));
+  l[2] = std::int64_t(lambda(2));
+  if (l[1] + l[2] > one) l[2] = std::int64_t(one) - l[1];
+  l[0] = std::int64_t(one) - l[1] - l[2];
+  return l;
+}
+
+std::array<std::int64_t, 3> Interpolator::barycentrics(const SetupTriangle& tri, int px, int py,
+                                                       InterpStats& stats) const {
+  const int S = cfg_.precision.subpixel_bits;
+  const i128 xs = sample_coord(px, S), ys = sample_coord(py, S);
+  std::array<i128, 3> e{};
+  for (int i = 0; i < 3; ++i) {
+    const EdgeEq& ed = tri.edge[i];
+    e[i] = i128(ed.a) * xs + i128(ed.b) * ys + ed.c;  // unbiased: the tie bias is not applied
+  }
+  return barycentrics_from_edges(e, tri.q, stats);
+}
+
+void Interpolator::attributes(const SetupTriangle& tri, const std::array<std::int64_t, 3>& bary,
+                              std::array<std::int32_t, kMaxAttributes>& out) const {
+  const int BF = cfg_.precision.bary_frac_bits;
+  const int count = std::clamp(tri.num_attributes, 0, kMaxAttributes);
+  out.fill(0);
+  for (int c = 0; c < count; ++c) {
+    i128 acc = 0;  // |acc| <= 2^BF * 2^31: a convex combination of int32 values
+    for (int i = 0; i < 3; ++i)
+      acc += i128(bary[i]) * tri.attr[i][c];
+    out[c] = std::int32_t(fxp::round_shift(acc, BF, fxp::Quant::RndConv));
+  }
+}
+
+std::array<std::uint8_t, 4> pack_rgba8(const std::array<std::int32_t, kMaxAttributes>& attr,
+                                       int attr_frac_bits) {
+  const std::int64_t one = std::int64_t(1) << attr_frac_bits;
+  std::array<std::uint8_t, 4> px{};
+  for (int c = 0; c < 4; ++c) {
+    const std::int64_t v = std::clamp<std::int64_t>(attr[c], 0, one);
+    px[c] = std::uint8_t(fxp::round_shift(i128(v) * 255, attr_frac_bits, fxp::Quant::RndConv));
+  }
+  return px;
+}
+
+}  // namespace fxr

@@ -1,0 +1,163 @@
+// Raw triangle lists in plain text (fxr/io/triangles.hpp; format and errors in docs/outputs.md).
+#include "fxr/io/triangles.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "fixedpoint/core.hpp"
+#include "fxr/common/precision.hpp"
+
+namespace fxr {
+namespace {
+
+constexpr const char* kClipFields[15] = {"x0", "y0", "z0", "w0", "x1", "y1", "z1", "w1",
+                                         "x2", "y2", "z2", "w2", "r",  "g",  "b"};
+constexpr const char* kWindowFields[12] = {"x0", "y0", "z0", "x1", "y1", "z1",
+                                           "x2", "y2", "z2", "r",  "g",  "b"};
+
+enum class Space { Clip, Window };
+
+struct LineContext {
+  const std::string& source;
+  int line;
+  ConfigError error(const std::string& msg) const {
+    return ConfigError(source + ":" + std::to_string(line), msg);
+  }
+  ConfigError field_error(const char* field, const std::string& msg) const {
+    return error("field " + std::string(field) + ": " + msg);
+  }
+};
+
+std::vector<std::string> split_fields(const std::string& raw) {
+  std::string text = raw.substr(0, raw.find('#'));
+  std::vector<std::string> out;
+  std::size_t i = 0;
+  auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
+  while (i < text.size()) {
+    while (i < text.size() && space(text[i]))
+      ++i;
+    const std::size_t b = i;
+    while (i < text.size() && !space(text[i]))
+      ++i;
+    if (i > b) out.push_back(text.substr(b, i - b));
+  }
+  return out;
+}
+
+// A decimal number (optional sign, fraction, exponent; nan and inf are recognised and judged by
+// the caller), read with from_chars so that the locale never matters.
+double parse_number(const LineContext& ctx, const char* field, const std::string& tok) {
+  const char* b = tok.data();
+  const char* e = b + tok.size();
+  if (b != e && *b == '+') ++b;
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(b, e, v, std::chars_format::general);
+  if (ec == std::errc::result_out_of_range)
+    throw ctx.field_error(field, "'" + tok + "' is out of the double range");
+  if (ec != std::errc() || ptr != e || b == e)
+    throw ctx.field_error(field, "'" + tok + "' is not a number");
+  return v;
+}
+
+float to_float(const LineContext& ctx, const char* field, const std::string& tok, double v) {
+  if (std::isfinite(v) && std::fabs(v) > double(std::numeric_limits<float>::max()))
+    throw ctx.field_error(field, "'" + tok + "' is outside the float range");
+  return static_cast<float>(v);
+}
+
+// round(c * 255) half to even, exactly from c's binary value (c in [0, 1]).
+std::uint8_t color8(double c) {
+  const fxp::ExactDouble d = fxp::decompose(c);
+  const fxp::i128 p = fxp::i128(d.mant) * 255;
+  if (d.exp >= 0) return static_cast<std::uint8_t>(p << d.exp);
+  if (-d.exp > 126) return 0;
+  return static_cast<std::uint8_t>(fxp::round_shift(p, -d.exp, fxp::Quant::RndConv));
+}
+
+template <class Tri>
+std::vector<Tri> parse(std::istream& in, const std::string& source, Space space) {
+  const int per_vertex = space == Space::Clip ? 4 : 3;
+  const std::size_t nfields = std::size_t(3 * per_vertex + 3);
+  const char* const* names = space == Space::Clip ? kClipFields : kWindowFields;
+  std::vector<Tri> tris;
+  std::string raw;
+  for (int line = 1; std::getline(in, raw); ++line) {
+    const LineContext ctx{source, line};
+    const std::vector<std::string> tok = split_fields(raw);
+    if (tok.empty()) continue;
+    if (tok.size() != nfields) {
+      std::string expect;
+      for (std::size_t i = 0; i < nfields; ++i) {
+        if (i) expect += ' ';
+        expect += names[i];
+      }
+      throw ctx.error("expected " + std::to_string(nfields) + " fields (" + expect + "), found " +
+                      std::to_string(tok.size()));
+    }
+    std::vector<double> v(nfields);
+    for (std::size_t i = 0; i < nfields; ++i)
+      v[i] = parse_number(ctx, names[i], tok[i]);
+    Tri t;
+    t.id = std::uint32_t(tris.size());
+    t.num_attributes = 0;
+    for (int k = 0; k < 3; ++k) {
+      for (int c = 0; c < per_vertex; ++c) {
+        const std::size_t i = std::size_t(k * per_vertex + c);
+        if (space == Space::Window && !std::isfinite(v[i]))
+          throw ctx.field_error(names[i], "'" + tok[i] + "' is not finite (window space)");
+        const float f = to_float(ctx, names[i], tok[i], v[i]);
+        if constexpr (std::is_same_v<Tri, ClipTriangle>) {
+          t.v[k].pos[c] = f;
+        } else {
+          if (c == 2 && !(v[i] >= 0 && v[i] <= 1))
+            throw ctx.field_error(names[i], "window depth " + tok[i] + " is outside [0, 1]");
+          (c == 0 ? t.v[k].x : c == 1 ? t.v[k].y : t.v[k].z) = f;
+        }
+      }
+      if constexpr (std::is_same_v<Tri, WindowTriangle>) t.v[k].inv_w = 1;
+    }
+    for (int c = 0; c < 3; ++c) {
+      const std::size_t i = nfields - 3 + c;
+      if (!(v[i] >= 0 && v[i] <= 1))
+        throw ctx.field_error(names[i], "colour " + tok[i] + " is outside [0, 1]");
+      t.flat_rgba[c] = color8(v[i]);
+    }
+    t.flat_rgba[3] = 255;
+    tris.push_back(t);
+  }
+  if (in.bad()) throw ConfigError(source, "read error");
+  return tris;
+}
+
+std::ifstream open(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path, std::string("cannot open: ") + std::strerror(errno));
+  return in;
+}
+
+}  // namespace
+
+std::vector<ClipTriangle> parse_clip_triangles(std::istream& in, const std::string& source) {
+  return parse<ClipTriangle>(in, source, Space::Clip);
+}
+
+std::vector<WindowTriangle> parse_window_triangles(std::istream& in, const std::string& source) {
+  return parse<WindowTriangle>(in, source, Space::Window);
+}
+
+std::vector<ClipTriangle> load_clip_triangles(const std::string& path) {
+  std::ifstream in = open(path);
+  return parse_clip_triangles(in, path);
+}
+
+std::vector<WindowTriangle> load_window_triangles(const std::string& path) {
+  std::ifstream in = open(path);
+  return parse_window_triangles(in, path);
+}
+
+}  // namespace fxr

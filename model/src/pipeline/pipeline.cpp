@@ -1,0 +1,211 @@
+// The raster unit composed from its blocks (fxr/pipeline/pipeline.hpp).
+#include "fxr/pipeline/pipeline.hpp"
+
+#include <chrono>
+
+namespace fxr {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::array<std::uint8_t, 4> to_rgba8(const std::array<double, 4>& c) {
+  std::array<std::uint8_t, 4> out{};
+  for (int i = 0; i < 4; ++i) {
+    const double v = c[i] < 0 ? 0 : (c[i] > 1 ? 1 : c[i]);
+    out[i] = static_cast<std::uint8_t>(fxp::from_double(v * 255.0, 0, fxp::Quant::RndConv));
+  }
+  return out;
+}
+
+void check_viewport(const RasterCoreConfig& c) {
+  const int vmax = 1 << c.precision.max_viewport_bits;
+  if (c.width < 1 || c.height < 1 || c.width > vmax || c.height > vmax) {
+    throw ConfigError("framebuffer", "size " + std::to_string(c.width) + "x" +
+                                         std::to_string(c.height) + " must be within [1, " +
+                                         std::to_string(vmax) + "] (precision.max_viewport_bits)");
+  }
+  const Rect& v = c.viewport;
+  if (v.empty() || v.x0 < 0 || v.y0 < 0 || v.x1 > c.width || v.y1 > c.height) {
+    throw ConfigError("viewport", "must be non-empty and inside the framebuffer");
+  }
+}
+
+}  // namespace
+
+RasterCore::RasterCore(const RasterCoreConfig& cfg)
+    : cfg_(cfg), interp_(InterpConfig{cfg.precision}) {
+  check_viewport(cfg_);
+  setup_cfg_.precision = cfg_.precision;
+  setup_cfg_.budgets = derive_budgets(cfg_.precision);
+  setup_cfg_.cull = cfg_.cull;
+  setup_cfg_.front_ccw = cfg_.front_ccw;
+  setup_cfg_.viewport = cfg_.viewport;
+  Rect s = cfg_.scissor.value_or(cfg_.viewport);
+  s.x0 = std::max(s.x0, cfg_.viewport.x0);
+  s.y0 = std::max(s.y0, cfg_.viewport.y0);
+  s.x1 = std::min(s.x1, cfg_.viewport.x1);
+  s.y1 = std::min(s.y1, cfg_.viewport.y1);
+  setup_cfg_.scissor = s;
+
+  raster_cfg_.subpixel_bits = cfg_.precision.subpixel_bits;
+  raster_cfg_.tile_levels = cfg_.precision.tile_levels;
+  stats_.raster.levels.resize(raster_cfg_.tile_levels.size());
+  for (std::size_t i = 0; i < raster_cfg_.tile_levels.size(); ++i)
+    stats_.raster.levels[i].tile_size = raster_cfg_.tile_levels[i];
+
+  depth_cfg_.format = cfg_.precision.depth_format;
+  depth_cfg_.rounding = cfg_.precision.depth_rounding;
+  depth_cfg_.func = cfg_.depth_func;
+  depth_cfg_.write = cfg_.depth_write;
+  depth_cfg_.clear = cfg_.clear_depth;
+  depth_cfg_.vertex_frac_bits = cfg_.precision.depth_vertex_frac_bits;
+
+  fb_ = Framebuffer(cfg_.width, cfg_.height, depth_cfg_.format, cfg_.clear_rgba,
+                    depth_from_double(depth_cfg_.format, depth_cfg_.rounding, cfg_.clear_depth));
+}
+
+void RasterCore::draw(const WindowTriangle& tri) {
+  auto t0 = Clock::now();
+  setup_cfg_.need_attributes = tri.num_attributes > 0;
+  std::optional<SetupTriangle> st = setup_triangle(setup_cfg_, tri, stats_.setup);
+  auto t1 = Clock::now();
+  stats_.host.setup += std::chrono::duration<double>(t1 - t0).count();
+  if (!st) return;
+  // The walk streams each top-level tile's quads into the fragment back end; host time is
+  // reported for setup and for raster + fragments together.
+  depth_eval_ = depth_quad_setup(st->depth, st->bbox, cfg_.precision.subpixel_bits);
+  rasterize_streamed(raster_cfg_, *st, quads_, stats_.raster,
+                     [&](const std::vector<Quad>& quads) { shade_quads(*st, quads); });
+  stats_.host.raster += seconds_since(t1);
+}
+
+void RasterCore::shade_quads(const SetupTriangle& tri, const std::vector<Quad>& quads) {
+  const bool interpolate = tri.num_attributes > 0;
+  const bool color_attrs = tri.num_attributes >= 4;
+  const DepthFunc func = depth_cfg_.func;
+  const bool zwrite = depth_cfg_.write;
+  std::uint32_t* const cov = fb_.coverage.data();
+  std::uint32_t* const zbuf = fb_.depth.data_ptr();
+  std::array<std::uint8_t, 4>* const col = fb_.color.data();
+  const std::size_t w = std::size_t(fb_.width);
+  const std::size_t offset[4] = {0, 1, w, w + 1};  // mask bit -> pixel offset in the quad
+  std::uint64_t passed = 0, written = 0;
+  std::array<std::int32_t, kMaxAttributes> attr{};
+  std::array<std::uint32_t, 4> zq{};
+  const DepthQuadEval& dq = depth_eval_;
+  for (const Quad& q : quads) {
+    depth_quad(depth_cfg_, dq, q.x, q.y, zq);
+    const std::size_t base = std::size_t(q.y) * w + std::size_t(q.x);
+    for (int bit = 0; bit < 4; ++bit) {
+      if (!(q.mask & (1u << bit))) continue;
+      const std::size_t idx = base + offset[bit];
+      ++cov[idx];
+      if (!depth_test(func, zq[bit], zbuf[idx])) continue;
+      ++passed;
+      if (zwrite) {
+        zbuf[idx] = zq[bit];
+        ++written;
+      }
+      if (interpolate) {
+        const int px = q.x + (bit & 1), py = q.y + (bit >> 1);
+        const auto bary = interp_.barycentrics(tri, px, py, stats_.interp);
+        interp_.attributes(tri, bary, attr);
+        col[idx] = color_attrs ? pack_rgba8(attr, cfg_.precision.attr_frac_bits) : tri.flat_rgba;
+      } else {
+        col[idx] = tri.flat_rgba;
+      }
+    }
+  }
+  DepthStats& ds = stats_.depth;
+  const std::uint64_t tested = std::uint64_t(stats_.raster.fragments) - ds.tested;
+  ds.tested += tested;
+  ds.passed += passed;
+  ds.failed += tested - passed;
+  ds.written += written;
+  stats_.pixels_written += passed;
+}
+
+RasterCoreConfig raster_config_for(const Scene& s) {
+  RasterCoreConfig c;
+  c.width = s.width;
+  c.height = s.height;
+  c.viewport = s.viewport;
+  c.scissor = s.scissor;
+  c.precision = s.precision;
+  c.cull = s.cull;
+  c.front_ccw = s.front_ccw;
+  c.depth_func = s.depth_func;
+  c.depth_write = s.depth_write;
+  c.clear_depth = s.clear_depth;
+  c.clear_rgba = to_rgba8(s.clear_color);
+  return c;
+}
+
+ClipConfig clip_config_for(const Scene& s) {
+  ClipConfig c;
+  c.viewport = s.viewport;
+  c.depth_near = s.depth_near;
+  c.depth_far = s.depth_far;
+  c.convention = s.viewport_convention;
+  c.clip_depth = s.clip_depth;
+  c.guard_band_bits = s.precision.guard_band_bits;
+  return c;
+}
+
+namespace {
+
+RenderResult finish(RasterCore& core, Clock::time_point t0) {
+  RenderResult r;
+  r.stats = core.stats();
+  r.stats.host.total = seconds_since(t0);
+  r.budgets = core.budgets();
+  r.fb = std::move(core.framebuffer());
+  return r;
+}
+
+void clip_and_draw(const std::vector<ClipTriangle>& tris, const ClipConfig& clip,
+                   RasterCore& core) {
+  std::vector<WindowTriangle> win;
+  for (const ClipTriangle& t : tris) {
+    win.clear();
+    auto t0 = Clock::now();
+    clip_triangle(clip, t, win, core.stats().clip);
+    core.stats().host.clip += seconds_since(t0);
+    for (const WindowTriangle& w : win)
+      core.draw(w);
+  }
+}
+
+}  // namespace
+
+RenderResult render_scene(const Scene& scene) {
+  const auto t0 = Clock::now();
+  RasterCore core(raster_config_for(scene));
+  const auto tv = Clock::now();
+  const std::vector<ClipTriangle> tris = run_vertex_stage(scene, core.stats().vertex);
+  core.stats().host.vertex = seconds_since(tv);
+  clip_and_draw(tris, clip_config_for(scene), core);
+  return finish(core, t0);
+}
+
+RenderResult render_clip_triangles(const std::vector<ClipTriangle>& tris,
+                                   const RasterCoreConfig& cfg, const ClipConfig& clip) {
+  const auto t0 = Clock::now();
+  RasterCore core(cfg);
+  clip_and_draw(tris, clip, core);
+  return finish(core, t0);
+}
+
+RenderResult render_window_triangles(const std::vector<WindowTriangle>& tris,
+                                     const RasterCoreConfig& cfg) {
+  const auto t0 = Clock::now();
+  RasterCore core(cfg);
+  for (const WindowTriangle& w : tris)
+    core.draw(w);
+  return finish(core, t0);
+}
+
+}  // namespace fxr

@@ -1,0 +1,672 @@
+// The strict scene loader: JSON text -> Scene (docs/scene-format.md lists every key).
+//
+// Every key is either required or has a stated default; an unknown key, a value of the wrong
+// type or out of its range is a ConfigError whose message names the key path (e.g.
+// `objects[2].transform.scale`), the file and the line of the key, or the `--set` override the
+// value came from. Enum values are spelled as by the parse() functions of fxr/common
+// (names.cpp). The precision block is checked by derive_budgets() here, so a configuration whose
+// datapaths fit no supported width is refused at load time.
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "fxr/scene/scene.hpp"
+#include "json_lines.hpp"
+
+namespace fxr {
+namespace {
+
+using nlohmann::json;
+using scene_detail::child_path;
+using scene_detail::index_path;
+using scene_detail::KeyLines;
+
+struct Override {
+  std::string path;  // normalized key path it replaced
+  std::string text;  // KEY=VALUE as given
+};
+
+bool under(const std::string& path, const std::string& root) {
+  if (path.size() < root.size() || path.compare(0, root.size(), root) != 0) return false;
+  return path.size() == root.size() || path[root.size()] == '.' || path[root.size()] == '[';
+}
+
+std::string fmt_num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+// What the loader knows about where values came from, to place its messages.
+class Ctx {
+ public:
+  Ctx(std::string source, KeyLines lines, std::vector<Override> overrides,
+      std::filesystem::path base_dir)
+      : source_(std::move(source)),
+        lines_(std::move(lines)),
+        overrides_(std::move(overrides)),
+        base_dir_(std::move(base_dir)) {}
+
+  const std::string& source() const { return source_; }
+  const std::filesystem::path& base_dir() const { return base_dir_; }
+
+  std::string where(const std::string& path) const {
+    for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it)
+      if (under(path, it->path)) return source_ + ", --set " + it->text;
+    const int line = lines_.line_of(path);
+    return line > 0 ? source_ + ", line " + std::to_string(line) : source_;
+  }
+
+  [[noreturn]] void fail(const std::string& path, const std::string& msg) const {
+    throw ConfigError(path, msg + " (" + where(path) + ")");
+  }
+
+ private:
+  std::string source_;
+  KeyLines lines_;
+  std::vector<Override> overrides_;
+  std::filesystem::path base_dir_;
+};
+
+std::string show(const json& j) {
+  std::string d = j.dump();
+  if (d.size() > 48) d = d.substr(0, 45) + "...";
+  return d + " (" + j.type_name() + ")";
+}
+
+// One JSON object whose keys are read by name; finish() refuses the keys nobody asked for.
+class Obj {
+ public:
+  Obj(const Ctx& c, const json& j, std::string path) : c_(c), j_(j), path_(std::move(path)) {
+    if (!j.is_object()) c.fail(path_, "expected an object, got " + show(j));
+  }
+  const json* opt(const std::string& key) {
+    known_.push_back(key);
+    const auto it = j_.find(key);
+    return it == j_.end() ? nullptr : &*it;
+  }
+  const json& req(const std::string& key) {
+    const json* p = opt(key);
+    if (!p) c_.fail(at(key), "required key '" + key + "' is missing");
+    return *p;
+  }
+  std::string at(const std::string& key) const { return child_path(path_, key); }
+  const std::string& path() const { return path_; }
+  // `what` names the object for the message ("the camera", "a sphere object").
+  void finish(const std::string& what) const {
+    std::string known;
+    for (const auto& k : known_)
+      known += (known.empty() ? "" : ", ") + k;
+    for (const auto& [k, v] : j_.items()) {
+      if (std::find(known_.begin(), known_.end(), k) == known_.end())
+        c_.fail(at(k), "unknown key '" + k + "'; the keys of " + what + " are: " + known);
+    }
+  }
+
+ private:
+  const Ctx& c_;
+  const json& j_;
+  std::string path_;
+  std::vector<std::string> known_;
+};
+
+double number(const Ctx& c, const json& j, const std::string& path) {
+  if (!j.is_number()) c.fail(path, "expected a number, got " + show(j));
+  const double v = j.get<double>();
+  if (!std::isfinite(v)) c.fail(path, "expected a finite number, got " + show(j));
+  return v;
+}
+
+// A number in the interval from lo to hi; open ends exclude the bound.
+double number_in(const Ctx& c, const json& j, const std::string& path, double lo, double hi,
+                 bool lo_open = false, bool hi_open = false) {
+  const double v = number(c, j, path);
+  if ((lo_open ? v <= lo : v < lo) || (hi_open ? v >= hi : v > hi)) {
+    c.fail(path, "value " + fmt_num(v) + " is out of range " + (lo_open ? "(" : "[") + fmt_num(lo) +
+                     ", " + fmt_num(hi) + (hi_open ? ")" : "]"));
+  }
+  return v;
+}
+
+int integer(const Ctx& c, const json& j, const std::string& path, long long lo, long long hi,
+            const std::string& why = "") {
+  if (!j.is_number_integer()) c.fail(path, "expected an integer, got " + show(j));
+  const bool big = j.is_number_unsigned() &&
+                   j.get<std::uint64_t>() > std::uint64_t(std::numeric_limits<long long>::max());
+  const long long v = big ? std::numeric_limits<long long>::max() : j.get<long long>();
+  if (big || v < lo || v > hi) {
+    c.fail(path, "value " + j.dump() + " is out of range [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]" + why);
+  }
+  return int(v);
+}
+
+bool boolean(const Ctx& c, const json& j, const std::string& path) {
+  if (!j.is_boolean()) c.fail(path, "expected true or false, got " + show(j));
+  return j.get<bool>();
+}
+
+std::string string(const Ctx& c, const json& j, const std::string& path) {
+  if (!j.is_string()) c.fail(path, "expected a string, got " + show(j));
+  return j.get<std::string>();
+}
+
+template <class E>
+E enumeration(const Ctx& c, const json& j, const std::string& path) {
+  const std::string s = string(c, j, path);
+  E e{};
+  if (!parse(s, e)) c.fail(path, "unknown value '" + s + "'; expected one of: " + names_of<E>());
+  return e;
+}
+
+fxp::Quant quant(const Ctx& c, const json& j, const std::string& path) {
+  const std::string s = string(c, j, path);
+  fxp::Quant q{};
+  if (!fxp::parse(s, q)) {
+    std::string names;
+    for (fxp::Quant m : {fxp::Quant::Trn, fxp::Quant::TrnZero, fxp::Quant::Rnd, fxp::Quant::RndZero,
+                         fxp::Quant::RndMinInf, fxp::Quant::RndInf, fxp::Quant::RndConv})
+      names += (names.empty() ? "" : ", ") + std::string(fxp::name(m));
+    c.fail(path, "unknown rounding mode '" + s + "'; expected one of: " + names);
+  }
+  return q;
+}
+
+// One of a fixed list of names (for choices that have no enum in fxr/common).
+int choice(const Ctx& c, const json& j, const std::string& path,
+           std::initializer_list<const char*> names) {
+  const std::string s = string(c, j, path);
+  int k = 0;
+  std::string all;
+  for (const char* n : names) {
+    if (s == n) return k;
+    all += (all.empty() ? "" : ", ") + std::string(n);
+    ++k;
+  }
+  c.fail(path, "unknown value '" + s + "'; expected one of: " + all);
+}
+
+glm::dvec3 vec3(const Ctx& c, const json& j, const std::string& path) {
+  if (!j.is_array() || j.size() != 3)
+    c.fail(path, "expected an array of 3 numbers, got " + show(j));
+  return {number(c, j[0], index_path(path, 0)), number(c, j[1], index_path(path, 1)),
+          number(c, j[2], index_path(path, 2))};
+}
+
+// [r, g, b] (alpha 1) or [r, g, b, a], each in [0, 1]; `need4` insists on four.
+glm::dvec4 color(const Ctx& c, const json& j, const std::string& path, bool need4 = false) {
+  if (!j.is_array() || j.size() < (need4 ? 4u : 3u) || j.size() > 4) {
+    c.fail(path, std::string("expected an array of ") + (need4 ? "4" : "3 or 4") +
+                     " numbers in [0, 1], got " + show(j));
+  }
+  glm::dvec4 v(1.0);
+  for (std::size_t i = 0; i < j.size(); ++i)
+    v[int(i)] = number_in(c, j[i], index_path(path, i), 0, 1);
+  return v;
+}
+
+void parse_precision(const Ctx& c, const json& j, PrecisionConfig& p) {
+  Obj o(c, j, "precision");
+  struct IntKey {
+    const char* key;
+    int PrecisionConfig::*field;
+  };
+  static constexpr IntKey kInts[] = {
+      {"subpixel_bits", &PrecisionConfig::subpixel_bits},
+      {"guard_band_bits", &PrecisionConfig::guard_band_bits},
+      {"max_viewport_bits", &PrecisionConfig::max_viewport_bits},
+      {"depth_vertex_frac_bits", &PrecisionConfig::depth_vertex_frac_bits},
+      {"depth_plane_guard_bits", &PrecisionConfig::depth_plane_guard_bits},
+      {"inv_w_bits", &PrecisionConfig::inv_w_bits},
+      {"bary_frac_bits", &PrecisionConfig::bary_frac_bits},
+      {"attr_frac_bits", &PrecisionConfig::attr_frac_bits},
+      {"recip_input_bits", &PrecisionConfig::recip_input_bits},
+      {"recip_table_bits", &PrecisionConfig::recip_table_bits},
+      {"recip_iterations", &PrecisionConfig::recip_iterations},
+      {"recip_output_bits", &PrecisionConfig::recip_output_bits},
+  };
+  // Ranges are derive_budgets()'s; here only "an integer".
+  const long long lo = std::numeric_limits<int>::min(), hi = std::numeric_limits<int>::max();
+  for (const IntKey& k : kInts)
+    if (const json* v = o.opt(k.key)) p.*(k.field) = integer(c, *v, o.at(k.key), lo, hi);
+  if (const json* v = o.opt("snap_rounding")) p.snap_rounding = quant(c, *v, o.at("snap_rounding"));
+  if (const json* v = o.opt("depth_rounding"))
+    p.depth_rounding = quant(c, *v, o.at("depth_rounding"));
+  if (const json* v = o.opt("tie_rule")) p.tie_rule = enumeration<TieRule>(c, *v, o.at("tie_rule"));
+  if (const json* v = o.opt("depth_format"))
+    p.depth_format = enumeration<DepthFormat>(c, *v, o.at("depth_format"));
+  if (const json* v = o.opt("interpolation"))
+    p.interpolation = enumeration<InterpMode>(c, *v, o.at("interpolation"));
+  if (const json* v = o.opt("tile_levels")) {
+    const std::string path = o.at("tile_levels");
+    if (!v->is_array()) c.fail(path, "expected an array of integers, got " + show(*v));
+    p.tile_levels.clear();
+    for (std::size_t i = 0; i < v->size(); ++i)
+      p.tile_levels.push_back(integer(c, (*v)[i], index_path(path, i), lo, hi));
+  }
+  o.finish("precision");
+}
+
+void parse_camera(const Ctx& c, const json& j, Camera& cam) {
+  Obj o(c, j, "camera");
+  if (const json* v = o.opt("eye")) cam.eye = vec3(c, *v, o.at("eye"));
+  if (const json* v = o.opt("target")) cam.target = vec3(c, *v, o.at("target"));
+  if (const json* v = o.opt("up")) cam.up = vec3(c, *v, o.at("up"));
+  o.finish("the camera");
+}
+
+void check_camera(const Ctx& c, const Camera& cam) {
+  const glm::dvec3 d = cam.eye - cam.target;
+  const double len = glm::length(d);
+  if (!(len > 0) || !std::isfinite(len)) c.fail("camera.target", "must differ from camera.eye");
+  const double up = glm::length(cam.up);
+  if (!(up > 0) || !std::isfinite(up)) c.fail("camera.up", "must not be the zero vector");
+  if (!(glm::length(glm::cross(cam.up / up, d / len)) > 1e-9))
+    c.fail("camera.up", "is parallel to the view direction (eye - target)");
+}
+
+void parse_projection(const Ctx& c, const json& j, Projection& p) {
+  Obj o(c, j, "projection");
+  const int type = choice(c, o.req("type"), o.at("type"), {"perspective", "frustum", "ortho"});
+  auto num = [&](const char* key, bool required, double& out) {
+    if (const json* v = required ? &o.req(key) : o.opt(key)) out = number(c, *v, o.at(key));
+  };
+  if (type == 0) {
+    p.kind = Projection::Kind::Perspective;
+    if (const json* v = o.opt("fovy_deg"))
+      p.fovy_deg = number_in(c, *v, o.at("fovy_deg"), 0, 180, true, true);
+    if (const json* v = o.opt("aspect"))
+      p.aspect = number_in(c, *v, o.at("aspect"), 0, 1e6, true, false);
+    num("near", false, p.near);
+    num("far", false, p.far);
+  } else {
+    p.kind = type == 1 ? Projection::Kind::Frustum : Projection::Kind::Ortho;
+    num("left", true, p.left);
+    num("right", true, p.right);
+    num("bottom", true, p.bottom);
+    num("top", true, p.top);
+    num("near", true, p.near);
+    num("far", true, p.far);
+    if (!(p.right > p.left)) c.fail(o.at("right"), "must be greater than projection.left");
+    if (!(p.top > p.bottom)) c.fail(o.at("top"), "must be greater than projection.bottom");
+  }
+  if (p.kind != Projection::Kind::Ortho && !(p.near > 0))
+    c.fail(o.at("near"), "must be positive for a " +
+                             std::string(type == 0 ? "perspective" : "frustum") +
+                             " projection, got " + fmt_num(p.near));
+  if (!(p.far > p.near))
+    c.fail(o.at("far"),
+           "must be greater than projection.near (" + fmt_num(p.near) + "), got " + fmt_num(p.far));
+  o.finish(std::string("a ") +
+           (type == 0   ? "perspective"
+            : type == 1 ? "frustum"
+                        : "ortho") +
+           " projection");
+}
+
+Rect parse_rect(const Ctx& c, const json& j, const std::string& path, int fb_w, int fb_h,
+                int min_size) {
+  Obj o(c, j, path);
+  const std::string inside = ": it must lie inside the framebuffer (" + std::to_string(fb_w) +
+                             " x " + std::to_string(fb_h) + ")";
+  const int x = integer(c, o.req("x"), o.at("x"), 0, fb_w - min_size, inside);
+  const int y = integer(c, o.req("y"), o.at("y"), 0, fb_h - min_size, inside);
+  const int w = integer(c, o.req("width"), o.at("width"), min_size, fb_w - x, inside);
+  const int h = integer(c, o.req("height"), o.at("height"), min_size, fb_h - y, inside);
+  o.finish("the " + path);
+  return Rect{x, y, x + w, y + h};
+}
+
+void parse_light(const Ctx& c, const json& j, Light& l) {
+  Obj o(c, j, "light");
+  if (const json* v = o.opt("direction")) {
+    l.direction = vec3(c, *v, o.at("direction"));
+    if (!(glm::length(l.direction) > 0)) c.fail(o.at("direction"), "must not be the zero vector");
+  }
+  if (const json* v = o.opt("color")) {
+    const std::string path = o.at("color");
+    if (!v->is_array() || v->size() != 3)
+      c.fail(path, "expected an array of 3 numbers in [0, 1], got " + show(*v));
+    for (int i = 0; i < 3; ++i)
+      l.color[i] = number_in(c, (*v)[i], index_path(path, i), 0, 1);
+  }
+  if (const json* v = o.opt("ambient")) l.ambient = number_in(c, *v, o.at("ambient"), 0, 1);
+  o.finish("the light");
+}
+
+glm::dmat4 parse_transform(const Ctx& c, const json& j, const std::string& path) {
+  Obj o(c, j, path);
+  glm::dvec3 t(0.0), r(0.0), s(1.0);
+  if (const json* v = o.opt("translate")) t = vec3(c, *v, o.at("translate"));
+  if (const json* v = o.opt("rotate_deg")) r = vec3(c, *v, o.at("rotate_deg"));
+  if (const json* v = o.opt("scale")) {
+    const std::string sp = o.at("scale");
+    if (v->is_number()) {
+      s = glm::dvec3(number(c, *v, sp));
+    } else if (v->is_array()) {
+      s = vec3(c, *v, sp);
+    } else {
+      c.fail(sp, "expected a number or an array of 3 numbers, got " + show(*v));
+    }
+    if (s.x == 0 || s.y == 0 || s.z == 0) c.fail(sp, "a scale factor must not be 0");
+  }
+  o.finish("a transform (translate, rotate_deg, scale)");
+  return model_matrix(t, r, s);
+}
+
+Object parse_object(const Ctx& c, const json& j, std::size_t index) {
+  const std::string path = index_path("objects", index);
+  Obj o(c, j, path);
+  Object ob;
+  ob.name = "object" + std::to_string(index);
+  if (const json* v = o.opt("name")) ob.name = string(c, *v, o.at("name"));
+  static constexpr std::initializer_list<const char*> kTypes = {"plane",  "quad", "cube",
+                                                                "sphere", "grid", "obj"};
+  const int type = choice(c, o.req("type"), o.at("type"), kTypes);
+  ob.type = kTypes.begin()[type];
+  auto count = [&](const char* key, int def, int lo, int hi) {
+    const json* v = o.opt(key);
+    return v ? integer(c, *v, o.at(key), lo, hi) : def;
+  };
+  switch (type) {
+    case 0:
+      ob.mesh = make_plane(count("subdivisions", 1, 1, 1024));
+      break;
+    case 1:
+      ob.mesh = make_plane(1);
+      break;
+    case 2:
+      ob.mesh = make_cube();
+      break;
+    case 3: {
+      const int slices = count("slices", 32, 3, 1024);
+      ob.mesh = make_uv_sphere(slices, count("stacks", 16, 2, 1024));
+      break;
+    }
+    case 4: {
+      const int nx = count("nx", 8, 1, 1024);
+      ob.mesh = make_grid(nx, count("ny", 8, 1, 1024));
+      break;
+    }
+    default: {
+      const std::string fp = o.at("file");
+      const std::filesystem::path f(string(c, o.req("file"), fp));
+      const std::filesystem::path full = f.is_absolute() ? f : c.base_dir() / f;
+      try {
+        ob.mesh = load_obj(full.string());
+      } catch (const ConfigError& e) {
+        c.fail(fp, e.what());
+      }
+    }
+  }
+  if (const json* v = o.opt("transform")) ob.model = parse_transform(c, *v, o.at("transform"));
+  if (const json* v = o.opt("color")) ob.color = color(c, *v, o.at("color"));
+  if (const json* v = o.opt("vertex_colors")) {
+    const std::string vp = o.at("vertex_colors");
+    const std::size_t n = ob.mesh.positions.size();
+    if (!v->is_array() || v->size() != n) {
+      c.fail(vp, "expected an array of " + std::to_string(n) + " colours (one per vertex of this " +
+                     ob.type + " mesh), got " +
+                     (v->is_array() ? std::to_string(v->size()) + " colours" : show(*v)));
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      ob.mesh.colors.push_back(color(c, (*v)[i], index_path(vp, i)));
+  }
+  if (const json* v = o.opt("shading"))
+    ob.shading =
+        choice(c, *v, o.at("shading"), {"flat", "gouraud"}) == 0 ? Shading::Flat : Shading::Gouraud;
+  o.finish(std::string("a ") + ob.type + " object");
+  return ob;
+}
+
+Scene build(const json& root, const Ctx& c) {
+  Scene sc;
+  sc.source = c.source();
+  Obj top(c, root, "");
+  if (const json* v = top.opt("description")) sc.description = string(c, *v, "description");
+
+  // The precision block first: the framebuffer's bound depends on it.
+  if (const json* v = top.opt("precision")) parse_precision(c, *v, sc.precision);
+  try {
+    derive_budgets(sc.precision);
+  } catch (const ConfigError& e) {
+    std::string msg = e.what();
+    if (!e.path().empty()) msg = msg.substr(e.path().size() + 2);
+    c.fail(e.path(), msg);
+  }
+
+  if (const json* v = top.opt("camera")) parse_camera(c, *v, sc.camera);
+  check_camera(c, sc.camera);
+  if (const json* v = top.opt("projection")) parse_projection(c, *v, sc.projection);
+
+  if (const json* v = top.opt("framebuffer")) {
+    Obj o(c, *v, "framebuffer");
+    const int vb = sc.precision.max_viewport_bits;
+    const std::string why =
+        " (at most 2^precision.max_viewport_bits = 2^" + std::to_string(vb) + ")";
+    if (const json* w = o.opt("width")) sc.width = integer(c, *w, o.at("width"), 1, 1LL << vb, why);
+    if (const json* h = o.opt("height"))
+      sc.height = integer(c, *h, o.at("height"), 1, 1LL << vb, why);
+    o.finish("the framebuffer");
+  }
+  const long long fb_max = 1LL << sc.precision.max_viewport_bits;
+  if (sc.width > fb_max || sc.height > fb_max) {
+    c.fail("framebuffer", "the default " + std::to_string(sc.width) + " x " +
+                              std::to_string(sc.height) + " framebuffer exceeds 2^" +
+                              "precision.max_viewport_bits = " + std::to_string(fb_max));
+  }
+  sc.viewport = Rect{0, 0, sc.width, sc.height};
+  if (const json* v = top.opt("viewport"))
+    sc.viewport = parse_rect(c, *v, "viewport", sc.width, sc.height, 1);
+  if (const json* v = top.opt("scissor"))
+    sc.scissor = parse_rect(c, *v, "scissor", sc.width, sc.height, 0);
+
+  if (const json* v = top.opt("clear")) {
+    Obj o(c, *v, "clear");
+    if (const json* col = o.opt("color")) {
+      const glm::dvec4 k = color(c, *col, o.at("color"), true);
+      sc.clear_color = {k.r, k.g, k.b, k.a};
+    }
+    if (const json* d = o.opt("depth")) sc.clear_depth = number_in(c, *d, o.at("depth"), 0, 1);
+    o.finish("the clear block");
+  }
+  if (const json* v = top.opt("depth")) {
+    Obj o(c, *v, "depth");
+    if (const json* f = o.opt("func")) sc.depth_func = enumeration<DepthFunc>(c, *f, o.at("func"));
+    if (const json* w = o.opt("write")) sc.depth_write = boolean(c, *w, o.at("write"));
+    if (const json* r = o.opt("range")) {
+      const std::string rp = o.at("range");
+      if (!r->is_array() || r->size() != 2)
+        c.fail(rp, "expected [near, far], two numbers in [0, 1], got " + show(*r));
+      sc.depth_near = number_in(c, (*r)[0], index_path(rp, 0), 0, 1);
+      sc.depth_far = number_in(c, (*r)[1], index_path(rp, 1), 0, 1);
+    }
+    o.finish("the depth block");
+  }
+  if (const json* v = top.opt("raster")) {
+    Obj o(c, *v, "raster");
+    if (const json* x = o.opt("cull")) sc.cull = enumeration<CullMode>(c, *x, o.at("cull"));
+    if (const json* x = o.opt("front_face"))
+      sc.front_ccw = choice(c, *x, o.at("front_face"), {"ccw", "cw"}) == 0;
+    if (const json* x = o.opt("viewport_convention"))
+      sc.viewport_convention = enumeration<ViewportConvention>(c, *x, o.at("viewport_convention"));
+    if (const json* x = o.opt("clip_depth"))
+      sc.clip_depth = enumeration<ClipDepth>(c, *x, o.at("clip_depth"));
+    o.finish("the raster block");
+  }
+  if (const json* v = top.opt("light")) {
+    Light l;
+    parse_light(c, *v, l);
+    sc.light = l;
+  }
+  if (const json* v = top.opt("outputs")) {
+    Obj o(c, *v, "outputs");
+    auto flag = [&](const char* key, bool& out) {
+      if (const json* x = o.opt(key)) out = boolean(c, *x, o.at(key));
+    };
+    flag("color_png", sc.outputs.color_png);
+    flag("depth_png", sc.outputs.depth_png);
+    flag("depth_exr", sc.outputs.depth_exr);
+    flag("stats_json", sc.outputs.stats_json);
+    flag("raw", sc.outputs.raw);
+    o.finish("the outputs block");
+  }
+  const json& objects = top.req("objects");
+  if (!objects.is_array()) c.fail("objects", "expected an array of objects, got " + show(objects));
+  for (std::size_t i = 0; i < objects.size(); ++i)
+    sc.objects.push_back(parse_object(c, objects[i], i));
+  top.finish("a scene");
+  return sc;
+}
+
+json parse_json(const std::string& text, const std::string& source) {
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    // e.byte counts the characters read; the offending one is the last of them.
+    const std::size_t end = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
+    int line = 1;
+    std::size_t line_start = 0;
+    for (std::size_t i = 0; i < end; ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        line_start = i + 1;
+      }
+    }
+    std::string msg = e.what();  // "[json.exception.parse_error.101] parse error at ...: detail"
+    if (const auto colon = msg.find(": "); colon != std::string::npos) msg = msg.substr(colon + 2);
+    throw ConfigError("", source + ", line " + std::to_string(line) + ", column " +
+                              std::to_string(end - line_start + 1) + ": JSON " + msg);
+  } catch (const json::exception& e) {
+    // E.g. "number overflow parsing '1e999'": no position, so find the quoted token.
+    std::string msg = e.what();
+    if (const auto sp = msg.find("] "); sp != std::string::npos) msg = msg.substr(sp + 2);
+    std::string where = source;
+    const auto q0 = msg.find('\''), q1 = msg.rfind('\'');
+    if (q0 != std::string::npos && q1 > q0 + 1) {
+      if (const auto at = text.find(msg.substr(q0 + 1, q1 - q0 - 1)); at != std::string::npos)
+        where += ", line " + std::to_string(1 + std::count(text.begin(), text.begin() + at, '\n'));
+    }
+    throw ConfigError("", where + ": JSON " + msg);
+  }
+}
+
+// KEY=VALUE: KEY a dotted path with optional [i] indices; VALUE JSON, or a string if it is not.
+void apply_override(json& root, const std::string& spec, std::vector<Override>& applied) {
+  const auto eq = spec.find('=');
+  const std::string where = "--set " + spec;
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("", where + ": expected KEY=VALUE (e.g. precision.subpixel_bits=4)");
+  const std::string key = spec.substr(0, eq), text = spec.substr(eq + 1);
+  json value;
+  try {
+    value = json::parse(text);
+  } catch (const json::parse_error&) {
+    value = text;
+  }
+  // Tokenize: names separated by '.', each followed by any number of [index].
+  struct Step {
+    bool is_index;
+    std::string name;
+    std::size_t index;
+  };
+  std::vector<Step> steps;
+  std::size_t i = 0;
+  auto bad = [&](const std::string& why) -> void {
+    throw ConfigError("", where + ": malformed key '" + key + "': " + why);
+  };
+  while (i < key.size()) {
+    std::size_t j = i;
+    while (j < key.size() && (std::isalnum(static_cast<unsigned char>(key[j])) || key[j] == '_'))
+      ++j;
+    if (j == i) bad("expected a key name at position " + std::to_string(i + 1));
+    steps.push_back({false, key.substr(i, j - i), 0});
+    i = j;
+    while (i < key.size() && key[i] == '[') {
+      std::size_t k = i + 1;
+      while (k < key.size() && std::isdigit(static_cast<unsigned char>(key[k])))
+        ++k;
+      if (k == i + 1 || k >= key.size() || key[k] != ']') bad("expected [index]");
+      steps.push_back({true, "", std::stoul(key.substr(i + 1, k - i - 1))});
+      i = k + 1;
+    }
+    if (i < key.size()) {
+      if (key[i] != '.' || i + 1 == key.size()) bad("expected '.' or '[' after a key name");
+      ++i;
+    }
+  }
+  json* node = &root;
+  std::string path;
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    const Step& st = steps[s];
+    const bool last = s + 1 == steps.size();
+    if (st.is_index) {
+      if (node->is_null()) {
+        throw ConfigError(
+            path,
+            where + ": '" + path + "' is not in the scene file; set it whole (" + path + "=[...])");
+      }
+      if (!node->is_array())
+        throw ConfigError(path,
+                          where + ": '" + path + "' is " + node->type_name() + ", not an array");
+      if (st.index >= node->size()) {
+        throw ConfigError(path, where + ": index " + std::to_string(st.index) +
+                                    " is out of range ('" + path + "' has " +
+                                    std::to_string(node->size()) + " elements)");
+      }
+      path = index_path(path, st.index);
+      node = &(*node)[st.index];
+    } else {
+      if (node->is_null()) *node = json::object();  // a block the file leaves out
+      if (!node->is_object()) {
+        throw ConfigError(path,
+                          where + ": '" + path + "' is " + node->type_name() + ", not an object");
+      }
+      path = child_path(path, st.name);
+      node = &(*node)[st.name];
+    }
+    if (last) *node = value;
+  }
+  applied.push_back({path, spec});
+}
+
+Scene load_text(const std::string& text, const std::string& source,
+                const std::vector<std::string>& overrides) {
+  json root = parse_json(text, source);
+  KeyLines lines = KeyLines::scan(text, source);
+  std::vector<Override> applied;
+  if (!overrides.empty() && !root.is_object())
+    throw ConfigError("", source + ": the scene must be a JSON object");
+  for (const std::string& o : overrides)
+    apply_override(root, o, applied);
+  const Ctx ctx(source, std::move(lines), std::move(applied),
+                std::filesystem::path(source).parent_path());
+  return build(root, ctx);
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& json_text, const std::string& source_name) {
+  return load_text(json_text, source_name, {});
+}
+
+Scene load_scene(const std::string& path) {
+  return load_scene(path, {});
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError("", "cannot read scene file '" + path + "'");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return load_text(ss.str(), path, overrides);
+}
+
+}  // namespace fxr

@@ -1,0 +1,215 @@
+// Triangle setup (fxr/setup/setup.hpp): snap the FP32 window vertices to the subpixel grid, then
+// integer only: signed area, facing and culling, counter-clockwise reordering, the three edge
+// equations with their tie-rule bias, the pixel bounding box, the depth plane and the attribute
+// and 1/w formats. Follows D3D11 functional spec 3.4.2.1 (top-left rule) and 15.16 (snapping to
+// a 2^-S grid), Vulkan `primsrast` (polygon area sign, sample at pixel centres). Formats, bounds
+// and the budget derivation are in docs/setup.md.
+#include "fxr/setup/setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fxr/depth/depth.hpp"
+
+namespace fxr {
+
+using fxp::i128;
+
+SetupStats& SetupStats::operator+=(const SetupStats& o) {
+  triangles_in += o.triangles_in;
+  zero_area += o.zero_area;
+  culled += o.culled;
+  outside += o.outside;
+  rejected_range += o.rejected_range;
+  triangles_out += o.triangles_out;
+  return *this;
+}
+
+std::int64_t snap_coordinate(float v, int subpixel_bits, fxp::Quant rounding) {
+  const i128 s = fxp::from_double(v, subpixel_bits, rounding);
+  if (!fxp::fits(s, 62, true)) {
+    throw fxp::OverflowError("snap_coordinate: " + std::to_string(v) + " * 2^" +
+                             std::to_string(subpixel_bits) + " does not fit 62 bits");
+  }
+  return static_cast<std::int64_t>(2 * s);
+}
+
+namespace {
+
+// Snap v and check it against the guard band: |X| <= limit. A non-finite value, or one whose
+// binary exponent already puts it far outside (so that from_double cannot overflow), is out of
+// range too. Exponent inspection is exact; no float arithmetic.
+bool snap_checked(float v, int S, fxp::Quant rounding, std::int64_t limit, std::int64_t& out) {
+  if (!std::isfinite(v)) return false;
+  if (v != 0.0f && std::ilogb(v) + S > 60) return false;
+  const i128 x = 2 * fxp::from_double(v, S, rounding);
+  if (x > limit || x < -limit) return false;
+  out = static_cast<std::int64_t>(x);
+  return true;
+}
+
+// Does the tie rule make the edge from v_j to v_k (d = v_k - v_j) of a counter-clockwise
+// triangle inclusive? y is up (GL window coordinates); see docs/setup.md, "Tie rules".
+bool edge_inclusive(TieRule rule, std::int64_t dx, std::int64_t dy) {
+  switch (rule) {
+    case TieRule::TopLeft:  // left edges (going down) and bottom edges (going right)
+      return dy < 0 || (dy == 0 && dx > 0);
+    case TieRule::TopLeftYUp:  // left edges and top edges (going left)
+      return dy < 0 || (dy == 0 && dx < 0);
+    case TieRule::BottomRight:  // right edges (going up) and top edges
+      return dy > 0 || (dy == 0 && dx < 0);
+    case TieRule::AllInclusive:
+      return true;
+    case TieRule::AllExclusive:
+      return false;
+  }
+  return true;
+}
+
+// floor(v / 2^k) and ceil(v / 2^k) for any sign (>> is arithmetic in C++20).
+std::int64_t floor_shift(std::int64_t v, int k) {
+  return v >> k;
+}
+std::int64_t ceil_shift(std::int64_t v, int k) {
+  return -((-v) >> k);
+}
+
+// An attribute as s15.AF: round half to even from its exact binary value, saturate. NaN maps to
+// 0; magnitudes >= 2^16 saturate without conversion (they are far outside s15 anyway).
+std::int32_t attribute_fixed(float v, int AF) {
+  const int width = 16 + AF;
+  if (std::isnan(v)) return 0;
+  if (std::isinf(v) || std::ilogb(v) >= 16) {
+    return static_cast<std::int32_t>(std::signbit(v) ? fxp::min_raw(width, true)
+                                                     : fxp::max_raw(width, true));
+  }
+  const i128 r = fxp::from_double(v, AF, fxp::Quant::RndConv);
+  return static_cast<std::int32_t>(fxp::overflow(r, width, AF, true, fxp::Overflow::Sat));
+}
+
+// Block-normalized 1/w: the largest of the three scaled into [2^(QF-1), 2^QF), the others by the
+// same power of two; each clamped to [1, 2^QF - 1] so that no vertex weight is 0 and the u0.QF
+// width holds. Non-positive or non-finite 1/w (clip prevents them) fall back to equal weights.
+std::array<std::int64_t, 3> inverse_w_fixed(const std::array<float, 3>& inv_w, int QF) {
+  const std::int64_t half = std::int64_t(1) << (QF - 1);
+  const std::int64_t qmax = (std::int64_t(1) << QF) - 1;
+  std::array<std::int64_t, 3> q{half, half, half};
+  for (float w : inv_w) {
+    if (!std::isfinite(w)) return q;
+  }
+  const float m = std::max({inv_w[0], inv_w[1], inv_w[2]});
+  if (!(m > 0.0f)) return q;
+  int e = 0;
+  std::frexp(m, &e);  // m in [2^(e-1), 2^e), exact
+  for (int i = 0; i < 3; ++i) {
+    const i128 r = fxp::from_double(inv_w[i], QF - e, fxp::Quant::RndConv);
+    q[i] = static_cast<std::int64_t>(std::clamp<i128>(r, 1, qmax));
+  }
+  return q;
+}
+
+}  // namespace
+
+std::optional<SetupTriangle> setup_triangle(const SetupConfig& cfg, const WindowTriangle& in,
+                                            SetupStats& stats) {
+  const PrecisionConfig& p = cfg.precision;
+  const int S = p.subpixel_bits;
+  if (cfg.budgets.edge_value_bits < 2 || cfg.budgets.edge_value_bits > 64) {
+    throw ConfigError("setup.budgets",
+                      "not derived: fill SetupConfig::budgets with "
+                      "derive_budgets(precision)");
+  }
+  ++stats.triangles_in;
+
+  // Snap. The guard band bound |X| <= 2^(g+S+1) is what the edge budget assumes.
+  const std::int64_t limit = std::int64_t(1) << (p.guard_band_bits + S + 1);
+  std::array<std::int64_t, 3> sx{}, sy{};
+  for (int i = 0; i < 3; ++i) {
+    if (!snap_checked(in.v[i].x, S, p.snap_rounding, limit, sx[i]) ||
+        !snap_checked(in.v[i].y, S, p.snap_rounding, limit, sy[i])) {
+      ++stats.rejected_range;
+      return std::nullopt;
+    }
+  }
+
+  // Twice the signed area (exact in 128 bits; |area2| <= 2 * (2 * limit)^2 / 2 fits 64 bits).
+  const i128 area = i128(sx[1] - sx[0]) * (sy[2] - sy[0]) - i128(sx[2] - sx[0]) * (sy[1] - sy[0]);
+  if (area == 0) {
+    ++stats.zero_area;
+    return std::nullopt;
+  }
+  const bool front = (area > 0) == cfg.front_ccw;
+  if ((cfg.cull == CullMode::Back && !front) || (cfg.cull == CullMode::Front && front)) {
+    ++stats.culled;
+    return std::nullopt;
+  }
+
+  // Counter-clockwise order: swap vertices 1 and 2 of a clockwise triangle.
+  const std::array<int, 3> order =
+      area > 0 ? std::array<int, 3>{0, 1, 2} : std::array<int, 3>{0, 2, 1};
+  SetupTriangle t;
+  t.id = in.id;
+  t.front_facing = front;
+  t.area2 = static_cast<std::int64_t>(area > 0 ? area : -area);
+  for (int i = 0; i < 3; ++i) {
+    t.x[i] = sx[order[i]];
+    t.y[i] = sy[order[i]];
+  }
+
+  // Edge i, opposite vertex i, from v_j to v_k: E_i = (xk - xj)(y - yj) - (yk - yj)(x - xj).
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    EdgeEq& e = t.edge[i];
+    e.a = t.y[j] - t.y[k];
+    e.b = t.x[k] - t.x[j];
+    e.c = static_cast<std::int64_t>(-(i128(e.a) * t.x[j] + i128(e.b) * t.y[j]));
+    e.bias = edge_inclusive(p.tie_rule, e.b, -e.a) ? 0 : 1;
+  }
+
+  // Pixels whose centre 2^(S+1) p + 2^S lies in [min, max] of the vertices, clamped to the
+  // viewport, the scissor and the budget's sample range [0, 2^v).
+  const std::int64_t half = std::int64_t(1) << S;
+  const auto [xmin, xmax] = std::minmax({t.x[0], t.x[1], t.x[2]});
+  const auto [ymin, ymax] = std::minmax({t.y[0], t.y[1], t.y[2]});
+  const std::int64_t vmax = std::int64_t(1) << p.max_viewport_bits;
+  std::int64_t bx0 = ceil_shift(xmin - half, S + 1), bx1 = floor_shift(xmax - half, S + 1) + 1;
+  std::int64_t by0 = ceil_shift(ymin - half, S + 1), by1 = floor_shift(ymax - half, S + 1) + 1;
+  bx0 = std::max<std::int64_t>({bx0, cfg.viewport.x0, cfg.scissor.x0, 0});
+  by0 = std::max<std::int64_t>({by0, cfg.viewport.y0, cfg.scissor.y0, 0});
+  bx1 = std::min<std::int64_t>({bx1, cfg.viewport.x1, cfg.scissor.x1, vmax});
+  by1 = std::min<std::int64_t>({by1, cfg.viewport.y1, cfg.scissor.y1, vmax});
+  if (bx1 <= bx0 || by1 <= by0) {
+    ++stats.outside;
+    return std::nullopt;
+  }
+  t.bbox = Rect{int(bx0), int(by0), int(bx1), int(by1)};
+
+  // Depth plane through the snapped vertices (model/src/depth).
+  std::array<std::int64_t, 3> zv{};
+  for (int i = 0; i < 3; ++i)
+    zv[i] = quantize_vertex_depth(in.v[order[i]].z, p.depth_vertex_frac_bits);
+  t.depth = make_depth_plane(cfg.budgets, p, t.x, t.y, zv, t.area2);
+
+  t.num_attributes = std::clamp(in.num_attributes, 0, kMaxAttributes);
+  t.flat_rgba = in.flat_rgba;
+  if (cfg.need_attributes) {
+    for (int i = 0; i < 3; ++i) {
+      for (int c = 0; c < t.num_attributes; ++c) {
+        t.attr[i][c] = attribute_fixed(in.v[order[i]].attr[c], p.attr_frac_bits);
+      }
+    }
+  }
+  // The 1/w weights are set even without attributes (three conversions): barycentrics stay
+  // well defined for any consumer.
+  if (p.interpolation == InterpMode::Affine) {
+    t.q.fill(std::int64_t(1) << (p.inv_w_bits - 1));
+  } else {
+    t.q = inverse_w_fixed({in.v[order[0]].inv_w, in.v[order[1]].inv_w, in.v[order[2]].inv_w},
+                          p.inv_w_bits);
+  }
+
+  ++stats.triangles_out;
+  return t;
+}
+
+}  // namespace fxr

@@ -1,0 +1,394 @@
+// Interpolators (docs/interp.md): perspective-correct barycentrics and attributes against a
+// float64 reference computed from the same snapped integer vertices and q, within the proven
+// bound; exact sums; extreme w ratios; affine mode; samples outside; the product width at its
+// limit; pack_rgba8 exhaustively.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <random>
+
+#include "fxr/interp/interp.hpp"
+#include "interp/recip_bound.hpp"
+#include "interp/tri_builder.hpp"
+
+namespace fxr::test {
+namespace {
+
+using Rng = std::mt19937_64;
+using i128 = __int128;
+
+std::int64_t uniform(Rng& rng, std::int64_t lo, std::int64_t hi) {
+  return std::uniform_int_distribution<std::int64_t>(lo, hi)(rng);
+}
+
+struct InterpCase {
+  const char* name;
+  int S, g, QF, BF, M, T, k, R;
+  PrecisionConfig precision() const {
+    PrecisionConfig p;
+    p.subpixel_bits = S;
+    p.guard_band_bits = g;
+    p.max_viewport_bits = std::min(12, g);
+    p.inv_w_bits = QF;
+    p.bary_frac_bits = BF;
+    p.recip_input_bits = M;
+    p.recip_table_bits = T;
+    p.recip_iterations = k;
+    p.recip_output_bits = R;
+    return p;
+  }
+  double bound() const { return bary_bound_lsb(BF, M, T, k, R); }
+};
+
+const InterpCase kCases[] = {
+    {"default BF16 M24 T8 k1 R24", 8, 13, 30, 16, 24, 8, 1, 24},
+    {"BF16 M16 T4 k1 R16", 8, 13, 30, 16, 16, 4, 1, 16},
+    {"BF20 M32 T8 k2 R30", 8, 13, 30, 20, 32, 8, 2, 30},
+    {"coarse BF12 M8 T2 k0 R8", 8, 13, 30, 12, 8, 2, 0, 8},
+    {"BF24 M24 T6 k2 R28 S4", 4, 12, 24, 24, 24, 6, 2, 28},
+    {"fine BF30 M40 T16 k2 R40 QF36", 8, 13, 36, 30, 40, 16, 2, 40},
+};
+
+// Random q: log-uniform over 2^20 (a w ratio up to ~1e6) below 2^QF.
+std::int64_t random_q(Rng& rng, int QF) {
+  const int e = int(uniform(rng, QF - 20, QF));
+  const std::int64_t hi = (std::int64_t(1) << e) - 1;
+  return std::max<std::int64_t>(1, uniform(rng, hi / 2, hi));
+}
+
+// Float64 reference barycentrics: E_i q_i / sum_j E_j q_j.
+std::array<double, 3> reference(const std::array<i128, 3>& e,
+                                const std::array<std::int64_t, 3>& q) {
+  std::array<double, 3> n{};
+  double s = 0;
+  for (int i = 0; i < 3; ++i) {
+    n[i] = double(e[i]) * double(q[i]);
+    s += n[i];
+  }
+  for (auto& v : n)
+    v /= s;
+  return n;
+}
+
+std::array<i128, 3> edge_values(const SetupTriangle& t, int px, int py, int S) {
+  const i128 xs = sample_coord(px, S), ys = sample_coord(py, S);
+  std::array<i128, 3> e{};
+  for (int i = 0; i < 3; ++i)
+    e[i] = i128(t.edge[i].a) * xs + i128(t.edge[i].b) * ys + t.edge[i].c;
+  return e;
+}
+
+struct Worst {
+  double bary = 0, attr = 0;  // measured / bound
+  std::uint64_t samples = 0;
+};
+
+// Checks one sample; returns false when a bound is violated.
+bool check(const InterpCase& c, const Interpolator& ip, const SetupTriangle& t, int px, int py,
+           Worst& w, InterpStats& st) {
+  const auto e = edge_values(t, px, py, c.S);
+  const auto l = ip.barycentrics(t, px, py, st);
+  const auto ref = reference(e, t.q);
+  const double one = std::ldexp(1.0, c.BF);
+  const double eps = c.bound();
+  const double slack = 1e-9 * one + 1e-9;  // the float64 reference's own rounding
+  bool ok = l[0] + l[1] + l[2] == (std::int64_t(1) << c.BF);
+  EXPECT_TRUE(ok) << c.name;
+  for (int i = 0; i < 3; ++i) {
+    const double err = std::fabs(double(l[i]) - ref[i] * one);
+    const double lim = (i == 0 ? 2 * eps : eps);
+    ok = ok && l[i] >= 0 && l[i] <= (std::int64_t(1) << c.BF) && err <= lim + slack;
+    EXPECT_LE(err, lim + slack) << c.name << " lambda_" << i << " at (" << px << ", " << py << ")";
+    w.bary = std::max(w.bary, err / lim);
+  }
+  std::array<std::int32_t, kMaxAttributes> out{};
+  ip.attributes(t, l, out);
+  for (int ch = 0; ch < t.num_attributes; ++ch) {
+    const std::int32_t a0 = t.attr[0][ch], a1 = t.attr[1][ch], a2 = t.attr[2][ch];
+    const double lo = std::min({a0, a1, a2}), hi = std::max({a0, a1, a2});
+    const double want = ref[0] * a0 + ref[1] * a1 + ref[2] * a2;
+    const double lim = 2 * eps * (hi - lo) / one + 0.5;
+    const double err = std::fabs(double(out[ch]) - want);
+    const bool in_range = out[ch] >= lo && out[ch] <= hi;
+    EXPECT_TRUE(in_range) << c.name << " channel " << ch;
+    EXPECT_LE(err, lim + 1e-6 * (hi - lo + 1)) << c.name << " channel " << ch;
+    ok = ok && in_range && err <= lim + 1e-6 * (hi - lo + 1);
+    w.attr = std::max(w.attr, err / lim);
+  }
+  ++w.samples;
+  return ok;
+}
+
+std::int32_t random_attr(Rng& rng) {
+  switch (uniform(rng, 0, 3)) {
+    case 0:
+      return std::int32_t(uniform(rng, INT32_MIN, INT32_MAX));
+    case 1:
+      return uniform(rng, 0, 1) ? INT32_MAX : INT32_MIN;
+    default:
+      return std::int32_t(uniform(rng, 0, 1 << 16));  // a colour in [0, 1]
+  }
+}
+
+TriInput random_input(Rng& rng, const InterpCase& c) {
+  const std::int64_t lim = std::int64_t(1) << (c.S + std::min(c.g, 12) + 1);
+  const std::int64_t size = std::int64_t(1) << uniform(rng, c.S + 3, c.S + std::min(c.g, 12));
+  const std::int64_t cx = uniform(rng, -lim / 2, lim / 2), cy = uniform(rng, -lim / 2, lim / 2);
+  TriInput in;
+  for (int i = 0; i < 3; ++i) {
+    in.x[i] = 2 * ((cx + uniform(rng, -size, size)) / 2);
+    in.y[i] = 2 * ((cy + uniform(rng, -size, size)) / 2);
+    in.q[i] = random_q(rng, c.QF);
+  }
+  in.num_attributes = 4;
+  for (int i = 0; i < 3; ++i)
+    for (int ch = 0; ch < 4; ++ch)
+      in.attr[i][ch] = random_attr(rng);
+  return in;
+}
+
+// A random pixel inside the triangle (rejection sampling in the bounding box), if one is found.
+std::optional<std::pair<int, int>> inside_pixel(Rng& rng, const SetupTriangle& t, int S) {
+  if (t.bbox.empty()) return std::nullopt;
+  for (int tries = 0; tries < 64; ++tries) {
+    const int px = int(uniform(rng, t.bbox.x0, t.bbox.x1 - 1));
+    const int py = int(uniform(rng, t.bbox.y0, t.bbox.y1 - 1));
+    const auto e = edge_values(t, px, py, S);
+    if (e[0] >= 0 && e[1] >= 0 && e[2] >= 0) return std::pair{px, py};
+  }
+  return std::nullopt;
+}
+
+TEST(Interp, PerspectiveMatchesFloat64WithinTheBound) {
+  const std::uint64_t seed = test_seed("Interp.PerspectiveMatchesFloat64WithinTheBound", 424242);
+  for (const InterpCase& c : kCases) {
+    SCOPED_TRACE(c.name);
+    Rng rng(seed);
+    const Interpolator ip(InterpConfig{c.precision()});
+    InterpStats st;
+    Worst w;
+    int failures = 0;
+    for (int n = 0; n < 4000 && failures < 5; ++n) {
+      const auto t = build_triangle(random_input(rng, c), c.S);
+      if (!t) continue;
+      for (int s = 0; s < 3; ++s) {
+        const auto p = inside_pixel(rng, *t, c.S);
+        if (p && !check(c, ip, *t, p->first, p->second, w, st)) ++failures;
+      }
+    }
+    std::cout << "[interp] " << c.name << ": " << w.samples << " samples, bound " << c.bound()
+              << " LSB of u1." << c.BF << "; worst lambda error / bound = " << w.bary
+              << ", worst attribute error / bound = " << w.attr << "\n";
+    EXPECT_GT(w.samples, 5000u);
+    EXPECT_EQ(st.fragments, w.samples);
+    EXPECT_EQ(st.reciprocals, w.samples);
+    EXPECT_EQ(st.clamped_outside, 0u);
+  }
+}
+
+// A w ratio of 1e6 between vertices (q = 2^QF - 1 and (2^QF - 1) / 1e6): attributes stay within
+// the vertex range and within the bound, barycentrics sum to 2^BF.
+TEST(Interp, ExtremeWRatioStaysInRange) {
+  const std::uint64_t seed = test_seed("Interp.ExtremeWRatioStaysInRange", 99);
+  Rng rng(seed);
+  for (const InterpCase& c : kCases) {
+    const Interpolator ip(InterpConfig{c.precision()});
+    const std::int64_t qmax = (std::int64_t(1) << c.QF) - 1;
+    const std::int64_t qmin = std::max<std::int64_t>(1, std::llround(double(qmax) / 1e6));
+    InterpStats st;
+    Worst w;
+    for (int n = 0; n < 1500; ++n) {
+      TriInput in = random_input(rng, c);
+      const int far = int(uniform(rng, 0, 2));
+      for (int i = 0; i < 3; ++i)
+        in.q[i] = (i == far) != (n % 2 == 0) ? qmin : qmax;
+      const auto t = build_triangle(in, c.S);
+      if (!t) continue;
+      for (int s = 0; s < 3; ++s) {
+        const auto p = inside_pixel(rng, *t, c.S);
+        if (p) {
+          ASSERT_TRUE(check(c, ip, *t, p->first, p->second, w, st)) << c.name;
+        }
+      }
+    }
+    std::cout << "[interp] w ratio 1e6, " << c.name << ": " << w.samples
+              << " samples, worst lambda error / bound = " << w.bary
+              << ", worst attribute error / bound = " << w.attr << "\n";
+  }
+}
+
+TEST(Interp, AffineEqualsScreenSpaceBarycentrics) {
+  const std::uint64_t seed = test_seed("Interp.AffineEqualsScreenSpaceBarycentrics", 31337);
+  for (const InterpCase& c : kCases) {
+    Rng rng(seed);
+    PrecisionConfig pa = c.precision(), pp = c.precision();
+    pa.interpolation = InterpMode::Affine;
+    const Interpolator affine(InterpConfig{pa}), persp(InterpConfig{pp});
+    InterpStats st;
+    double worst = 0;
+    int samples = 0;
+    for (int n = 0; n < 2000; ++n) {
+      TriInput in = random_input(rng, c);  // random q: ignored in affine mode
+      auto t = build_triangle(in, c.S);
+      if (!t) continue;
+      const auto p = inside_pixel(rng, *t, c.S);
+      if (!p) continue;
+      const auto l = affine.barycentrics(*t, p->first, p->second, st);
+      const auto e = edge_values(*t, p->first, p->second, c.S);
+      for (int i = 0; i < 3; ++i) {
+        // Exact screen-space barycentric E_i / area2, compared in rationals scaled by area2.
+        const double err =
+            std::fabs(double(i128(l[i]) * t->area2 - (e[i] << c.BF))) / double(t->area2);
+        const double lim = (i == 0 ? 2 : 1) * c.bound();
+        ASSERT_LE(err, lim) << c.name << " lambda_" << i;
+        worst = std::max(worst, err / lim);
+      }
+      // Setup's affine convention q = 2^(QF-1) in perspective mode gives the same bits.
+      t->q = {std::int64_t(1) << (c.QF - 1), std::int64_t(1) << (c.QF - 1),
+              std::int64_t(1) << (c.QF - 1)};
+      ASSERT_EQ(persp.barycentrics(*t, p->first, p->second, st), l) << c.name;
+      ++samples;
+    }
+    std::cout << "[interp] affine, " << c.name << ": " << samples
+              << " samples, worst error / bound = " << worst << "\n";
+  }
+}
+
+TEST(Interp, SamplesOutsideTheTriangle) {
+  const Interpolator ip(InterpConfig{PrecisionConfig{}});
+  InterpStats st;
+  const std::int64_t one = std::int64_t(1) << 16;
+  // Extrapolated sum(E q) <= 0: negative edge values clamp to 0, lambda = (0, 5/11, 6/11).
+  auto l = ip.barycentrics_from_edges({-10, 5, 6}, {std::int64_t(1) << 29, 1, 1}, st);
+  EXPECT_EQ(st.clamped_outside, 1u);
+  EXPECT_EQ(l[0], 0);
+  EXPECT_NEAR(double(l[1]), 5.0 / 11 * double(one), 1.0);
+  EXPECT_EQ(l[0] + l[1] + l[2], one);
+  // Every q zero: affine weights of the clamped edges.
+  l = ip.barycentrics_from_edges({-10, 5, 6}, {0, 0, 0}, st);
+  EXPECT_EQ(st.clamped_outside, 2u);
+  EXPECT_NEAR(double(l[2]), 6.0 / 11 * double(one), 1.0);
+  // A positive sum with a negative term: lambda_0 < 0 clamps to 0 through the l2 adjustment.
+  l = ip.barycentrics_from_edges({-1, 100, 100}, {1, 1, 1}, st);
+  EXPECT_EQ(l[0], 0);
+  EXPECT_EQ(l[1] + l[2], one);
+  EXPECT_EQ(st.clamped_outside, 2u);
+  // No positive edge value (not a triangle's): vertex 0's weights.
+  l = ip.barycentrics_from_edges({-1, 0, -2}, {5, 5, 5}, st);
+  EXPECT_EQ(l, (std::array<std::int64_t, 3>{one, 0, 0}));
+  EXPECT_EQ(st.clamped_outside, 3u);
+  // Far beyond an edge: lambda_1 > 1 clamps to 1.
+  l = ip.barycentrics_from_edges({-1000, 1001, 0}, {1, 1, 1}, st);
+  EXPECT_EQ(l[1], one);
+  EXPECT_EQ(l[0], 0);
+  EXPECT_EQ(l[2], 0);
+}
+
+// The widest product E * q * r that the constructor accepts is 128 bits: edge values at the
+// edge budget's limit (S = 16, g = 12), QF = 40 and R chosen to make the product 128 bits.
+TEST(Interp, ProductWidthAtItsLimit) {
+  PrecisionConfig p;
+  p.subpixel_bits = 16;
+  p.guard_band_bits = 12;
+  p.inv_w_bits = 40;
+  p.recip_input_bits = 30;
+  p.bary_frac_bits = 20;
+  const Budgets b = derive_budgets(p);
+  p.recip_output_bits = 128 - b.edge_value_bits - p.inv_w_bits;
+  ASSERT_GE(p.recip_output_bits, 16);
+  const Interpolator ip(InterpConfig{p});
+  EXPECT_EQ(ip.product_bits(), 128);
+  const i128 emax = (i128(1) << (b.edge_value_bits - 1)) - 1;
+  const std::int64_t qmax = (std::int64_t(1) << 40) - 1;
+  InterpStats st;
+  Rng rng(test_seed("Interp.ProductWidthAtItsLimit", 7));
+  const double eps = bary_bound_lsb(20, 30, 8, 1, p.recip_output_bits);
+  for (int n = 0; n < 20000; ++n) {
+    std::array<i128, 3> e{emax, emax - (i128(uniform(rng, 0, INT64_MAX)) >> 2),
+                          emax >> int(uniform(rng, 0, 62))};
+    std::array<std::int64_t, 3> q{qmax, uniform(rng, 1, qmax), uniform(rng, 1, qmax)};
+    if (n % 2) std::swap(e[0], e[2]);
+    const auto l = ip.barycentrics_from_edges(e, q, st);
+    const auto ref = reference(e, q);
+    ASSERT_EQ(l[0] + l[1] + l[2], std::int64_t(1) << 20);
+    for (int i = 1; i < 3; ++i) {
+      ASSERT_LE(std::fabs(double(l[i]) - ref[i] * 1048576.0), eps + 1e-3)
+          << "n " << n << " lambda_" << i << " l " << l[0] << " " << l[1] << " " << l[2];
+    }
+  }
+  p.recip_output_bits += 1;  // 129 bits: refused
+  try {
+    Interpolator bad{InterpConfig{p}};
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.path(), "precision.recip_output_bits");
+  }
+  const PrecisionConfig d;
+  EXPECT_EQ(Interpolator(InterpConfig{d}).product_bits(),
+            derive_budgets(d).edge_value_bits + d.inv_w_bits + d.recip_output_bits);
+}
+
+TEST(Interp, AttributesRoundHalfEvenAndUnusedChannelsZero) {
+  const Interpolator ip(InterpConfig{PrecisionConfig{}});
+  SetupTriangle t;
+  t.num_attributes = 2;
+  t.attr[0][0] = 1;
+  t.attr[1][0] = 2;
+  t.attr[2][0] = 0;
+  t.attr[0][1] = 3;
+  t.attr[1][1] = 4;
+  t.attr[2][1] = 3;
+  t.attr[0][5] = 77;  // beyond num_attributes: ignored
+  std::array<std::int32_t, kMaxAttributes> out{};
+  out.fill(-1);
+  // Half of 1 and half of 2: 1.5 -> even 2; half of 3 and half of 4: 3.5 -> even 4.
+  ip.attributes(t, {1 << 15, 1 << 15, 0}, out);
+  EXPECT_EQ(out[0], 2);
+  EXPECT_EQ(out[1], 4);
+  // A quarter: 0.25 * 2 + 0.75 * 1 = 1.25 -> 1.
+  ip.attributes(t, {3 << 14, 1 << 14, 0}, out);
+  EXPECT_EQ(out[0], 1);
+  for (int c = 2; c < kMaxAttributes; ++c)
+    EXPECT_EQ(out[c], 0);
+}
+
+TEST(Interp, StatsAccumulate) {
+  InterpStats a{1, 2, 3}, b{10, 20, 30};
+  a += b;
+  EXPECT_EQ(a.fragments, 11u);
+  EXPECT_EQ(a.reciprocals, 22u);
+  EXPECT_EQ(a.clamped_outside, 33u);
+}
+
+// pack_rgba8 over every raw value in [-2^AF - 300, 2^AF + 300] for each AF, and the int32
+// extremes, against the FPU: c / 2^AF * 255 is exact in float64 and nearbyint rounds half-even.
+TEST(PackRgba8, ExhaustiveAgainstExactOracle) {
+  for (int AF = 4; AF <= 16; ++AF) {
+    const std::int64_t one = std::int64_t(1) << AF;
+    auto oracle = [&](std::int64_t raw) {
+      const double v = std::clamp(std::ldexp(double(raw), -AF), 0.0, 1.0) * 255.0;
+      return std::uint8_t(std::nearbyint(v));
+    };
+    std::vector<std::int64_t> raws;
+    for (std::int64_t r = -one - 300; r <= one + 300; ++r)
+      raws.push_back(r);
+    raws.push_back(INT32_MIN);
+    raws.push_back(INT32_MAX);
+    for (std::size_t i = 0; i + 4 <= raws.size(); i += 4) {
+      std::array<std::int32_t, kMaxAttributes> a{};
+      for (int c = 0; c < 4; ++c)
+        a[c] = std::int32_t(raws[i + c]);
+      const auto px = pack_rgba8(a, AF);
+      for (int c = 0; c < 4; ++c)
+        ASSERT_EQ(px[c], oracle(raws[i + c])) << "AF " << AF << " raw " << raws[i + c];
+    }
+  }
+  // Hand-derived ties (AF = 16): 0.5 * 255 = 127.5 -> 128; 1/510 of full scale * 255 = 0.5 -> 0.
+  std::array<std::int32_t, kMaxAttributes> a{};
+  a[0] = 1 << 15;
+  EXPECT_EQ(pack_rgba8(a, 16)[0], 128);
+}
+
+}  // namespace
+}  // namespace fxr::test

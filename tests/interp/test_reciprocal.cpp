@@ -1,0 +1,135 @@
+// Reciprocal unit (docs/interp.md, "Reciprocal unit"): exhaustive over every input of small
+// configurations against the exact rational 1/m, hand-derived values, the seed table, the
+// default configuration exhaustively, and the refused configurations.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "fxr/common/precision.hpp"
+#include "fxr/interp/reciprocal.hpp"
+#include "interp/recip_bound.hpp"
+
+namespace fxr::test {
+namespace {
+
+using i128 = __int128;
+
+// Worst |r - 2^R / m| in output ulps over every input, as the exact rational num / den
+// (num = |r * m_raw - 2^(R+M)|, den = m_raw), and whether every r lies in [2^(R-1), 2^R].
+struct Sweep {
+  i128 num = 0, den = 1;
+  bool in_range = true;
+  double ulps() const { return double(num) / double(den); }
+};
+
+Sweep sweep(const Reciprocal& rc) {
+  const RecipConfig& c = rc.config();
+  const int M = c.input_bits, R = c.output_bits;
+  Sweep s;
+  const i128 target = i128(1) << (R + M);
+  for (std::uint64_t m = std::uint64_t(1) << M; m < (std::uint64_t(2) << M); ++m) {
+    const std::uint64_t r = rc(m);
+    if (r < (std::uint64_t(1) << (R - 1)) || r > (std::uint64_t(1) << R)) s.in_range = false;
+    i128 e = i128(r) * i128(m) - target;
+    if (e < 0) e = -e;
+    if (e * s.den > s.num * i128(m)) {  // e / m > num / den, exactly
+      s.num = e;
+      s.den = i128(m);
+    }
+  }
+  return s;
+}
+
+TEST(Reciprocal, HandDerivedValues) {
+  // M=4, T=2, R=8 (W=10). m = 1.0: seed 2^13 / 9 = 910.2 -> 910; k=0: 910 / 4 = 227.5, a tie,
+  // even 228. k=1: p = 16 * 910 / 16 = 910, t = 2048 - 910 = 1138, r = 910 * 1138 / 1024 =
+  // 1011.3 -> 1011, output 1011 / 4 = 252.75 -> 253.
+  Reciprocal k0({4, 2, 0, 8}), k1({4, 2, 1, 8});
+  EXPECT_EQ(k0.table()[0], 910u);
+  EXPECT_EQ(k0(16), 228u);
+  EXPECT_EQ(k1(16), 253u);
+  // m = 1.9375 (31/16): index 3, seed 2^13 / 15 = 546.13 -> 546; k=0 output 546/4 = 136.5 ->
+  // even 136.
+  EXPECT_EQ(k0.table()[3], 546u);
+  EXPECT_EQ(k0(31), 136u);
+}
+
+TEST(Reciprocal, SeedTableIsNearestToTheMidpointReciprocal) {
+  for (int T : {1, 4, 8, 12, 16}) {
+    for (int R : {8, 24, 40}) {
+      Reciprocal rc({std::max(T, 16), T, 1, R});
+      const int W = rc.working_bits();
+      ASSERT_EQ(rc.table().size(), std::size_t(1) << T);
+      for (std::size_t i = 0; i < rc.table().size(); ++i) {
+        // |entry * den - 2^(W+T+1)| <= den / 2 with den = 2^(T+1) + 2i + 1.
+        const i128 den = (i128(1) << (T + 1)) + 2 * i128(i) + 1;
+        i128 d = i128(rc.table()[i]) * den - (i128(1) << (W + T + 1));
+        if (d < 0) d = -d;
+        ASSERT_LE(2 * d, den) << "T " << T << " i " << i;
+      }
+    }
+  }
+}
+
+// Every input of every configuration with M in {8, 11, 14}, T in 2..8, k in 0..2, R in 8..16,
+// against the exact 1/m; the measured worst error is printed beside the proven bound.
+TEST(Reciprocal, ExhaustiveSmallConfigsWithinTheBound) {
+  std::cout << "[recip] max |r - 1/m| in output ulps, exhaustive (bound in brackets)\n";
+  for (int M : {8, 11, 14}) {
+    for (int k = 0; k <= 2; ++k) {
+      for (int T = 2; T <= 8; ++T) {
+        char line[512];
+        int pos = std::snprintf(line, sizeof line, "[recip] M=%2d k=%d T=%d:", M, k, T);
+        for (int R = 8; R <= 16; ++R) {
+          const Reciprocal rc({M, T, k, R});
+          const Sweep s = sweep(rc);
+          const double bound = recip_bound_ulps(T, k, R);
+          EXPECT_TRUE(s.in_range) << "M " << M << " T " << T << " k " << k << " R " << R;
+          EXPECT_LE(s.ulps(), bound) << "M " << M << " T " << T << " k " << k << " R " << R;
+          pos +=
+              std::snprintf(line + pos, sizeof line - pos, " R%d %.3g [%.3g]", R, s.ulps(), bound);
+        }
+        std::cout << line << "\n";
+      }
+    }
+  }
+}
+
+// The default configuration (M=24, T=8, k=1, R=24) over all 2^24 inputs, and two others near it.
+TEST(Reciprocal, DefaultConfigExhaustive) {
+  for (RecipConfig c :
+       {RecipConfig{24, 8, 1, 24}, RecipConfig{24, 8, 2, 24}, RecipConfig{20, 10, 1, 20}}) {
+    const Reciprocal rc(c);
+    const Sweep s = sweep(rc);
+    const double bound = recip_bound_ulps(c.table_bits, c.iterations, c.output_bits);
+    std::cout << "[recip] M=" << c.input_bits << " T=" << c.table_bits << " k=" << c.iterations
+              << " R=" << c.output_bits << ": max error " << s.ulps() << " ulp (bound " << bound
+              << ")\n";
+    EXPECT_TRUE(s.in_range);
+    EXPECT_LE(s.ulps(), bound);
+  }
+}
+
+TEST(Reciprocal, EndpointsAndRange) {
+  const Reciprocal rc({24, 8, 2, 24});
+  EXPECT_EQ(rc(std::uint64_t(1) << 24), std::uint64_t(1) << 24);        // 1/1 = 1
+  EXPECT_EQ(rc((std::uint64_t(2) << 24) - 1), std::uint64_t(1) << 23);  // 1/(2 - 2^-24) ~ 1/2
+}
+
+TEST(Reciprocal, RefusesOutOfRangeConfigs) {
+  EXPECT_THROW(Reciprocal({24, 0, 1, 24}), ConfigError);
+  EXPECT_THROW(Reciprocal({8, 9, 1, 24}), ConfigError);   // T > M
+  EXPECT_THROW(Reciprocal({24, 8, 5, 24}), ConfigError);  // k > 4
+  EXPECT_THROW(Reciprocal({41, 8, 1, 24}), ConfigError);
+  EXPECT_THROW(Reciprocal({24, 8, 1, 41}), ConfigError);
+  try {
+    Reciprocal({24, 17, 1, 24});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.path(), "precision.recip_table_bits");
+  }
+}
+
+}  // namespace
+}  // namespace fxr::test
