@@ -105,6 +105,52 @@ void BM_Tiny100k(benchmark::State& state) {
 }
 BENCHMARK(BM_Tiny100k)->Unit(benchmark::kMillisecond);
 
+// The blocks alone on the grid mesh: setup (snapping, edges, bbox, depth plane, 1/w), and the
+// tile walk over triangles set up beforehand (quads into a vector, no fragment work).
+fxr::SetupConfig setup_config(int size) {
+  fxr::SetupConfig c;
+  c.budgets = fxr::derive_budgets(c.precision);
+  c.viewport = c.scissor = {0, 0, size, size};
+  return c;
+}
+
+void BM_SetupOnlyGridMesh(benchmark::State& state) {
+  static const auto tris = grid_mesh(1024, 64);
+  const fxr::SetupConfig cfg = setup_config(1024);
+  std::uint64_t n = 0;
+  for (auto _ : state) {
+    fxr::SetupStats st;
+    for (const WindowTriangle& t : tris)
+      benchmark::DoNotOptimize(fxr::setup_triangle(cfg, t, st));
+    n += tris.size();
+  }
+  state.counters["tris/s"] = benchmark::Counter(double(n), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SetupOnlyGridMesh)->Unit(benchmark::kMillisecond);
+
+void BM_RasterOnlyGridMesh(benchmark::State& state) {
+  static const auto tris = grid_mesh(1024, 64);
+  const fxr::SetupConfig scfg = setup_config(1024);
+  std::vector<fxr::SetupTriangle> set_up;
+  fxr::SetupStats st;
+  for (const WindowTriangle& t : tris)
+    set_up.push_back(*fxr::setup_triangle(scfg, t, st));
+  const fxr::RasterConfig rcfg;
+  std::vector<fxr::Quad> quads;
+  std::uint64_t frags = 0;
+  for (auto _ : state) {
+    fxr::RasterStats rs;
+    for (const fxr::SetupTriangle& t : set_up) {
+      quads.clear();
+      fxr::rasterize(rcfg, t, quads, rs);
+      benchmark::DoNotOptimize(quads.data());
+    }
+    frags += rs.fragments;
+  }
+  state.counters["covered_px/s"] = benchmark::Counter(double(frags), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RasterOnlyGridMesh)->Unit(benchmark::kMillisecond);
+
 // What accuracy costs: the grid mesh against subpixel bits.
 void BM_GridSubpixelBits(benchmark::State& state) {
   static const auto tris = grid_mesh(1024, 64);

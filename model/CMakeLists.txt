@@ -24,7 +24,7 @@ fxr_block(vertex fxr_scene glm::glm)
 fxr_block(clip fxr_common)
 fxr_block(pipeline fxr_vertex fxr_clip fxr_setup fxr_raster fxr_interp fxr_depth
           nlohmann_json::nlohmann_json)
-fxr_block(reference fxr_scene fxr_pipeline glm::glm)
+fxr_block(reference fxr_scene fxr_pipeline glm::glm nlohmann_json::nlohmann_json)
 fxr_block(io fxr_pipeline fxr_reference OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
 target_compile_definitions(fxr_common PRIVATE FXR_GIT_VERSION="${FXR_GIT_VERSION}")
 

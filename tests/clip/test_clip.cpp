@@ -10,6 +10,7 @@
 #include <limits>
 #include <random>
 
+#include "common/seed.hpp"
 #include "fxr/clip/clip.hpp"
 
 namespace fxr {
@@ -27,11 +28,6 @@ ClipTriangle tri(ClipVertex a, ClipVertex b, ClipVertex c, int num_attributes = 
   t.v = {a, b, c};
   t.num_attributes = num_attributes;
   return t;
-}
-
-std::uint64_t seed_from_env(std::uint64_t fallback) {
-  if (const char* s = std::getenv("FXR_SEED")) return std::strtoull(s, nullptr, 0);
-  return fallback;
 }
 
 // ---- The float64 oracle: clip space -> window space, written independently of the model. ----
@@ -234,7 +230,7 @@ TEST(Clip, FarPlane) {
 }
 
 TEST(Clip, RandomTrianglesAgainstTheFloat64Oracle) {
-  const std::uint64_t seed = seed_from_env(20240917);
+  const std::uint64_t seed = fxr::test::test_seed(20240917);
   std::printf("FXR_SEED=%llu\n", static_cast<unsigned long long>(seed));
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> pos(-3, 3), wd(-1.5, 3), at(-1, 1);
@@ -491,7 +487,7 @@ TEST(Clip, SharedEdgeGivesTheSamePoints) {
 }
 
 TEST(Clip, OrientationIsPreserved) {
-  const std::uint64_t seed = seed_from_env(7);
+  const std::uint64_t seed = fxr::test::test_seed(7);
   std::printf("FXR_SEED=%llu\n", static_cast<unsigned long long>(seed));
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> pos(-4, 4), wd(0.5, 3);

@@ -18,6 +18,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include "common/seed.hpp"
 
 #include "fixedpoint/core.hpp"
 
@@ -131,14 +132,7 @@ inline const Quant kQuants[] = {Quant::Trn,       Quant::TrnZero, Quant::Rnd,   
 inline const Overflow kOverflows[] = {Overflow::Wrap, Overflow::Sat, Overflow::SatSym,
                                       Overflow::Checked};
 
-// The seed of a random test: FXR_SEED when set, else `fallback`; printed so a failure can be
-// replayed with FXR_SEED=<seed>.
-inline std::uint64_t seed(const char* test, std::uint64_t fallback) {
-  std::uint64_t s = fallback;
-  if (const char* env = std::getenv("FXR_SEED")) s = std::strtoull(env, nullptr, 0);
-  std::cout << "[ seed     ] " << test << ": FXR_SEED=" << s << "\n";
-  return s;
-}
+using fxr::test::test_seed;
 
 // splitmix64: a small, portable generator (identical streams on every platform).
 struct Rng {

@@ -143,7 +143,7 @@ TEST(Boundary, Fixed64MinMaxAndLsb) {
 }
 
 TEST(Random, WideFormatsAgainstOracle) {
-  oracle::Rng rng{oracle::seed("Random.WideFormatsAgainstOracle", 20240611)};
+  oracle::Rng rng{oracle::test_seed("Random.WideFormatsAgainstOracle", 20240611)};
   std::uint64_t cases = 0, failures = 0;
   for (int i = 0; i < 200000; ++i) {
     const int w = rng.uniform(1, 64);

@@ -80,7 +80,7 @@ TEST(FromDouble, ExactAndInexactValues) {
 }
 
 TEST(FromDouble, RandomDoubles) {
-  oracle::Rng rng{oracle::seed("FromDouble.RandomDoubles", 7)};
+  oracle::Rng rng{oracle::test_seed("FromDouble.RandomDoubles", 7)};
   std::uint64_t failures = 0;
   for (int i = 0; i < 100000; ++i) {
     // A random significand and sign with a binary exponent in [-80, 80].
@@ -181,7 +181,7 @@ void check_fixed_from_double(oracle::Rng& rng) {
 }
 
 TEST(FromDouble, FixedAndFormatEveryMode) {
-  oracle::Rng rng{oracle::seed("FromDouble.FixedAndFormatEveryMode", 99)};
+  oracle::Rng rng{oracle::test_seed("FromDouble.FixedAndFormatEveryMode", 99)};
   check_fixed_from_double<16, 8, true, Quant::Trn, Overflow::Wrap>(rng);
   check_fixed_from_double<16, 8, true, Quant::RndConv, Overflow::Sat>(rng);
   check_fixed_from_double<24, 24, false, Quant::Rnd, Overflow::SatSym>(rng);
@@ -197,7 +197,7 @@ TEST(FromDouble, FixedAndFormatEveryMode) {
 }
 
 TEST(ToDouble, MatchesCorrectlyRoundedConversion) {
-  oracle::Rng rng{oracle::seed("ToDouble.MatchesCorrectlyRoundedConversion", 3)};
+  oracle::Rng rng{oracle::test_seed("ToDouble.MatchesCorrectlyRoundedConversion", 3)};
   for (int i = 0; i < 100000; ++i) {
     const int bits = rng.uniform(1, 126);
     const fxp::u128 r128 = fxp::u128(rng.next()) << 64 | rng.next();

@@ -15,18 +15,10 @@
 #include <optional>
 #include <string>
 
+#include "common/seed.hpp"
 #include "fxr/setup/setup.hpp"
 
 namespace fxr::test {
-
-// Seed of a random test: FXR_SEED from the environment when set, else `fallback`; printed so
-// that a failure can be replayed with FXR_SEED=<seed>.
-inline std::uint64_t test_seed(const char* test_name, std::uint64_t fallback) {
-  std::uint64_t seed = fallback;
-  if (const char* env = std::getenv("FXR_SEED")) seed = std::stoull(env, nullptr, 0);
-  std::cout << "[seed] " << test_name << ": FXR_SEED=" << seed << "\n";
-  return seed;
-}
 
 inline std::int64_t floor_div(std::int64_t a, std::int64_t b) {  // b > 0
   std::int64_t q = a / b;

@@ -6,18 +6,12 @@
 #include <cstdlib>
 #include <random>
 
+#include "common/seed.hpp"
 #include "fxr/pipeline/pipeline.hpp"
 #include "fxr/pipeline/stats_json.hpp"
 
 namespace fxr {
 namespace {
-
-unsigned seed_from_env(unsigned fallback) {
-  const char* s = std::getenv("FXR_SEED");
-  const unsigned seed = s ? unsigned(std::strtoul(s, nullptr, 10)) : fallback;
-  std::printf("seed %u (set FXR_SEED to pin)\n", seed);
-  return seed;
-}
 
 RasterCoreConfig config(int w, int h) {
   RasterCoreConfig c;
@@ -53,7 +47,7 @@ WindowTriangle random_tri(std::mt19937& rng, float lo, float hi) {
 }
 
 TEST(Pipeline, SameInputGivesIdenticalBytes) {
-  std::mt19937 rng(seed_from_env(7));
+  std::mt19937 rng(test::test_seed(7));
   std::vector<WindowTriangle> tris;
   for (int i = 0; i < 200; ++i)
     tris.push_back(random_tri(rng, 0, 128));
@@ -67,7 +61,7 @@ TEST(Pipeline, SameInputGivesIdenticalBytes) {
 
 // Rotating the vertex order must not change coverage or the stored depth of any pixel.
 TEST(Pipeline, VertexRotationInvariantCoverageAndDepth) {
-  std::mt19937 rng(seed_from_env(11));
+  std::mt19937 rng(test::test_seed(11));
   for (int depth_fmt = 0; depth_fmt < 3; ++depth_fmt) {
     for (int k = 0; k < 100; ++k) {
       WindowTriangle t = random_tri(rng, 0, 64);
@@ -89,7 +83,7 @@ TEST(Pipeline, VertexRotationInvariantCoverageAndDepth) {
 
 // Translating by whole pixels translates coverage and depth exactly.
 TEST(Pipeline, WholePixelTranslationInvariant) {
-  std::mt19937 rng(seed_from_env(13));
+  std::mt19937 rng(test::test_seed(13));
   std::uniform_int_distribution<int> d(1, 40);
   for (int k = 0; k < 100; ++k) {
     WindowTriangle t = random_tri(rng, 0, 60);
@@ -116,7 +110,7 @@ TEST(Pipeline, WholePixelTranslationInvariant) {
 // A jittered grid mesh drawn through the whole back end: every pixel of the covered rectangle
 // gets exactly one fragment, and with depth test `less` on equal-depth neighbours nothing is lost.
 TEST(Pipeline, JitteredGridIsWatertightEndToEnd) {
-  std::mt19937 rng(seed_from_env(17));
+  std::mt19937 rng(test::test_seed(17));
   std::uniform_int_distribution<int> jit(-200, 200);  // in 1/256 px
   const int n = 12, cell = 8, org = 4;
   std::vector<std::array<float, 2>> p((n + 1) * (n + 1));

@@ -11,17 +11,11 @@
 #include <functional>
 #include <random>
 
+#include "common/seed.hpp"
 #include "fxr/reference/reference.hpp"
 
 namespace fxr {
 namespace {
-
-unsigned seed_from_env(unsigned fallback) {
-  const char* s = std::getenv("FXR_SEED");
-  const unsigned seed = s ? unsigned(std::strtoul(s, nullptr, 10)) : fallback;
-  std::printf("seed %u (set FXR_SEED to pin)\n", seed);
-  return seed;
-}
 
 Scene base_scene(int w, int h) {
   Scene s;
@@ -427,7 +421,7 @@ TEST(ReferenceEyeDepth, MapInvertsTheProjection) {
 // [n, f]. Colour is the eye-space barycentric blend; depth follows from d. Pixels within 1e-7
 // of an edge or of the near/far planes are skipped (their owner is the tie rule's business).
 TEST(ReferencePerspective, RandomTrianglesMatchARayCaster) {
-  std::mt19937 rng(seed_from_env(20240611));
+  std::mt19937 rng(test::test_seed(20240611));
   std::uniform_real_distribution<double> xy(-3, 3), zd(-12, 1), col(0, 1);
   const double l = -0.8, r = 1.1, b = -0.7, t = 0.9, n = 1, f = 10;
   const int W = 48, H = 40;

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/seed.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -24,16 +26,6 @@
 namespace fxr::test {
 
 using fxp::i128;
-
-// The seed of a random test: `dflt` unless FXR_SEED overrides it; printed either way.
-inline std::uint64_t test_seed(std::uint64_t dflt) {
-  std::uint64_t seed = dflt;
-  if (const char* s = std::getenv("FXR_SEED")) seed = std::strtoull(s, nullptr, 0);
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::printf("[seed] %s.%s: FXR_SEED=%llu\n", info ? info->test_suite_name() : "?",
-              info ? info->name() : "?", static_cast<unsigned long long>(seed));
-  return seed;
-}
 
 struct Ctx {
   SetupConfig setup;

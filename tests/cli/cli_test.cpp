@@ -1,0 +1,136 @@
+// The fxraster command as a user runs it: exit status, the one-line error naming the problem, and
+// that a failed run writes nothing (outputs go to a temporary name and are renamed at the end).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunResult {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+RunResult run(const std::string& args) {
+  const std::string cmd = std::string(FXR_BINARY_DIR) + "/model/fxraster " + args + " 2>&1";
+  RunResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p))
+    r.output += buf;
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ =
+        fs::temp_directory_path() /
+        ("fxr_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  void write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+  }
+  std::size_t files_in(const std::string& sub) const {
+    if (!fs::exists(dir_ / sub)) return 0;
+    return std::size_t(std::distance(fs::directory_iterator(dir_ / sub), fs::directory_iterator()));
+  }
+  fs::path dir_;
+};
+
+TEST_F(Cli, RenderDefaultSceneWritesEveryOutput) {
+  const RunResult r = run("render " FXR_SOURCE_DIR "/scenes/default.json -o " + path("out") +
+                          " --compare-reference");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* f : {"default.png", "default.depth.png", "default.depth.exr",
+                        "default.stats.json", "default.diff.png", "default.depth_err.png"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "out" / f)) << f;
+  }
+  std::ifstream in(path("out/default.stats.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* k : {"precision", "budgets", "stats", "reference"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_TRUE(j["stats"].contains("interp"));  // the default scene is Gouraud-shaded
+  EXPECT_GT(j["stats"]["raster"]["fragments"].get<long long>(), 0);
+  EXPECT_NE(r.output.find("vs float64 reference"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, UnknownSceneKeyIsRefusedWithPathAndLineAndNothingWritten) {
+  write("bad.json",
+        "{\n  \"framebuffer\": {\"width\": 64, \"height\": 64},\n  \"objects\": [],\n"
+        "  \"precision\": {\n    \"subpixel_bitz\": 4\n  }\n}\n");
+  const RunResult r = run("render " + path("bad.json") + " -o " + path("out"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("precision.subpixel_bitz"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("bad.json"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("5"), std::string::npos) << r.output;  // the key is on line 5
+  EXPECT_EQ(files_in("out"), 0u);
+}
+
+TEST_F(Cli, BudgetThatFitsNoWidthIsRefusedNamingTheKey) {
+  const RunResult r = run("render " FXR_SOURCE_DIR "/scenes/default.json -o " + path("out") +
+                          " --set precision.subpixel_bits=16 --set precision.guard_band_bits=14");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("precision.subpixel_bits"), std::string::npos) << r.output;
+  EXPECT_EQ(files_in("out"), 0u);
+}
+
+TEST_F(Cli, BadTriangleLineIsRefusedWithFileAndLine) {
+  write("tris.txt",
+        "# two triangles\n0 0 0.5  8 0 0.5  8 8 0.5  1 0 0\n0 0 0.5  8 8 x  0 8 0.5  0 1 0\n");
+  const RunResult r =
+      run("raster " + path("tris.txt") + " --window --size 8x8 -o " + path("out/t"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("tris.txt:3"), std::string::npos) << r.output;
+  EXPECT_EQ(files_in("out"), 0u);
+}
+
+TEST_F(Cli, BadOptionValueExitsTwo) {
+  write("tris.txt", "0 0 0.5  8 0 0.5  8 8 0.5  1 0 0\n");
+  const RunResult r =
+      run("raster " + path("tris.txt") + " --window --size 8x8 --depth d20 -o " + path("t"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("d16, d24, d32f"), std::string::npos) << r.output;
+}
+
+// Two window-space triangles tiling an 8x8 square exactly: by hand, every pixel centre is
+// covered exactly once (the diagonal passes through centres (i+.5, i+.5), owned by one side by
+// the tie rule), and the stored D24 depth of z = 0.5 is round(0.5 * (2^24 - 1)) = 8388608
+// (8388607.5 rounds half to even).
+TEST_F(Cli, RasterWritesBitExactCoverageAndDepth) {
+  write("tris.txt", "0 0 0.5  8 0 0.5  8 8 0.5  1 0 0\n0 0 0.5  8 8 0.5  0 8 0.5  0 1 0\n");
+  const RunResult r = run("raster " + path("tris.txt") + " --window --size 8x8 -o " + path("t"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream cov(path("t.cov.raw"), std::ios::binary),
+      dep(path("t.depth.raw"), std::ios::binary);
+  for (int i = 0; i < 64; ++i) {
+    unsigned char c[4], d[4];
+    ASSERT_TRUE(cov.read(reinterpret_cast<char*>(c), 4));
+    ASSERT_TRUE(dep.read(reinterpret_cast<char*>(d), 4));
+    EXPECT_EQ(c[0] | c[1] << 8 | c[2] << 16 | c[3] << 24, 1) << "pixel " << i;
+    EXPECT_EQ(d[0] | d[1] << 8 | d[2] << 16 | unsigned(d[3]) << 24, 8388608u) << "pixel " << i;
+  }
+  EXPECT_TRUE(fs::exists(path("t.png")));
+}
+
+TEST_F(Cli, InfoPrintsBudgets) {
+  const RunResult r = run("info");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("edge value E, C        48 bits"), std::string::npos) << r.output;
+}
+
+}  // namespace
