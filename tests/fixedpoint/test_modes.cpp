@@ -104,4 +104,21 @@ TEST(Modes, NamesRoundTrip) {
   EXPECT_STREQ(fxp::name(Overflow::SatSym), "sat_sym");
 }
 
+// bit_length against a bit-by-bit count, at every power of two, its neighbours, and all-ones.
+TEST(Core, BitLengthAgainstBitCount) {
+  auto count = [](fxp::u128 v) {
+    int n = 0;
+    for (; v; v >>= 1) ++n;
+    return n;
+  };
+  EXPECT_EQ(fxp::bit_length(0), 0);
+  EXPECT_EQ(fxp::bit_length(~fxp::u128(0)), 128);
+  for (int k = 0; k < 128; ++k) {
+    const fxp::u128 p = fxp::u128(1) << k;
+    for (const fxp::u128 v : {p, p - 1, p + 1, p | (p >> 1)}) {
+      EXPECT_EQ(fxp::bit_length(v), count(v)) << "k = " << k;
+    }
+  }
+}
+
 }  // namespace

@@ -65,12 +65,9 @@ std::string to_string(i128 raw, int frac);
 
 // Number of bits needed to hold |v| (0 for v == 0).
 constexpr int bit_length(u128 v) {
-  int n = 0;
-  while (v) {
-    v >>= 1;
-    ++n;
-  }
-  return n;
+  const auto hi = static_cast<std::uint64_t>(v >> 64), lo = static_cast<std::uint64_t>(v);
+  if (hi) return 128 - __builtin_clzll(hi);
+  return lo ? 64 - __builtin_clzll(lo) : 0;
 }
 
 // |v| as an unsigned 128-bit value (exact also for the most negative i128).
