@@ -144,18 +144,8 @@ std::uint32_t depth_encode(const DepthConfig& cfg, i128 z, int frac) {
     return std::min(bits, depth_max_value(DepthFormat::D32F));
   }
   const std::uint32_t max = depth_max_value(cfg.format);
-  const bool fast_mode = cfg.rounding == fxp::Quant::Trn || cfg.rounding == fxp::Quant::RndConv;
-  if (fast_mode && z < (i128(1) << 62) && frac >= 1 && frac < 62) {
-    // The common case in 64 bits (the same rounding as round_shift: trn = floor; rnd_conv adds
-    // half - 1 plus the kept LSB, which carries exactly when the remainder exceeds one half or
-    // equals it with an odd kept part).
-    const std::uint64_t v = std::uint64_t(z);
-    const std::uint64_t r =
-        cfg.rounding == fxp::Quant::Trn
-            ? v >> frac
-            : (v + ((std::uint64_t(1) << (frac - 1)) - 1) + ((v >> frac) & 1)) >> frac;
-    return std::uint32_t(std::min<std::uint64_t>(r, max));
-  }
+  if (unorm64_ok(cfg.rounding, frac) && z < (i128(1) << 62))
+    return unorm_round64(std::uint64_t(z), frac, cfg.rounding == fxp::Quant::RndConv, max);
   const i128 r = fxp::round_shift(z, frac, cfg.rounding);
   return std::uint32_t(std::clamp<i128>(r, 0, max));
 }
@@ -184,7 +174,7 @@ DepthQuadEval depth_quad_setup(const DepthPlane& plane, const Rect& bbox, int su
   const i128 lim = i128(1) << 62;
   const i128 w = std::max(bbox.width() - 1, 0), h = std::max(bbox.height() - 1, 0);
   bool narrow = true;
-  for (const i128 v : {ev.z_org, ev.step_x, ev.step_y, ev.z_org + ev.step_x * w,
+  for (const i128 v : {ev.zmin, ev.zmax, ev.z_org, ev.step_x, ev.step_y, ev.z_org + ev.step_x * w,
                        ev.z_org + ev.step_y * h, ev.z_org + ev.step_x * w + ev.step_y * h}) {
     narrow = narrow && v > -lim && v < lim;
   }
@@ -202,26 +192,6 @@ DepthQuadEval depth_quad_setup(const DepthPlane& plane, const Rect& bbox, int su
     ev.step_y64 = std::int64_t(ev.step_y);
   }
   return ev;
-}
-
-void depth_quad(const DepthConfig& cfg, const DepthQuadEval& ev, int qx, int qy,
-                std::array<std::uint32_t, 4>& out) {
-  i128 z[4];
-  if (ev.narrow) {
-    const std::int64_t z00 = ev.z_org64 + ev.step_x64 * (qx - ev.x0) + ev.step_y64 * (qy - ev.y0);
-    z[0] = z00;
-    z[1] = z00 + ev.step_x64;
-    z[2] = z00 + ev.step_y64;
-    z[3] = z00 + ev.step_x64 + ev.step_y64;
-  } else {
-    const i128 z00 = ev.z_org + ev.step_x * (qx - ev.x0) + ev.step_y * (qy - ev.y0);
-    z[0] = z00;
-    z[1] = z00 + ev.step_x;
-    z[2] = z00 + ev.step_y;
-    z[3] = z00 + ev.step_x + ev.step_y;
-  }
-  for (int i = 0; i < 4; ++i)
-    out[i] = depth_encode(cfg, std::clamp(z[i], ev.zmin, ev.zmax), ev.frac);
 }
 
 }  // namespace fxr

@@ -7,6 +7,8 @@
 // u0.ZF) at the pixel centre, or at most 1 LSB from it; the proof is in docs/depth.md.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -62,7 +64,8 @@ fxp::i128 depth_plane_value(const DepthPlane& plane, std::int64_t xs, std::int64
 // pixel step from the bounding box origin: Z(px, py) = z_org + step_x*(px - x0) + step_y*(py - y0)
 // with step = slope * 2^(S+1), the same exact integers as depth_at. When the plane's values at
 // the four bounding-box corners lie within +-2^62, every partial sum inside the box does too (the
-// plane is linear), and the 64-bit path is proven bit-identical; otherwise 128 bits are used.
+// plane is linear), and the 64-bit path is proven bit-identical (the clamp range [zmin, zmax] must
+// fit as well); otherwise 128 bits are used.
 struct DepthQuadEval {
   bool narrow = false;
   int x0 = 0, y0 = 0;  // bounding box origin (pixels)
@@ -73,15 +76,58 @@ struct DepthQuadEval {
 };
 DepthQuadEval depth_quad_setup(const DepthPlane& plane, const Rect& bbox, int subpixel_bits);
 
-// Stored depth of the four pixels of the 2x2 quad whose first pixel is (qx, qy), in the mask bit
-// order of raster.hpp; equal to depth_at on each pixel (tests/depth checks it).
-void depth_quad(const DepthConfig& cfg, const DepthQuadEval& ev, int qx, int qy,
-                std::array<std::uint32_t, 4>& out);
-
 // Stored encoding of a plane value z >= 0 with `frac` fraction bits below the output LSB:
 // UNORM: round(z / 2^frac) by cfg.rounding, clamped to [0, 2^n - 1]; D32F: z is depth *
 // 2^(ZF + frac) and the result is the binary32 bits of its nearest float (ties to even).
 std::uint32_t depth_encode(const DepthConfig& cfg, fxp::i128 z, int frac);
+
+// UNORM rounding of v / 2^frac in 64 bits, for the two modes derive_budgets allows (the same
+// results as fxp::round_shift: trn is the floor; rnd_conv adds half - 1 plus the kept LSB, which
+// carries exactly when the remainder exceeds one half, or equals it with an odd kept part).
+inline bool unorm64_ok(fxp::Quant q, int frac) {
+  return (q == fxp::Quant::Trn || q == fxp::Quant::RndConv) && frac >= 1 && frac < 62;
+}
+inline std::uint32_t unorm_round64(std::uint64_t v, int frac, bool rne, std::uint32_t max) {
+  const std::uint64_t r =
+      rne ? (v + ((std::uint64_t(1) << (frac - 1)) - 1) + ((v >> frac) & 1)) >> frac : v >> frac;
+  return std::uint32_t(std::min<std::uint64_t>(r, max));
+}
+
+// Stored depth of the four pixels of the 2x2 quad whose first pixel is (qx, qy), in the mask bit
+// order of raster.hpp; equal to depth_at on each pixel (tests/depth checks it). Inline: it is the
+// fragment path's hot loop.
+inline void depth_quad(const DepthConfig& cfg, const DepthQuadEval& ev, int qx, int qy,
+                       std::array<std::uint32_t, 4>& out) {
+  if (ev.narrow && cfg.format != DepthFormat::D32F && unorm64_ok(cfg.rounding, ev.frac)) {
+    // Everything in 64 bits: the plane (proven by depth_quad_setup) and its clamp range, whose
+    // bounds are plane values at the vertices, 0 <= zmin <= zmax <= 2^(n + P) < 2^62 here.
+    const std::int64_t lo = std::int64_t(ev.zmin), hi = std::int64_t(ev.zmax);
+    const std::int64_t z00 = ev.z_org64 + ev.step_x64 * (qx - ev.x0) + ev.step_y64 * (qy - ev.y0);
+    const std::int64_t z[4] = {z00, z00 + ev.step_x64, z00 + ev.step_y64,
+                               z00 + ev.step_x64 + ev.step_y64};
+    const bool rne = cfg.rounding == fxp::Quant::RndConv;
+    const std::uint32_t max = depth_max_value(cfg.format);
+    for (int i = 0; i < 4; ++i)
+      out[i] = unorm_round64(std::uint64_t(std::clamp(z[i], lo, hi)), ev.frac, rne, max);
+    return;
+  }
+  fxp::i128 z[4];
+  if (ev.narrow) {
+    const std::int64_t z00 = ev.z_org64 + ev.step_x64 * (qx - ev.x0) + ev.step_y64 * (qy - ev.y0);
+    z[0] = z00;
+    z[1] = z00 + ev.step_x64;
+    z[2] = z00 + ev.step_y64;
+    z[3] = z00 + ev.step_x64 + ev.step_y64;
+  } else {
+    const fxp::i128 z00 = ev.z_org + ev.step_x * (qx - ev.x0) + ev.step_y * (qy - ev.y0);
+    z[0] = z00;
+    z[1] = z00 + ev.step_x;
+    z[2] = z00 + ev.step_y;
+    z[3] = z00 + ev.step_x + ev.step_y;
+  }
+  for (int i = 0; i < 4; ++i)
+    out[i] = depth_encode(cfg, std::clamp(z[i], ev.zmin, ev.zmax), ev.frac);
+}
 
 // IEEE-754 binary32 bits of the float nearest to v * 2^-frac (ties to even), for v >= 0 and
 // any frac: subnormal results and overflow to +inf included. Integer arithmetic only.
