@@ -127,8 +127,9 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
         "%llu px\n",
         (unsigned long long)rep->coverage_mismatch,
         (unsigned long long)rep->fragment_count_mismatch);
-    std::printf("  depth error: max %.3g %s, mean %.3g %s", rep->depth_max, rep->depth_unit.c_str(),
-                rep->depth_mean, rep->depth_unit.c_str());
+    std::printf("  depth error (%s): median %.3g, p99 %.3g, mean %.3g, max %.3g",
+                rep->depth_unit.c_str(), rep->depth_p50, rep->depth_p99, rep->depth_mean,
+                rep->depth_max);
     if (rep->eye_available)
       std::printf("; eye space max %.3g (relative %.3g)", rep->eye_max, rep->eye_rel_max);
     const std::string psnr =

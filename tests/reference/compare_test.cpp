@@ -115,6 +115,9 @@ TEST(Compare, DepthErrorInUnormLsb) {
     EXPECT_NEAR(r.depth_max, 2.25, 1e-6);
     EXPECT_NEAR(r.depth_mean, (7 * 0.5 + 2.25) / 8, 1e-6);
     EXPECT_EQ(r.depth_over_1, 1u);
+    // Nearest rank of 8 errors {0.5 x7, 2.25}: p50 is the 4th smallest, p99 the 8th.
+    EXPECT_NEAR(r.depth_p50, 0.5, 1e-6);
+    EXPECT_NEAR(r.depth_p99, 2.25, 1e-6);
   }
 }
 

@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace fxr {
 namespace {
@@ -115,6 +116,7 @@ CompareReport compare(const Framebuffer& fb, const ReferenceImage& ref, const Sc
   r.pixels = n;
   double depth_sum = 0, eye_sum = 0, err_sum = 0, sq_sum = 0;
   std::uint64_t eye_count = 0;
+  std::vector<double> depth_errors;  // for the percentiles
   for (std::size_t i = 0; i < n; ++i) {
     const bool m = pc.model_written(i), w = pc.ref_written(i);
     r.written_model += m;
@@ -130,6 +132,7 @@ CompareReport compare(const Framebuffer& fb, const ReferenceImage& ref, const Sc
       r.depth_max = std::max(r.depth_max, e);
       depth_sum += e;
       r.depth_over_1 += e > 1;
+      depth_errors.push_back(e);
       if (eye) {
         const double em = (*eye)(pc.model_window_depth(i)), er = (*eye)(ref.depth[i]);
         if (std::isfinite(em) && std::isfinite(er)) {
@@ -160,6 +163,18 @@ CompareReport compare(const Framebuffer& fb, const ReferenceImage& ref, const Sc
   }
   r.coverage_mismatch = r.written_model_only + r.written_reference_only;
   if (r.written_both) r.depth_mean = depth_sum / double(r.written_both);
+  // Percentiles by rank (nearest-rank method): a few pixels where model and reference keep
+  // different surfaces dominate the maximum; the median and p99 describe the rest.
+  auto percentile = [&](double q) {
+    if (depth_errors.empty()) return 0.0;
+    const std::size_t k = std::min(depth_errors.size() - 1,
+                                   std::size_t(std::ceil(q * double(depth_errors.size()))) - 1);
+    std::nth_element(depth_errors.begin(), depth_errors.begin() + std::ptrdiff_t(k),
+                     depth_errors.end());
+    return depth_errors[k];
+  };
+  r.depth_p50 = percentile(0.50);
+  r.depth_p99 = percentile(0.99);
   if (eye_count) r.eye_mean = eye_sum / double(eye_count);
   if (n) {
     r.color_mean = err_sum / (3.0 * double(n));
@@ -183,9 +198,14 @@ nlohmann::ordered_json CompareReport::to_json() const {
                    {"fragments_model", fragments_model},
                    {"fragments_reference", fragments_reference},
                    {"fragment_count_mismatch", fragment_count_mismatch}};
-  j["depth"] = {{"format", name(depth_format)}, {"unit", depth_unit},
-                {"pixels", written_both},       {"max", depth_max},
-                {"mean", depth_mean},           {"over_1", depth_over_1}};
+  j["depth"] = {{"format", name(depth_format)},
+                {"unit", depth_unit},
+                {"pixels", written_both},
+                {"max", depth_max},
+                {"mean", depth_mean},
+                {"p50", depth_p50},
+                {"p99", depth_p99},
+                {"over_1", depth_over_1}};
   if (eye_available) {
     j["eye_depth"] = {{"max", eye_max}, {"mean", eye_mean}, {"rel_max", eye_rel_max}};
   } else {

@@ -41,7 +41,8 @@ struct CompareReport {
   // |stored - ref| in ulps of binary32 at ref.
   std::string depth_unit = "lsb";
   double depth_max = 0, depth_mean = 0;
-  std::uint64_t depth_over_1 = 0;  // pixels with an error above 1 LSB (ulp)
+  double depth_p50 = 0, depth_p99 = 0;  // nearest-rank percentiles of the same errors
+  std::uint64_t depth_over_1 = 0;       // pixels with an error above 1 LSB (ulp)
   // Eye-space depth (-z_eye, scene units) of both values through the projection's near/far;
   // absent when the projection or depth range cannot be inverted (EyeDepthMap).
   bool eye_available = false;
