@@ -24,6 +24,7 @@ fxr_test(scene fxr_scene)
 fxr_test(reference fxr_reference)
 fxr_test(io fxr_io)
 fxr_test(pipeline fxr_model)
+fxr_test(hard_cases fxr_model)
 fxr_test(cli nlohmann_json::nlohmann_json)
 if(TARGET test_cli)
   add_dependencies(test_cli fxraster)  # runs the built command

@@ -1,9 +1,10 @@
 // Depth plane setup: the plane through the snapped vertices, in output units with P fraction
 // bits below the output LSB (docs/depth.md, "Plane setup" and "Bit budget"). Integer only.
 //
-// Z(x, y) = z0 + dzdx * (x - x0) + dzdy * (y - y0), where z0 is vertex 0's depth and the slopes
-// are the exact plane gradient rounded to nearest even. With P = g + S + 3 + k the plane's error
-// at any sample of the triangle's bounding box is below 2^-k output LSB (proof in docs/depth.md).
+// Z(x, y) = z0 + dzdx * (x - xr) + dzdy * (y - yr), where (xr, yr) is the reference vertex (the
+// lowest in y, then x), z0 its depth, and the slopes are the exact plane gradient rounded to
+// nearest even. With P = g + S + 3 + k the plane's error at any sample of the triangle's bounding
+// box is below 2^-k output LSB (proof in docs/depth.md).
 #include <algorithm>
 
 #include "fxr/depth/depth.hpp"
@@ -31,14 +32,22 @@ DepthPlane make_depth_plane(const Budgets& budgets, const PrecisionConfig& p,
                                                          : (i128(1) << budgets.depth_out_bits) - 1;
   DepthPlane pl;
   pl.frac = P;
-  pl.x_ref = x[0];
-  pl.y_ref = y[0];
+  // Reference vertex: the lowest (y, then x) of the three, not vertex 0, so that the plane, and
+  // with it every stored depth, is the same for every rotation of the vertex order (the rounded
+  // slopes are order-independent; only z0 + slope*dx depends on the reference). Found by
+  // fuzz/fuzz_raster (docs/fuzzing.md): with vertex 0, rotating a triangle's vertices changed
+  // stored depths by 1 LSB. The vertices are distinct (area2 > 0), so the choice is unique.
+  int r = 0;
+  for (int i = 1; i < 3; ++i)
+    if (y[i] < y[r] || (y[i] == y[r] && x[i] < x[r])) r = i;
+  pl.x_ref = x[r];
+  pl.y_ref = y[r];
   // Vertex values scale * zv / 2^ZF with P fraction bits (exact when P >= ZF, otherwise rounded
   // to nearest even: an error of at most 1/2 unit, counted in the bound).
   std::array<i128, 3> zvert{};
   for (int i = 0; i < 3; ++i)
     zvert[i] = fxp::requantize(scale * zv[i], ZF, P, fxp::Quant::RndConv);
-  pl.z0 = zvert[0];
+  pl.z0 = zvert[r];
   pl.zmin = std::min({zvert[0], zvert[1], zvert[2]});
   pl.zmax = std::max({zvert[0], zvert[1], zvert[2]});
   // dz/dx = sum_i a_i * zv_i / area2 with a_i = dE_i/dx of the edge opposite vertex i; since
