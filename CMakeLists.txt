@@ -58,3 +58,10 @@ if(FXR_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# libFuzzer targets (fuzz/, docs/fuzzing.md): needs clang; configure with
+# -DCMAKE_CXX_COMPILER=clang++ -DFXR_FUZZ=ON -DFXR_BUILD_TESTS=OFF -DFXR_BUILD_BENCH=OFF.
+option(FXR_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+if(FXR_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -115,6 +115,9 @@ void write_depth_exr(const std::string& path, const Framebuffer& fb) {
   OIIO::ImageSpec spec(fb.width, fb.height, 1, OIIO::TypeDesc::FLOAT);
   spec.channelnames = {"Z"};
   spec.attribute("compression", "zip");
+  // OpenImageIO stamps EXR files with the current time (capDate) unless DateTime is given; an
+  // empty one keeps identical input giving identical bytes.
+  spec.attribute("DateTime", "");
   write_image(path, spec, px, OIIO::TypeDesc::FLOAT);
 }
 
