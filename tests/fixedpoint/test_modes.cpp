@@ -108,7 +108,8 @@ TEST(Modes, NamesRoundTrip) {
 TEST(Core, BitLengthAgainstBitCount) {
   auto count = [](fxp::u128 v) {
     int n = 0;
-    for (; v; v >>= 1) ++n;
+    for (; v; v >>= 1)
+      ++n;
     return n;
   };
   EXPECT_EQ(fxp::bit_length(0), 0);
