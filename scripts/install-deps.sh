@@ -4,7 +4,7 @@
 set -euo pipefail
 pkgs=(build-essential cmake git pkg-config libglm-dev libopenimageio-dev libgtest-dev libgmock-dev
       libbenchmark-dev nlohmann-json3-dev libcli11-dev libtinyobjloader-dev verilator
-      clang libclang-rt-dev)  # clang, libclang-rt-dev: libFuzzer for scripts/fuzz.sh
+      clang libclang-rt-dev clang-format)  # clang, libclang-rt-dev: libFuzzer; clang-format: CI
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
