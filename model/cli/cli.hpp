@@ -1,0 +1,57 @@
+// cli.hpp — what the fxraster subcommands share. Each subcommand lives in its own cmd_*.cpp and
+// is added by one function of the form `Command add_NAME(CLI::App& app)`, listed in main.cpp.
+//
+// Exit status: 0 success, 2 bad input (one line naming the file / key / line), 1 other failure
+// (an output could not be written). Outputs are written atomically (fxr/io/atomic_file.hpp).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "fxr/common/precision.hpp"
+
+namespace fxr {
+struct PipelineStats;
+}
+
+namespace fxr::cli {
+
+// Bad input: reported as one line, exit status 2.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// A registered subcommand: its CLI11 node and what runs when it was chosen. The options a
+// subcommand binds live in `state`, owned here so they outlive the parse.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+  std::shared_ptr<void> state;
+};
+
+template <class E>
+E parse_enum(const std::string& flag, const std::string& value) {
+  E e{};
+  if (!fxr::parse(value, e)) {
+    throw InputError(flag + ": unknown value '" + value + "' (expected one of " +
+                     fxr::names_of<E>() + ")");
+  }
+  return e;
+}
+
+// {"fxraster": version, "command": ..., "input": ...}: the head of every stats/sidecar JSON.
+nlohmann::ordered_json run_header(const std::string& command, const std::string& input);
+
+// The few lines every rendering command prints.
+void print_summary(const fxr::PipelineStats& s);
+
+Command add_render(CLI::App& app);
+Command add_raster(CLI::App& app);
+Command add_info(CLI::App& app);
+
+}  // namespace fxr::cli

@@ -1,0 +1,27 @@
+#include <cstdio>
+
+#include "cli.hpp"
+#include "fxr/common/version.hpp"
+#include "fxr/pipeline/pipeline.hpp"
+
+namespace fxr::cli {
+
+nlohmann::ordered_json run_header(const std::string& command, const std::string& input) {
+  return {{"fxraster", fxr::version()}, {"command", command}, {"input", input}};
+}
+
+void print_summary(const fxr::PipelineStats& s) {
+  std::printf(
+      "  triangles: %llu submitted, %llu set up (%llu zero-area, %llu culled, %llu outside)\n",
+      (unsigned long long)s.setup.triangles_in, (unsigned long long)s.setup.triangles_out,
+      (unsigned long long)s.setup.zero_area, (unsigned long long)s.setup.culled,
+      (unsigned long long)s.setup.outside);
+  std::printf("  fragments: %llu in %llu quads, %llu passed depth, %llu pixels written\n",
+              (unsigned long long)s.raster.fragments, (unsigned long long)s.raster.quads,
+              (unsigned long long)s.depth.passed, (unsigned long long)s.pixels_written);
+  const double back = s.host.setup + s.host.raster;
+  std::printf("  host time: %.3f s total, back end %.3f s (%.3g covered px/s)\n", s.host.total,
+              back, back > 0 ? double(s.raster.fragments) / back : 0.0);
+}
+
+}  // namespace fxr::cli

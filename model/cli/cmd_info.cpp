@@ -1,0 +1,68 @@
+// fxraster info [SCENE.json] [--set KEY=VALUE ...]
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "fxr/io/json_io.hpp"
+#include "fxr/pipeline/stats_json.hpp"
+#include "fxr/scene/scene.hpp"
+
+namespace fxr::cli {
+namespace {
+
+using nlohmann::ordered_json;
+
+int cmd_info(const std::string& scene_path, const std::vector<std::string>& sets) {
+  fxr::PrecisionConfig precision;
+  ordered_json j = run_header("info", scene_path);
+  if (!scene_path.empty()) {
+    const fxr::Scene scene = fxr::load_scene(scene_path, sets);
+    precision = scene.precision;
+    j["framebuffer"] = {{"width", scene.width}, {"height", scene.height}};
+    j["objects"] = scene.objects.size();
+    std::size_t tris = 0;
+    for (const auto& o : scene.objects)
+      tris += o.mesh.triangles.size();
+    j["triangles"] = tris;
+    j["depth"] = {{"func", fxr::name(scene.depth_func)},
+                  {"write", scene.depth_write},
+                  {"clear", scene.clear_depth},
+                  {"range", {scene.depth_near, scene.depth_far}}};
+    j["raster"] = {{"cull", fxr::name(scene.cull)},
+                   {"front_face", scene.front_ccw ? "ccw" : "cw"},
+                   {"viewport_convention", fxr::name(scene.viewport_convention)},
+                   {"clip_depth", fxr::name(scene.clip_depth)}};
+    bool any_gouraud = false;
+    for (const auto& o : scene.objects)
+      any_gouraud |= o.shading == fxr::Shading::Gouraud;
+    ordered_json units = ordered_json::array({"vertex", "clip", "setup", "raster", "depth", "rop"});
+    if (any_gouraud) units.push_back("interp");
+    j["units"] = units;
+  } else if (!sets.empty()) {
+    throw InputError("--set needs a SCENE.json");
+  }
+  const fxr::Budgets b = fxr::derive_budgets(precision);
+  j["precision"] = fxr::precision_to_json(precision);
+  j["budgets"] = fxr::budgets_to_json(b);
+  std::cout << j.dump(2) << "\n\nbit budgets:\n" << b.str();
+  return 0;
+}
+
+struct InfoOptions {
+  std::string scene;
+  std::vector<std::string> sets;
+};
+
+}  // namespace
+
+Command add_info(CLI::App& app) {
+  auto o = std::make_shared<InfoOptions>();
+  CLI::App* info =
+      app.add_subcommand("info", "print the resolved configuration and every bit budget");
+  info->add_option("scene", o->scene, "scene JSON file (default: the built-in defaults)");
+  info->add_option("--set", o->sets, "override a scene key");
+  return {info, [o] { return cmd_info(o->scene, o->sets); }, o};
+}
+
+}  // namespace fxr::cli

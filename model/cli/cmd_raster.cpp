@@ -1,0 +1,97 @@
+// fxraster raster TRIS.txt --size WxH [--window] [--subpixel-bits S] [--depth F]
+//                 [--tie-rule NAME] [--depth-func F] [--cull C] -o PREFIX
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "cli.hpp"
+#include "fxr/io/image_io.hpp"
+#include "fxr/io/json_io.hpp"
+#include "fxr/io/outputs.hpp"
+#include "fxr/io/raw_io.hpp"
+#include "fxr/io/triangles.hpp"
+#include "fxr/pipeline/pipeline.hpp"
+#include "fxr/pipeline/stats_json.hpp"
+
+namespace fxr::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+struct RasterOptions {
+  std::string input, size = "", prefix, depth = "d24", tie_rule = "top_left", depth_func = "less";
+  std::string cull = "none";
+  int subpixel_bits = 8;
+  bool window = false;
+};
+
+int cmd_raster(const RasterOptions& o) {
+  int w = 0, h = 0;
+  char x = 0;
+  if (std::sscanf(o.size.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 1 || h < 1)
+    throw InputError("--size: expected WxH with positive integers, got '" + o.size + "'");
+  fxr::RasterCoreConfig cfg;
+  cfg.width = w;
+  cfg.height = h;
+  cfg.viewport = {0, 0, w, h};
+  cfg.precision.subpixel_bits = o.subpixel_bits;
+  cfg.precision.depth_format = parse_enum<fxr::DepthFormat>("--depth", o.depth);
+  cfg.precision.tie_rule = parse_enum<fxr::TieRule>("--tie-rule", o.tie_rule);
+  cfg.depth_func = parse_enum<fxr::DepthFunc>("--depth-func", o.depth_func);
+  cfg.cull = parse_enum<fxr::CullMode>("--cull", o.cull);
+  while ((1 << cfg.precision.max_viewport_bits) < std::max(w, h)) {
+    if (++cfg.precision.max_viewport_bits > cfg.precision.guard_band_bits)
+      throw InputError("--size: " + o.size + " exceeds the guard band (2^" +
+                       std::to_string(cfg.precision.guard_band_bits) + " pixels)");
+  }
+  fxr::derive_budgets(cfg.precision);  // refuse a configuration with no fitting width
+
+  fxr::RenderResult r;
+  if (o.window) {
+    r = fxr::render_window_triangles(fxr::load_window_triangles(o.input), cfg);
+  } else {
+    fxr::ClipConfig clip;
+    clip.viewport = cfg.viewport;
+    clip.guard_band_bits = cfg.precision.guard_band_bits;
+    r = fxr::render_clip_triangles(fxr::load_clip_triangles(o.input), cfg, clip);
+  }
+  if (fs::path(o.prefix).has_parent_path())
+    fs::create_directories(fs::path(o.prefix).parent_path());
+  const fxr::OutputPaths paths = fxr::output_paths(o.prefix);
+  fxr::write_color_png(paths.color_png, r.fb);
+  fxr::write_raw_dumps(o.prefix, r.fb);
+  ordered_json stats = run_header("raster", o.input);
+  stats["framebuffer"] = {{"width", w}, {"height", h}};
+  stats["precision"] = fxr::precision_to_json(cfg.precision);
+  stats["budgets"] = fxr::budgets_to_json(r.budgets);
+  stats["stats"] = fxr::stats_to_json(r.stats);
+  fxr::write_json(paths.stats_json, stats);
+  std::printf("fxraster raster %s: %dx%d, %s\n", o.input.c_str(), w, h, o.depth.c_str());
+  print_summary(r.stats);
+  std::printf("  wrote: %s %s %s %s\n", paths.color_png.c_str(), paths.coverage_raw.c_str(),
+              paths.depth_raw.c_str(), paths.stats_json.c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command add_raster(CLI::App& app) {
+  auto ro = std::make_shared<RasterOptions>();
+  CLI::App* raster =
+      app.add_subcommand("raster", "rasterize a raw triangle list (bit-exact coverage and depth)");
+  raster->add_option("triangles", ro->input, "triangle list (docs/outputs.md)")->required();
+  raster->add_option("--size", ro->size, "framebuffer WxH")->required();
+  raster->add_flag("--window", ro->window, "vertices in window coordinates: x y z (no w)");
+  raster->add_option("--subpixel-bits", ro->subpixel_bits, "subpixel bits S (0..16, default 8)");
+  raster->add_option("--depth", ro->depth, "depth format d16|d24|d32f (default d24)");
+  raster->add_option("--tie-rule", ro->tie_rule, "tie rule (default top_left)");
+  raster->add_option("--depth-func", ro->depth_func, "depth function (default less)");
+  raster->add_option("--cull", ro->cull, "cull none|back|front (default none)");
+  raster->add_option("-o,--out", ro->prefix, "output prefix: PREFIX.png, .cov.raw, .depth.raw")
+      ->required();
+  return {raster, [ro] { return cmd_raster(*ro); }, ro};
+}
+
+}  // namespace fxr::cli

@@ -1,0 +1,127 @@
+// fxraster render SCENE.json [-o DIR] [--set KEY=VALUE ...] [--compare-reference]
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "fxr/io/image_io.hpp"
+#include "fxr/io/json_io.hpp"
+#include "fxr/io/outputs.hpp"
+#include "fxr/io/raw_io.hpp"
+#include "fxr/pipeline/pipeline.hpp"
+#include "fxr/pipeline/stats_json.hpp"
+#include "fxr/reference/compare.hpp"
+#include "fxr/reference/reference.hpp"
+#include "fxr/scene/scene.hpp"
+
+namespace fxr::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+void write_images(const std::string& prefix, const fxr::Framebuffer& fb, const fxr::Outputs& o,
+                  std::vector<std::string>& written) {
+  const fxr::OutputPaths p = fxr::output_paths(prefix);
+  if (o.color_png) {
+    fxr::write_color_png(p.color_png, fb);
+    written.push_back(p.color_png);
+  }
+  if (o.depth_png) {
+    fxr::write_depth_png(p.depth_png, fb);
+    written.push_back(p.depth_png);
+  }
+  if (o.depth_exr) {
+    fxr::write_depth_exr(p.depth_exr, fb);
+    written.push_back(p.depth_exr);
+  }
+  if (o.raw) {
+    fxr::write_raw_dumps(prefix, fb);
+    written.push_back(p.coverage_raw);
+    written.push_back(p.depth_raw);
+  }
+}
+
+int cmd_render(const std::string& scene_path, const std::string& out_dir,
+               const std::vector<std::string>& sets, bool compare_reference) {
+  const fxr::Scene scene = fxr::load_scene(scene_path, sets);
+  const fxr::RenderResult r = fxr::render_scene(scene);
+  // Everything is computed before the first file is written: a failure leaves no outputs.
+  std::optional<fxr::ReferenceImage> ref;
+  std::optional<fxr::CompareReport> rep;
+  if (compare_reference) {
+    ref = fxr::render_reference(scene);
+    rep = fxr::compare(r.fb, *ref, scene);
+  }
+
+  ordered_json stats = run_header("render", scene_path);
+  stats["framebuffer"] = {{"width", r.fb.width}, {"height", r.fb.height}};
+  stats["precision"] = fxr::precision_to_json(scene.precision);
+  stats["budgets"] = fxr::budgets_to_json(r.budgets);
+  stats["stats"] = fxr::stats_to_json(r.stats);
+  if (rep) stats["reference"] = rep->to_json();
+
+  fs::create_directories(out_dir);
+  const std::string prefix = (fs::path(out_dir) / fs::path(scene_path).stem()).string();
+  const fxr::OutputPaths paths = fxr::output_paths(prefix);
+  std::vector<std::string> written;
+  write_images(prefix, r.fb, scene.outputs, written);
+  if (ref) {
+    fxr::write_png(paths.color_diff_png, fxr::color_diff_image(r.fb, *ref));
+    fxr::write_png(paths.depth_error_png, fxr::depth_error_image(r.fb, *ref, scene));
+    written.push_back(paths.color_diff_png);
+    written.push_back(paths.depth_error_png);
+  }
+
+  std::printf("fxraster render %s: %dx%d, %s, %d subpixel bits\n", scene_path.c_str(), r.fb.width,
+              r.fb.height, fxr::name(scene.precision.depth_format), scene.precision.subpixel_bits);
+  print_summary(r.stats);
+  if (rep) {
+    std::printf(
+        "  vs float64 reference: coverage mismatches %llu px, fragment-count mismatches "
+        "%llu px\n",
+        (unsigned long long)rep->coverage_mismatch,
+        (unsigned long long)rep->fragment_count_mismatch);
+    std::printf("  depth error (%s): median %.3g, p99 %.3g, mean %.3g, max %.3g",
+                rep->depth_unit.c_str(), rep->depth_p50, rep->depth_p99, rep->depth_mean,
+                rep->depth_max);
+    if (rep->eye_available)
+      std::printf("; eye space max %.3g (relative %.3g)", rep->eye_max, rep->eye_rel_max);
+    const std::string psnr =
+        rep->psnr_db ? std::to_string(*rep->psnr_db) + " dB" : std::string("inf (identical)");
+    std::printf("\n  colour error: max %.3g, mean %.3g (8-bit units), PSNR %s\n", rep->color_max,
+                rep->color_mean, psnr.c_str());
+  }
+  if (scene.outputs.stats_json) {
+    fxr::write_json(paths.stats_json, stats);
+    written.push_back(paths.stats_json);
+  }
+  std::printf("  wrote:");
+  for (const std::string& w : written)
+    std::printf(" %s", w.c_str());
+  std::printf("\n");
+  return 0;
+}
+
+struct RenderOptions {
+  std::string scene_path, out_dir = "out";
+  std::vector<std::string> sets;
+  bool compare = false;
+};
+
+}  // namespace
+
+Command add_render(CLI::App& app) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* render = app.add_subcommand("render", "render a scene JSON file into DIR");
+  render->add_option("scene", o->scene_path, "scene JSON file")->required();
+  render->add_option("-o,--out", o->out_dir, "output directory (default out)");
+  render->add_option("--set", o->sets, "override a scene key, e.g. precision.subpixel_bits=4");
+  render->add_flag("--compare-reference", o->compare,
+                   "also render the float64 reference and report the error");
+  return {render, [o] { return cmd_render(o->scene_path, o->out_dir, o->sets, o->compare); }, o};
+}
+
+}  // namespace fxr::cli
