@@ -19,17 +19,26 @@ fxr_block(depth fxr_common)
 fxr_block(setup fxr_common fxr_depth)
 fxr_block(raster fxr_setup)
 fxr_block(interp fxr_setup)
-fxr_block(scene fxr_common glm::glm nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader)
-fxr_block(vertex fxr_scene glm::glm)
+fxr_block(scene fxr_common fxr_texture glm::glm nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader)
+fxr_block(vertex fxr_scene glm::glm)  # + fxr/shade/lighting.hpp, effects.hpp (header-only)
 fxr_block(clip fxr_common)
-fxr_block(pipeline fxr_vertex fxr_clip fxr_setup fxr_raster fxr_interp fxr_depth
+fxr_block(texture fxr_common OpenImageIO::OpenImageIO)
+fxr_block(pipeline fxr_vertex fxr_clip fxr_setup fxr_raster fxr_interp fxr_depth fxr_texture
           nlohmann_json::nlohmann_json)
-fxr_block(reference fxr_scene fxr_pipeline glm::glm nlohmann_json::nlohmann_json)
+fxr_block(shadow fxr_pipeline fxr_vertex fxr_clip fxr_depth fxr_scene glm::glm)
+fxr_block(displace fxr_scene fxr_texture glm::glm)
+fxr_block(shade fxr_pipeline fxr_shadow fxr_displace fxr_texture fxr_scene glm::glm
+          nlohmann_json::nlohmann_json)
+fxr_block(reference fxr_shade fxr_scene fxr_pipeline glm::glm nlohmann_json::nlohmann_json)
 fxr_block(io fxr_pipeline fxr_reference OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+fxr_block(vectors fxr_setup fxr_raster fxr_depth fxr_interp fxr_scene fxr_pipeline fxr_io
+          nlohmann_json::nlohmann_json)
+fxr_block(study fxr_io fxr_pipeline fxr_clip nlohmann_json::nlohmann_json)
 target_compile_definitions(fxr_common PRIVATE FXR_GIT_VERSION="${FXR_GIT_VERSION}")
 
 add_library(fxr_model INTERFACE)
-target_link_libraries(fxr_model INTERFACE fxr_io fxr_reference fxr_pipeline fxr_scene)
+target_link_libraries(fxr_model INTERFACE fxr_vectors fxr_shade fxr_study fxr_io fxr_reference fxr_shadow fxr_displace fxr_pipeline
+                                            fxr_scene)
 
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(fxraster ${cli_srcs})

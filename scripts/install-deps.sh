@@ -3,7 +3,7 @@
 # installed are skipped, and nothing is done when all are present.
 set -euo pipefail
 pkgs=(build-essential cmake git pkg-config libglm-dev libopenimageio-dev libgtest-dev libgmock-dev
-      libbenchmark-dev nlohmann-json3-dev libcli11-dev libtinyobjloader-dev verilator
+      libbenchmark-dev nlohmann-json3-dev libcli11-dev libtinyobjloader-dev verilator zlib1g-dev
       clang libclang-rt-dev clang-format)  # clang, libclang-rt-dev: libFuzzer; clang-format: CI
 missing=()
 for p in "${pkgs[@]}"; do

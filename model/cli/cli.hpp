@@ -53,5 +53,7 @@ void print_summary(const fxr::PipelineStats& s);
 Command add_render(CLI::App& app);
 Command add_raster(CLI::App& app);
 Command add_info(CLI::App& app);
+Command add_zfight(CLI::App& app);  // cmd_zfight.cpp: the depth-precision study
+Command add_vectors(CLI::App& app);
 
 }  // namespace fxr::cli

@@ -7,6 +7,7 @@
 #include "fxr/io/json_io.hpp"
 #include "fxr/pipeline/stats_json.hpp"
 #include "fxr/scene/scene.hpp"
+#include "fxr/shade/effects.hpp"
 
 namespace fxr::cli {
 namespace {
@@ -33,12 +34,23 @@ int cmd_info(const std::string& scene_path, const std::vector<std::string>& sets
                    {"front_face", scene.front_ccw ? "ccw" : "cw"},
                    {"viewport_convention", fxr::name(scene.viewport_convention)},
                    {"clip_depth", fxr::name(scene.clip_depth)}};
-    bool any_gouraud = false;
-    for (const auto& o : scene.objects)
-      any_gouraud |= o.shading == fxr::Shading::Gouraud;
-    ordered_json units = ordered_json::array({"vertex", "clip", "setup", "raster", "depth", "rop"});
-    if (any_gouraud) units.push_back("interp");
-    j["units"] = units;
+    // The units and passes the scene instantiates: only what some object uses.
+    const fxr::Composition comp = fxr::compose(scene);
+    j["units"] = comp.units();
+    j["passes"] = comp.passes();
+    ordered_json objs = ordered_json::array();
+    for (const auto& o : scene.objects) {
+      const fxr::ObjectEffects e = fxr::object_effects(scene, o);
+      const fxr::AttributeLayout l = fxr::attribute_layout(e);
+      static const char* kShading[] = {"flat", "gouraud", "phong"};
+      objs.push_back({{"name", o.name},
+                      {"shading", kShading[int(o.shading)]},
+                      {"material", o.material ? o.material->name : ""},
+                      {"attributes", l.count},
+                      {"fragment_program", e.fragment_program()}});
+    }
+    j["object_units"] = objs;
+    j["lights"] = scene.light ? 1 : scene.lights.size();
   } else if (!sets.empty()) {
     throw InputError("--set needs a SCENE.json");
   }

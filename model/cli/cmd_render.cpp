@@ -15,6 +15,7 @@
 #include "fxr/reference/compare.hpp"
 #include "fxr/reference/reference.hpp"
 #include "fxr/scene/scene.hpp"
+#include "fxr/shade/render.hpp"
 
 namespace fxr::cli {
 namespace {
@@ -47,20 +48,27 @@ void write_images(const std::string& prefix, const fxr::Framebuffer& fb, const f
 int cmd_render(const std::string& scene_path, const std::string& out_dir,
                const std::vector<std::string>& sets, bool compare_reference) {
   const fxr::Scene scene = fxr::load_scene(scene_path, sets);
-  const fxr::RenderResult r = fxr::render_scene(scene);
+  // The pipeline composed from what the scene's objects use (docs/effects.md).
+  const fxr::EffectsResult er = fxr::render_effects(scene);
+  const fxr::RenderResult& r = er.main;
   // Everything is computed before the first file is written: a failure leaves no outputs.
   std::optional<fxr::ReferenceImage> ref;
   std::optional<fxr::CompareReport> rep;
   if (compare_reference) {
-    ref = fxr::render_reference(scene);
-    rep = fxr::compare(r.fb, *ref, scene);
+    ref = fxr::render_reference(er.prepared);  // displaced meshes as the model drew them
+    rep = fxr::compare(r.fb, *ref, er.prepared);
   }
 
   ordered_json stats = run_header("render", scene_path);
   stats["framebuffer"] = {{"width", r.fb.width}, {"height", r.fb.height}};
   stats["precision"] = fxr::precision_to_json(scene.precision);
   stats["budgets"] = fxr::budgets_to_json(r.budgets);
+  stats["units"] = er.composition.units();
+  stats["passes"] = er.composition.passes();
   stats["stats"] = fxr::stats_to_json(r.stats);
+  const ordered_json fx = fxr::effects_stats_to_json(er.composition, er.effects);
+  for (auto it = fx.begin(); it != fx.end(); ++it)
+    stats["stats"][it.key()] = *it;
   if (rep) stats["reference"] = rep->to_json();
 
   fs::create_directories(out_dir);
@@ -70,7 +78,7 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
   write_images(prefix, r.fb, scene.outputs, written);
   if (ref) {
     fxr::write_png(paths.color_diff_png, fxr::color_diff_image(r.fb, *ref));
-    fxr::write_png(paths.depth_error_png, fxr::depth_error_image(r.fb, *ref, scene));
+    fxr::write_png(paths.depth_error_png, fxr::depth_error_image(r.fb, *ref, er.prepared));
     written.push_back(paths.color_diff_png);
     written.push_back(paths.depth_error_png);
   }
@@ -78,6 +86,13 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
   std::printf("fxraster render %s: %dx%d, %s, %d subpixel bits\n", scene_path.c_str(), r.fb.width,
               r.fb.height, fxr::name(scene.precision.depth_format), scene.precision.subpixel_bits);
   print_summary(r.stats);
+  {
+    std::string units;
+    for (const std::string& u : er.composition.units())
+      units += (units.empty() ? "" : " ") + u;
+    std::printf("  units: %s; passes: %zu shadow + main; fragment programs %llu\n", units.c_str(),
+                er.effects.shadow_pass_stats.size(), (unsigned long long)er.effects.programs);
+  }
   if (rep) {
     std::printf(
         "  vs float64 reference: coverage mismatches %llu px, fragment-count mismatches "

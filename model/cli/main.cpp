@@ -19,9 +19,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   const std::vector<Command> commands = {
-      add_render(app),
-      add_raster(app),
-      add_info(app),
+      add_render(app), add_raster(app), add_info(app), add_zfight(app), add_vectors(app),
   };
 
   try {

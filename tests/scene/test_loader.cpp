@@ -399,8 +399,8 @@ TEST(SceneOverrides, ErrorsNameTheOverride) {
   EXPECT_NE(msg.find("--set precision.tile_levels[1]=5)"), std::string::npos) << msg;
   expect_set_error("objects[2].color=[1,1,1]", "objects", "index 2 is out of range");
   expect_set_error("objects[0].color.r=1", "objects[0].color", "is array, not an object");
-  expect_set_error("objects[0].shading=phong", "objects[0].shading",
-                   "expected one of: flat, gouraud");
+  expect_set_error("objects[0].shading=toon", "objects[0].shading",
+                   "expected one of: flat, gouraud, phong");
   expect_set_error("nonsense", "", "expected KEY=VALUE");
   expect_set_error("a..b=1", "", "malformed key");
 }

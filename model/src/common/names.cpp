@@ -34,6 +34,12 @@ constexpr Table<ViewportConvention, 2> kViewport{
     {{ViewportConvention::GL, "gl"}, {ViewportConvention::SeedMinus1, "seed_w_minus_1"}}};
 constexpr Table<ClipDepth, 2> kClipDepth{
     {{ClipDepth::NegOneToOne, "neg_one_to_one"}, {ClipDepth::ZeroToOne, "zero_to_one"}}};
+constexpr Table<DepthBiasR, 4> kBiasR{{{DepthBiasR::Exact, "exact"},
+                                       {DepthBiasR::Double, "double"},
+                                       {DepthBiasR::Vendor, "vendor"},
+                                       {DepthBiasR::Lsb, "lsb"}}};
+constexpr Table<DepthBiasSlope, 2> kBiasSlope{
+    {{DepthBiasSlope::Max, "max"}, {DepthBiasSlope::Sqrt, "sqrt"}}};
 
 template <class E, std::size_t N>
 const char* lookup(const Table<E, N>& t, E e) {
@@ -136,6 +142,28 @@ bool parse(const std::string& s, ClipDepth& out) {
 template <>
 std::string names_of<ClipDepth>() {
   return join(kClipDepth);
+}
+
+const char* name(DepthBiasR e) {
+  return lookup(kBiasR, e);
+}
+bool parse(const std::string& s, DepthBiasR& out) {
+  return lookup(kBiasR, s, out);
+}
+template <>
+std::string names_of<DepthBiasR>() {
+  return join(kBiasR);
+}
+
+const char* name(DepthBiasSlope e) {
+  return lookup(kBiasSlope, e);
+}
+bool parse(const std::string& s, DepthBiasSlope& out) {
+  return lookup(kBiasSlope, s, out);
+}
+template <>
+std::string names_of<DepthBiasSlope>() {
+  return join(kBiasSlope);
 }
 
 }  // namespace fxr

@@ -2,6 +2,7 @@
 #include "fxr/pipeline/pipeline.hpp"
 
 #include <chrono>
+#include <stdexcept>
 
 namespace fxr {
 namespace {
@@ -62,6 +63,7 @@ RasterCore::RasterCore(const RasterCoreConfig& cfg)
   depth_cfg_.write = cfg_.depth_write;
   depth_cfg_.clear = cfg_.clear_depth;
   depth_cfg_.vertex_frac_bits = cfg_.precision.depth_vertex_frac_bits;
+  bias_ = make_depth_bias(cfg_.depth_bias, cfg_.precision, setup_cfg_.budgets);
 
   fb_ = Framebuffer(cfg_.width, cfg_.height, depth_cfg_.format, cfg_.clear_rgba,
                     depth_from_double(depth_cfg_.format, depth_cfg_.rounding, cfg_.clear_depth));
@@ -74,11 +76,17 @@ void RasterCore::draw(const WindowTriangle& tri) {
   auto t1 = Clock::now();
   stats_.host.setup += std::chrono::duration<double>(t1 - t0).count();
   if (!st) return;
+  apply_depth_bias(bias_, st->depth);  // polygon offset (no-op when off)
   // The walk streams each top-level tile's quads into the fragment back end; host time is
   // reported for setup and for raster + fragments together.
   depth_eval_ = depth_quad_setup(st->depth, st->bbox, cfg_.precision.subpixel_bits);
-  rasterize_streamed(raster_cfg_, *st, quads_, stats_.raster,
-                     [&](const std::vector<Quad>& quads) { shade_quads(*st, quads); });
+  if (shader_) {
+    rasterize_streamed(raster_cfg_, *st, quads_, stats_.raster,
+                       [&](const std::vector<Quad>& quads) { program_quads(*st, quads); });
+  } else {
+    rasterize_streamed(raster_cfg_, *st, quads_, stats_.raster,
+                       [&](const std::vector<Quad>& quads) { shade_quads(*st, quads); });
+  }
   stats_.host.raster += seconds_since(t1);
 }
 
@@ -128,6 +136,59 @@ void RasterCore::shade_quads(const SetupTriangle& tri, const std::vector<Quad>& 
   stats_.pixels_written += passed;
 }
 
+// The fragment-program path: the depth test first (early z: a program never changes depth),
+// then the attributes of the live pixels, or of all four when the program needs derivatives,
+// then the program, then the colour writes of the live pixels.
+void RasterCore::program_quads(const SetupTriangle& tri, const std::vector<Quad>& quads) {
+  const DepthFunc func = depth_cfg_.func;
+  const bool zwrite = depth_cfg_.write;
+  const bool all4 = shader_->needs_quad();
+  std::uint32_t* const cov = fb_.coverage.data();
+  std::uint32_t* const zbuf = fb_.depth.data_ptr();
+  std::array<std::uint8_t, 4>* const col = fb_.color.data();
+  const std::size_t w = std::size_t(fb_.width);
+  const std::size_t offset[4] = {0, 1, w, w + 1};
+  std::uint64_t passed = 0, written = 0;
+  QuadAttributes attr{};
+  QuadColors out{};
+  std::array<std::uint32_t, 4> zq{};
+  const DepthQuadEval& dq = depth_eval_;
+  for (const Quad& q : quads) {
+    depth_quad(depth_cfg_, dq, q.x, q.y, zq);
+    const std::size_t base = std::size_t(q.y) * w + std::size_t(q.x);
+    std::uint8_t live = 0;
+    for (int bit = 0; bit < 4; ++bit) {
+      if (!(q.mask & (1u << bit))) continue;
+      const std::size_t idx = base + offset[bit];
+      ++cov[idx];
+      if (!depth_test(func, zq[bit], zbuf[idx])) continue;
+      ++passed;
+      live = std::uint8_t(live | (1u << bit));
+      if (zwrite) {
+        zbuf[idx] = zq[bit];
+        ++written;
+      }
+    }
+    if (!live) continue;
+    for (int bit = 0; bit < 4; ++bit) {
+      if (!all4 && !(live & (1u << bit))) continue;
+      const int px = q.x + (bit & 1), py = q.y + (bit >> 1);
+      const auto bary = interp_.barycentrics(tri, px, py, stats_.interp);
+      interp_.attributes(tri, bary, attr[std::size_t(bit)]);
+    }
+    shader_->shade_quad(attr, live, out);
+    for (int bit = 0; bit < 4; ++bit)
+      if (live & (1u << bit)) col[base + offset[bit]] = out[std::size_t(bit)];
+  }
+  DepthStats& ds = stats_.depth;
+  const std::uint64_t tested = std::uint64_t(stats_.raster.fragments) - ds.tested;
+  ds.tested += tested;
+  ds.passed += passed;
+  ds.failed += tested - passed;
+  ds.written += written;
+  stats_.pixels_written += passed;
+}
+
 RasterCoreConfig raster_config_for(const Scene& s) {
   RasterCoreConfig c;
   c.width = s.width;
@@ -141,6 +202,7 @@ RasterCoreConfig raster_config_for(const Scene& s) {
   c.depth_write = s.depth_write;
   c.clear_depth = s.clear_depth;
   c.clear_rgba = to_rgba8(s.clear_color);
+  c.depth_bias = depth_bias_factors(s.depth_bias.constant, s.depth_bias.slope, s.depth_bias.clamp);
   return c;
 }
 
@@ -166,10 +228,20 @@ RenderResult finish(RasterCore& core, Clock::time_point t0) {
   return r;
 }
 
-void clip_and_draw(const std::vector<ClipTriangle>& tris, const ClipConfig& clip,
-                   RasterCore& core) {
+// first_id[i]: the id of object i's first triangle (ids are consecutive per object).
+void clip_and_draw(const std::vector<ClipTriangle>& tris, const ClipConfig& clip, RasterCore& core,
+                   const std::vector<FragmentShader*>* shaders = nullptr,
+                   const std::vector<std::uint32_t>* first_id = nullptr) {
   std::vector<WindowTriangle> win;
+  std::size_t obj = 0;
+  if (shaders && !shaders->empty()) core.bind((*shaders)[0]);
   for (const ClipTriangle& t : tris) {
+    if (shaders) {
+      const std::size_t before = obj;
+      while (obj + 1 < first_id->size() && t.id >= (*first_id)[obj + 1])
+        ++obj;
+      if (obj != before) core.bind((*shaders)[obj]);
+    }
     win.clear();
     auto t0 = Clock::now();
     clip_triangle(clip, t, win, core.stats().clip);
@@ -188,6 +260,24 @@ RenderResult render_scene(const Scene& scene) {
   const std::vector<ClipTriangle> tris = run_vertex_stage(scene, core.stats().vertex);
   core.stats().host.vertex = seconds_since(tv);
   clip_and_draw(tris, clip_config_for(scene), core);
+  return finish(core, t0);
+}
+
+RenderResult render_scene(const Scene& scene, const std::vector<FragmentShader*>& shaders) {
+  if (shaders.size() != scene.objects.size())
+    throw std::invalid_argument("render_scene: one fragment program slot per object");
+  const auto t0 = Clock::now();
+  RasterCore core(raster_config_for(scene));
+  const auto tv = Clock::now();
+  const std::vector<ClipTriangle> tris = run_vertex_stage(scene, core.stats().vertex);
+  core.stats().host.vertex = seconds_since(tv);
+  std::vector<std::uint32_t> first_id;
+  std::uint32_t id = 0;
+  for (const Object& o : scene.objects) {
+    first_id.push_back(id);
+    id += std::uint32_t(o.mesh.triangles.size());
+  }
+  clip_and_draw(tris, clip_config_for(scene), core, &shaders, &first_id);
   return finish(core, t0);
 }
 

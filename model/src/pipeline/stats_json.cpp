@@ -14,6 +14,7 @@ double rate(double n, double seconds) {
 ordered_json stats_to_json(const PipelineStats& s) {
   ordered_json j;
   j["vertex"] = {{"vertices", s.vertex.vertices}, {"triangles", s.vertex.triangles}};
+  if (s.vertex.lit_vertices > 0) j["vertex_lighting"] = {{"evaluations", s.vertex.lit_vertices}};
   j["clip"] = {{"triangles_in", s.clip.triangles_in},
                {"trivially_accepted", s.clip.trivially_accepted},
                {"clipped", s.clip.clipped},
@@ -80,6 +81,8 @@ ordered_json precision_to_json(const PrecisionConfig& p) {
           {"depth_rounding", fxp::name(p.depth_rounding)},
           {"depth_vertex_frac_bits", p.depth_vertex_frac_bits},
           {"depth_plane_guard_bits", p.depth_plane_guard_bits},
+          {"depth_bias_r", name(p.depth_bias_r)},
+          {"depth_bias_slope", name(p.depth_bias_slope)},
           {"interpolation", name(p.interpolation)},
           {"inv_w_bits", p.inv_w_bits},
           {"bary_frac_bits", p.bary_frac_bits},
@@ -87,7 +90,11 @@ ordered_json precision_to_json(const PrecisionConfig& p) {
           {"recip_input_bits", p.recip_input_bits},
           {"recip_table_bits", p.recip_table_bits},
           {"recip_iterations", p.recip_iterations},
-          {"recip_output_bits", p.recip_output_bits}};
+          {"recip_output_bits", p.recip_output_bits},
+          {"texture",
+           {{"subtexel_bits", p.texture.subtexel_bits},
+            {"lod_frac_bits", p.texture.lod_frac_bits},
+            {"coord_frac_bits", p.texture.coord_frac_bits}}}};
 }
 
 }  // namespace fxr

@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "fxr/reference/reference.hpp"
+#include "reference_effects.hpp"
 
 namespace fxr {
 namespace {
@@ -28,7 +29,8 @@ using Rgba = std::array<double, 4>;
 struct ClipVert {
   glm::dvec4 clip{0, 0, 0, 1};
   Rgba rgba{};
-  double eye = 0;  // -z_eye
+  double eye = 0;    // -z_eye
+  refx::Attrs fx{};  // effects attributes (objects on the effects path)
 };
 
 // A vertex in window coordinates: x, y in pixels, z window depth, q = 1 / w_clip.
@@ -36,6 +38,7 @@ struct WinVert {
   double x = 0, y = 0, z = 0, q = 1;
   Rgba rgba{};
   double eye = 0;
+  refx::Attrs fx{};
 };
 
 // The plane 1/w must stay behind: a vertex with w below it is clipped away. With a near plane at
@@ -48,6 +51,8 @@ ClipVert lerp(const ClipVert& a, const ClipVert& b, double t) {
   for (int i = 0; i < 4; ++i)
     r.rgba[i] = a.rgba[i] + t * (b.rgba[i] - a.rgba[i]);
   r.eye = a.eye + t * (b.eye - a.eye);
+  for (int i = 0; i < refx::kSlots; ++i)
+    r.fx[i] = a.fx[i] + t * (b.fx[i] - a.fx[i]);
   return r;
 }
 
@@ -182,6 +187,7 @@ class Renderer {
     r.x1 = std::min(r.x1, img_.width);
     r.y1 = std::min(r.y1, img_.height);
     region_ = r;
+    env_ = refx::make_env(scene);
     if (scene.light) {
       light_dir_ = -glm::normalize(scene.light->direction);
     }
@@ -206,6 +212,7 @@ class Renderer {
   }
 
   void draw_object(const Object& obj) {
+    fx_ = refx::object_fx(s_, obj, res_);
     const Mesh& mesh = obj.mesh;
     const std::size_t nv = mesh.positions.size();
     if (!mesh.normals.empty() && mesh.normals.size() != nv)
@@ -224,6 +231,45 @@ class Renderer {
       const glm::dvec4 e = mv * glm::dvec4(mesh.positions[i], 1.0);
       clip[i] = m_.projection * e;
       eye[i] = -e.z;
+    }
+    // Effects path: world position, normal, uv, tangent and the base colour per vertex.
+    std::vector<refx::Attrs> vfx;
+    std::vector<glm::dvec3> wpos, wnorm;
+    if (fx_.active) {
+      vfx.resize(nv);
+      wpos.resize(nv);
+      wnorm.resize(nv);
+      const std::vector<glm::dvec3> tan = fx_.texture || fx_.bump || fx_.normal_map
+                                              ? refx::tangents(mesh)
+                                              : std::vector<glm::dvec3>(nv);
+      const glm::dvec2 uvs = obj.material ? obj.material->uv_scale : glm::dvec2(1);
+      for (std::size_t i = 0; i < nv; ++i) {
+        refx::Attrs& a = vfx[i];
+        wpos[i] = glm::dvec3(obj.model * glm::dvec4(mesh.positions[i], 1.0));
+        wnorm[i] = mesh.normals.empty() ? glm::dvec3(0) : normal_mat * mesh.normals[i];
+        const double ln = glm::length(wnorm[i]);
+        if (ln > 0) wnorm[i] /= ln;
+        const glm::dvec3 t = glm::dvec3(obj.model * glm::dvec4(tan[i], 0.0));
+        for (int k = 0; k < 3; ++k) {
+          a[refx::kPx + k] = wpos[i][k];
+          a[refx::kNx + k] = wnorm[i][k];
+          a[refx::kTx + k] = t[k];
+        }
+        if (!mesh.uvs.empty()) {
+          a[refx::kU] = mesh.uvs[i].x * uvs.x;
+          a[refx::kV] = mesh.uvs[i].y * uvs.y;
+        }
+        const glm::dvec4 k = mesh.colors.empty() ? obj.color : mesh.colors[i];
+        glm::dvec4 c = k;
+        if (obj.shading == Shading::Gouraud && fx_.lit && !mesh.normals.empty()) {
+          const glm::dvec3 kk(k);
+          c = glm::dvec4(refx::illuminate(env_, fx_.ka_set ? fx_.ka : kk, fx_.kd_set ? fx_.kd : kk,
+                                          fx_.ks, fx_.shininess, fx_.blinn, wpos[i], wnorm[i]),
+                         k.a);
+        }
+        for (int q = 0; q < 4; ++q)
+          a[refx::kR + q] = c[q];
+      }
     }
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
       const auto& idx = mesh.triangles[t];
@@ -250,7 +296,47 @@ class Renderer {
         continue;
       }
       std::optional<Rgba> flat;
-      if (obj.shading == Shading::Flat) {
+      if (fx_.active) {
+        for (int j = 0; j < 3; ++j)
+          poly[j].fx = vfx[idx[j]];
+        const glm::dvec3 fw = normal_mat * face;
+        const double lf = glm::length(fw);
+        const glm::dvec3 fn = lf > 0 ? fw / lf : glm::dvec3(0);
+        if (mesh.normals.empty())
+          for (int j = 0; j < 3; ++j)
+            for (int k = 0; k < 3; ++k)
+              poly[j].fx[refx::kNx + k] = fn[k];
+        const bool lit_here = fx_.lit && !fx_.phong && !fx_.skybox;
+        if (obj.shading == Shading::Flat && lit_here) {  // once, at the centroid
+          const glm::dvec4 k = k_of(idx[0]);
+          const glm::dvec3 kk(k);
+          const glm::dvec3 cen = (wpos[idx[0]] + wpos[idx[1]] + wpos[idx[2]]) / 3.0;
+          const glm::dvec3 I =
+              refx::illuminate(env_, fx_.ka_set ? fx_.ka : kk, fx_.kd_set ? fx_.kd : kk, fx_.ks,
+                               fx_.shininess, fx_.blinn, cen, fn);
+          for (int j = 0; j < 3; ++j) {
+            poly[j].fx[refx::kR] = I.x;
+            poly[j].fx[refx::kG] = I.y;
+            poly[j].fx[refx::kB] = I.z;
+            poly[j].fx[refx::kA] = k.a;
+          }
+        } else if (obj.shading == Shading::Flat) {
+          for (int j = 0; j < 3; ++j)
+            for (int q = 0; q < 4; ++q)
+              poly[j].fx[refx::kR + q] = vfx[idx[0]][refx::kR + q];
+        } else if (obj.shading == Shading::Gouraud && lit_here && mesh.normals.empty()) {
+          for (int j = 0; j < 3; ++j) {
+            const glm::dvec4 k = k_of(idx[j]);
+            const glm::dvec3 kk(k);
+            const glm::dvec3 I =
+                refx::illuminate(env_, fx_.ka_set ? fx_.ka : kk, fx_.kd_set ? fx_.kd : kk, fx_.ks,
+                                 fx_.shininess, fx_.blinn, wpos[idx[j]], fn);
+            poly[j].fx[refx::kR] = I.x;
+            poly[j].fx[refx::kG] = I.y;
+            poly[j].fx[refx::kB] = I.z;
+          }
+        }
+      } else if (obj.shading == Shading::Flat) {
         // One colour per triangle from the face normal; k of the first (provoking) vertex.
         flat = clamp01(shade(k_of(idx[0]), face, normal_mat));
       } else {
@@ -303,6 +389,7 @@ class Renderer {
     w.q = 1 / v.clip.w;
     w.rgba = v.rgba;
     w.eye = v.eye;
+    w.fx = v.fx;
     return w;
   }
 
@@ -356,13 +443,29 @@ class Renderer {
         if (!in) continue;
         const double sum = e[0] + e[1] + e[2];
         if (!(sum > 0)) continue;  // only a degenerate sliver in double; never a real sample
-        shade_sample(px, py, v, {e[0] / sum, e[1] / sum, e[2] / sum}, flat, zlo, zhi);
+        shade_sample(px, py, v, {e[0] / sum, e[1] / sum, e[2] / sum}, flat, zlo, zhi, edge);
       }
     }
   }
 
+  // Perspective-correct effects attributes at (sx, sy), extrapolated outside the triangle.
+  refx::Attrs fx_at(const std::array<WinVert, 3>& v, const std::array<EdgeFn, 3>& edge, double sx,
+                    double sy) const {
+    std::array<double, 3> lq{};
+    double qs = 0;
+    for (int i = 0; i < 3; ++i) {
+      lq[i] = edge[i].eval(sx, sy) * v[i].q;
+      qs += lq[i];
+    }
+    refx::Attrs a{};
+    for (int k = 0; k < refx::kSlots; ++k)
+      a[k] = (lq[0] * v[0].fx[k] + lq[1] * v[1].fx[k] + lq[2] * v[2].fx[k]) / qs;
+    return a;
+  }
+
   void shade_sample(int px, int py, const std::array<WinVert, 3>& v, const std::array<double, 3>& l,
-                    const std::optional<Rgba>& flat, double zlo, double zhi) {
+                    const std::optional<Rgba>& flat, double zlo, double zhi,
+                    const std::array<EdgeFn, 3>& edge) {
     const std::size_t i = img_.index(px, py);
     ++img_.fragments[i];
     ++img_.stats.fragments;
@@ -374,7 +477,11 @@ class Renderer {
     const std::array<double, 3> lq{l[0] * v[0].q, l[1] * v[1].q, l[2] * v[2].q};
     const double qs = lq[0] + lq[1] + lq[2];
     Rgba c{};
-    if (flat) {
+    if (fx_.active) {
+      const double sx = px + 0.5, sy = py + 0.5;
+      c = clamp01(refx::shade(env_, fx_, fx_at(v, edge, sx, sy), fx_at(v, edge, sx + 1, sy),
+                              fx_at(v, edge, sx, sy + 1)));
+    } else if (flat) {
       c = *flat;
     } else {
       for (int ch = 0; ch < 4; ++ch)
@@ -391,6 +498,9 @@ class Renderer {
   ReferenceImage img_;
   Rect region_;
   glm::dvec3 light_dir_{0, 0, 1};
+  refx::Env env_;
+  refx::Resources res_;
+  refx::ObjectFx fx_;
 };
 
 }  // namespace

@@ -22,6 +22,7 @@ Mesh make_plane(int n) {
     for (int i = 0; i <= n; ++i) {
       m.positions.emplace_back(-1.0 + 2.0 * i / n, -1.0 + 2.0 * j / n, 0.0);
       m.normals.emplace_back(0.0, 0.0, 1.0);
+      m.uvs.emplace_back(double(i) / n, double(j) / n);
     }
   }
   const auto row = std::uint32_t(n + 1);
@@ -42,6 +43,7 @@ Mesh make_grid(int nx, int ny) {
     for (int i = 0; i <= nx; ++i) {
       m.positions.emplace_back(-1.0 + 2.0 * i / nx, 0.0, -1.0 + 2.0 * j / ny);
       m.normals.emplace_back(0.0, 1.0, 0.0);
+      m.uvs.emplace_back(double(i) / nx, double(j) / ny);
     }
   }
   const auto row = std::uint32_t(nx + 1);
@@ -67,10 +69,13 @@ Mesh make_cube() {
   Mesh m;
   for (const Face& f : faces) {
     const auto base = std::uint32_t(m.positions.size());
-    for (const glm::dvec3& c :
-         {f.n - f.s - f.t, f.n + f.s - f.t, f.n + f.s + f.t, f.n - f.s + f.t}) {
-      m.positions.push_back(c);
+    const glm::dvec3 corners[4] = {f.n - f.s - f.t, f.n + f.s - f.t, f.n + f.s + f.t,
+                                   f.n - f.s + f.t};
+    const glm::dvec2 uv[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};  // u along s, v along t
+    for (int k = 0; k < 4; ++k) {
+      m.positions.push_back(corners[k]);
       m.normals.push_back(f.n);
+      m.uvs.push_back(uv[k]);
     }
     m.triangles.push_back({base, base + 1, base + 2});
     m.triangles.push_back({base, base + 2, base + 3});
@@ -78,25 +83,31 @@ Mesh make_cube() {
   return m;
 }
 
-Mesh make_uv_sphere(int slices, int stacks) {
-  // Vertex 0 is the north pole (0, 1, 0); then stacks-1 rings from north to south, each of
-  // `slices` vertices at polar angle phi = pi*k/stacks and azimuth theta = 2*pi*s/slices,
-  // (sin(phi) cos(theta), cos(phi), -sin(phi) sin(theta)); the south pole is last. The normal
-  // is the position. Triangles: the north cap, the bands, the south cap.
+namespace {
+
+// Rings of `ring` vertices (ring = slices, or slices + 1 with the seam column), texture
+// coordinates u = s / slices, v = 1 - k / stacks; the poles get u = 1/2.
+Mesh uv_sphere(int slices, int stacks, bool seam) {
   Mesh m;
+  const int ring_n = seam ? slices + 1 : slices;
   m.positions.emplace_back(0.0, 1.0, 0.0);
+  m.uvs.emplace_back(0.5, 1.0);
   for (int k = 1; k < stacks; ++k) {
     const double phi = std::numbers::pi * k / stacks;
-    for (int s = 0; s < slices; ++s) {
-      const double theta = 2 * std::numbers::pi * s / slices;
+    for (int s = 0; s < ring_n; ++s) {
+      const double theta = 2 * std::numbers::pi * (s % slices) / slices;
       m.positions.emplace_back(std::sin(phi) * std::cos(theta), std::cos(phi),
                                -std::sin(phi) * std::sin(theta));
+      m.uvs.emplace_back(double(s) / slices, 1.0 - double(k) / stacks);
     }
   }
   m.positions.emplace_back(0.0, -1.0, 0.0);
+  m.uvs.emplace_back(0.5, 0.0);
   m.normals = m.positions;
   const auto south = std::uint32_t(m.positions.size() - 1);
-  auto ring = [&](int k, int s) { return std::uint32_t(1 + (k - 1) * slices + s % slices); };
+  auto ring = [&](int k, int s) {
+    return std::uint32_t(1 + (k - 1) * ring_n + (seam ? s : s % slices));
+  };
   for (int s = 0; s < slices; ++s)
     m.triangles.push_back({0, ring(1, s), ring(1, s + 1)});
   for (int k = 1; k + 1 < stacks; ++k) {
@@ -110,6 +121,20 @@ Mesh make_uv_sphere(int slices, int stacks) {
   for (int s = 0; s < slices; ++s)
     m.triangles.push_back({ring(stacks - 1, s), south, ring(stacks - 1, s + 1)});
   return m;
+}
+
+}  // namespace
+
+Mesh make_uv_sphere(int slices, int stacks) {
+  // Vertex 0 is the north pole (0, 1, 0); then stacks-1 rings from north to south, each of
+  // `slices` vertices at polar angle phi = pi*k/stacks and azimuth theta = 2*pi*s/slices,
+  // (sin(phi) cos(theta), cos(phi), -sin(phi) sin(theta)); the south pole is last. The normal
+  // is the position. Triangles: the north cap, the bands, the south cap.
+  return uv_sphere(slices, stacks, false);
+}
+
+Mesh make_uv_sphere_seamed(int slices, int stacks) {
+  return uv_sphere(slices, stacks, true);
 }
 
 Mesh load_obj(const std::string& path) {
@@ -127,14 +152,19 @@ Mesh load_obj(const std::string& path) {
   }
   const tinyobj::attrib_t& a = reader.GetAttrib();
   const auto nv = a.vertices.size() / 3, nn = a.normals.size() / 3;
-  // One mesh vertex per distinct (position, normal) pair; normals are used only when every
-  // corner has one (otherwise the vertex stage uses face normals).
-  bool all_normals = true;
-  for (const auto& shape : reader.GetShapes())
-    for (const auto& idx : shape.mesh.indices)
+  // One mesh vertex per distinct (position, normal, texcoord) triple; normals (texture
+  // coordinates) are used only when every corner has one (otherwise the vertex stage uses face
+  // normals; the mesh has no uv).
+  bool all_normals = true, all_uvs = true;
+  const auto nt = a.texcoords.size() / 2;
+  for (const auto& shape : reader.GetShapes()) {
+    for (const auto& idx : shape.mesh.indices) {
       all_normals = all_normals && idx.normal_index >= 0;
+      all_uvs = all_uvs && idx.texcoord_index >= 0 && std::size_t(idx.texcoord_index) < nt;
+    }
+  }
   Mesh m;
-  std::map<std::pair<int, int>, std::uint32_t> seen;
+  std::map<std::array<int, 3>, std::uint32_t> seen;
   for (const auto& shape : reader.GetShapes()) {
     const auto& ids = shape.mesh.indices;
     std::size_t corner = 0;
@@ -153,7 +183,8 @@ Mesh load_obj(const std::string& path) {
         if (ni >= 0 && std::size_t(ni) >= nn)
           throw ConfigError("", where + ": face " + std::to_string(f + 1) + " of shape '" +
                                     shape.name + "' refers to a missing normal");
-        const auto key = std::make_pair(idx.vertex_index, ni);
+        const int ti = all_uvs ? idx.texcoord_index : -1;
+        const std::array<int, 3> key{idx.vertex_index, ni, ti};
         auto it = seen.find(key);
         if (it == seen.end()) {
           const auto vi = std::size_t(idx.vertex_index) * 3;
@@ -161,6 +192,10 @@ Mesh load_obj(const std::string& path) {
           if (ni >= 0) {
             const auto n3 = std::size_t(ni) * 3;
             m.normals.emplace_back(a.normals[n3], a.normals[n3 + 1], a.normals[n3 + 2]);
+          }
+          if (ti >= 0) {
+            const auto t2 = std::size_t(ti) * 2;
+            m.uvs.emplace_back(a.texcoords[t2], a.texcoords[t2 + 1]);
           }
           it = seen.emplace(key, std::uint32_t(m.positions.size() - 1)).first;
         }

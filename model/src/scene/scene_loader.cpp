@@ -244,6 +244,26 @@ void parse_precision(const Ctx& c, const json& j, PrecisionConfig& p) {
     p.depth_format = enumeration<DepthFormat>(c, *v, o.at("depth_format"));
   if (const json* v = o.opt("interpolation"))
     p.interpolation = enumeration<InterpMode>(c, *v, o.at("interpolation"));
+  if (const json* v = o.opt("depth_bias_r"))
+    p.depth_bias_r = enumeration<DepthBiasR>(c, *v, o.at("depth_bias_r"));
+  if (const json* v = o.opt("depth_bias_slope"))
+    p.depth_bias_slope = enumeration<DepthBiasSlope>(c, *v, o.at("depth_bias_slope"));
+  if (const json* v = o.opt("texture")) {
+    Obj t(c, *v, o.at("texture"));
+    for (auto [key, field] : {std::pair{"subtexel_bits", &TexturePrecision::subtexel_bits},
+                              std::pair{"lod_frac_bits", &TexturePrecision::lod_frac_bits},
+                              std::pair{"coord_frac_bits", &TexturePrecision::coord_frac_bits}})
+      if (const json* x = t.opt(key)) p.texture.*field = integer(c, *x, t.at(key), lo, hi);
+    t.finish("precision.texture");
+    try {
+      validate(p.texture, "precision.texture");
+    } catch (const ConfigError& e) {
+      std::string msg = e.what();
+      if (!e.path().empty() && msg.size() > e.path().size() + 2)
+        msg = msg.substr(e.path().size() + 2);
+      c.fail(e.path(), msg);
+    }
+  }
   if (const json* v = o.opt("tile_levels")) {
     const std::string path = o.at("tile_levels");
     if (!v->is_array()) c.fail(path, "expected an array of integers, got " + show(*v));
@@ -341,6 +361,250 @@ void parse_light(const Ctx& c, const json& j, Light& l) {
   o.finish("the light");
 }
 
+// -- Effects: lights and materials (docs/scene-format.md "lights", "materials") --
+
+std::filesystem::path resolve(const Ctx& c, const std::string& f) {
+  const std::filesystem::path p(f);
+  return p.is_absolute() ? p : c.base_dir() / p;
+}
+
+std::string existing_file(const Ctx& c, const json& j, const std::string& path) {
+  const std::string f = string(c, j, path);
+  const std::filesystem::path full = resolve(c, f);
+  if (!std::filesystem::is_regular_file(full))
+    c.fail(path, "file '" + full.string() + "' does not exist or is not a regular file");
+  return full.string();
+}
+
+TexFilter tex_filter(const Ctx& c, const json& j, const std::string& path) {
+  return choice(c, j, path, {"nearest", "linear"}) == 0 ? TexFilter::Nearest : TexFilter::Linear;
+}
+
+TexWrap tex_wrap(const Ctx& c, const json& j, const std::string& path) {
+  switch (choice(c, j, path, {"repeat", "clamp_to_edge", "mirrored_repeat"})) {
+    case 0:
+      return TexWrap::Repeat;
+    case 1:
+      return TexWrap::ClampToEdge;
+    default:
+      return TexWrap::MirroredRepeat;
+  }
+}
+
+TextureDesc parse_texture(const Ctx& c, const json& j, const std::string& path) {
+  Obj o(c, j, path);
+  TextureDesc t;
+  t.key_path = path;
+  const json* file = o.opt("file");
+  const json* pattern = o.opt("pattern");
+  if (file && pattern) c.fail(o.at("pattern"), "give either 'file' or 'pattern', not both");
+  if (file) {
+    t.source = TextureDesc::Source::File;
+    t.file = existing_file(c, *file, o.at("file"));
+  } else {
+    t.source =
+        choice(c, pattern ? *pattern : json("checker"), o.at("pattern"), {"checker", "grid"}) == 0
+            ? TextureDesc::Source::Checker
+            : TextureDesc::Source::Grid;
+  }
+  auto procedural_only = [&](const char* key) {
+    if (file) c.fail(o.at(key), std::string("'") + key + "' applies to a procedural pattern only");
+  };
+  if (const json* v = o.opt("size")) {
+    procedural_only("size");
+    t.size = integer(c, *v, o.at("size"), 1, 4096);
+    if ((t.size & (t.size - 1)) != 0)
+      c.fail(o.at("size"), "must be a power of two, got " + std::to_string(t.size));
+  }
+  if (const json* v = o.opt("cells")) {
+    procedural_only("cells");
+    t.cells = integer(c, *v, o.at("cells"), 1, 4096);
+  }
+  if (const json* v = o.opt("color0")) {
+    procedural_only("color0");
+    t.color0 = color(c, *v, o.at("color0"));
+  }
+  if (const json* v = o.opt("color1")) {
+    procedural_only("color1");
+    t.color1 = color(c, *v, o.at("color1"));
+  }
+  if (const json* v = o.opt("wrap")) t.wrap_s = t.wrap_t = tex_wrap(c, *v, o.at("wrap"));
+  if (const json* v = o.opt("wrap_s")) t.wrap_s = tex_wrap(c, *v, o.at("wrap_s"));
+  if (const json* v = o.opt("wrap_t")) t.wrap_t = tex_wrap(c, *v, o.at("wrap_t"));
+  if (const json* v = o.opt("mag_filter")) t.mag = tex_filter(c, *v, o.at("mag_filter"));
+  if (const json* v = o.opt("min_filter")) t.min = tex_filter(c, *v, o.at("min_filter"));
+  if (const json* v = o.opt("mip")) {
+    const int m = choice(c, *v, o.at("mip"), {"none", "nearest", "linear"});
+    t.mip = m == 0 ? MipMode::None : (m == 1 ? MipMode::Nearest : MipMode::Linear);
+  }
+  o.finish("a texture");
+  return t;
+}
+
+CubeDesc parse_cube(const Ctx& c, const json& j, const std::string& path) {
+  Obj o(c, j, path);
+  CubeDesc d;
+  d.key_path = path;
+  const json* faces = o.opt("faces");
+  const json* cross = o.opt("cross");
+  const json* pattern = o.opt("pattern");
+  if (int(faces != nullptr) + int(cross != nullptr) + int(pattern != nullptr) > 1)
+    c.fail(path, "give one of 'faces', 'cross' or 'pattern'");
+  if (faces) {
+    const std::string fp = o.at("faces");
+    if (!faces->is_array() || faces->size() != 6)
+      c.fail(fp,
+             "expected an array of 6 image files (+x, -x, +y, -y, +z, -z), got " + show(*faces));
+    d.source = CubeDesc::Source::Faces;
+    for (std::size_t i = 0; i < 6; ++i)
+      d.faces[i] = existing_file(c, (*faces)[i], index_path(fp, i));
+  } else if (cross) {
+    d.source = CubeDesc::Source::Cross;
+    d.cross = existing_file(c, *cross, o.at("cross"));
+  } else {
+    if (pattern) choice(c, *pattern, o.at("pattern"), {"sky"});
+    d.source = CubeDesc::Source::Sky;
+  }
+  if (const json* v = o.opt("size")) {
+    if (d.source != CubeDesc::Source::Sky)
+      c.fail(o.at("size"), "'size' applies to the procedural sky only");
+    d.size = integer(c, *v, o.at("size"), 1, 2048);
+    if ((d.size & (d.size - 1)) != 0)
+      c.fail(o.at("size"), "must be a power of two, got " + std::to_string(d.size));
+  }
+  if (const json* v = o.opt("filter")) d.filter = tex_filter(c, *v, o.at("filter"));
+  o.finish("a cube map");
+  return d;
+}
+
+glm::dvec3 rgb(const Ctx& c, const json& j, const std::string& path, double hi = 1) {
+  if (!j.is_array() || j.size() != 3)
+    c.fail(path, "expected an array of 3 numbers in [0, " + fmt_num(hi) + "], got " + show(j));
+  glm::dvec3 v;
+  for (int i = 0; i < 3; ++i)
+    v[i] = number_in(c, j[std::size_t(i)], index_path(path, std::size_t(i)), 0, hi);
+  return v;
+}
+
+Material parse_material(const Ctx& c, const json& j, const std::string& path, std::string name) {
+  Obj o(c, j, path);
+  Material m;
+  m.name = std::move(name);
+  if (const json* v = o.opt("ka")) m.ka = rgb(c, *v, o.at("ka"));
+  if (const json* v = o.opt("kd")) m.kd = rgb(c, *v, o.at("kd"));
+  if (const json* v = o.opt("ks")) m.ks = rgb(c, *v, o.at("ks"));
+  if (const json* v = o.opt("shininess")) {
+    const std::string sp = o.at("shininess");
+    const double n = number(c, *v, sp);
+    if (n < 0) c.fail(sp, "must not be negative, got " + fmt_num(n));
+    if (n > 10000) c.fail(sp, "value " + fmt_num(n) + " is out of range [0, 10000]");
+    m.shininess = n;
+  }
+  if (const json* v = o.opt("specular"))
+    m.specular = choice(c, *v, o.at("specular"), {"phong", "blinn"}) == 0 ? SpecularModel::Phong
+                                                                          : SpecularModel::Blinn;
+  if (const json* v = o.opt("texture")) m.texture = parse_texture(c, *v, o.at("texture"));
+  if (const json* v = o.opt("uv_scale")) {
+    const std::string up = o.at("uv_scale");
+    if (!v->is_array() || v->size() != 2)
+      c.fail(up, "expected [su, sv], two numbers, got " + show(*v));
+    m.uv_scale = {number_in(c, (*v)[0], index_path(up, 0), -4096, 4096),
+                  number_in(c, (*v)[1], index_path(up, 1), -4096, 4096)};
+  }
+  if (const json* v = o.opt("bump_map")) m.bump_map = parse_texture(c, *v, o.at("bump_map"));
+  if (const json* v = o.opt("bump_scale"))
+    m.bump_scale = number_in(c, *v, o.at("bump_scale"), -1000, 1000);
+  if (const json* v = o.opt("normal_map")) m.normal_map = parse_texture(c, *v, o.at("normal_map"));
+  if (m.bump_map && m.normal_map)
+    c.fail(o.at("normal_map"), "a material has either a bump_map or a normal_map, not both");
+  if (const json* v = o.opt("environment_map"))
+    m.environment_map = parse_cube(c, *v, o.at("environment_map"));
+  if (const json* v = o.opt("reflectivity"))
+    m.reflectivity = number_in(c, *v, o.at("reflectivity"), 0, 1);
+  if (const json* v = o.opt("skybox")) m.skybox = boolean(c, *v, o.at("skybox"));
+  if (m.skybox && !m.environment_map) c.fail(o.at("skybox"), "a skybox needs an environment_map");
+  if (const json* v = o.opt("displacement_map"))
+    m.displacement_map = parse_texture(c, *v, o.at("displacement_map"));
+  if (const json* v = o.opt("displacement_level"))
+    m.displacement_level = integer(c, *v, o.at("displacement_level"), 0, 8);
+  if (const json* v = o.opt("displacement_scale"))
+    m.displacement_scale = number_in(c, *v, o.at("displacement_scale"), -100, 100);
+  o.finish("a material");
+  return m;
+}
+
+SceneLight parse_scene_light(const Ctx& c, const json& j, const std::string& path) {
+  Obj o(c, j, path);
+  SceneLight l;
+  const int type = choice(c, o.req("type"), o.at("type"), {"point", "directional", "spot"});
+  l.type = type == 0 ? LightType::Point : (type == 1 ? LightType::Directional : LightType::Spot);
+  const char* what =
+      type == 0 ? "a point light" : (type == 1 ? "a directional light" : "a spot light");
+  if (l.type != LightType::Directional) {
+    if (const json* v = o.opt("position")) l.position = vec3(c, *v, o.at("position"));
+  }
+  if (l.type != LightType::Point) {
+    if (const json* v = o.opt("direction")) {
+      l.direction = vec3(c, *v, o.at("direction"));
+      if (!(glm::length(l.direction) > 0)) c.fail(o.at("direction"), "must not be the zero vector");
+    }
+  }
+  if (const json* v = o.opt("color")) l.color = rgb(c, *v, o.at("color"));
+  if (const json* v = o.opt("intensity")) l.intensity = number_in(c, *v, o.at("intensity"), 0, 1e6);
+  if (l.type != LightType::Directional) {
+    if (const json* v = o.opt("attenuation")) {
+      const int a = choice(c, *v, o.at("attenuation"), {"seed", "none", "polynomial"});
+      l.attenuation =
+          a == 0 ? Attenuation::Seed : (a == 1 ? Attenuation::None : Attenuation::Polynomial);
+    }
+    const bool poly = l.attenuation == Attenuation::Polynomial;
+    for (auto [key, field] :
+         {std::pair{"constant", &SceneLight::constant}, std::pair{"linear", &SceneLight::linear},
+          std::pair{"quadratic", &SceneLight::quadratic}}) {
+      if (const json* v = o.opt(key)) {
+        if (!poly)
+          c.fail(o.at(key), std::string("'") + key + "' needs \"attenuation\": \"polynomial\"");
+        l.*field = number_in(c, *v, o.at(key), 0, 1e6);
+      }
+    }
+    if (poly && !(l.constant > 0 || l.linear > 0 || l.quadratic > 0))
+      c.fail(o.at("constant"), "constant, linear and quadratic must not all be 0");
+  } else {
+    l.attenuation = Attenuation::None;
+  }
+  if (l.type == LightType::Spot) {
+    if (const json* v = o.opt("spot_cutoff_deg"))
+      l.spot_cutoff_deg = number_in(c, *v, o.at("spot_cutoff_deg"), 0, 90, true, true);
+    if (const json* v = o.opt("spot_exponent"))
+      l.spot_exponent = number_in(c, *v, o.at("spot_exponent"), 0, 1000);
+  }
+  if (const json* v = o.opt("casts_shadows"))
+    l.casts_shadows = boolean(c, *v, o.at("casts_shadows"));
+  if (l.casts_shadows && l.type == LightType::Point)
+    c.fail(o.at("casts_shadows"),
+           "a point light cannot cast shadows (no cube shadow maps); use a spot light");
+  if (const json* v = o.opt("shadow")) {
+    const std::string sp = o.at("shadow");
+    if (!l.casts_shadows) c.fail(sp, "needs \"casts_shadows\": true");
+    Obj so(c, *v, sp);
+    SceneLight::Shadow& sh = l.shadow;
+    if (const json* x = so.opt("size")) sh.size = integer(c, *x, so.at("size"), 1, 4096);
+    if (const json* x = so.opt("depth_format"))
+      sh.format = enumeration<DepthFormat>(c, *x, so.at("depth_format"));
+    if (const json* x = so.opt("bias_constant"))
+      sh.bias_constant = number_in(c, *x, so.at("bias_constant"), -1e9, 1e9);
+    if (const json* x = so.opt("bias_slope"))
+      sh.bias_slope = number_in(c, *x, so.at("bias_slope"), -1e9, 1e9);
+    if (const json* x = so.opt("bias_clamp"))
+      sh.bias_clamp = number_in(c, *x, so.at("bias_clamp"), 0, 1);
+    if (const json* x = so.opt("pcf")) sh.pcf = boolean(c, *x, so.at("pcf"));
+    if (const json* x = so.opt("cull")) sh.cull = enumeration<CullMode>(c, *x, so.at("cull"));
+    so.finish("a shadow map");
+  }
+  o.finish(what);
+  return l;
+}
+
 glm::dmat4 parse_transform(const Ctx& c, const json& j, const std::string& path) {
   Obj o(c, j, path);
   glm::dvec3 t(0.0), r(0.0), s(1.0);
@@ -361,7 +625,8 @@ glm::dmat4 parse_transform(const Ctx& c, const json& j, const std::string& path)
   return model_matrix(t, r, s);
 }
 
-Object parse_object(const Ctx& c, const json& j, std::size_t index) {
+Object parse_object(const Ctx& c, const json& j, std::size_t index,
+                    const std::vector<Material>& materials) {
   const std::string path = index_path("objects", index);
   Obj o(c, j, path);
   Object ob;
@@ -406,6 +671,30 @@ Object parse_object(const Ctx& c, const json& j, std::size_t index) {
       }
     }
   }
+  if (const json* v = o.opt("material")) {
+    const std::string mp = o.at("material");
+    if (v->is_string()) {
+      const std::string n = v->get<std::string>();
+      const auto it = std::find_if(materials.begin(), materials.end(),
+                                   [&](const Material& m) { return m.name == n; });
+      if (it == materials.end()) {
+        std::string names;
+        for (const Material& m : materials)
+          names += (names.empty() ? "" : ", ") + m.name;
+        c.fail(mp, "no material named '" + n + "' in 'materials' (declared: " +
+                       (names.empty() ? std::string("none") : names) + ")");
+      }
+      ob.material = *it;
+    } else {
+      ob.material = parse_material(c, *v, mp, ob.name);
+    }
+    if (ob.material->uses_uv() && ob.mesh.uvs.empty())
+      c.fail(mp, "the material uses texture coordinates and this " + ob.type +
+                     " mesh has none (an OBJ file needs vt on every face corner)");
+    if (type == 3 && ob.material->uses_uv()) {  // a seam column so that u does not wrap
+      ob.mesh = make_uv_sphere_seamed(count("slices", 32, 3, 1024), count("stacks", 16, 2, 1024));
+    }
+  }
   if (const json* v = o.opt("transform")) ob.model = parse_transform(c, *v, o.at("transform"));
   if (const json* v = o.opt("color")) ob.color = color(c, *v, o.at("color"));
   if (const json* v = o.opt("vertex_colors")) {
@@ -419,9 +708,10 @@ Object parse_object(const Ctx& c, const json& j, std::size_t index) {
     for (std::size_t i = 0; i < n; ++i)
       ob.mesh.colors.push_back(color(c, (*v)[i], index_path(vp, i)));
   }
-  if (const json* v = o.opt("shading"))
-    ob.shading =
-        choice(c, *v, o.at("shading"), {"flat", "gouraud"}) == 0 ? Shading::Flat : Shading::Gouraud;
+  if (const json* v = o.opt("shading")) {
+    const int sh = choice(c, *v, o.at("shading"), {"flat", "gouraud", "phong"});
+    ob.shading = sh == 0 ? Shading::Flat : (sh == 1 ? Shading::Gouraud : Shading::Phong);
+  }
   o.finish(std::string("a ") + ob.type + " object");
   return ob;
 }
@@ -490,6 +780,16 @@ Scene build(const json& root, const Ctx& c) {
     }
     o.finish("the depth block");
   }
+  if (const json* v = top.opt("depth_bias")) {  // polygon offset (fxr/depth/depth_bias.hpp)
+    Obj o(c, *v, "depth_bias");
+    if (const json* x = o.opt("constant"))
+      sc.depth_bias.constant = number_in(c, *x, o.at("constant"), -16777216.0, 16777216.0);
+    if (const json* x = o.opt("slope"))
+      sc.depth_bias.slope = number_in(c, *x, o.at("slope"), -65536.0, 65536.0);
+    if (const json* x = o.opt("clamp"))
+      sc.depth_bias.clamp = number_in(c, *x, o.at("clamp"), -1, 1);
+    o.finish("the depth_bias block");
+  }
   if (const json* v = top.opt("raster")) {
     Obj o(c, *v, "raster");
     if (const json* x = o.opt("cull")) sc.cull = enumeration<CullMode>(c, *x, o.at("cull"));
@@ -506,6 +806,23 @@ Scene build(const json& root, const Ctx& c) {
     parse_light(c, *v, l);
     sc.light = l;
   }
+  if (const json* v = top.opt("lights")) {
+    if (sc.light)
+      c.fail("lights", "a scene has either the single 'light' or a 'lights' array, not both");
+    if (!v->is_array()) c.fail("lights", "expected an array of lights, got " + show(*v));
+    for (std::size_t i = 0; i < v->size(); ++i)
+      sc.lights.push_back(parse_scene_light(c, (*v)[i], index_path("lights", i)));
+  }
+  if (const json* v = top.opt("ambient")) {
+    if (sc.light) c.fail("ambient", "goes with 'lights'; the single 'light' has its own ambient");
+    sc.ambient = rgb(c, *v, "ambient");
+  }
+  if (const json* v = top.opt("materials")) {
+    if (!v->is_object())
+      c.fail("materials", "expected an object of named materials, got " + show(*v));
+    for (const auto& [name, mj] : v->items())
+      sc.materials.push_back(parse_material(c, mj, child_path("materials", name), name));
+  }
   if (const json* v = top.opt("outputs")) {
     Obj o(c, *v, "outputs");
     auto flag = [&](const char* key, bool& out) {
@@ -521,7 +838,7 @@ Scene build(const json& root, const Ctx& c) {
   const json& objects = top.req("objects");
   if (!objects.is_array()) c.fail("objects", "expected an array of objects, got " + show(objects));
   for (std::size_t i = 0; i < objects.size(); ++i)
-    sc.objects.push_back(parse_object(c, objects[i], i));
+    sc.objects.push_back(parse_object(c, objects[i], i, sc.materials));
   top.finish("a scene");
   return sc;
 }

@@ -9,8 +9,16 @@
 // light every vertex (its normal, or the face normal when the mesh has none) and carry c in
 // attributes 0..3; flat objects light once per triangle with the face normal and the colour of
 // the triangle's first vertex (the provoking vertex) and carry c as RGBA8 in flat_rgba.
+//
+// Objects that call for the seed's illumination equation (a `lights` array, a material, Phong
+// shading, or a fragment program) take the effects path instead (docs/effects.md): attributes
+// laid out by attribute_layout() (fxr/shade/effects.hpp), lighting by illuminate()
+// (fxr/shade/lighting.hpp) per vertex (Gouraud) or once per triangle at its centroid with the
+// face normal (flat).
 #include <cmath>
 
+#include "fxr/shade/effects.hpp"
+#include "fxr/shade/lighting.hpp"
 #include "fxr/vertex/vertex.hpp"
 
 namespace fxr {
@@ -18,6 +26,7 @@ namespace fxr {
 VertexStats& VertexStats::operator+=(const VertexStats& o) {
   vertices += o.vertices;
   triangles += o.triangles;
+  lit_vertices += o.lit_vertices;
   return *this;
 }
 
@@ -50,6 +59,145 @@ std::uint8_t to_unorm8(float c) {
   float r = fl;
   if (rem > 0.5f || (rem == 0.5f && std::fmod(fl, 2.0f) != 0)) r = fl + 1;
   return std::uint8_t(r);
+}
+
+// Per-vertex tangents along +u (object space, double): for each triangle the solution T of
+// dP = T du + B dv, accumulated over the triangles of a vertex and made orthogonal to its normal
+// (Gram-Schmidt). A vertex without a usable uv gradient gets any unit vector orthogonal to N.
+std::vector<glm::dvec3> vertex_tangents(const Mesh& m) {
+  std::vector<glm::dvec3> t(m.positions.size(), glm::dvec3(0));
+  for (const auto& tri : m.triangles) {
+    const glm::dvec3 e1 = m.positions[tri[1]] - m.positions[tri[0]];
+    const glm::dvec3 e2 = m.positions[tri[2]] - m.positions[tri[0]];
+    const glm::dvec2 d1 = m.uvs[tri[1]] - m.uvs[tri[0]];
+    const glm::dvec2 d2 = m.uvs[tri[2]] - m.uvs[tri[0]];
+    const double det = d1.x * d2.y - d2.x * d1.y;
+    if (det == 0 || !std::isfinite(det)) continue;
+    const glm::dvec3 tu = (e1 * d2.y - e2 * d1.y) / det;
+    for (std::uint32_t v : tri)
+      t[v] += tu;
+  }
+  for (std::size_t v = 0; v < t.size(); ++v) {
+    const glm::dvec3 n = m.normals.empty() ? glm::dvec3(0, 0, 1) : glm::normalize(m.normals[v]);
+    glm::dvec3 x = t[v] - n * glm::dot(n, t[v]);
+    if (!(glm::length(x) > 1e-12)) {
+      x = std::abs(n.x) < 0.9 ? glm::cross(n, glm::dvec3(1, 0, 0))
+                              : glm::cross(n, glm::dvec3(0, 1, 0));
+    }
+    t[v] = glm::normalize(x);
+  }
+  return t;
+}
+
+void check_indices(const Mesh& m, const std::string& where) {
+  for (const auto& t : m.triangles)
+    for (std::uint32_t idx : t)
+      if (idx >= m.positions.size())
+        throw ConfigError(where, "triangle index " + std::to_string(idx) + " out of range (" +
+                                     std::to_string(m.positions.size()) + " vertices)");
+}
+
+// The effects path of one object (see the file comment).
+void effects_object(const Scene& scene, const Object& ob, const ObjectEffects& fx,
+                    const glm::mat4& /*mvp*/, const glm::mat3& nmat,
+                    const std::vector<glm::vec4>& clip, std::uint32_t& next_id,
+                    std::vector<ClipTriangle>& out, VertexStats& stats) {
+  const Mesh& m = ob.mesh;
+  const std::size_t nv = m.positions.size();
+  check_indices(m, "objects (" + ob.name + ")");
+  const AttributeLayout L = attribute_layout(fx);
+  const LightingEnv env = lighting_env(scene);
+  const glm::mat4 model(ob.model);
+  const glm::mat3 m3(model);
+  const glm::vec4 object_color(ob.color);
+  auto k_of = [&](std::uint32_t v) {
+    return m.colors.empty() ? object_color : glm::vec4(m.colors[v]);
+  };
+  std::vector<glm::vec3> pw(nv), nw(nv), tw;
+  for (std::size_t v = 0; v < nv; ++v) {
+    pw[v] = glm::vec3(model * glm::vec4(glm::vec3(m.positions[v]), 1.0f));
+    nw[v] = m.normals.empty() ? glm::vec3(0) : safe_normalize(nmat * glm::vec3(m.normals[v]));
+  }
+  if (L.tangent >= 0) {
+    const std::vector<glm::dvec3> t = vertex_tangents(m);
+    tw.resize(nv);
+    for (std::size_t v = 0; v < nv; ++v)
+      tw[v] = safe_normalize(m3 * glm::vec3(t[v]));
+  }
+  const glm::vec2 uv_scale = ob.material ? glm::vec2(ob.material->uv_scale) : glm::vec2(1);
+  LightingStats ls;
+  std::vector<glm::vec4> gouraud;
+  if (fx.shading == Shading::Gouraud && !m.normals.empty()) {  // once per vertex
+    gouraud.resize(nv);
+    for (std::size_t v = 0; v < nv; ++v) {
+      const glm::vec4 k = k_of(std::uint32_t(v));
+      gouraud[v] = fx.lit ? glm::vec4(illuminate(env, shade_material(ob, glm::vec3(k)), pw[v],
+                                                 nw[v], nullptr, ls),
+                                      k.a)
+                          : k;
+    }
+  }
+  for (const auto& t : m.triangles) {
+    ClipTriangle ct;
+    ct.id = next_id++;
+    ct.num_attributes = L.count;
+    for (int c = 0; c < 3; ++c)
+      for (int i = 0; i < 4; ++i)
+        ct.v[c].pos[i] = clip[t[c]][i];
+    const glm::vec3 fn =
+        safe_normalize(nmat * glm::cross(glm::vec3(m.positions[t[1]] - m.positions[t[0]]),
+                                         glm::vec3(m.positions[t[2]] - m.positions[t[0]])));
+    glm::vec4 face_color(0);
+    if (fx.shading == Shading::Flat) {
+      const glm::vec4 k = k_of(t[0]);
+      const glm::vec3 centroid = (pw[t[0]] + pw[t[1]] + pw[t[2]]) / 3.0f;
+      face_color = fx.lit ? glm::vec4(illuminate(env, shade_material(ob, glm::vec3(k)), centroid,
+                                                 fn, nullptr, ls),
+                                      k.a)
+                          : k;
+      if (L.color < 0) {
+        for (int i = 0; i < 4; ++i)
+          ct.flat_rgba[i] = to_unorm8(face_color[i]);
+      }
+    }
+    for (int c = 0; c < 3; ++c) {
+      const std::uint32_t v = t[c];
+      auto& a = ct.v[c].attr;
+      if (L.color >= 0) {
+        glm::vec4 col;
+        if (fx.shading == Shading::Flat) {
+          col = face_color;
+        } else if (fx.shading == Shading::Gouraud) {
+          if (!gouraud.empty()) {
+            col = gouraud[v];
+          } else {  // no vertex normals: the face normal at the vertex
+            const glm::vec4 k = k_of(v);
+            col = fx.lit ? glm::vec4(illuminate(env, shade_material(ob, glm::vec3(k)), pw[v], fn,
+                                                nullptr, ls),
+                                     k.a)
+                         : k;
+          }
+        } else {
+          col = k_of(v);
+        }
+        for (int i = 0; i < 4; ++i)
+          a[std::size_t(L.color + i)] = col[i];
+      }
+      const glm::vec3 n = m.normals.empty() ? fn : nw[v];
+      for (int i = 0; i < 3; ++i) {
+        if (L.normal >= 0) a[std::size_t(L.normal + i)] = n[i];
+        if (L.position >= 0) a[std::size_t(L.position + i)] = pw[v][i];
+        if (L.tangent >= 0) a[std::size_t(L.tangent + i)] = tw[v][i];
+      }
+      if (L.uv >= 0) {
+        a[std::size_t(L.uv)] = float(m.uvs[v].x) * uv_scale.x;
+        a[std::size_t(L.uv + 1)] = float(m.uvs[v].y) * uv_scale.y;
+      }
+    }
+    out.push_back(ct);
+  }
+  stats.triangles += m.triangles.size();
+  stats.lit_vertices += ls.evaluations;
 }
 
 }  // namespace
@@ -90,6 +238,12 @@ std::vector<ClipTriangle> run_vertex_stage(const Scene& scene, VertexStats& stat
     for (std::size_t v = 0; v < nv; ++v)
       clip[v] = mvp * glm::vec4(glm::vec3(m.positions[v]), 1.0f);
     stats.vertices += nv;
+
+    const ObjectEffects fx = object_effects(scene, ob);
+    if (fx.fragment_program() || (fx.lit && !fx.legacy)) {
+      effects_object(scene, ob, fx, mvp, nmat, clip, next_id, out, stats);
+      continue;
+    }
     const bool gouraud = ob.shading == Shading::Gouraud;
     const bool vertex_normals = !m.normals.empty();
     if (gouraud && scene.light && vertex_normals) {  // once per vertex, as a post-transform cache

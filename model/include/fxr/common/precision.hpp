@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "fixedpoint/core.hpp"
+#include "fxr/texture/texture.hpp"  // TexturePrecision (a plain struct; no link dependency)
 
 namespace fxr {
 
@@ -58,6 +59,14 @@ enum class ClipDepth : std::uint8_t {
   NegOneToOne,  // GL: z_w = (z_n + 1)/2 mapped into the depth range
   ZeroToOne     // Vulkan / D3D: z_w = z_n mapped into the depth range
 };
+// Depth bias (polygon offset, fxr/depth/depth_bias.hpp): r, the minimum resolvable difference
+// the constant factor multiplies. UNORM n bits / D32F with e the exponent of the primitive's
+// largest depth: Exact 2^-n / 2^(e-23); Double 2*2^-n / 2*2^(e-23) (Vulkan's upper bound);
+// Vendor 2^-(n-1) / 2^(e-22) (the same number as Double, written as some drivers document
+// it); Lsb 1/(2^n - 1), one UNORM step (D3D's "smallest representable value"; D32F: 2^(e-23)).
+enum class DepthBiasR : std::uint8_t { Exact, Double, Vendor, Lsb };
+// m, the polygon's maximum depth slope: max(|dz/dx|, |dz/dy|) or sqrt(dz/dx^2 + dz/dy^2).
+enum class DepthBiasSlope : std::uint8_t { Max, Sqrt };
 
 const char* name(TieRule);
 const char* name(CullMode);
@@ -66,6 +75,8 @@ const char* name(DepthFunc);
 const char* name(InterpMode);
 const char* name(ViewportConvention);
 const char* name(ClipDepth);
+const char* name(DepthBiasR);
+const char* name(DepthBiasSlope);
 bool parse(const std::string&, TieRule&);
 bool parse(const std::string&, CullMode&);
 bool parse(const std::string&, DepthFormat&);
@@ -73,6 +84,8 @@ bool parse(const std::string&, DepthFunc&);
 bool parse(const std::string&, InterpMode&);
 bool parse(const std::string&, ViewportConvention&);
 bool parse(const std::string&, ClipDepth&);
+bool parse(const std::string&, DepthBiasR&);
+bool parse(const std::string&, DepthBiasSlope&);
 // The names parse() accepts for an enum, joined with ", " (for error messages and --help).
 template <class E>
 std::string names_of();
@@ -95,6 +108,8 @@ struct PrecisionConfig {
   int depth_vertex_frac_bits = 32;  // ZF: FP32 window z is quantized to u0.ZF per vertex
   int depth_plane_guard_bits = 4;   // k: plane coefficients carry enough bits that the plane's
                                     // error at any sample is below 2^-k output LSB
+  DepthBiasR depth_bias_r = DepthBiasR::Exact;            // depth bias: r convention
+  DepthBiasSlope depth_bias_slope = DepthBiasSlope::Max;  // depth bias: m, max or sqrt form
 
   // -- interpolators --
   InterpMode interpolation = InterpMode::Perspective;
@@ -105,6 +120,9 @@ struct PrecisionConfig {
   int recip_table_bits = 8;    // T: seed table index bits
   int recip_iterations = 1;    // Newton-Raphson steps after the seed
   int recip_output_bits = 24;  // R: reciprocal output fraction bits
+
+  // -- texture unit (fxr/texture/texture.hpp, key precision.texture) --
+  TexturePrecision texture;
 };
 
 // Widths that a configuration needs, derived (and checked) by derive_budgets().

@@ -15,6 +15,7 @@
 #include "fxr/common/precision.hpp"
 #include "fxr/common/records.hpp"
 #include "fxr/depth/depth.hpp"
+#include "fxr/depth/depth_bias.hpp"
 #include "fxr/interp/interp.hpp"
 #include "fxr/pipeline/framebuffer.hpp"
 #include "fxr/raster/raster.hpp"
@@ -42,6 +43,22 @@ struct PipelineStats {
   HostTimes host;
 };
 
+// The attribute channels (s15.AF) of the four pixels of a 2x2 quad, in Quad mask order.
+using QuadAttributes = std::array<std::array<std::int32_t, kMaxAttributes>, 4>;
+using QuadColors = std::array<std::array<std::uint8_t, 4>, 4>;
+
+// A fragment program bound to the triangles of one object (fxr/shade/ composes them from what
+// the object's material calls for). RasterCore hands it each quad with at least one live pixel
+// (covered and passing the depth test); it returns an RGBA8 colour per live pixel.
+class FragmentShader {
+ public:
+  virtual ~FragmentShader() = default;
+  // true: all four pixels' attributes are interpolated, helper pixels (outside the triangle or
+  // failing the depth test) included, for derivatives; false: the live pixels' only.
+  virtual bool needs_quad() const = 0;
+  virtual void shade_quad(const QuadAttributes& attr, std::uint8_t live, QuadColors& out) = 0;
+};
+
 struct RasterCoreConfig {
   int width = 640, height = 480;  // framebuffer
   Rect viewport{0, 0, 640, 480};
@@ -53,6 +70,7 @@ struct RasterCoreConfig {
   bool depth_write = true;
   double clear_depth = 1.0;
   std::array<std::uint8_t, 4> clear_rgba{0, 0, 0, 255};
+  DepthBiasFactors depth_bias;  // polygon offset, applied to each triangle's depth plane
 };
 
 class RasterCore {
@@ -61,25 +79,31 @@ class RasterCore {
   // fit the framebuffer or the precision's max viewport.
   explicit RasterCore(const RasterCoreConfig& cfg);
   void draw(const WindowTriangle& tri);
+  // The fragment program for the triangles drawn next (nullptr: the fixed colour path).
+  void bind(FragmentShader* shader) { shader_ = shader; }
   const Framebuffer& framebuffer() const { return fb_; }
   Framebuffer& framebuffer() { return fb_; }
   PipelineStats& stats() { return stats_; }
   const Budgets& budgets() const { return setup_cfg_.budgets; }
   const SetupConfig& setup_config() const { return setup_cfg_; }
   const DepthConfig& depth_config() const { return depth_cfg_; }
+  const DepthBiasSetup& depth_bias() const { return bias_; }
 
  private:
   void shade_quads(const SetupTriangle& tri, const std::vector<Quad>& quads);
+  void program_quads(const SetupTriangle& tri, const std::vector<Quad>& quads);
 
   RasterCoreConfig cfg_;
   SetupConfig setup_cfg_;
   RasterConfig raster_cfg_;
   DepthConfig depth_cfg_;
+  DepthBiasSetup bias_;
   Interpolator interp_;
   Framebuffer fb_;
   PipelineStats stats_;
   std::vector<Quad> quads_;   // scratch: one top-level tile's quads
   DepthQuadEval depth_eval_;  // the current triangle's depth stepping
+  FragmentShader* shader_ = nullptr;
 };
 
 // The configuration of the back end that a scene implies.
@@ -92,8 +116,13 @@ struct RenderResult {
   Budgets budgets;
 };
 
-// Render a whole scene: vertex stage, clipping, then the raster core, in submission order.
+// Render a whole scene: vertex stage, clipping, then the raster core, in submission order. The
+// fixed colour path only: triangles of objects that call for fragment programs get their colour
+// attributes or white. fxr/shade/render.hpp composes the full pipeline (render_effects()).
 RenderResult render_scene(const Scene& scene);
+// The same with a fragment program per object (shaders[i] for scene.objects[i], nullptr for
+// none; shaders.size() == scene.objects.size()).
+RenderResult render_scene(const Scene& scene, const std::vector<FragmentShader*>& shaders);
 
 // Clip-space triangles (raw lists) through clip and the raster core.
 RenderResult render_clip_triangles(const std::vector<ClipTriangle>& tris,

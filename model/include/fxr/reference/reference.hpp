@@ -15,6 +15,11 @@
 //   scene.precision.tie_rule says (Vulkan `primsrast` / D3D11 3.4.2.1 for top_left);
 //   cull mode, scissor, the depth test on the exact window z (affine in screen space), and
 //   perspective-correct colour (attributes / w interpolated affinely, divided by 1 / w).
+// Objects on the effects path (a `lights` array, a material, Phong, textures, bump / normal /
+// environment maps, skybox; docs/effects.md) are shaded in double by reference_effects.cpp:
+// the seed's illumination equation per vertex (Gouraud), per face at the centroid (flat) or per
+// fragment (Phong), 2D texture filtering with the LOD from the exact uv derivatives, bump and
+// normal maps, cube maps. Shadows are not modelled (receivers are rendered unshadowed).
 #pragma once
 
 #include <array>

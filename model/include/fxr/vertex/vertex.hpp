@@ -12,8 +12,9 @@
 namespace fxr {
 
 struct VertexStats {
-  std::uint64_t vertices = 0;   // vertices transformed
-  std::uint64_t triangles = 0;  // triangles assembled
+  std::uint64_t vertices = 0;      // vertices transformed
+  std::uint64_t triangles = 0;     // triangles assembled
+  std::uint64_t lit_vertices = 0;  // illuminate() evaluations (effects path: vertices, faces)
   VertexStats& operator+=(const VertexStats& o);
 };
 
@@ -21,7 +22,9 @@ struct VertexStats {
 // Gouraud objects carry colour RGBA in attributes 0..3; flat objects carry none (flat_rgba,
 // lit once per triangle with the face normal and the first vertex's colour). With a light,
 // c = k * (ambient + (1 - ambient) * max(N.L, 0)) * light colour, alpha = k.a
-// (docs/vertex-clip.md, "Vertex stage"). Throws ConfigError for a malformed mesh.
+// (docs/vertex-clip.md, "Vertex stage"). Objects that call for the seed's illumination
+// equation or a fragment program carry the attributes of attribute_layout()
+// (fxr/shade/effects.hpp, docs/effects.md). Throws ConfigError for a malformed mesh.
 std::vector<ClipTriangle> run_vertex_stage(const Scene& scene, VertexStats& stats);
 
 }  // namespace fxr

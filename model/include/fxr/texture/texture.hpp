@@ -1,0 +1,236 @@
+// fxr/texture/texture.hpp — the texture unit: RGBA8 textures with a box-filtered mip pyramid in
+// one block of memory, wrap modes, nearest / bilinear / trilinear filtering of 2x2 quads with the
+// level of detail from the quad's derivatives, and cube-map face selection. The fixed-function
+// parts (addressing, wrap, LOD, weights, blends) are integer only; only the cube-map front end
+// (face selection and the projection sc/|ma|, as in a shader) is FP32. Every format and
+// rounding is written out in docs/texture.md.
+//
+// Spec: Vulkan 1.3, chapter "Image Operations" (textures): §"Scale Factor Operation, Level-of-
+// Detail Operation and Image Level(s) Selection" (λ from ρmax, nearest-mip level
+// d = ceil(λ + 1/2) − 1, linear-mip d_lo = floor(λ), δ = frac(λ)), §"Wrapping Operation"
+// (repeat, clamp-to-edge, mirrored repeat on integer texel coordinates), §"Texel Filtering"
+// (i0 = floor(u − 1/2), α = frac(u − 1/2); weights quantized to subTexelPrecisionBits, LOD to
+// mipmapPrecisionBits), §"Cube Map Face Selection" (the major-axis table).
+//
+// Coordinates. Texture coordinates (s, t) arrive from the interpolators as signed fixed point
+// s15.CF (int32, CF = TexturePrecision::coord_frac_bits, normally PrecisionConfig::
+// attr_frac_bits) in normalized units: 1.0 = one repeat of the texture. Texel row 0 is t = 0,
+// the BOTTOM row of an image file (as the framebuffer: row 0 at the bottom; files are flipped on
+// loading), so an image appears upright on a quad whose t grows upward.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace fxr {
+
+// The texture unit's precision knobs (PrecisionConfig::texture, scene key precision.texture).
+struct TexturePrecision {
+  int subtexel_bits = 8;     // SB, 0..16: bilinear weights α, β as u0.SB (Vulkan
+                             // subTexelPrecisionBits), round half up from the CF-bit fraction
+  int lod_frac_bits = 8;     // LF, 0..16: λ as signed fixed point with LF fraction bits, and the
+                             // trilinear blend weight δ = frac(λ) as u0.LF (mipmapPrecisionBits)
+  int coord_frac_bits = 16;  // CF, 4..24: fraction bits of the incoming s, t (int32)
+};
+
+// Throws ConfigError naming `key_prefix` + ".subtexel_bits" etc. when a knob is out of range.
+void validate(const TexturePrecision& p, const std::string& key_prefix = "precision.texture");
+
+enum class Wrap : std::uint8_t { Repeat, ClampToEdge, MirroredRepeat };
+enum class Filter : std::uint8_t { Nearest, Linear };
+enum class MipFilter : std::uint8_t { None, Nearest, Linear };
+
+// Names as in scene JSON: "repeat", "clamp_to_edge", "mirrored_repeat"; "nearest", "linear";
+// "none", "nearest", "linear". parse() returns false for an unknown name.
+const char* name(Wrap);
+const char* name(Filter);
+const char* name(MipFilter);
+bool parse(const std::string&, Wrap&);
+bool parse(const std::string&, Filter&);
+bool parse(const std::string&, MipFilter&);
+// The accepted names joined with ", " (for error messages).
+std::string wrap_names();
+std::string filter_names();
+std::string mip_filter_names();
+
+using Texel = std::array<std::uint8_t, 4>;  // RGBA8, straight (not premultiplied) alpha
+
+// One level of the pyramid: its size and where its texels start in Texture::texels().
+struct MipLevel {
+  int width = 0, height = 0;
+  std::size_t offset = 0;  // index of texel (0, 0) of this level in the one block
+};
+
+inline constexpr int kMaxTextureSizeLog2 = 15;  // width, height <= 32768
+inline constexpr int kMaxMipLevels = kMaxTextureSizeLog2 + 1;
+
+// An RGBA8 texture with all its mip levels in one contiguous block: level 0 first, then level 1,
+// ..., each row-major with row 0 = t = 0 (bottom). Level k+1 is the 2x2 box filter of level k
+// (sizes halve, at least 1; where one dimension is already 1 the box is 2x1 or 1x2), each
+// channel rounded half up: (a + b + c + d + 2) >> 2, resp. (a + b + 1) >> 1. A mipmapped texture
+// needs power-of-two width and height (else the constructor throws naming the texture); a
+// texture without mipmaps may have any size from 1 to 32768.
+class Texture {
+ public:
+  Texture() = default;
+
+  // From raw level-0 texels (row-major, row 0 = bottom, width*height of them). `name` is used in
+  // error messages (a file name or a description). Throws std::runtime_error naming it.
+  static Texture from_rgba8(int width, int height, std::vector<Texel> level0, bool mipmaps,
+                            const std::string& name = "raw texture");
+
+  // From an image file through OpenImageIO (PNG, JPEG, EXR, ... whatever OIIO reads). 1 channel
+  // = gray (g, g, g, 255), 2 = gray + alpha (g, g, g, a), 3 = RGB (r, g, b, 255), 4 = RGBA; more
+  // channels are refused. 8-bit files are taken exactly; other formats (16-bit, half, float)
+  // are read as float and converted by clamp(v, 0, 1) * 255 rounded half to even (NaN -> 0);
+  // no colour-space conversion. Errors (missing, unreadable, channel count, size) throw
+  // std::runtime_error whose message starts with "texture 'PATH': ".
+  static Texture from_file(const std::string& path, bool mipmaps);
+
+  // size x size checkerboard of cells x cells squares: texel (x, y) is `a` where
+  // floor(x*cells/size) + floor(y*cells/size) is even, else `b`. Cell (0, 0) is `a`.
+  static Texture checkerboard(int size, int cells, Texel a, Texel b, bool mipmaps);
+  // size x size grid of cells x cells cells (cells must divide size): texel (x, y) is `line`
+  // where x mod (size/cells) < line_width or y mod (size/cells) < line_width, else `bg` (a
+  // line along the left and bottom edge of every cell, so the grid tiles seamlessly).
+  static Texture grid(int size, int cells, int line_width, Texel bg, Texel line, bool mipmaps);
+
+  int width() const { return levels_.empty() ? 0 : levels_[0].width; }
+  int height() const { return levels_.empty() ? 0 : levels_[0].height; }
+  int num_levels() const { return int(levels_.size()); }
+  const MipLevel& level(int k) const { return levels_[std::size_t(k)]; }
+  const std::vector<MipLevel>& levels() const { return levels_; }
+  // The one block: every level's texels, level 0 first.
+  const std::vector<Texel>& texels() const { return texels_; }
+  const Texel& texel(int level, int x, int y) const {
+    const MipLevel& l = levels_[std::size_t(level)];
+    return texels_[l.offset + std::size_t(y) * std::size_t(l.width) + std::size_t(x)];
+  }
+  const std::string& name() const { return name_; }
+  bool empty() const { return levels_.empty(); }
+
+ private:
+  std::vector<MipLevel> levels_;
+  std::vector<Texel> texels_;
+  std::string name_;
+};
+
+struct SamplerConfig {
+  Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
+  Filter mag = Filter::Linear;        // used when λ <= 0
+  Filter min = Filter::Linear;        // used when λ > 0 (within the selected level(s))
+  MipFilter mip = MipFilter::Linear;  // None: level 0 only; Nearest; Linear (trilinear)
+  TexturePrecision precision;
+};
+
+// Counters of the texture unit (operator+= adds them up the hierarchy).
+struct TextureStats {
+  std::uint64_t quads = 0;          // sample_quad calls with a non-empty live mask
+  std::uint64_t samples = 0;        // filtered results produced (live pixels + single samples)
+  std::uint64_t texel_fetches = 0;  // texels read (1 per nearest, 4 per bilinear, per level)
+  std::uint64_t magnified = 0;      // samples with λ <= 0
+  std::uint64_t minified = 0;       // samples with λ > 0
+  std::uint64_t trilinear = 0;      // samples that blended two levels
+  std::array<std::uint64_t, kMaxMipLevels> level_samples{};  // per level: samples reading it
+  std::array<std::uint64_t, 6> cube_faces{};                 // cube samples per face
+  TextureStats& operator+=(const TextureStats& o);
+};
+
+// λ for "no derivative" (all four coordinates equal): below any real LOD; selects
+// magnification.
+inline constexpr std::int32_t kLodMinusInfinity = -(std::int32_t(1) << 30);
+
+// floor(log2(q) * 2^frac_bits) for q >= 1, by the leading-one position and `frac_bits`
+// squaring steps of the 63-bit normalized mantissa (truncating each square). Exact (equal to
+// the mathematical floor) unless log2(q) * 2^frac_bits lies within 2^(frac_bits - 58) above an
+// integer, where it may be one less; exact for every power of two. frac_bits 0..24 (else
+// std::invalid_argument). q = 0 returns kLodMinusInfinity.
+std::int32_t log2_fixed(unsigned __int128 q, int frac_bits);
+
+// λ with lod_frac_bits fraction bits from the derivatives of the level-0 texel coordinates
+// (u = s * width, v = t * height), each given in units of 2^-coord_frac_bits texels:
+// λ = log2(ρmax), ρmax = max(|(du/dx, dv/dx)|, |(du/dy, dv/dy)|) (Euclidean lengths, as the
+// Vulkan spec's ρx, ρy), computed as log2_fixed(max squared length, LF + 1) / 2 − CF·2^LF,
+// rounded down. Error: result = floor(λ·2^LF) exactly, or one less where λ·2^LF lies within
+// 2^-40 above an integer. kLodMinusInfinity when both derivatives are zero.
+std::int32_t lod_from_derivatives(std::int64_t dudx, std::int64_t dvdx, std::int64_t dudy,
+                                  std::int64_t dvdy, const TexturePrecision& p);
+
+// The quad's λ from its four coordinates (raster Quad mask order: pixel 0 = (x, y), 1 = (x+1,
+// y), 2 = (x, y+1), 3 = (x+1, y+1)): coarse derivatives d/dx = p1 − p0, d/dy = p2 − p0, scaled
+// by the level-0 width and height. All four coordinates must be the attribute evaluated at the
+// pixel centre whether or not the pixel is covered (helper pixels).
+std::int32_t quad_lod(const Texture& tex, const TexturePrecision& p,
+                      const std::array<std::int32_t, 4>& s, const std::array<std::int32_t, 4>& t);
+
+// Filter the four pixels of a quad: λ from quad_lod, then per live pixel (bit i of live_mask)
+// mag/min choice, level selection, nearest or bilinear per level, trilinear blend. Dead pixels'
+// outputs are set to {0, 0, 0, 0} and fetch nothing.
+void sample_quad(const Texture& tex, const SamplerConfig& cfg, const std::array<std::int32_t, 4>& s,
+                 const std::array<std::int32_t, 4>& t, std::uint8_t live_mask,
+                 std::array<Texel, 4>& rgba_out, TextureStats& stats);
+
+// One sample with an explicit λ (lod_frac_bits fraction bits; kLodMinusInfinity or any value
+// <= 0 magnifies): for the vertex stage (displacement), shadow maps and tests.
+Texel sample_lod(const Texture& tex, const SamplerConfig& cfg, std::int32_t s, std::int32_t t,
+                 std::int32_t lod, TextureStats& stats);
+
+// ---- cube maps ----
+
+// Face order = Vulkan layer order: +X, −X, +Y, −Y, +Z, −Z.
+enum class CubeFace : std::uint8_t { PosX, NegX, PosY, NegY, PosZ, NegZ };
+const char* name(CubeFace);  // "+x", "-x", "+y", "-y", "+z", "-z"
+
+// Six faces, each a square texture of the same size (with or without mipmaps, all alike). Face
+// images are in the orientation of the Vulkan (= OpenGL / RenderMan) table: the image's top row
+// is tc = −1 and its left column sc = −1; e.g. on +Z image-right = +x, image-up = +y (see
+// docs/texture.md, "Cube maps").
+struct CubeMap {
+  std::array<Texture, 6> faces;
+
+  // Six image files in face order +X, −X, +Y, −Y, +Z, −Z.
+  static CubeMap from_files(const std::array<std::string, 6>& paths, bool mipmaps);
+  // One horizontal-cross image, 4 faces wide and 3 high (width = 4 * height / 3, faces square):
+  //            [+Y]
+  //      [−X]  [+Z]  [+X]  [−Z]
+  //            [−Y]
+  // Row 1 (the middle band) holds −X, +Z, +X, −Z from left to right; +Y is above +Z, −Y below.
+  static CubeMap from_cross_file(const std::string& path, bool mipmaps);
+  // The same from raw level-0 texels of a cross image (row 0 = bottom, as Texture).
+  static CubeMap from_cross_rgba8(int width, int height, const std::vector<Texel>& texels,
+                                  bool mipmaps, const std::string& name = "raw cross image");
+  // Six raw faces (each size x size, row 0 = bottom).
+  static CubeMap from_faces(std::array<Texture, 6> faces, const std::string& name = "cube map");
+};
+
+// Face and face coordinates of a direction: the major axis is the component of largest
+// magnitude, ties resolved z first, then y, then x (|rz| >= |rx|, |ry| -> z; else |ry| >= |rx|
+// -> y; else x; as AMD's cube-id instruction); its sign picks the face (+0.0 counts as
+// positive). Then sc, tc from the Vulkan table, s = sc/|ma|·½ + ½, t_table = tc/|ma|·½ + ½ in
+// FP32, and the texel row measured from the bottom t = 1 − t_table (see Texture: row 0 =
+// bottom), each converted to s15.CF by round half to even of v·2^CF. A zero or non-finite
+// direction gives +Z and s = t = ½.
+struct CubeCoord {
+  CubeFace face = CubeFace::PosZ;
+  std::int32_t s = 0, t = 0;  // s15.CF, in [0, 2^CF] from cube_face_coords
+  bool valid = true;          // cube_project: false when the face's axis component is zero or
+                              // of the wrong sign (the direction points away from that face)
+};
+CubeCoord cube_face_coords(float rx, float ry, float rz, const TexturePrecision& p);
+// The (s, t) of a direction projected on a given face's plane (for derivatives across a face
+// edge): the same formula with the face forced, sc/|ma| and tc/|ma| clamped to ±2^14 so that
+// (s, t) fit s15.CF. A zero or wrong-sign axis component gives valid = false, s = t = ½.
+CubeCoord cube_project(CubeFace face, float rx, float ry, float rz, const TexturePrecision& p);
+
+// A quad of cube-map samples from four FP32 directions (mask order as sample_quad). Each live
+// pixel samples its own face with wrap clamp-to-edge (no filtering across faces); λ comes from
+// the four directions projected on the face of the lowest live pixel (quad_lod on those
+// coordinates); where one of pixels 0, 1, 2 points away from that face, λ is the coarsest level
+// (num_levels − 1). cfg.wrap_* are ignored.
+void sample_cube_quad(const CubeMap& cube, const SamplerConfig& cfg,
+                      const std::array<std::array<float, 3>, 4>& dir, std::uint8_t live_mask,
+                      std::array<Texel, 4>& rgba_out, TextureStats& stats);
+
+}  // namespace fxr

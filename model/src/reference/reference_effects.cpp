@@ -1,0 +1,351 @@
+// The float64 reference of the fragment effects (reference_effects.hpp).
+#include "reference_effects.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fxr/shade/effects.hpp"
+#include "fxr/shade/render.hpp"  // build_texture / build_cube: the texel data only
+
+namespace fxr::refx {
+namespace {
+
+using glm::dvec3;
+
+dvec3 unit(const dvec3& v) {
+  const double l = glm::length(v);
+  return (l > 0 && std::isfinite(l)) ? v / l : dvec3(0);
+}
+
+int wrap_index(int i, int n, TexWrap w) {
+  switch (w) {
+    case TexWrap::Repeat: {
+      const int m = i % n;
+      return m < 0 ? m + n : m;
+    }
+    case TexWrap::ClampToEdge:
+      return std::clamp(i, 0, n - 1);
+    default: {  // mirrored repeat
+      const int period = 2 * n;
+      int m = i % period;
+      if (m < 0) m += period;
+      return m < n ? m : period - 1 - m;
+    }
+  }
+}
+
+std::array<double, 4> texel(const Texture& t, int level, int x, int y) {
+  const Texel& v = t.texel(level, x, y);
+  return {v[0] / 255.0, v[1] / 255.0, v[2] / 255.0, v[3] / 255.0};
+}
+
+std::array<double, 4> filter_level(const Texture& t, int level, double u, double v, TexFilter f,
+                                   TexWrap ws, TexWrap wt) {
+  const MipLevel& L = t.level(level);
+  const double x = u * L.width, y = v * L.height;
+  if (f == TexFilter::Nearest)
+    return texel(t, level, wrap_index(int(std::floor(x)), L.width, ws),
+                 wrap_index(int(std::floor(y)), L.height, wt));
+  const double xs = x - 0.5, ys = y - 0.5;
+  const int i0 = int(std::floor(xs)), j0 = int(std::floor(ys));
+  const double a = xs - i0, b = ys - j0;
+  std::array<double, 4> r{};
+  for (int dj = 0; dj < 2; ++dj) {
+    for (int di = 0; di < 2; ++di) {
+      const double w = (di ? a : 1 - a) * (dj ? b : 1 - b);
+      const auto c =
+          texel(t, level, wrap_index(i0 + di, L.width, ws), wrap_index(j0 + dj, L.height, wt));
+      for (int k = 0; k < 4; ++k)
+        r[k] += w * c[k];
+    }
+  }
+  return r;
+}
+
+// lambda = log2(rho_max) from the level-0 texel-space derivatives; the Vulkan level selection.
+std::array<double, 4> sample2d(const Texture& t, TexFilter mag, TexFilter min, MipMode mip,
+                               TexWrap ws, TexWrap wt, double u, double v, double dudx, double dvdx,
+                               double dudy, double dvdy) {
+  const double W = t.width(), H = t.height();
+  const double rx = std::hypot(dudx * W, dvdx * H), ry = std::hypot(dudy * W, dvdy * H);
+  const double rho = std::max(rx, ry);
+  const double lambda = rho > 0 ? std::log2(rho) : -1e9;
+  if (lambda <= 0 || mip == MipMode::None) {
+    return filter_level(t, 0, u, v, lambda <= 0 ? mag : min, ws, wt);
+  }
+  const int qmax = t.num_levels() - 1;
+  if (mip == MipMode::Nearest) {
+    const int d = std::clamp(int(std::ceil(lambda + 0.5)) - 1, 0, qmax);
+    return filter_level(t, d, u, v, min, ws, wt);
+  }
+  const double lc = std::min(lambda, double(qmax));
+  const int d0 = int(std::floor(lc));
+  const double frac = lc - d0;
+  const auto c0 = filter_level(t, d0, u, v, min, ws, wt);
+  if (d0 >= qmax || frac == 0) return c0;
+  const auto c1 = filter_level(t, d0 + 1, u, v, min, ws, wt);
+  std::array<double, 4> r{};
+  for (int k = 0; k < 4; ++k)
+    r[k] = c0[k] + frac * (c1[k] - c0[k]);
+  return r;
+}
+
+// The Vulkan major-axis table (ties: z, then y, then x), s and t in [0, 1], t measured from
+// the bottom row (Texture rows start at the bottom).
+struct Face {
+  int face;
+  double s, t;
+};
+Face cube_face(const dvec3& r, int force = -1) {
+  const double ax = std::abs(r.x), ay = std::abs(r.y), az = std::abs(r.z);
+  int f = force;
+  if (f < 0) {
+    if (az >= ax && az >= ay)
+      f = r.z >= 0 ? 4 : 5;
+    else if (ay >= ax)
+      f = r.y >= 0 ? 2 : 3;
+    else
+      f = r.x >= 0 ? 0 : 1;
+  }
+  double sc = 0, tc = 0, ma = 1;
+  switch (f) {
+    case 0:
+      sc = -r.z;
+      tc = -r.y;
+      ma = r.x;
+      break;
+    case 1:
+      sc = r.z;
+      tc = -r.y;
+      ma = -r.x;
+      break;
+    case 2:
+      sc = r.x;
+      tc = r.z;
+      ma = r.y;
+      break;
+    case 3:
+      sc = r.x;
+      tc = -r.z;
+      ma = -r.y;
+      break;
+    case 4:
+      sc = r.x;
+      tc = -r.y;
+      ma = r.z;
+      break;
+    default:
+      sc = -r.x;
+      tc = -r.y;
+      ma = -r.z;
+      break;
+  }
+  if (!(ma > 0)) return {f, 0.5, 0.5};
+  return {f, 0.5 * (sc / ma + 1), 1 - 0.5 * (tc / ma + 1)};
+}
+
+std::array<double, 4> sample_cube(const CubeMap& c, const dvec3& r, const dvec3& rx,
+                                  const dvec3& ry) {
+  const Face f = cube_face(r);
+  const Face fx = cube_face(rx, f.face), fy = cube_face(ry, f.face);
+  const Texture& t = c.faces[std::size_t(f.face)];
+  return sample2d(t, TexFilter::Linear, TexFilter::Linear, MipMode::Linear, TexWrap::ClampToEdge,
+                  TexWrap::ClampToEdge, f.s, f.t, fx.s - f.s, fx.t - f.t, fy.s - f.s, fy.t - f.t);
+}
+
+}  // namespace
+
+Env make_env(const Scene& s) {
+  Env e;
+  e.eye = s.camera.eye;
+  if (s.light) {
+    SceneLight l;
+    l.type = LightType::Directional;
+    l.direction = s.light->direction;
+    l.color = s.light->color * (1 - s.light->ambient);
+    l.attenuation = Attenuation::None;
+    e.lights.push_back(l);
+    e.ambient = s.light->color * s.light->ambient;
+  } else if (!s.lights.empty()) {
+    e.lights = s.lights;
+    e.ambient = s.ambient;
+  }
+  return e;
+}
+
+dvec3 illuminate(const Env& env, const dvec3& ka, const dvec3& kd, const dvec3& ks, double n,
+                 bool blinn, const dvec3& P, const dvec3& N) {
+  dvec3 I = env.ambient * ka;
+  const double de = glm::length(env.eye - P);
+  const dvec3 V = de > 0 ? (env.eye - P) / de : dvec3(0, 0, 1);
+  for (const SceneLight& l : env.lights) {
+    dvec3 L = -unit(l.direction);
+    double A = 1;
+    if (l.type != LightType::Directional) {
+      const dvec3 d = l.position - P;
+      const double dl = glm::length(d);
+      L = dl > 0 ? d / dl : dvec3(0, 0, 1);
+      if (l.attenuation == Attenuation::Seed) A = 1 / ((dl + de) * (dl + de));
+      if (l.attenuation == Attenuation::Polynomial)
+        A = 1 / (l.constant + l.linear * dl + l.quadratic * dl * dl);
+      if (l.type == LightType::Spot) {
+        const double c = -glm::dot(L, unit(l.direction));
+        A *= c >= std::cos(l.spot_cutoff_deg * M_PI / 180)
+                 ? (l.spot_exponent == 0 ? 1.0 : std::pow(c, l.spot_exponent))
+                 : 0.0;
+      }
+    }
+    const double ndl = glm::dot(N, L);
+    if (ndl <= 0 || A == 0) continue;
+    double spec = 0;
+    if (ks != dvec3(0)) {
+      const double x = blinn ? glm::dot(N, unit(L + V)) : glm::dot(2 * ndl * N - L, V);
+      spec = n == 0 ? 1.0 : (x > 0 ? std::pow(x, n) : 0.0);
+    }
+    I += A * (l.color * l.intensity) * (kd * ndl + ks * spec);
+  }
+  return I;
+}
+
+const Texture* Resources::texture(const TextureDesc& d) {
+  for (auto& [k, t] : tex_)
+    if (k == d.key_path) return t.get();
+  tex_.emplace_back(d.key_path, std::make_unique<Texture>(build_texture(d)));
+  return tex_.back().second.get();
+}
+
+const CubeMap* Resources::cube(const CubeDesc& d) {
+  for (auto& [k, c] : cube_)
+    if (k == d.key_path) return c.get();
+  cube_.emplace_back(d.key_path, std::make_unique<CubeMap>(build_cube(d)));
+  return cube_.back().second.get();
+}
+
+ObjectFx object_fx(const Scene& s, const Object& o, Resources& res) {
+  const ObjectEffects e = object_effects(s, o);
+  ObjectFx fx;
+  fx.active = e.fragment_program() || (e.lit && !e.legacy);
+  if (!fx.active) return fx;
+  fx.lit = e.lit;
+  fx.phong = e.fragment_lighting();
+  fx.skybox = e.skybox;
+  fx.vertex_colors = e.vertex_colors;
+  fx.ka = fx.kd = dvec3(o.color);
+  if (o.material) {
+    const Material& m = *o.material;
+    fx.ka_set = m.ka.has_value();
+    fx.kd_set = m.kd.has_value();
+    if (m.ka) fx.ka = *m.ka;
+    if (m.kd) fx.kd = *m.kd;
+    fx.ks = m.ks;
+    fx.shininess = m.shininess;
+    fx.blinn = m.specular == SpecularModel::Blinn;
+    if (e.texture) {
+      fx.texture = res.texture(*m.texture);
+      fx.texture_desc = *m.texture;
+    }
+    if (e.bump) {
+      fx.bump = res.texture(*m.bump_map);
+      fx.bump_desc = *m.bump_map;
+      fx.bump_scale = m.bump_scale;
+    }
+    if (e.normal_map) {
+      fx.normal_map = res.texture(*m.normal_map);
+      fx.normal_desc = *m.normal_map;
+    }
+    if (e.environment) {
+      fx.cube = res.cube(*m.environment_map);
+      fx.reflectivity = m.reflectivity;
+    }
+  }
+  return fx;
+}
+
+std::vector<dvec3> tangents(const Mesh& m) {
+  std::vector<dvec3> t(m.positions.size(), dvec3(0));
+  if (m.uvs.size() != m.positions.size()) return t;
+  for (const auto& tri : m.triangles) {
+    const dvec3 e1 = m.positions[tri[1]] - m.positions[tri[0]];
+    const dvec3 e2 = m.positions[tri[2]] - m.positions[tri[0]];
+    const glm::dvec2 d1 = m.uvs[tri[1]] - m.uvs[tri[0]], d2 = m.uvs[tri[2]] - m.uvs[tri[0]];
+    const double det = d1.x * d2.y - d2.x * d1.y;
+    if (det == 0) continue;
+    for (std::uint32_t v : tri)
+      t[v] += (e1 * d2.y - e2 * d1.y) / det;
+  }
+  for (std::size_t v = 0; v < t.size(); ++v) {
+    const dvec3 n = m.normals.empty() ? dvec3(0, 0, 1) : unit(m.normals[v]);
+    dvec3 x = t[v] - n * glm::dot(n, t[v]);
+    if (!(glm::length(x) > 1e-12))
+      x = std::abs(n.x) < 0.9 ? glm::cross(n, dvec3(1, 0, 0)) : glm::cross(n, dvec3(0, 1, 0));
+    t[v] = unit(x);
+  }
+  return t;
+}
+
+std::array<double, 4> shade(const Env& env, const ObjectFx& fx, const Attrs& a, const Attrs& ax,
+                            const Attrs& ay) {
+  const dvec3 P(a[kPx], a[kPy], a[kPz]);
+  dvec3 N = unit({a[kNx], a[kNy], a[kNz]});
+  const dvec3 T = unit({a[kTx], a[kTy], a[kTz]});
+  std::array<double, 4> base{a[kR], a[kG], a[kB], a[kA]};
+  const double u = a[kU], v = a[kV];
+  const double dudx = ax[kU] - u, dvdx = ax[kV] - v, dudy = ay[kU] - u, dvdy = ay[kV] - v;
+  if (fx.skybox) {
+    auto dir = [&](const Attrs& q) { return dvec3(q[kPx], q[kPy], q[kPz]) - env.eye; };
+    return sample_cube(*fx.cube, dir(a), dir(ax), dir(ay));
+  }
+  std::array<double, 4> tc{1, 1, 1, 1};
+  if (fx.texture) {
+    const TextureDesc& d = fx.texture_desc;
+    tc = sample2d(*fx.texture, d.mag, d.min, d.mip, d.wrap_s, d.wrap_t, u, v, dudx, dvdx, dudy,
+                  dvdy);
+  }
+  if (fx.bump) {
+    const TextureDesc& d = fx.bump_desc;
+    auto h = [&](double du, double dv) {
+      return sample2d(*fx.bump, d.mag, d.min, d.mip, d.wrap_s, d.wrap_t, u + du, v + dv, dudx, dvdx,
+                      dudy, dvdy)[0];
+    };
+    const double h0 = h(0, 0), hu = h(1.0 / fx.bump->width(), 0),
+                 hv = h(0, 1.0 / fx.bump->height());
+    const dvec3 B = glm::cross(N, T);
+    N = unit(N - fx.bump_scale * ((hu - h0) * T + (hv - h0) * B));
+  }
+  if (fx.normal_map) {
+    const TextureDesc& d = fx.normal_desc;
+    const auto c = sample2d(*fx.normal_map, d.mag, d.min, d.mip, d.wrap_s, d.wrap_t, u, v, dudx,
+                            dvdx, dudy, dvdy);
+    const dvec3 n(2 * c[0] - 1, 2 * c[1] - 1, 2 * c[2] - 1);
+    const dvec3 B = glm::cross(N, T);
+    N = unit(n.x * T + n.y * B + n.z * N);
+  }
+  std::array<double, 4> c{};
+  if (fx.phong) {
+    dvec3 ka = fx.ka, kd = fx.kd;
+    if (fx.vertex_colors) {
+      if (!fx.ka_set) ka = dvec3(base[0], base[1], base[2]);
+      if (!fx.kd_set) kd = dvec3(base[0], base[1], base[2]);
+    }
+    const dvec3 t3(tc[0], tc[1], tc[2]);
+    const dvec3 I = illuminate(env, ka * t3, kd * t3, fx.ks, fx.shininess, fx.blinn, P, N);
+    c = {I.x, I.y, I.z, base[3] * tc[3]};
+  } else {
+    for (int k = 0; k < 4; ++k)
+      c[k] = base[k] * tc[k];
+  }
+  if (fx.cube) {
+    auto refl = [&](const Attrs& q, const dvec3& n) {
+      const dvec3 p(q[kPx], q[kPy], q[kPz]);
+      const dvec3 V = unit(env.eye - p);
+      return 2 * glm::dot(n, V) * n - V;
+    };
+    auto nrm = [](const Attrs& q) { return unit({q[kNx], q[kNy], q[kNz]}); };
+    const auto e = sample_cube(*fx.cube, refl(a, N), refl(ax, nrm(ax)), refl(ay, nrm(ay)));
+    for (int k = 0; k < 3; ++k)
+      c[k] = (1 - fx.reflectivity) * c[k] + fx.reflectivity * e[k];
+  }
+  return c;
+}
+
+}  // namespace fxr::refx

@@ -1,0 +1,92 @@
+// The float64 reference of the fragment effects (private to fxr_reference; docs/reference.md
+// "Effects"): the seed's illumination equation, 2D texture filtering, bump / normal maps and
+// cube maps, all in double and written independently of the FP32 / fixed-point model. Only the
+// texel data (the box-filtered pyramid, an exact integer construction) is shared.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "fxr/scene/scene.hpp"
+#include "fxr/texture/texture.hpp"
+
+namespace fxr::refx {
+
+// Attribute slots carried through clipping and interpolation in the reference.
+enum Slot : int {
+  kNx = 0,
+  kNy,
+  kNz,  // world normal
+  kPx,
+  kPy,
+  kPz,  // world position
+  kU,
+  kV,  // texture coordinates (uv * uv_scale)
+  kTx,
+  kTy,
+  kTz,  // world tangent
+  kR,
+  kG,
+  kB,
+  kA,  // base / Gouraud colour
+  kSlots
+};
+using Attrs = std::array<double, kSlots>;
+
+// What one object's fragments compute in the reference.
+struct ObjectFx {
+  bool active = false;  // the effects path (else the legacy colour path)
+  bool lit = false, phong = false, skybox = false;
+  glm::dvec3 ka{1}, kd{1}, ks{0};
+  bool ka_set = false, kd_set = false, vertex_colors = false;
+  double shininess = 32;
+  bool blinn = false;
+  const Texture* texture = nullptr;
+  TextureDesc texture_desc;
+  const Texture* bump = nullptr;
+  TextureDesc bump_desc;
+  double bump_scale = 1;
+  const Texture* normal_map = nullptr;
+  TextureDesc normal_desc;
+  const CubeMap* cube = nullptr;
+  double reflectivity = 1;
+};
+
+// The scene's lights in double (the legacy light converted as in fxr/shade/lighting.hpp).
+struct Env {
+  std::vector<SceneLight> lights;
+  glm::dvec3 ambient{0};
+  glm::dvec3 eye{0, 0, 5};
+};
+Env make_env(const Scene& s);
+
+glm::dvec3 illuminate(const Env& env, const glm::dvec3& ka, const glm::dvec3& kd,
+                      const glm::dvec3& ks, double n, bool blinn, const glm::dvec3& P,
+                      const glm::dvec3& N);
+
+// Textures the reference needs (built from the scene descriptions, owned here).
+class Resources {
+ public:
+  const Texture* texture(const TextureDesc& d);
+  const CubeMap* cube(const CubeDesc& d);
+
+ private:
+  std::vector<std::pair<std::string, std::unique_ptr<Texture>>> tex_;
+  std::vector<std::pair<std::string, std::unique_ptr<CubeMap>>> cube_;
+};
+
+ObjectFx object_fx(const Scene& s, const Object& o, Resources& res);
+
+// Per-vertex tangents along +u (double).
+std::vector<glm::dvec3> tangents(const Mesh& m);
+
+// The colour of a fragment: a = attributes at the pixel centre, ax / ay at the centres one pixel
+// to the right / above (from the same triangle's planes, for derivatives).
+std::array<double, 4> shade(const Env& env, const ObjectFx& fx, const Attrs& a, const Attrs& ax,
+                            const Attrs& ay);
+
+}  // namespace fxr::refx

@@ -1,0 +1,182 @@
+// The fragment program of one object (fxr/shade/render.hpp, docs/effects.md): FP32 shader
+// arithmetic around the fixed-function texture unit. Per live pixel of a quad, in this order:
+//   inputs      attributes s15.AF -> float (exact scaling by 2^-AF); N, T normalized
+//   texture     sample_quad on (s, t) (shifted from AF to the texture unit's CF fraction bits)
+//   bump        height h at (u, v), (u + 1/W, v), (u, v + 1/H) at the quad's LOD (sample_lod);
+//               N' = normalize(N - scale ((h_u - h) T + (h_v - h) B)), B = N x T, h in [0, 1]
+//   normal map  n = 2 rgb/255 - 1 (sample_quad), N' = normalize(n.x T + n.y B + n.z N)
+//   lighting    Phong: illuminate() with k_a, k_d multiplied by the texture colour and each
+//               shadow-casting light's term by its visibility (ShadowMap, u1.8 / 256);
+//               flat / Gouraud: the interpolated colour times the texture colour
+//   environment R = 2 (N.V) N - V, V = normalize(eye - P); c = (1 - r) c + r env(R)
+//   skybox      c = env(P - eye)
+//   output      round half to even of clamp(c, 0, 1) * 255 per channel.
+#include <cmath>
+
+#include "program.hpp"
+
+namespace fxr {
+namespace {
+
+std::uint8_t unorm8(float c) {
+  if (!(c > 0)) return 0;
+  if (c >= 1) return 255;
+  const float x = c * 255.0f;
+  const float fl = std::floor(x);
+  const float rem = x - fl;
+  float r = fl;
+  if (rem > 0.5f || (rem == 0.5f && std::fmod(fl, 2.0f) != 0)) r = fl + 1;
+  return std::uint8_t(r);
+}
+
+glm::vec4 texel_f(const Texel& t) {
+  return glm::vec4(t[0], t[1], t[2], t[3]) * (1.0f / 255.0f);
+}
+
+}  // namespace
+
+ObjectProgram::ObjectProgram(const ProgramSetup& s) : s_(s) {
+  af_ = s_.precision.attr_frac_bits;
+  inv_scale_ = std::ldexp(1.0f, -af_);
+}
+
+std::int32_t ObjectProgram::to_coord(std::int32_t a) const {
+  const int cf = s_.precision.texture.coord_frac_bits;
+  if (cf >= af_) {
+    const std::int64_t v = std::int64_t(a) * (std::int64_t(1) << (cf - af_));
+    return std::int32_t(std::clamp<std::int64_t>(v, INT32_MIN, INT32_MAX));
+  }
+  return a >> (af_ - cf);  // floor
+}
+
+glm::vec3 ObjectProgram::vec3_at(const std::array<std::int32_t, kMaxAttributes>& a,
+                                 int slot) const {
+  return {float(a[std::size_t(slot)]) * inv_scale_, float(a[std::size_t(slot + 1)]) * inv_scale_,
+          float(a[std::size_t(slot + 2)]) * inv_scale_};
+}
+
+void ObjectProgram::shade_quad(const QuadAttributes& attr, std::uint8_t live, QuadColors& out) {
+  const AttributeLayout& L = s_.layout;
+  const std::uint8_t need = s_.effects.needs_quad() ? 0xF : live;
+  EffectStats& st = *s_.stats;
+  std::array<glm::vec3, 4> P{}, N{}, T{};
+  std::array<glm::vec4, 4> base{};
+  for (int p = 0; p < 4; ++p) {
+    if (!(need & (1u << p))) continue;
+    const auto& a = attr[std::size_t(p)];
+    if (L.position >= 0) P[p] = vec3_at(a, L.position);
+    if (L.normal >= 0) N[p] = safe_normalize(vec3_at(a, L.normal));
+    if (L.tangent >= 0) T[p] = safe_normalize(vec3_at(a, L.tangent));
+    if (L.color >= 0) {
+      base[p] = glm::vec4(vec3_at(a, L.color), float(a[std::size_t(L.color + 3)]) * inv_scale_);
+    } else {
+      base[p] = s_.object_color;
+    }
+  }
+  std::array<std::int32_t, 4> s{}, t{};
+  if (L.uv >= 0) {
+    for (int p = 0; p < 4; ++p) {
+      s[p] = to_coord(attr[std::size_t(p)][std::size_t(L.uv)]);
+      t[p] = to_coord(attr[std::size_t(p)][std::size_t(L.uv + 1)]);
+    }
+  }
+  std::array<glm::vec4, 4> texc;
+  texc.fill(glm::vec4(1));
+  if (s_.texture) {
+    std::array<Texel, 4> tx{};
+    sample_quad(*s_.texture, s_.texture_sampler, s, t, live, tx, st.texture);
+    for (int p = 0; p < 4; ++p)
+      if (live & (1u << p)) texc[p] = texel_f(tx[std::size_t(p)]);
+  }
+  if (s_.bump) {
+    const Texture& h = *s_.bump;
+    const std::int32_t lod = quad_lod(h, s_.bump_sampler.precision, s, t);
+    const int cf = s_.bump_sampler.precision.coord_frac_bits;
+    const std::int32_t du = std::int32_t((std::int64_t(1) << cf) / h.width());
+    const std::int32_t dv = std::int32_t((std::int64_t(1) << cf) / h.height());
+    for (int p = 0; p < 4; ++p) {
+      if (!(live & (1u << p))) continue;
+      const float h0 = sample_lod(h, s_.bump_sampler, s[p], t[p], lod, st.bump)[0] / 255.0f;
+      const float hu = sample_lod(h, s_.bump_sampler, s[p] + du, t[p], lod, st.bump)[0] / 255.0f;
+      const float hv = sample_lod(h, s_.bump_sampler, s[p], t[p] + dv, lod, st.bump)[0] / 255.0f;
+      const glm::vec3 B = glm::cross(N[p], T[p]);
+      N[p] = safe_normalize(N[p] - s_.bump_scale * ((hu - h0) * T[p] + (hv - h0) * B));
+      ++st.bump_fragments;
+    }
+  }
+  if (s_.normal_map) {
+    std::array<Texel, 4> tx{};
+    sample_quad(*s_.normal_map, s_.normal_sampler, s, t, live, tx, st.normal_map);
+    for (int p = 0; p < 4; ++p) {
+      if (!(live & (1u << p))) continue;
+      const glm::vec3 n = glm::vec3(texel_f(tx[std::size_t(p)])) * 2.0f - 1.0f;
+      const glm::vec3 B = glm::cross(N[p], T[p]);
+      N[p] = safe_normalize(n.x * T[p] + n.y * B + n.z * N[p]);
+    }
+  }
+  std::array<glm::vec4, 4> c{};
+  if (s_.effects.skybox) {
+    std::array<std::array<float, 3>, 4> dir{};
+    for (int p = 0; p < 4; ++p) {
+      const glm::vec3 d = P[p] - s_.env.eye;
+      dir[std::size_t(p)] = {d.x, d.y, d.z};
+    }
+    std::array<Texel, 4> tx{};
+    sample_cube_quad(*s_.cube, s_.cube_sampler, dir, live, tx, st.skybox);
+    for (int p = 0; p < 4; ++p)
+      if (live & (1u << p)) c[p] = texel_f(tx[std::size_t(p)]);
+    st.skybox_fragments += std::uint64_t(__builtin_popcount(live));
+  } else {
+    std::vector<float>& vis = vis_;
+    vis.assign(s_.shadows.size(), 1.0f);
+    for (int p = 0; p < 4; ++p) {
+      if (!(live & (1u << p))) continue;
+      const glm::vec4 k = base[p] * texc[p];
+      if (s_.effects.fragment_lighting()) {
+        ShadeMaterial m = s_.material;
+        if (L.color >= 0) m.ka = m.kd = glm::vec3(base[p]);  // vertex colours
+        if (s_.material_ka_set) m.ka = s_.material.ka;
+        if (s_.material_kd_set) m.kd = s_.material.kd;
+        m.ka *= glm::vec3(texc[p]);
+        m.kd *= glm::vec3(texc[p]);
+        const float* v = nullptr;
+        if (!s_.shadows.empty()) {
+          for (std::size_t i = 0; i < s_.shadows.size(); ++i) {
+            vis[i] = 1.0f;
+            if (s_.shadows[i])
+              vis[i] = float(s_.shadows[i]->visibility(P[p], N[p], st.shadow)) /
+                       float(kShadowVisibilityOne);
+          }
+          v = vis.data();
+        }
+        c[p] = glm::vec4(illuminate(s_.env, m, P[p], N[p], v, st.fragment_lighting), k.a);
+      } else {
+        c[p] = k;
+      }
+    }
+    if (s_.effects.environment) {
+      std::array<std::array<float, 3>, 4> dir{};
+      for (int p = 0; p < 4; ++p) {
+        const glm::vec3 V = safe_normalize(s_.env.eye - P[p]);
+        const glm::vec3 R = 2.0f * glm::dot(N[p], V) * N[p] - V;
+        dir[std::size_t(p)] = {R.x, R.y, R.z};
+      }
+      std::array<Texel, 4> tx{};
+      sample_cube_quad(*s_.cube, s_.cube_sampler, dir, live, tx, st.environment);
+      const float r = s_.reflectivity;
+      for (int p = 0; p < 4; ++p) {
+        if (!(live & (1u << p))) continue;
+        const glm::vec4 e = texel_f(tx[std::size_t(p)]);
+        c[p] = glm::vec4((1.0f - r) * glm::vec3(c[p]) + r * glm::vec3(e), c[p].a);
+      }
+      st.environment_fragments += std::uint64_t(__builtin_popcount(live));
+    }
+  }
+  for (int p = 0; p < 4; ++p) {
+    if (!(live & (1u << p))) continue;
+    for (int i = 0; i < 4; ++i)
+      out[std::size_t(p)][std::size_t(i)] = unorm8(c[p][i]);
+  }
+}
+
+}  // namespace fxr

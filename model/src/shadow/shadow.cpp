@@ -1,0 +1,327 @@
+// Shadow maps in two passes (fxr/shadow/shadow.hpp, docs/shadows.md).
+#include "fxr/shadow/shadow.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "fxr/clip/clip.hpp"
+#include "fxr/vertex/vertex.hpp"
+
+namespace fxr {
+
+ShadowStats& ShadowStats::operator+=(const ShadowStats& o) {
+  texels_written += o.texels_written;
+  lookups += o.lookups;
+  outside += o.outside;
+  lit += o.lit;
+  shadowed += o.shadowed;
+  partial += o.partial;
+  texel_compares += o.texel_compares;
+  return *this;
+}
+
+namespace {
+
+// An up vector for the light's lookAt frame that is not parallel to the direction.
+glm::dvec3 light_up(const glm::dvec3& d) {
+  return std::abs(d.y) > 0.99 ? glm::dvec3(0, 0, -1) : glm::dvec3(0, 1, 0);
+}
+
+std::vector<glm::dvec3> world_vertices(const Scene& scene) {
+  std::vector<glm::dvec3> out;
+  for (const Object& ob : scene.objects)
+    for (const glm::dvec3& p : ob.mesh.positions)
+      out.push_back(glm::dvec3(ob.model * glm::dvec4(p, 1.0)));
+  return out;
+}
+
+// Reference depth (u0.ZF) in the map's stored encoding, as the depth unit encodes a vertex
+// depth: UNORM round(q * (2^n - 1) / 2^ZF), D32F the float nearest to q / 2^ZF.
+std::uint32_t encode_ref(const DepthConfig& c, std::int64_t q) {
+  if (c.format == DepthFormat::D32F) return depth_encode(c, fxp::i128(q), 0);
+  return depth_encode(c, fxp::i128(depth_max_value(c.format)) * q, c.vertex_frac_bits);
+}
+
+// Minimum resolvable difference r of the format at window depth z.
+float min_resolvable(DepthFormat f, float z) {
+  switch (f) {
+    case DepthFormat::D16:
+      return 1.0f / 65535.0f;
+    case DepthFormat::D24:
+      return 1.0f / 16777215.0f;
+    case DepthFormat::D32F: {
+      int e = 0;
+      std::frexp(std::max(z, std::numeric_limits<float>::min()), &e);  // z = f * 2^e, f in [.5, 1)
+      return std::ldexp(1.0f, (e - 1) - 23);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+void shadow_light_frustum(const Scene& scene, const ShadowLight& light, Camera& cam,
+                          Projection& proj) {
+  const double len = glm::length(light.direction);
+  if (!(len > 0) || !std::isfinite(len))
+    throw ConfigError("shadow.light.direction", "must be a finite non-zero vector");
+  const glm::dvec3 d = light.direction / len;
+  const std::vector<glm::dvec3> verts = world_vertices(scene);
+  if (light.kind == ShadowLight::Kind::Directional) {
+    if (verts.empty())
+      throw ConfigError("shadow.light", "the scene has no vertices to fit the light frustum");
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+    for (const glm::dvec3& p : verts) {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+    const glm::dvec3 centre = 0.5 * (lo + hi);
+    const double radius = 0.5 * glm::length(hi - lo);
+    cam.eye = centre - d * (radius + 1.0);
+    cam.target = centre;
+    cam.up = light_up(d);
+    const glm::dmat4 view = view_matrix(cam);
+    glm::dvec3 vlo(std::numeric_limits<double>::infinity()), vhi(-vlo);
+    for (const glm::dvec3& p : verts) {
+      const glm::dvec3 q(view * glm::dvec4(p, 1.0));
+      vlo = glm::min(vlo, q);
+      vhi = glm::max(vhi, q);
+    }
+    // Square in x, y around the vertices' extent, padded by 1% (+1e-6) so that nothing lies on
+    // the frustum's sides; depth padded by 1% (+1e-6) of its extent at both ends.
+    const double half = 0.5 * std::max(vhi.x - vlo.x, vhi.y - vlo.y) * 1.01 + 1e-6 * (1.0 + radius);
+    const double cx = 0.5 * (vlo.x + vhi.x), cy = 0.5 * (vlo.y + vhi.y);
+    const double zn = -vhi.z, zf = -vlo.z;
+    const double pad = 0.01 * (zf - zn) + 1e-6 * (1.0 + radius);
+    proj.kind = Projection::Kind::Ortho;
+    proj.left = cx - half;
+    proj.right = cx + half;
+    proj.bottom = cy - half;
+    proj.top = cy + half;
+    proj.near = zn - pad;
+    proj.far = zf + pad;
+    return;
+  }
+  if (!(light.cone_deg > 0 && light.cone_deg < 180))
+    throw ConfigError("shadow.light.cone_deg", "must be in (0, 180)");
+  cam.eye = light.position;
+  cam.target = light.position + d;
+  cam.up = light_up(d);
+  proj.kind = Projection::Kind::Perspective;
+  proj.fovy_deg = light.cone_deg;
+  proj.aspect = 1.0;
+  if (light.near > 0) {
+    if (!(light.far > light.near))
+      throw ConfigError("shadow.light.far", "must be greater than near");
+    proj.near = light.near;
+    proj.far = light.far;
+    return;
+  }
+  // Fitted: the vertices in front of the light give [dmin, dmax]; near = max(0.9 dmin,
+  // 1e-3 dmax), far = 1.01 dmax (a scene with nothing in front gets [0.1, 100]).
+  const glm::dmat4 view = view_matrix(cam);
+  double dmin = std::numeric_limits<double>::infinity(), dmax = 0;
+  for (const glm::dvec3& p : verts) {
+    const double depth = -(view * glm::dvec4(p, 1.0)).z;
+    if (depth > 0) {
+      dmin = std::min(dmin, depth);
+      dmax = std::max(dmax, depth);
+    }
+  }
+  if (!(dmax > 0)) {
+    proj.near = 0.1;
+    proj.far = 100;
+    return;
+  }
+  proj.near = std::max(0.9 * dmin, 1e-3 * dmax);
+  proj.far = 1.01 * dmax;
+}
+
+ShadowMap ShadowMap::render(const Scene& scene, const ShadowLight& light, const ShadowConfig& cfg) {
+  const int vmax = 1 << cfg.precision.max_viewport_bits;
+  if (cfg.size < 1 || cfg.size > vmax)
+    throw ConfigError("shadow.size", "must be within [1, " + std::to_string(vmax) +
+                                         "] (the map's precision.max_viewport_bits)");
+  if (cfg.pcf_subtexel_bits < 1 || cfg.pcf_subtexel_bits > 12)
+    throw ConfigError("shadow.pcf_subtexel_bits", "must be within [1, 12]");
+  if (!(cfg.bias_constant >= 0) || !(cfg.bias_slope >= 0) || !(cfg.bias_clamp >= 0) ||
+      !(cfg.max_slope > 0))
+    throw ConfigError("shadow.bias",
+                      "bias_constant, bias_slope, bias_clamp must be >= 0 and "
+                      "max_slope > 0");
+  ShadowMap m;
+  m.cfg_ = cfg;
+  m.light_ = light;
+  shadow_light_frustum(scene, light, m.lcam_, m.lproj_);
+
+  // Pass 1: the scene as seen from the light, depth only (flat, unlit, materials dropped: no
+  // attributes). Meshes are taken as they are: a displaced object must have its displaced mesh
+  // in `scene` (fxr::displace) for its shadow to change.
+  Scene ls;
+  ls.source = scene.source;
+  ls.camera = m.lcam_;
+  ls.projection = m.lproj_;
+  ls.width = ls.height = cfg.size;
+  ls.viewport = Rect{0, 0, cfg.size, cfg.size};
+  ls.clear_depth = 1.0;
+  ls.depth_near = 0.0;
+  ls.depth_far = 1.0;
+  ls.depth_func = DepthFunc::Less;
+  ls.depth_write = true;
+  ls.cull = cfg.cull;
+  ls.front_ccw = scene.front_ccw;
+  ls.viewport_convention = ViewportConvention::GL;
+  ls.clip_depth = ClipDepth::NegOneToOne;
+  ls.precision = cfg.precision;
+  ls.precision.depth_format = cfg.format;
+  if (cfg.bias_mode == ShadowConfig::Bias::PolygonOffset) {
+    ls.depth_bias.constant = cfg.bias_constant;
+    ls.depth_bias.slope = cfg.bias_slope;
+    ls.depth_bias.clamp = cfg.bias_clamp;
+  }
+  ls.objects = scene.objects;
+  for (Object& ob : ls.objects) {  // depth only: no lights, no material, no attributes
+    ob.shading = Shading::Flat;
+    ob.material.reset();
+  }
+
+  VertexStats vs;
+  const std::vector<ClipTriangle> tris = run_vertex_stage(ls, vs);
+  RenderResult r = render_clip_triangles(tris, raster_config_for(ls), clip_config_for(ls));
+  m.pass1_ = r.stats;
+  m.pass1_.vertex = vs;
+  m.depth_ = std::move(r.fb.depth);
+  m.render_stats_.texels_written = r.stats.depth.written;
+
+  m.depth_cfg_.format = cfg.format;
+  m.depth_cfg_.rounding = ls.precision.depth_rounding;
+  m.depth_cfg_.func = DepthFunc::LEqual;
+  m.depth_cfg_.write = false;
+  m.depth_cfg_.clear = 1.0;
+  m.depth_cfg_.vertex_frac_bits = ls.precision.depth_vertex_frac_bits;
+  m.clip_cfg_ = clip_config_for(ls);
+  m.view_ = view_matrix(m.lcam_);
+  m.proj_ = projection_matrix(m.lproj_, 1.0, ClipDepth::NegOneToOne);
+  m.vp_f_ = glm::mat4(m.proj_ * m.view_);
+  return m;
+}
+
+std::uint16_t ShadowMap::visibility(const glm::vec3& world_pos, ShadowStats& stats) const {
+  return lookup(world_pos, nullptr, stats).visibility;
+}
+
+std::uint16_t ShadowMap::visibility(const glm::vec3& world_pos, const glm::vec3& world_normal,
+                                    ShadowStats& stats) const {
+  return lookup(world_pos, &world_normal, stats).visibility;
+}
+
+ShadowLookup ShadowMap::lookup(const glm::vec3& world_pos, const glm::vec3* world_normal,
+                               ShadowStats& stats) const {
+  ShadowLookup out;
+  ++stats.lookups;
+  // Light clip space, FP32 (P*V rounded once, as the vertex stage rounds its matrices).
+  const glm::vec4 c = vp_f_ * glm::vec4(world_pos, 1.0f);
+  out.clip = c;
+  const bool inside = std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) &&
+                      std::isfinite(c.w) && c.w > 0 && std::abs(c.x) <= c.w &&
+                      std::abs(c.y) <= c.w && std::abs(c.z) <= c.w;
+  if (!inside) {  // outside the light frustum: lit
+    ++stats.outside;
+    ++stats.lit;
+    return out;
+  }
+  out.inside = true;
+  ClipVertex cv;
+  for (int i = 0; i < 4; ++i)
+    cv.pos[i] = c[i];
+  const WindowVertex wv = to_window(clip_cfg_, cv, 0);
+  out.window = glm::vec3(wv.x, wv.y, wv.z);
+
+  // Slope of the receiver's plane in light window space (depth per texel), FP32: two tangents
+  // of the plane through the point are mapped by the Jacobian of clip -> window, and the plane
+  // z = z0 + a x + b y through them is solved for a, b; m = max(|a|, |b|), clamped.
+  float m = 0;
+  if (world_normal) {
+    const glm::vec3 n = *world_normal;
+    const glm::vec3 an(std::abs(n.x), std::abs(n.y), std::abs(n.z));
+    const glm::vec3 axis = (an.x <= an.y && an.x <= an.z) ? glm::vec3(1, 0, 0)
+                           : (an.y <= an.z)               ? glm::vec3(0, 1, 0)
+                                                          : glm::vec3(0, 0, 1);
+    const glm::vec3 t1 = glm::cross(n, axis), t2 = glm::cross(n, t1);
+    const float half = 0.5f * float(cfg_.size);
+    auto dwin = [&](const glm::vec3& t) {
+      const glm::vec4 dc = vp_f_ * glm::vec4(t, 0.0f);
+      const float w2 = c.w * c.w;
+      return glm::vec3(half * (dc.x * c.w - c.x * dc.w) / w2, half * (dc.y * c.w - c.y * dc.w) / w2,
+                       0.5f * (dc.z * c.w - c.z * dc.w) / w2);
+    };
+    const glm::vec3 d1 = dwin(t1), d2 = dwin(t2);
+    const float det = d1.x * d2.y - d2.x * d1.y;
+    const float ms = float(cfg_.max_slope);
+    m = ms;
+    if (std::isfinite(det) && det != 0) {
+      const float a = (d1.z * d2.y - d2.z * d1.y) / det;
+      const float b = (d1.x * d2.z - d2.x * d1.z) / det;
+      const float mm = std::max(std::abs(a), std::abs(b));
+      if (std::isfinite(mm)) m = std::min(mm, ms);
+    }
+  }
+  out.slope = m;
+  float bias = 0;  // PolygonOffset: the bias is in the map already
+  if (cfg_.bias_mode == ShadowConfig::Bias::Receiver) {
+    bias =
+        float(cfg_.bias_constant) * min_resolvable(cfg_.format, wv.z) + float(cfg_.bias_slope) * m;
+    if (cfg_.bias_clamp > 0) bias = std::min(bias, float(cfg_.bias_clamp));
+  }
+  out.bias = bias;
+  const std::int64_t q = quantize_vertex_depth(wv.z - bias, depth_cfg_.vertex_frac_bits);
+  out.ref = encode_ref(depth_cfg_, q);
+
+  // Fixed-point texel addressing: window x, y as s.F (F = pcf_subtexel_bits, round to nearest
+  // even); texels clamped to the map's edge.
+  const int F = cfg_.pcf_subtexel_bits;
+  const std::int64_t X = std::int64_t(fxp::from_double(double(wv.x), F, fxp::Quant::RndConv));
+  const std::int64_t Y = std::int64_t(fxp::from_double(double(wv.y), F, fxp::Quant::RndConv));
+  const int size = cfg_.size;
+  auto texel_lit = [&](std::int64_t tx, std::int64_t ty) {
+    const int x = int(std::clamp<std::int64_t>(tx, 0, size - 1));
+    const int y = int(std::clamp<std::int64_t>(ty, 0, size - 1));
+    ++stats.texel_compares;
+    return depth_test(DepthFunc::LEqual, out.ref, depth_.at(x, y));
+  };
+  std::uint16_t vis = 0;
+  if (!cfg_.pcf) {
+    out.tx = X >> F;
+    out.ty = Y >> F;
+    vis = texel_lit(out.tx, out.ty) ? kShadowVisibilityOne : 0;
+  } else {
+    // 2x2 PCF: the four texels around the sample (texel centres at i + 1/2), bilinear weights
+    // in u0.2F, the lit weight rounded (half up) to u1.8.
+    const std::int64_t one = std::int64_t(1) << F;
+    const std::int64_t U = X - one / 2, V = Y - one / 2;
+    const std::int64_t i0 = U >> F, j0 = V >> F;
+    const std::int64_t fu = U & (one - 1), fv = V & (one - 1);
+    out.tx = i0;
+    out.ty = j0;
+    std::uint64_t sum = 0;
+    if (texel_lit(i0, j0)) sum += std::uint64_t((one - fu) * (one - fv));
+    if (texel_lit(i0 + 1, j0)) sum += std::uint64_t(fu * (one - fv));
+    if (texel_lit(i0, j0 + 1)) sum += std::uint64_t((one - fu) * fv);
+    if (texel_lit(i0 + 1, j0 + 1)) sum += std::uint64_t(fu * fv);
+    const int shift = 2 * F;
+    vis = std::uint16_t((sum * kShadowVisibilityOne + (std::uint64_t(1) << (shift - 1))) >> shift);
+  }
+  out.visibility = vis;
+  if (vis == kShadowVisibilityOne)
+    ++stats.lit;
+  else if (vis == 0)
+    ++stats.shadowed;
+  else
+    ++stats.partial;
+  return out;
+}
+
+}  // namespace fxr

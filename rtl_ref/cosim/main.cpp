@@ -1,0 +1,233 @@
+// fxraster-cosim — checks a golden vector file (vectors/README.md) against the Verilated RTL
+// reference unit, in lockstep with the C++ block (docs/rtl.md).
+//
+//   fxraster-cosim --unit depth|coverage|reciprocal FILE.hex [--trace out.fst] [--seed S]
+//                  [--gap PCT] [--stall PCT] [--bench SECONDS]
+//
+// Exit status: 0 every vector agrees (file, C++ block and RTL); 1 a mismatch; 2 bad input (the
+// message names the file, the key and the line).
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "Vfxr_coverage.h"
+#include "Vfxr_coverage_s4.h"
+#include "Vfxr_depth_d16.h"
+#include "Vfxr_depth_d16_trn.h"
+#include "Vfxr_depth_d24.h"
+#include "Vfxr_recip.h"
+#include "Vfxr_recip_small.h"
+#include "file_units.hpp"
+#include "lockstep.hpp"
+#include "units.hpp"
+
+namespace {
+
+using namespace fxr::rtl;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  std::string unit, file, trace;
+  std::uint64_t seed = 1;
+  int gap = 20, stall = 20;
+  double bench = 0;
+};
+
+[[noreturn]] void bad(const std::string& msg) {
+  throw VectorError(msg);
+}
+
+// The sidecar's layout must be the RTL's, field by field.
+void check_layout(const Vectors& v, const std::vector<VField>& want, const std::string& variant) {
+  bool same = v.fields.size() == want.size();
+  for (std::size_t i = 0; same && i < want.size(); ++i)
+    same = v.fields[i].name == want[i].name && v.fields[i].width == want[i].width &&
+           v.fields[i].is_signed == want[i].is_signed && v.fields[i].out == want[i].out;
+  if (same) return;
+  std::string w;
+  for (const VField& f : want)
+    w += " " + f.name + ":" + std::to_string(f.width);
+  bad(v.path + ".json: fields: the layout differs from the verilated unit " + variant +
+      " (expected" + w + ")");
+}
+
+template <class U>
+double model_rate(const U& unit, const std::vector<typename U::In>& in, double seconds) {
+  std::uint64_t n = 0, sink = 0;
+  const auto t0 = Clock::now();
+  double el = 0;
+  do {
+    for (const auto& t : in) {
+      const auto o = unit.model(t);
+      sink += reinterpret_cast<const unsigned char&>(o);
+    }
+    n += in.size();
+    el = std::chrono::duration<double>(Clock::now() - t0).count();
+  } while (el < seconds);
+  if (sink == 42) std::printf(" ");  // keep the loop
+  return double(n) / el;
+}
+
+template <class U>
+double rtl_rate(const U& unit, const std::vector<typename U::In>& in, double seconds) {
+  LockstepOptions opt;
+  opt.check = false;  // the RTL alone: ports, eval, handshakes
+  std::uint64_t n = 0;
+  const auto t0 = Clock::now();
+  double el = 0;
+  do {
+    const LockstepResult r = run_lockstep(unit, in, opt);
+    n += r.received;
+    el = std::chrono::duration<double>(Clock::now() - t0).count();
+  } while (el < seconds);
+  return double(n) / el;
+}
+
+template <class U>
+int check(const U& unit, const Options& o, const std::string& variant,
+          const std::vector<typename U::In>& in, const std::vector<typename U::Out>& expected) {
+  std::printf("fxraster-cosim: %s: unit %s (verilated %s), %zu vectors\n", o.file.c_str(),
+              o.unit.c_str(), variant.c_str(), in.size());
+  // The C++ block against the file's expected outputs.
+  std::size_t model_bad = 0;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const auto m = unit.model(in[i]);
+    if (!(m == expected[i])) {
+      if (model_bad++ == 0)
+        std::printf(
+            "C++ block vs file: first mismatch at vector %zu (line %zu)\n  inputs:   %s\n"
+            "  file:     %s\n  C++:      %s\n",
+            i, i + 1, U::str(in[i]).c_str(), U::str(expected[i]).c_str(), U::str(m).c_str());
+    }
+  }
+  std::printf("C++ block vs file: %zu of %zu vectors mismatch\n", model_bad, in.size());
+  // The RTL in lockstep with the C++ block.
+  LockstepOptions opt;
+  opt.seed = o.seed;
+  opt.gap_percent = o.gap;
+  opt.stall_percent = o.stall;
+  opt.fst_path = o.trace;
+  opt.fst_always = !o.trace.empty();
+  const LockstepResult r = run_lockstep(unit, in, opt);
+  std::printf("RTL vs C++ block (lockstep, seed %llu, gap %d%%, stall %d%%): %s\n",
+              static_cast<unsigned long long>(o.seed), o.gap, o.stall, describe(r).c_str());
+  std::printf("timing: measured latency %d..%d cycles, model's %d (fxr/timing/unit_timing.hpp)\n",
+              r.latency_min, r.latency_max, U::timing().latency);
+  if (o.bench > 0) {
+    const double m = model_rate(unit, in, o.bench), t = rtl_rate(unit, in, o.bench);
+    std::printf("speed: C++ block %.4g vectors/s, Verilated RTL %.4g vectors/s, ratio %.0fx\n", m,
+                t, m / t);
+  }
+  const bool ok = model_bad == 0 && r.ok();
+  std::printf("%s\n", ok ? "PASS" : "FAIL");
+  return ok ? 0 : 1;
+}
+
+int run(const Options& o) {
+  const Vectors v = read_vectors(o.file);
+  if (v.unit != o.unit)
+    bad(o.file + ".json: unit: '" + v.unit + "', but --unit is '" + o.unit + "'");
+  const auto S = v.precision("subpixel_bits").get<int>();
+  if (o.unit == "coverage") {
+    auto go = [&](auto unit, const char* variant) {
+      using U = decltype(unit);
+      check_layout(v, coverage_layout(coverage_precision(S)), variant);
+      std::vector<CoverageIn> in;
+      std::vector<CoverageOut> exp;
+      coverage_from(v, in, exp);
+      return check(U{}, o, variant, in, exp);
+    };
+    const int V = v.precision("max_viewport_bits").get<int>();
+    if (S == params::coverage::S && V == params::coverage::PW)
+      return go(CoverageUnit<Vfxr_coverage, params::coverage>{}, "coverage");
+    if (S == params::coverage_s4::S && V == params::coverage_s4::PW)
+      return go(CoverageUnit<Vfxr_coverage_s4, params::coverage_s4>{}, "coverage_s4");
+    bad(o.file + ".json: precision.subpixel_bits/max_viewport_bits: " + std::to_string(S) + "/" +
+        std::to_string(V) + " has no verilated coverage unit (built: 8/12, 4/12)");
+  }
+  if (o.unit == "depth") {
+    const auto fmt = v.precision("depth_format").get<std::string>();
+    const auto rnd = v.precision("depth_rounding").get<std::string>();
+    auto go = [&](auto unit, int N, bool rne, const char* variant) {
+      using U = decltype(unit);
+      const fxr::PrecisionConfig p = depth_precision(S, N, rne);
+      check_layout(v, depth_layout(p), variant);
+      std::vector<DepthIn> in;
+      std::vector<DepthOut> exp;
+      depth_from(v, fxr::derive_budgets(p).depth_plane_frac, in, exp);
+      return check(U{}, o, variant, in, exp);
+    };
+    if (S == 8 && fmt == "d24" && rnd == "rnd_conv")
+      return go(DepthUnit<Vfxr_depth_d24, params::depth_d24>{}, 24, true, "depth_d24");
+    if (S == 8 && fmt == "d16" && rnd == "rnd_conv")
+      return go(DepthUnit<Vfxr_depth_d16, params::depth_d16>{}, 16, true, "depth_d16");
+    if (S == 8 && fmt == "d16" && rnd == "trn")
+      return go(DepthUnit<Vfxr_depth_d16_trn, params::depth_d16_trn>{}, 16, false, "depth_d16_trn");
+    bad(o.file + ".json: precision.depth_format/depth_rounding/subpixel_bits: " + fmt + "/" + rnd +
+        "/" + std::to_string(S) +
+        " has no verilated depth unit (built: d24/rnd_conv/8, d16/rnd_conv/8, d16/trn/8)");
+  }
+  if (o.unit == "reciprocal") {
+    const fxr::RecipConfig c{
+        v.precision("recip_input_bits").get<int>(), v.precision("recip_table_bits").get<int>(),
+        v.precision("recip_iterations").get<int>(), v.precision("recip_output_bits").get<int>()};
+    std::vector<RecipIn> in;
+    std::vector<RecipOut> exp;
+    auto same = [&](const fxr::RecipConfig& r) {
+      return r.input_bits == c.input_bits && r.table_bits == c.table_bits &&
+             r.iterations == c.iterations && r.output_bits == c.output_bits;
+    };
+    using Big = RecipUnit<Vfxr_recip, params::recip>;
+    using Small = RecipUnit<Vfxr_recip_small, params::recip_small>;
+    if (same(Big::config()) || same(Small::config())) {
+      check_layout(v, recip_layout(c), "reciprocal");
+      recip_from(v, in, exp);
+      if (same(Big::config())) return check(Big{}, o, "recip", in, exp);
+      return check(Small{}, o, "recip_small", in, exp);
+    }
+    bad(o.file + ".json: precision.recip_*: M/T/k/R = " + std::to_string(c.input_bits) + "/" +
+        std::to_string(c.table_bits) + "/" + std::to_string(c.iterations) + "/" +
+        std::to_string(c.output_bits) + " has no verilated reciprocal unit (built: 24/8/1/24, " +
+        "12/4/2/12)");
+  }
+  bad("--unit: unknown unit '" + o.unit + "' (expected coverage, depth or reciprocal)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Check a golden vector file against the Verilated RTL reference unit, in lockstep "
+      "with the C++ block (docs/rtl.md)"};
+  Options o;
+  app.add_option("--unit", o.unit, "coverage, depth or reciprocal")->required();
+  app.add_option("file", o.file, "vector file FILE.hex (with FILE.hex.json beside it)")->required();
+  app.add_option("--trace", o.trace, "write an FST waveform of the run (GTKWave)");
+  app.add_option("--seed", o.seed, "seed of the random input gaps and output stalls");
+  app.add_option("--gap", o.gap, "percent of cycles with in_valid held low")
+      ->check(CLI::Range(0, 99));
+  app.add_option("--stall", o.stall, "percent of cycles with out_ready low")
+      ->check(CLI::Range(0, 99));
+  app.add_option("--bench", o.bench,
+                 "also measure vectors/s through the C++ block and the RTL, SECONDS each");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  try {
+    return run(o);
+  } catch (const VectorError& e) {
+    std::fprintf(stderr, "fxraster-cosim: error: %s\n", e.what());
+    return 2;
+  } catch (const fxr::ConfigError& e) {
+    std::fprintf(stderr, "fxraster-cosim: error: %s: %s\n", o.file.c_str(), e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fxraster-cosim: error: %s\n", e.what());
+    return 2;
+  }
+}

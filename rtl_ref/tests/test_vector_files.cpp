@@ -1,0 +1,212 @@
+// The vector-file side of the cosimulation (docs/rtl.md): the plain SystemVerilog testbench
+// (fxr_tb, no C++ model) and fxraster-cosim on vector files — files this test writes from the C++
+// blocks, and the golden files of vectors/ where they exist for a verilated configuration.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/seed.hpp"
+#include "file_units.hpp"
+#include "units.hpp"
+
+namespace fxr::rtl {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Proc {
+  int status = -1;
+  std::string out;
+};
+
+Proc run(const std::string& cmd) {
+  Proc r;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p))
+    r.out += buf;
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+const std::string kCosim = std::string(FXR_BINARY_DIR) + "/model/fxraster-cosim";
+const std::string kTb = FXR_TB_BIN;
+
+class VectorFiles : public ::testing::Test {
+ public:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("fxr_cosim_files_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+nlohmann::json extra(const PrecisionConfig& p, std::uint64_t seed) {
+  // The sidecar members the cosim reads: the precision keys of the unit.
+  nlohmann::json pr;
+  pr["subpixel_bits"] = p.subpixel_bits;
+  pr["max_viewport_bits"] = p.max_viewport_bits;
+  pr["depth_format"] = name(p.depth_format);
+  pr["depth_rounding"] = p.depth_rounding == fxp::Quant::Trn ? "trn" : "rnd_conv";
+  pr["recip_input_bits"] = p.recip_input_bits;
+  pr["recip_table_bits"] = p.recip_table_bits;
+  pr["recip_iterations"] = p.recip_iterations;
+  pr["recip_output_bits"] = p.recip_output_bits;
+  return {{"precision", pr}, {"generator", {{"seed", seed}, {"by", "rtl_ref/tests"}}}};
+}
+
+// Files of the default precision written from the C++ blocks.
+void write_default_files(const VectorFiles& t, std::uint64_t seed, int n,
+                         const std::string& prefix) {
+  std::mt19937_64 rng(seed);
+  const PrecisionConfig p;
+  {
+    const auto in = random_coverage(rng, std::size_t(n), p);
+    std::vector<CoverageOut> out;
+    for (const auto& i : in)
+      out.push_back(coverage_model(i, p.subpixel_bits));
+    write_vectors(t.path(prefix + "coverage.hex"), "coverage", coverage_layout(p),
+                  coverage_rows(in, out), extra(p, seed));
+  }
+  {
+    const auto in = random_depth(rng, std::size_t(n), p);
+    std::vector<DepthOut> out;
+    for (const auto& i : in)
+      out.push_back(depth_model(i, p.depth_format, p.depth_rounding, 8));
+    write_vectors(t.path(prefix + "depth.hex"), "depth", depth_layout(p), depth_rows(in, out),
+                  extra(p, seed));
+  }
+  {
+    const RecipConfig c{p.recip_input_bits, p.recip_table_bits, p.recip_iterations,
+                        p.recip_output_bits};
+    const Reciprocal block(c);
+    const auto in = random_recip(rng, std::size_t(n), c);
+    std::vector<RecipOut> out;
+    for (const auto& i : in)
+      out.push_back({block(i.m)});
+    write_vectors(t.path(prefix + "reciprocal.hex"), "reciprocal", recip_layout(c),
+                  recip_rows(in, out), extra(p, seed));
+  }
+}
+
+TEST_F(VectorFiles, WrittenFilesReadBack) {
+  write_default_files(*this, test::test_seed(11), 50, "");
+  const Vectors v = read_vectors(path("depth.hex"));
+  EXPECT_EQ(v.unit, "depth");
+  EXPECT_EQ(v.word_bits, 460);  // the default depth word of vectors/README.md
+  EXPECT_EQ(v.hex_digits, 115);
+  EXPECT_EQ(v.rows.size(), 50u);
+  EXPECT_EQ(read_vectors(path("coverage.hex")).word_bits, 325);
+  EXPECT_EQ(read_vectors(path("reciprocal.hex")).word_bits, 50);
+}
+
+TEST_F(VectorFiles, SystemVerilogTestbenchPasses) {
+  write_default_files(*this, test::test_seed(12), 3000, "");
+  for (const char* unit : {"coverage", "depth", "reciprocal"}) {
+    const Proc r =
+        run(kTb + " +unit=" + unit + " +vectors=" + path(std::string(unit) + ".hex") + " +seed=7");
+    EXPECT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(r.out.find(std::string("PASS ") + unit + ": 3000 vectors"), std::string::npos)
+        << r.out;
+  }
+}
+
+// A wrong expected value in the file: the testbench must fail, naming the vector.
+TEST_F(VectorFiles, SystemVerilogTestbenchCatchesAWrongVector) {
+  write_default_files(*this, test::test_seed(13), 200, "");
+  Vectors v = read_vectors(path("reciprocal.hex"));
+  std::vector<RecipIn> in;
+  std::vector<RecipOut> out;
+  recip_from(v, in, out);
+  out[117].r ^= 4;
+  write_vectors(path("bad.hex"), "reciprocal", v.fields, recip_rows(in, out), v.sidecar);
+  const Proc r = run(kTb + " +unit=reciprocal +vectors=" + path("bad.hex"));
+  EXPECT_NE(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("reciprocal vector 117"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FAIL"), std::string::npos) << r.out;
+}
+
+TEST_F(VectorFiles, CosimCommandPassesFailsAndRejects) {
+  write_default_files(*this, test::test_seed(14), 1000, "");
+  for (const char* unit : {"coverage", "depth", "reciprocal"}) {
+    const Proc r = run(kCosim + " --unit " + unit + " " + path(std::string(unit) + ".hex"));
+    EXPECT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(r.out.find("mismatches 0"), std::string::npos) << r.out;
+  }
+  // A wrong expected output: exit 1, the vector named.
+  Vectors v = read_vectors(path("coverage.hex"));
+  std::vector<CoverageIn> in;
+  std::vector<CoverageOut> out;
+  coverage_from(v, in, out);
+  out[42].mask ^= 8;
+  write_vectors(path("bad.hex"), "coverage", v.fields, coverage_rows(in, out), v.sidecar);
+  Proc r = run(kCosim + " --unit coverage " + path("bad.hex"));
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("first mismatch at vector 42 (line 43)"), std::string::npos) << r.out;
+  // A malformed line: exit 2, file and line named.
+  {
+    std::ifstream f(path("depth.hex"));
+    std::stringstream s;
+    s << f.rdbuf();
+    std::string text = s.str();
+    const std::size_t line3 = 2 * 116;  // 115 digits and a newline per line
+    text[line3 + 5] = 'g';
+    std::ofstream(path("depth.hex")) << text;
+  }
+  r = run(kCosim + " --unit depth " + path("depth.hex"));
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find(path("depth.hex") + ":3: column 6"), std::string::npos) << r.out;
+  // A unit that does not match the sidecar: exit 2.
+  r = run(kCosim + " --unit depth " + path("reciprocal.hex"));
+  EXPECT_EQ(r.status, 2) << r.out;
+  // --trace writes a waveform.
+  r = run(kCosim + " --unit reciprocal " + path("reciprocal.hex") + " --trace " + path("run.fst"));
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(fs::exists(path("run.fst")));
+}
+
+// The golden set of vectors/ (written by `fxraster vectors`): every file whose configuration has
+// a verilated unit goes through fxraster-cosim and, for the default-precision files, fxr_tb.
+TEST(GoldenVectors, AgreeWithTheRtl) {
+  const fs::path root = fs::path(FXR_SOURCE_DIR) / "vectors";
+  int checked = 0;
+  for (const char* unit : {"coverage", "depth", "reciprocal"}) {
+    if (!fs::exists(root / unit)) continue;
+    for (const auto& e : fs::directory_iterator(root / unit)) {
+      if (e.path().extension() != ".hex") continue;
+      const std::string f = e.path().string();
+      const Proc r = run(kCosim + " --unit " + unit + " " + f);
+      if (r.status == 2 && r.out.find("has no verilated") != std::string::npos) {
+        std::printf("[golden] %s: no verilated unit for its configuration, skipped\n", f.c_str());
+        continue;
+      }
+      EXPECT_EQ(r.status, 0) << r.out;
+      ++checked;
+      const Vectors v = read_vectors(f);
+      const bool tb_layout =
+          (std::string(unit) == "coverage" && v.word_bits == 325) ||
+          (std::string(unit) == "depth" && v.word_bits == 460 &&
+           v.precision("depth_format") == "d24" && v.precision("depth_rounding") == "rnd_conv") ||
+          (std::string(unit) == "reciprocal" && v.word_bits == 50 &&
+           v.precision("recip_table_bits") == 8 && v.precision("recip_iterations") == 1);
+      if (tb_layout && v.precision("subpixel_bits") == 8) {
+        const Proc t = run(kTb + " +unit=" + unit + " +vectors=" + f);
+        EXPECT_EQ(t.status, 0) << t.out;
+        std::printf("[golden] %s", t.out.c_str());
+      }
+    }
+  }
+  std::printf("[golden] %d golden files checked against the RTL\n", checked);
+  if (checked == 0) GTEST_SKIP() << "no golden vector files in vectors/ yet";
+}
+
+}  // namespace
+}  // namespace fxr::rtl

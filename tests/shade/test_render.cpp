@@ -1,0 +1,266 @@
+// The composed pipeline (fxr/shade/render.hpp): shading modes, composition ("only what the
+// scene calls for"), determinism, texturing, shadows, environment maps, and bad input.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+#include "fxr/reference/compare.hpp"
+#include "fxr/reference/reference.hpp"
+#include "fxr/shade/render.hpp"
+
+namespace fxr {
+namespace {
+
+const char* kHead = R"("camera": {"eye": [0, 0, 6], "target": [0, 0, 0]},
+  "projection": {"type": "perspective", "fovy_deg": 30, "near": 1, "far": 20},
+  "framebuffer": {"width": 96, "height": 72}, "clear": {"color": [0, 0, 0, 1]},)";
+
+std::string scene_text(const std::string& body) {
+  return std::string("{") + kHead + body + "}";
+}
+
+Scene scene_of(const std::string& body) {
+  return parse_scene(scene_text(body), "inline.json");
+}
+
+const char* kLights = R"("ambient": [0.1, 0.1, 0.1],
+  "lights": [{"type": "directional", "direction": [-0.5, -0.4, -1], "color": [1, 1, 1]},
+             {"type": "point", "position": [3, 3, 4], "color": [1, 0.9, 0.8], "intensity": 60}],)";
+
+std::string sphere(const std::string& shading, const std::string& extra = "") {
+  return std::string(R"({"type": "sphere", "slices": 24, "stacks": 12, "color": [0.8, 0.4, 0.3],
+    "shading": ")") +
+         shading + "\"" + extra + "}";
+}
+
+std::set<std::uint32_t> colours(const Framebuffer& fb) {
+  std::set<std::uint32_t> c;
+  for (const auto& p : fb.color)
+    c.insert(std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16);
+  return c;
+}
+
+TEST(ShadingModes, FlatGouraudPhongStructure) {
+  const std::string mat = R"(, "material": {"ks": [0.6, 0.6, 0.6], "shininess": 40})";
+  for (const char* mode : {"flat", "gouraud", "phong"}) {
+    SCOPED_TRACE(mode);
+    const Scene s = scene_of(std::string(kLights) + "\"objects\": [" + sphere(mode, mat) + "]");
+    const EffectsResult r = render_effects(s);
+    const PipelineStats& st = r.main.stats;
+    ASSERT_GT(st.pixels_written, 500u);
+    const std::string m = mode;
+    if (m == "flat") {
+      // One evaluation per triangle in the vertex stage, no attributes, no fragment program:
+      // at most one colour per drawn triangle (+ the clear colour).
+      EXPECT_EQ(st.vertex.lit_vertices, st.vertex.triangles);
+      EXPECT_EQ(st.interp.fragments, 0u);
+      EXPECT_EQ(r.effects.programs, 0u);
+      EXPECT_LE(colours(r.main.fb).size(), st.setup.triangles_out + 1);
+    } else if (m == "gouraud") {
+      // Once per vertex, colours interpolated, no fragment program.
+      EXPECT_EQ(st.vertex.lit_vertices, st.vertex.vertices);
+      EXPECT_EQ(st.interp.fragments, st.pixels_written);
+      EXPECT_EQ(r.effects.programs, 0u);
+      EXPECT_EQ(r.effects.fragment_lighting.evaluations, 0u);
+    } else {
+      // Per fragment: one evaluation per live pixel, none in the vertex stage.
+      EXPECT_EQ(st.vertex.lit_vertices, 0u);
+      EXPECT_EQ(r.effects.programs, 1u);
+      EXPECT_EQ(r.effects.fragment_lighting.evaluations, st.pixels_written);
+      EXPECT_GT(colours(r.main.fb).size(), st.setup.triangles_out);
+    }
+  }
+}
+
+TEST(ShadingModes, PhongHighlightBrighterThanGouraudOnCoarseMesh) {
+  // A coarse sphere with a sharp highlight: Gouraud misses most of it between vertices, Phong
+  // finds it per fragment (the seed's reason for Phong shading).
+  const std::string mat =
+      R"(, "slices": 8, "stacks": 4, "material": {"ks": [1, 1, 1], "shininess": 200})";
+  auto peak = [&](const char* mode) {
+    const Scene s = scene_of(
+        R"("ambient": [0, 0, 0], "lights": [{"type": "directional", "direction": [0.25, -0.3, -1]}],)"
+        R"("objects": [{"type": "sphere", "color": [0.3, 0.3, 0.3], "shading": ")" +
+        std::string(mode) + "\"" + mat + "}]");
+    int best = 0;
+    for (const auto& p : render_effects(s).main.fb.color)
+      best = std::max(best, int(p[0]));
+    return best;
+  };
+  EXPECT_GE(peak("phong"), 250);
+  EXPECT_LT(peak("gouraud"), peak("phong"));
+}
+
+TEST(ShadingModes, PhongAgainstFloat64Reference) {
+  const std::string mat = R"(, "material": {"ks": [0.5, 0.5, 0.5], "shininess": 30})";
+  for (const char* mode : {"flat", "gouraud", "phong"}) {
+    SCOPED_TRACE(mode);
+    const Scene s = scene_of(std::string(kLights) + "\"objects\": [" + sphere(mode, mat) + "]");
+    const EffectsResult r = render_effects(s);
+    const ReferenceImage ref = render_reference(r.prepared);
+    const CompareReport rep = compare(r.main.fb, ref, r.prepared);
+    EXPECT_EQ(rep.coverage_mismatch, 0u);
+    EXPECT_LE(rep.color_max, 4.0);  // FP32 lighting and the u1.16 barycentrics against float64
+    ASSERT_TRUE(rep.psnr_db.has_value());
+    EXPECT_GT(*rep.psnr_db, 45.0);
+  }
+}
+
+TEST(Composition, UnusedTextureIsNotConstructed) {
+  const std::string decl =
+      R"("materials": {"checker": {"texture": {"pattern": "checker", "size": 64}}},)";
+  const Scene unused =
+      scene_of(std::string(kLights) + decl + "\"objects\": [" + sphere("phong") + "]");
+  const Scene none = scene_of(std::string(kLights) + "\"objects\": [" + sphere("phong") + "]");
+  const Scene used = scene_of(std::string(kLights) + decl + "\"objects\": [" +
+                              sphere("phong", R"(, "material": "checker")") + "]");
+  const Composition cu = compose(unused), cn = compose(none), cd = compose(used);
+  EXPECT_FALSE(cu.texture);
+  EXPECT_EQ(cu.units(), cn.units());
+  EXPECT_TRUE(cd.texture);
+  const EffectsResult ru = render_effects(unused), rn = render_effects(none),
+                      rd = render_effects(used);
+  EXPECT_EQ(ru.effects.textures_loaded, 0u);
+  EXPECT_EQ(rd.effects.textures_loaded, 1u);
+  EXPECT_EQ(ru.effects.texture.samples, 0u);
+  EXPECT_GT(rd.effects.texture.samples, 0u);
+  EXPECT_EQ(ru.main.fb.color, rn.main.fb.color);  // declaring it changes nothing
+  const auto ju = effects_stats_to_json(cu, ru.effects), jd = effects_stats_to_json(cd, rd.effects);
+  EXPECT_FALSE(ju.contains("texture"));
+  EXPECT_TRUE(jd.contains("texture"));
+  EXPECT_FALSE(ju.contains("shadow_lookup"));
+}
+
+TEST(Composition, UnitsAndPassesFollowTheObjects) {
+  Composition c = compose(scene_of(R"("objects": [{"type": "cube", "shading": "flat"}])"));
+  EXPECT_EQ(c.units(),
+            (std::vector<std::string>{"vertex", "clip", "setup", "raster", "depth", "rop"}));
+  EXPECT_EQ(c.passes(), std::vector<std::string>{"main"});
+  // A shadow caster with no receiver (only Gouraud objects) runs no shadow pass.
+  const char* caster =
+      R"("lights": [{"type": "directional", "direction": [0, -1, -0.2], "casts_shadows": true}],)";
+  c = compose(scene_of(std::string(caster) + R"("objects": [{"type": "cube"}])"));
+  EXPECT_EQ(c.shadow_passes, 0);
+  c = compose(
+      scene_of(std::string(caster) + R"("objects": [{"type": "cube", "shading": "phong"}])"));
+  EXPECT_EQ(c.shadow_passes, 1);
+  EXPECT_EQ(c.passes(), (std::vector<std::string>{"shadow_depth[0]", "main"}));
+}
+
+TEST(Determinism, SameSceneSameImage) {
+  const Scene s = scene_of(
+      std::string(kLights) +
+      R"("objects": [{"type": "plane", "transform": {"rotate_deg": [-60, 0, 0], "scale": 2},
+     "shading": "phong", "material": {"ks": [0.4, 0.4, 0.4],
+     "texture": {"pattern": "checker", "size": 128, "cells": 8}, "uv_scale": [4, 4],
+     "bump_map": {"pattern": "grid", "size": 64, "cells": 4}}},)" +
+      sphere(
+          "phong",
+          R"(, "material": {"environment_map": {"pattern": "sky", "size": 32}, "reflectivity": 0.6})") +
+      "]");
+  const EffectsResult a = render_effects(s), b = render_effects(s);
+  EXPECT_EQ(a.main.fb.color, b.main.fb.color);
+  EXPECT_EQ(a.main.fb.depth.data(), b.main.fb.depth.data());
+  EXPECT_GT(a.effects.texture.samples, 0u);
+  EXPECT_GT(a.effects.bump_fragments, 0u);
+  EXPECT_GT(a.effects.environment_fragments, 0u);
+}
+
+TEST(Texture, CheckerFloorUsesMipLevelsAndRepeats) {
+  // A receding floor with uv_scale 4: the far part minifies (levels above 0 are read).
+  const Scene s = parse_scene(R"({"camera": {"eye": [0, 1, 4], "target": [0, 0, -4]},
+    "projection": {"type": "perspective", "fovy_deg": 50, "near": 0.5, "far": 50},
+    "framebuffer": {"width": 128, "height": 96},
+    "objects": [{"type": "grid", "nx": 4, "ny": 4, "transform": {"scale": 20}, "shading": "gouraud",
+      "material": {"texture": {"pattern": "checker", "size": 256, "cells": 16, "mip": "linear"},
+                   "uv_scale": [8, 8]}}]})",
+                              "floor.json");
+  const EffectsResult r = render_effects(s);
+  const TextureStats& t = r.effects.texture;
+  EXPECT_EQ(t.samples, r.main.stats.pixels_written);
+  EXPECT_GT(t.minified, 0u);
+  EXPECT_GT(t.trilinear, 0u);
+  EXPECT_GT(t.level_samples[3], 0u);
+}
+
+TEST(Shadows, OccluderDarkensTheFloorBelowIt) {
+  const Scene s = parse_scene(R"({"camera": {"eye": [0, 4, 6], "target": [0, 0, 0]},
+    "projection": {"type": "perspective", "fovy_deg": 45, "near": 1, "far": 30},
+    "framebuffer": {"width": 96, "height": 72},
+    "ambient": [0.1, 0.1, 0.1],
+    "lights": [{"type": "directional", "direction": [0, -1, 0], "casts_shadows": true,
+                "shadow": {"size": 256}}],
+    "objects": [
+      {"name": "floor", "type": "grid", "transform": {"scale": 3}, "shading": "phong"},
+      {"name": "box", "type": "cube", "transform": {"translate": [0, 1.5, 0], "scale": 0.5}, "shading": "phong"}]})",
+                              "shadow.json");
+  const EffectsResult r = render_effects(s);
+  EXPECT_EQ(r.composition.shadow_passes, 1);
+  EXPECT_GT(r.effects.shadow.lookups, 0u);
+  EXPECT_GT(r.effects.shadow.shadowed, 0u);
+  EXPECT_GT(r.effects.shadow.lit, r.effects.shadow.shadowed);
+  // The floor's shadowed pixels show the ambient term only: 0.1 * 255 = 25.5.
+  int dark = 0;
+  for (const auto& p : r.main.fb.color)
+    dark += (p[0] >= 25 && p[0] <= 26) ? 1 : 0;
+  EXPECT_GT(dark, 20);
+}
+
+TEST(BadInput, MaterialsAndLightsNameTheKey) {
+  auto err = [](const std::string& body) {
+    try {
+      parse_scene(scene_text(body), "bad.json");
+    } catch (const ConfigError& e) {
+      return std::make_pair(e.path(), std::string(e.what()));
+    }
+    return std::make_pair(std::string("<none>"), std::string());
+  };
+  auto [p1, m1] = err(R"("objects": [{"type": "cube", "material": {"shininess": -1}}])");
+  EXPECT_EQ(p1, "objects[0].material.shininess");
+  EXPECT_NE(m1.find("must not be negative"), std::string::npos) << m1;
+  auto [p2, m2] =
+      err(R"("objects": [{"type": "cube", "material": {"texture": {"file": "nope.png"}}}])");
+  EXPECT_EQ(p2, "objects[0].material.texture.file");
+  EXPECT_NE(m2.find("nope.png"), std::string::npos) << m2;
+  auto [p3, m3] = err(R"("lights": [{"type": "point", "colour": [1, 1, 1]}], "objects": [])");
+  EXPECT_EQ(p3, "lights[0].colour");
+  auto [p4, m4] = err(R"("lights": [{"type": "point", "casts_shadows": true}], "objects": [])");
+  EXPECT_EQ(p4, "lights[0].casts_shadows");
+  auto [p5, m5] = err(R"("objects": [{"type": "cube", "material": "missing"}])");
+  EXPECT_EQ(p5, "objects[0].material");
+  EXPECT_NE(m5.find("no material named 'missing'"), std::string::npos) << m5;
+  auto [p6, m6] = err(R"("light": {}, "lights": [], "objects": [])");
+  EXPECT_EQ(p6, "lights");
+  auto [p7, m7] = err(R"("materials": {"m": {"kd": [1, 2, 0]}}, "objects": [])");
+  EXPECT_EQ(p7, "materials.m.kd[1]");
+  auto [p8, m8] = err(R"("precision": {"texture": {"subtexel_bits": 40}}, "objects": [])");
+  EXPECT_EQ(p8, "precision.texture.subtexel_bits");
+  auto [p9, m9] = err(
+      R"("objects": [{"type": "cube", "material": {"texture": {"pattern": "checker", "size": 100}}}])");
+  EXPECT_EQ(p9, "objects[0].material.texture.size");
+}
+
+TEST(BadInput, TextureFileWithWrongContentNamesKeyAndFile) {
+  const std::string dir = ::testing::TempDir();
+  const std::string f = dir + "/not_an_image.png";
+  {
+    std::FILE* fp = std::fopen(f.c_str(), "wb");
+    std::fputs("not a png", fp);
+    std::fclose(fp);
+  }
+  const Scene s =
+      parse_scene(scene_text(R"("objects": [{"type": "cube", "material": {"texture": {"file": ")" +
+                             f + "\"}}}]"),
+                  "bad.json");
+  try {
+    render_effects(s);
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.path(), "objects[0].material.texture");
+    EXPECT_NE(std::string(e.what()).find("not_an_image.png"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace fxr
