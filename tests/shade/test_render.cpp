@@ -207,6 +207,41 @@ TEST(Shadows, OccluderDarkensTheFloorBelowIt) {
   EXPECT_GT(dark, 20);
 }
 
+// The float64 reference's shadows are the exact geometric ones (a ray towards the light against
+// every triangle). Hand derivation for this scene: the light travels straight down, so the floor
+// under the box's footprint [-0.5, 0.5]^2 is in shadow; the camera at (0, 4, 6) looks at the
+// origin, which lands on the centre of the image, and sees it past the box (the eye ray to the
+// origin crosses the box's height y in [1, 2] at z >= 1.5, outside the box's z <= 0.5). So the
+// reference's centre pixel is ambient only (0.1) with shadows and fully lit (0.1 + N.L = 1.1,
+// clamped to 1) without; and the model's shadow map agrees with the reference to within its
+// edge pixels (PSNR well above what a reference without shadows scores).
+TEST(Shadows, ReferenceCastsTheExactShadow) {
+  auto scene = [](bool shadows) {
+    return parse_scene(std::string(R"({"camera": {"eye": [0, 4, 6], "target": [0, 0, 0]},
+    "projection": {"type": "perspective", "fovy_deg": 45, "near": 1, "far": 30},
+    "framebuffer": {"width": 96, "height": 72},
+    "ambient": [0.1, 0.1, 0.1],
+    "lights": [{"type": "directional", "direction": [0, -1, 0], "casts_shadows": )") +
+                           (shadows ? R"(true, "shadow": {"size": 256})" : "false") + R"(}],
+    "objects": [
+      {"name": "floor", "type": "grid", "transform": {"scale": 3}, "shading": "phong"},
+      {"name": "box", "type": "cube", "transform": {"translate": [0, 1.5, 0], "scale": 0.5}, "shading": "phong"}]})",
+                       "shadow.json");
+  };
+  const Scene lit = scene(false), shadowed = scene(true);
+  const ReferenceImage ref_lit = render_reference(lit), ref_sh = render_reference(shadowed);
+  const std::size_t c = ref_sh.index(48, 36);
+  EXPECT_NEAR(ref_sh.rgba[c][0], 0.1, 1e-6);
+  EXPECT_NEAR(ref_lit.rgba[c][0], 1.0, 1e-6);
+  const EffectsResult r = render_effects(shadowed);
+  const CompareReport with = compare(r.main.fb, ref_sh, shadowed);
+  const CompareReport without = compare(r.main.fb, ref_lit, shadowed);
+  ASSERT_TRUE(with.psnr_db.has_value());
+  ASSERT_TRUE(without.psnr_db.has_value());
+  EXPECT_GT(*with.psnr_db, 30.0);
+  EXPECT_GT(*with.psnr_db, *without.psnr_db + 10.0);
+}
+
 TEST(BadInput, MaterialsAndLightsNameTheKey) {
   auto err = [](const std::string& body) {
     try {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "fxr/shade/effects.hpp"
 #include "fxr/shade/render.hpp"  // build_texture / build_cube: the texel data only
@@ -153,11 +154,85 @@ std::array<double, 4> sample_cube(const CubeMap& c, const dvec3& r, const dvec3&
                   TexWrap::ClampToEdge, f.s, f.t, fx.s - f.s, fx.t - f.t, fy.s - f.s, fy.t - f.t);
 }
 
+// Moller-Trumbore ray/triangle distance, or a negative value for a miss.
+double ray_triangle(const dvec3& P, const dvec3& D, const std::array<dvec3, 3>& t) {
+  const dvec3 e1 = t[1] - t[0], e2 = t[2] - t[0];
+  const dvec3 h = glm::cross(D, e2);
+  const double det = glm::dot(e1, h);
+  if (std::abs(det) < 1e-300) return -1;  // parallel (or degenerate)
+  const double inv = 1 / det;
+  const dvec3 s = P - t[0];
+  const double u = inv * glm::dot(s, h);
+  if (u < 0 || u > 1) return -1;
+  const dvec3 q = glm::cross(s, e1);
+  const double v = inv * glm::dot(D, q);
+  if (v < 0 || u + v > 1) return -1;
+  return inv * glm::dot(e2, q);
+}
+
+// Does the segment P + t*D, t in (t0, t1), meet the box [lo, hi]? (slab test)
+bool ray_box(const dvec3& P, const dvec3& D, double t0, double t1, const dvec3& lo,
+             const dvec3& hi) {
+  for (int k = 0; k < 3; ++k) {
+    if (D[k] == 0) {
+      if (P[k] < lo[k] || P[k] > hi[k]) return false;
+      continue;
+    }
+    double a = (lo[k] - P[k]) / D[k], b = (hi[k] - P[k]) / D[k];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+Occluders make_occluders(const Scene& s) {
+  Occluders occ;
+  dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  for (const Object& o : s.objects) {
+    Occluders::Object ob;
+    ob.lo = dvec3(std::numeric_limits<double>::max());
+    ob.hi = -ob.lo;
+    for (const auto& tri : o.mesh.triangles) {
+      std::array<dvec3, 3> w;
+      for (int i = 0; i < 3; ++i) {
+        w[i] = dvec3(o.model * glm::dvec4(o.mesh.positions[tri[i]], 1.0));
+        ob.lo = glm::min(ob.lo, w[i]);
+        ob.hi = glm::max(ob.hi, w[i]);
+      }
+      ob.tris.push_back(w);
+    }
+    if (ob.tris.empty()) continue;
+    lo = glm::min(lo, ob.lo);
+    hi = glm::max(hi, ob.hi);
+    occ.objects.push_back(std::move(ob));
+  }
+  if (!occ.objects.empty()) occ.eps = 1e-7 * std::max(glm::length(hi - lo), 1e-300);
+  return occ;
+}
+
 }  // namespace
+
+bool Occluders::occluded(const dvec3& P, const dvec3& D, double tmax) const {
+  for (const Object& o : objects) {
+    if (!ray_box(P, D, eps, tmax, o.lo - dvec3(eps), o.hi + dvec3(eps))) continue;
+    for (const auto& t : o.tris) {
+      const double d = ray_triangle(P, D, t);
+      if (d > eps && d < tmax) return true;
+    }
+  }
+  return false;
+}
 
 Env make_env(const Scene& s) {
   Env e;
   e.eye = s.camera.eye;
+  for (const SceneLight& l : s.lights)
+    if (l.casts_shadows) {
+      e.occluders = make_occluders(s);
+      break;
+    }
   if (s.light) {
     SceneLight l;
     l.type = LightType::Directional;
@@ -174,7 +249,7 @@ Env make_env(const Scene& s) {
 }
 
 dvec3 illuminate(const Env& env, const dvec3& ka, const dvec3& kd, const dvec3& ks, double n,
-                 bool blinn, const dvec3& P, const dvec3& N) {
+                 bool blinn, const dvec3& P, const dvec3& N, bool shadowed) {
   dvec3 I = env.ambient * ka;
   const double de = glm::length(env.eye - P);
   const dvec3 V = de > 0 ? (env.eye - P) / de : dvec3(0, 0, 1);
@@ -197,6 +272,11 @@ dvec3 illuminate(const Env& env, const dvec3& ka, const dvec3& kd, const dvec3& 
     }
     const double ndl = glm::dot(N, L);
     if (ndl <= 0 || A == 0) continue;
+    if (shadowed && l.casts_shadows) {
+      const double tmax = l.type == LightType::Directional ? std::numeric_limits<double>::infinity()
+                                                           : glm::length(l.position - P);
+      if (env.occluders.occluded(P, L, tmax)) continue;
+    }
     double spec = 0;
     if (ks != dvec3(0)) {
       const double x = blinn ? glm::dot(N, unit(L + V)) : glm::dot(2 * ndl * N - L, V);
@@ -328,7 +408,7 @@ std::array<double, 4> shade(const Env& env, const ObjectFx& fx, const Attrs& a, 
       if (!fx.kd_set) kd = dvec3(base[0], base[1], base[2]);
     }
     const dvec3 t3(tc[0], tc[1], tc[2]);
-    const dvec3 I = illuminate(env, ka * t3, kd * t3, fx.ks, fx.shininess, fx.blinn, P, N);
+    const dvec3 I = illuminate(env, ka * t3, kd * t3, fx.ks, fx.shininess, fx.blinn, P, N, true);
     c = {I.x, I.y, I.z, base[3] * tc[3]};
   } else {
     for (int k = 0; k < 4; ++k)

@@ -56,17 +56,35 @@ struct ObjectFx {
   double reflectivity = 1;
 };
 
+// The scene's triangles in world space, for the reference's shadows: the exact geometric
+// shadow, a ray from the receiving point towards the light tested against every triangle (with
+// a world-space bounding box per object to skip most of them). This is what a shadow map
+// approximates; no map, bias or filtering is modelled.
+struct Occluders {
+  struct Object {
+    glm::dvec3 lo{0}, hi{0};  // bounding box of its triangles
+    std::vector<std::array<glm::dvec3, 3>> tris;
+  };
+  std::vector<Object> objects;
+  double eps = 1e-9;  // smallest hit distance (a fraction of the scene's extent)
+  // Does a triangle cross the open segment P + t*D, eps < t < tmax (D a unit vector)?
+  bool occluded(const glm::dvec3& P, const glm::dvec3& D, double tmax) const;
+};
+
 // The scene's lights in double (the legacy light converted as in fxr/shade/lighting.hpp).
 struct Env {
   std::vector<SceneLight> lights;
   glm::dvec3 ambient{0};
   glm::dvec3 eye{0, 0, 5};
+  Occluders occluders;  // filled when some light casts shadows
 };
 Env make_env(const Scene& s);
 
+// shadowed: the terms of lights that cast shadows are dropped where the segment towards the
+// light is occluded (the model's receivers are per-fragment (Phong) objects: docs/effects.md).
 glm::dvec3 illuminate(const Env& env, const glm::dvec3& ka, const glm::dvec3& kd,
                       const glm::dvec3& ks, double n, bool blinn, const glm::dvec3& P,
-                      const glm::dvec3& N);
+                      const glm::dvec3& N, bool shadowed = false);
 
 // Textures the reference needs (built from the scene descriptions, owned here).
 class Resources {

@@ -19,7 +19,7 @@
 // environment maps, skybox; docs/effects.md) are shaded in double by reference_effects.cpp:
 // the seed's illumination equation per vertex (Gouraud), per face at the centroid (flat) or per
 // fragment (Phong), 2D texture filtering with the LOD from the exact uv derivatives, bump and
-// normal maps, cube maps. Shadows are not modelled (receivers are rendered unshadowed).
+// normal maps, cube maps; shadows as exact ray casts towards each shadow-casting light.
 #pragma once
 
 #include <array>
