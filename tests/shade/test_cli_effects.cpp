@@ -10,26 +10,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/run_cli.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct RunResult {
-  int status = -1;
-  std::string output;
-};
-
+using fxr::test::RunResult;
 RunResult run(const std::string& args) {
-  const std::string cmd = std::string(FXR_BINARY_DIR) + "/model/fxraster " + args + " 2>&1";
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p))
-    r.output += buf;
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return fxr::test::run_fxraster(args);
 }
 
 class CliEffects : public ::testing::Test {
