@@ -3,13 +3,15 @@
 #include <string>
 #include <utility>
 
+#include "fxr/common/name_table.hpp"
 #include "fxr/texture/texture.hpp"
 
 namespace fxr {
 namespace {
 
-template <class E, std::size_t N>
-using Table = std::array<std::pair<E, const char*>, N>;
+using names::join;
+using names::lookup;
+using names::Table;
 
 constexpr Table<Wrap, 3> kWrap{{{Wrap::Repeat, "repeat"},
                                 {Wrap::ClampToEdge, "clamp_to_edge"},
@@ -23,30 +25,6 @@ constexpr Table<CubeFace, 6> kFace{{{CubeFace::PosX, "+x"},
                                     {CubeFace::NegY, "-y"},
                                     {CubeFace::PosZ, "+z"},
                                     {CubeFace::NegZ, "-z"}}};
-
-template <class E, std::size_t N>
-const char* lookup(const Table<E, N>& t, E e) {
-  for (const auto& [v, n] : t)
-    if (v == e) return n;
-  return "?";
-}
-template <class E, std::size_t N>
-bool lookup(const Table<E, N>& t, const std::string& s, E& out) {
-  for (const auto& [v, n] : t) {
-    if (s == n) {
-      out = v;
-      return true;
-    }
-  }
-  return false;
-}
-template <class E, std::size_t N>
-std::string join(const Table<E, N>& t) {
-  std::string s;
-  for (const auto& [v, n] : t)
-    s += (s.empty() ? "" : ", ") + std::string(n);
-  return s;
-}
 
 }  // namespace
 
