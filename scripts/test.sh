@@ -7,7 +7,10 @@ build=build
 flags=(-DCMAKE_BUILD_TYPE=Release)
 if [ "${1:-}" = "--sanitize" ]; then
   build=build-asan
-  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFXR_SANITIZE=ON -DFXR_BUILD_BENCH=OFF -DFXR_COSIM=OFF)
+  # -O1 -g1: less compile time than -O2 -g, the sanitizers' checks unchanged (the
+  # tests run a little slower; docs/performance.md has both times).
+  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
+         -DFXR_SANITIZE=ON -DFXR_BUILD_BENCH=OFF -DFXR_COSIM=OFF)
 fi
 cmake -S . -B "$build" "${flags[@]}" >/dev/null
 cmake --build "$build" -j2

@@ -8,6 +8,7 @@
 // message names the file, the key and the line).
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -70,10 +71,13 @@ double model_rate(const U& unit, const std::vector<typename U::In>& in, double s
   return double(n) / el;
 }
 
+// Vectors/s through the Verilated unit at full rate (no gaps, no stalls): with check false the
+// RTL alone (ports, eval, handshakes), with check true in lockstep with the C++ block.
 template <class U>
-double rtl_rate(const U& unit, const std::vector<typename U::In>& in, double seconds) {
+double rtl_rate(const U& unit, const std::vector<typename U::In>& in, double seconds,
+                bool check = false) {
   LockstepOptions opt;
-  opt.check = false;  // the RTL alone: ports, eval, handshakes
+  opt.check = check;
   std::uint64_t n = 0;
   const auto t0 = Clock::now();
   double el = 0;
@@ -116,9 +120,21 @@ int check(const U& unit, const Options& o, const std::string& variant,
   std::printf("timing: measured latency %d..%d cycles, model's %d (fxr/timing/unit_timing.hpp)\n",
               r.latency_min, r.latency_max, U::timing().latency);
   if (o.bench > 0) {
-    const double m = model_rate(unit, in, o.bench), t = rtl_rate(unit, in, o.bench);
+    // Ten interleaved rounds of each measurement, the best of each kept, so that a busy host
+    // slows all three alike rather than one of them.
+    double m = 0, t = 0, l = 0;
+    for (int round = 0; round < 10; ++round) {
+      m = std::max(m, model_rate(unit, in, o.bench / 30));
+      t = std::max(t, rtl_rate(unit, in, o.bench / 30));
+      l = std::max(l, rtl_rate(unit, in, o.bench / 30, true));
+    }
     std::printf("speed: C++ block %.4g vectors/s, Verilated RTL %.4g vectors/s, ratio %.0fx\n", m,
                 t, m / t);
+    // The block's share of a lockstep run, from the block's own rate: (1/m) / (1/l).
+    std::printf(
+        "speed: lockstep (RTL + C++ block + compare) %.4g vectors/s; the C++ block is "
+        "%.1f %% of its time\n",
+        l, 100.0 * l / m);
   }
   const bool ok = model_bad == 0 && r.ok();
   std::printf("%s\n", ok ? "PASS" : "FAIL");
@@ -211,7 +227,8 @@ int main(int argc, char** argv) {
   app.add_option("--stall", o.stall, "percent of cycles with out_ready low")
       ->check(CLI::Range(0, 99));
   app.add_option("--bench", o.bench,
-                 "also measure vectors/s through the C++ block and the RTL, SECONDS each");
+                 "also measure vectors/s through the C++ block, the RTL and the lockstep pair, "
+                 "SECONDS in all (best of ten interleaved rounds)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

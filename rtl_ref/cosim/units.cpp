@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <sstream>
 
-#include "fxr/raster/raster.hpp"
-
 namespace fxr::rtl {
 
 namespace {
@@ -121,30 +119,6 @@ std::string str(const RecipIn& v) {
 }
 std::string str(const RecipOut& v) {
   return "r=" + std::to_string(v.r);
-}
-
-CoverageOut coverage_model(const CoverageIn& in, int subpixel_bits) {
-  SetupTriangle t;  // covers() reads the edges and the bounding box only
-  t.edge = in.edge;
-  t.bbox = Rect{in.qx, in.qy, in.qx + 2, in.qy + 2};
-  CoverageOut out;
-  for (int i = 0; i < 4; ++i)
-    if (covers(t, in.qx + (i & 1), in.qy + (i >> 1), subpixel_bits)) out.mask |= 1 << i;
-  return out;
-}
-
-DepthOut depth_model(const DepthIn& in, DepthFormat format, fxp::Quant rounding,
-                     int subpixel_bits) {
-  DepthConfig cfg;
-  cfg.format = format;
-  cfg.rounding = rounding;
-  cfg.func = in.func;
-  cfg.write = in.write;
-  DepthOut out;
-  out.z = depth_at(cfg, in.plane, in.px, in.py, subpixel_bits);
-  out.pass = depth_test(in.func, out.z, in.stored);
-  out.value = out.pass && in.write ? out.z : in.stored;
-  return out;
 }
 
 PrecisionConfig coverage_precision(int subpixel_bits) {

@@ -14,6 +14,7 @@
 #include "fxr/common/precision.hpp"
 #include "fxr/depth/depth.hpp"
 #include "fxr/interp/reciprocal.hpp"
+#include "fxr/raster/raster.hpp"
 #include "fxr/setup/setup.hpp"
 #include "fxr/timing/unit_timing.hpp"
 #include "fxr_rtl_params.hpp"
@@ -32,8 +33,10 @@ struct CoverageOut {
 };
 std::string str(const CoverageIn&);
 std::string str(const CoverageOut&);
-// The C++ block: fxr::covers (the model's per-sample edge test) at the quad's four pixels.
-CoverageOut coverage_model(const CoverageIn& in, int subpixel_bits);
+// The C++ block: the tile walk's int64 quad datapath, fxr::quad_coverage (fxr/raster/raster.hpp).
+inline CoverageOut coverage_model(const CoverageIn& in, int subpixel_bits) {
+  return {std::uint8_t(quad_coverage(in.edge, in.qx, in.qy, subpixel_bits))};
+}
 
 template <class D, class Prm>
 struct CoverageUnit {
@@ -75,8 +78,19 @@ struct DepthOut {
 };
 std::string str(const DepthIn&);
 std::string str(const DepthOut&);
-// The C++ block: depth_at, depth_test and the write mask.
-DepthOut depth_model(const DepthIn& in, DepthFormat format, fxp::Quant rounding, int subpixel_bits);
+// The C++ block: the depth unit's 64-bit datapath (depth_at64, exact, 128 bits where it must),
+// depth_test and the write mask.
+inline DepthOut depth_model(const DepthIn& in, DepthFormat format, fxp::Quant rounding,
+                            int subpixel_bits) {
+  DepthConfig cfg;
+  cfg.format = format;
+  cfg.rounding = rounding;
+  DepthOut out;
+  out.z = depth_at64(cfg, in.plane, in.px, in.py, subpixel_bits);
+  out.pass = depth_test(in.func, out.z, in.stored);
+  out.value = out.pass && in.write ? out.z : in.stored;
+  return out;
+}
 
 template <class D, class Prm>
 struct DepthUnit {

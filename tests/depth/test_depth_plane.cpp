@@ -427,5 +427,29 @@ TEST(DepthPlane, QuadStepperEqualsPerSampleEvaluation) {
   }
 }
 
+// depth_at64 (the per-transaction 64-bit datapath of the depth unit's vectors and the RTL
+// cosimulation, with its exact fallback) gives depth_at's value on every pixel, for every case
+// (D32F and the wide planes of slivers take the fallback).
+TEST(DepthPlane, PerPixel64BitPathEqualsDepthAt) {
+  Rng rng(test_seed("DepthPlane.PerPixel64BitPathEqualsDepthAt", 43));
+  for (const DepthCase& c : accuracy_cases()) {
+    const Budgets b = derive_budgets(c.precision());
+    const DepthConfig dc = c.depth_config();
+    int compared = 0;
+    for (int k = 0; k < 300; ++k) {
+      const auto t = make_depth_tri(c, b, random_triangle(rng, c));
+      if (!t) continue;
+      for (int s = 0; s < 16; ++s) {
+        const int px = int(uniform(rng, 0, (1 << c.v) - 1));
+        const int py = int(uniform(rng, 0, (1 << c.v) - 1));
+        ASSERT_EQ(depth_at64(dc, t->plane, px, py, c.S), depth_at(dc, t->plane, px, py, c.S))
+            << c.name << " triangle " << k << " pixel " << px << "," << py;
+        ++compared;
+      }
+    }
+    EXPECT_GT(compared, 1000) << c.name;
+  }
+}
+
 }  // namespace
 }  // namespace fxr::test

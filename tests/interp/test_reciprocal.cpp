@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <random>
 
 #include "fxr/common/precision.hpp"
 #include "fxr/interp/reciprocal.hpp"
@@ -108,6 +109,31 @@ TEST(Reciprocal, DefaultConfigExhaustive) {
               << ")\n";
     EXPECT_TRUE(s.in_range);
     EXPECT_LE(s.ulps(), bound);
+  }
+}
+
+// The 64-bit datapath of operator() (each product and sum overflow-checked, falling back to 128
+// bits) equals the 128-bit one: over every input of small configurations, and over random
+// inputs of wide ones, up to M = R = 40 with k = 4 (W = 42: m * r needs 84 bits, so those take
+// the fallback).
+TEST(Reciprocal, SixtyFourBitPathEqualsTheWideOne) {
+  for (int M : {8, 12})
+    for (int k = 0; k <= 4; ++k)
+      for (int T : {1, 4, 8}) {
+        const Reciprocal rc({M, T, k, M});
+        for (std::uint64_t m = std::uint64_t(1) << M; m < (std::uint64_t(2) << M); ++m)
+          ASSERT_EQ(rc(m), rc.wide(m)) << "M " << M << " T " << T << " k " << k << " m " << m;
+      }
+  std::mt19937_64 rng(77);
+  for (const RecipConfig c :
+       {RecipConfig{24, 8, 1, 24}, RecipConfig{24, 8, 3, 24}, RecipConfig{30, 12, 2, 30},
+        RecipConfig{40, 16, 4, 40}, RecipConfig{40, 8, 1, 20}, RecipConfig{16, 16, 0, 40}}) {
+    const Reciprocal rc(c);
+    const std::uint64_t one = std::uint64_t(1) << c.input_bits;
+    for (int n = 0; n < 20000; ++n) {
+      const std::uint64_t m = n < 2 ? one + (n ? one - 1 : 0) : one + rng() % one;
+      ASSERT_EQ(rc(m), rc.wide(m)) << "M " << c.input_bits << " R " << c.output_bits << " m " << m;
+    }
   }
 }
 

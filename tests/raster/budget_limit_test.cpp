@@ -4,7 +4,8 @@
 // in __int128 from the triangle's coefficients and must be equal (no wrap-around) and within
 // 2^(edge_value_bits - 1). The same at the default S = 8 (48-bit values: the range check bites
 // there). Setup's coefficients stay within their widths. derive_budgets refuses g = 14 with
-// S = 16, naming precision.subpixel_bits.
+// S = 16, naming precision.subpixel_bits. The lone-quad datapath (quad_coverage) is checked at
+// the same triangles, at quads anywhere in the 4096^2 viewport.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -48,6 +49,33 @@ void probe_triangle(const Ctx& ctx, const SetupTriangle& t, ProbeCheck& pc) {
   EXPECT_EQ(rs.quads, brute.size());
 }
 
+// fxr::quad_coverage (the quad datapath on its own, as the coverage unit's vectors and the RTL use
+// it) at quads anywhere in the max viewport, its corners included, against the sample test in
+// __int128 with no bounding box.
+void check_quad_coverage(const Ctx& ctx, const SetupTriangle& t, std::mt19937_64& rng,
+                         long& quads) {
+  const int S = ctx.raster.subpixel_bits, V = 1 << ctx.setup.precision.max_viewport_bits;
+  auto covered = [&](int px, int py) {
+    const i128 x = (i128(px) << (S + 1)) + (i128(1) << S),
+               y = (i128(py) << (S + 1)) + (i128(1) << S);
+    for (const EdgeEq& e : t.edge)
+      if (i128(e.a) * x + i128(e.b) * y + e.c < e.bias) return false;
+    return true;
+  };
+  for (int q = 0; q < 36; ++q) {
+    int qx = int(rng() % unsigned(V)) & ~1, qy = int(rng() % unsigned(V)) & ~1;
+    if (q < 4) {
+      qx = q & 1 ? V - 2 : 0;
+      qy = q & 2 ? V - 2 : 0;
+    }
+    unsigned want = 0;
+    for (unsigned bit = 0; bit < 4; ++bit)
+      want |= unsigned(covered(qx + int(bit & 1), qy + int(bit >> 1))) << bit;
+    ASSERT_EQ(quad_coverage(t.edge, qx, qy, S), want) << "quad " << qx << "," << qy;
+    ++quads;
+  }
+}
+
 void check_setup_widths(const Ctx& ctx, const SetupTriangle& t) {
   const Budgets& b = ctx.setup.budgets;
   for (int i = 0; i < 3; ++i) {
@@ -78,7 +106,7 @@ void run_limit(int S, int seed_offset, long& total_samples, int& max_bits) {
                                    {4000, 0, 4096, 96},      {0, 4000, 96, 4096},
                                    {2000, 2040, 2100, 2100}, {0, 0, 4096, 4096}};
   ProbeCheck pc;
-  long kept = 0;
+  long kept = 0, quads = 0;
   for (int n = 0; n < 400; ++n) {
     const bool full = n % 100 == 0;
     Ctx ctx = make_ctx(S, kAllRules[rng() % 5], Rect{0, 0, 4096, 4096},
@@ -102,11 +130,14 @@ void run_limit(int S, int seed_offset, long& total_samples, int& max_bits) {
     ++kept;
     check_setup_widths(ctx, *t);
     probe_triangle(ctx, *t, pc);
+    check_quad_coverage(ctx, *t, rng, quads);
   }
   EXPECT_EQ(pc.errors, 0);
   EXPECT_GT(kept, 200);
-  std::printf("S=%d: %ld edge values checked, largest |E| has %d bits (budget %d signed)\n", S,
-              pc.samples, pc.max_bits, pc.bits);
+  std::printf(
+      "S=%d: %ld edge values checked, largest |E| has %d bits (budget %d signed); %ld lone quads "
+      "(quad_coverage) equal the 128-bit sample test\n",
+      S, pc.samples, pc.max_bits, pc.bits, quads);
   total_samples += pc.samples;
   max_bits = pc.max_bits;
 }

@@ -159,6 +159,29 @@ std::uint32_t depth_at(const DepthConfig& cfg, const DepthPlane& plane, int px, 
   return depth_encode(cfg, std::clamp(z, plane.zmin, plane.zmax), plane.frac);
 }
 
+std::uint32_t depth_at64(const DepthConfig& cfg, const DepthPlane& plane, int px, int py,
+                         int subpixel_bits) {
+  const i128 lim = i128(1) << 62;
+  auto fits = [&](i128 v) { return v > -lim && v < lim; };
+  if (cfg.format != DepthFormat::D32F && unorm64_ok(cfg.rounding, plane.frac) && fits(plane.z0) &&
+      fits(plane.dzdx) && fits(plane.dzdy) && fits(plane.zmin) && fits(plane.zmax) &&
+      plane.zmin >= 0) {
+    const std::int64_t dx = sample_coord(px, subpixel_bits) - plane.x_ref;
+    const std::int64_t dy = sample_coord(py, subpixel_bits) - plane.y_ref;
+    std::int64_t tx = 0, ty = 0, z = 0;
+    if (!__builtin_mul_overflow(std::int64_t(plane.dzdx), dx, &tx) &&
+        !__builtin_mul_overflow(std::int64_t(plane.dzdy), dy, &ty) &&
+        !__builtin_add_overflow(std::int64_t(plane.z0), tx, &z) &&
+        !__builtin_add_overflow(z, ty, &z)) {
+      // 0 <= zmin <= z <= zmax < 2^62: unorm_round64 is exact there (its sum stays below 2^63).
+      z = std::clamp(z, std::int64_t(plane.zmin), std::int64_t(plane.zmax));
+      return unorm_round64(std::uint64_t(z), plane.frac, cfg.rounding == fxp::Quant::RndConv,
+                           depth_max_value(cfg.format));
+    }
+  }
+  return depth_at(cfg, plane, px, py, subpixel_bits);
+}
+
 DepthQuadEval depth_quad_setup(const DepthPlane& plane, const Rect& bbox, int subpixel_bits) {
   DepthQuadEval ev;
   ev.x0 = bbox.x0;

@@ -198,25 +198,18 @@ class Walker {
       const unsigned ymask = (qy >= bb_.y0 ? 0x3u : 0u) | (qy + 1 < bb_.y1 ? 0xCu : 0u);
       std::array<std::int64_t, 3> cur = row;
       for (int qx = x0; qx < x1; qx += 2) {
-        std::int64_t m0 = 0, m1 = 0, m2 = 0, m3 = 0;  // per pixel: OR over the three edges
+        unsigned mask = quad_mask(cur, dx_, dy_);
         for (int i = 0; i < 3; ++i) {
-          const std::int64_t p0 = cur[i], p1 = p0 + dx_[i], p2 = p0 + dy_[i], p3 = p1 + dy_[i];
-          m0 |= p0;
-          m1 |= p1;
-          m2 |= p2;
-          m3 |= p3;
-          cur[i] = p1 + dx_[i];
           if constexpr (Probe::enabled) {
-            const std::int64_t sx = sample(qx), sy = sample(qy);
-            probe_(i, sx, sy, p0);
+            const std::int64_t sx = sample(qx), sy = sample(qy), p1 = cur[i] + dx_[i];
+            probe_(i, sx, sy, cur[i]);
             probe_(i, sx + unit_, sy, p1);
-            probe_(i, sx, sy + unit_, p2);
-            probe_(i, sx + unit_, sy + unit_, p3);
-            probe_(i, sx + 2 * unit_, sy, cur[i]);
+            probe_(i, sx, sy + unit_, cur[i] + dy_[i]);
+            probe_(i, sx + unit_, sy + unit_, p1 + dy_[i]);
+            probe_(i, sx + 2 * unit_, sy, p1 + dx_[i]);
           }
+          cur[i] += 2 * dx_[i];
         }
-        unsigned mask = unsigned(m0 >= 0) | unsigned(m1 >= 0) << 1 | unsigned(m2 >= 0) << 2 |
-                        unsigned(m3 >= 0) << 3;
         if (!inside) {
           const unsigned xmask = (qx >= bb_.x0 ? 0x5u : 0u) | (qx + 1 < bb_.x1 ? 0xAu : 0u);
           mask &= xmask & ymask;

@@ -45,6 +45,15 @@ double depth_to_double(DepthFormat f, std::uint32_t stored);
 std::uint32_t depth_at(const DepthConfig& cfg, const DepthPlane& plane, int px, int py,
                        int subpixel_bits);
 
+// depth_at through 64-bit arithmetic wherever that is exact: for an UNORM format with trn or
+// rnd_conv, a plane whose coefficients and clamp range fit int64, and products and sums that do
+// not overflow (each checked exactly, with the compiler's overflow builtins); anything else goes
+// to depth_at. Bit-identical to depth_at by construction (tests/depth checks it as well). The
+// per-transaction form of the fragment path's 64-bit datapath, for the depth unit's vectors and
+// the RTL cosimulation; the fragment path itself uses depth_quad.
+std::uint32_t depth_at64(const DepthConfig& cfg, const DepthPlane& plane, int px, int py,
+                         int subpixel_bits);
+
 // The partial sums of one plane evaluation, in the order the datapath forms them (for the bit
 // budget tests: each must stay below 2^(Budgets::depth_eval_bits - 1) in magnitude).
 struct DepthEvalTrace {

@@ -27,8 +27,11 @@ class Reciprocal {
   explicit Reciprocal(const RecipConfig& cfg);
   const RecipConfig& config() const { return cfg_; }
   int working_bits() const { return cfg_.output_bits + kGuardBits; }
-  // m_raw in [2^M, 2^(M+1)); returns r with R fraction bits, r in [2^(R-1), 2^R].
+  // m_raw in [2^M, 2^(M+1)); returns r with R fraction bits, r in [2^(R-1), 2^R]. Formed in
+  // 64 bits where every product and sum provably fits (each checked exactly), else in 128.
   std::uint64_t operator()(std::uint64_t m_raw) const;
+  // The same result through the 128-bit datapath always (for the test that the two agree).
+  std::uint64_t wide(std::uint64_t m_raw) const;
   // Seed table: entry i ~ 1/(1 + (2i + 1) / 2^(T+1)) with W fraction bits (ties to even).
   const std::vector<std::uint64_t>& table() const { return table_; }
 

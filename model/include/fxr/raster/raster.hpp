@@ -9,6 +9,7 @@
 // (viewport ∩ scissor ∩ triangle bounds) are never covered.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -76,5 +77,43 @@ void rasterize_brute_force(const RasterConfig& cfg, const SetupTriangle& tri,
 
 // Is the centre of pixel (px, py) covered by the triangle? (The per-sample test used by both.)
 bool covers(const SetupTriangle& tri, int px, int py, int subpixel_bits);
+
+// The walk's quad datapath (its last stage, the one rtl_ref/'s coverage unit implements): from
+// e[i] = E_i - bias_i at the quad's first pixel centre and the one-pixel steps dx[i] = a_i *
+// 2^(S+1), dy[i] = b_i * 2^(S+1), the values at the four pixel centres, and a pixel covered iff
+// no edge's value is negative (one sign test of the OR over the edges). Mask bits as in Quad.
+inline unsigned quad_mask(const std::array<std::int64_t, 3>& e,
+                          const std::array<std::int64_t, 3>& dx,
+                          const std::array<std::int64_t, 3>& dy) {
+  std::int64_t m0 = 0, m1 = 0, m2 = 0, m3 = 0;  // per pixel: OR over the three edges
+  for (int i = 0; i < 3; ++i) {
+    const std::int64_t p0 = e[i], p1 = p0 + dx[i], p2 = p0 + dy[i], p3 = p1 + dy[i];
+    m0 |= p0;
+    m1 |= p1;
+    m2 |= p2;
+    m3 |= p3;
+  }
+  return unsigned(m0 >= 0) | unsigned(m1 >= 0) << 1 | unsigned(m2 >= 0) << 2 |
+         unsigned(m3 >= 0) << 3;
+}
+
+// One 2x2 quad with first pixel (qx, qy) on its own, through the walk's int64 datapath: the edge
+// values at the first pixel centre from the coefficients (two products per edge), then
+// quad_mask(). No bounding box. Exact wherever the walk's datapath is: every pixel of the
+// precision's max viewport is inside the edge budget (docs/raster.md); the coverage unit's
+// vectors and the RTL use it per transaction.
+inline unsigned quad_coverage(const std::array<EdgeEq, 3>& edge, int qx, int qy,
+                              int subpixel_bits) {
+  const std::int64_t unit = std::int64_t(1) << (subpixel_bits + 1);
+  const std::int64_t half = std::int64_t(1) << subpixel_bits;
+  const std::int64_t sx = std::int64_t(qx) * unit + half, sy = std::int64_t(qy) * unit + half;
+  std::array<std::int64_t, 3> e{}, dx{}, dy{};
+  for (int i = 0; i < 3; ++i) {
+    e[i] = edge[i].a * sx + edge[i].b * sy + (edge[i].c - edge[i].bias);
+    dx[i] = edge[i].a * unit;
+    dy[i] = edge[i].b * unit;
+  }
+  return quad_mask(e, dx, dy);
+}
 
 }  // namespace fxr
