@@ -23,8 +23,11 @@ fxr_block(scene fxr_common fxr_texture glm::glm nlohmann_json::nlohmann_json tin
 fxr_block(vertex fxr_scene glm::glm)  # + fxr/shade/lighting.hpp, effects.hpp (header-only)
 fxr_block(clip fxr_common)
 fxr_block(texture fxr_common OpenImageIO::OpenImageIO)
+# The timing model (docs/timing.md): its work trace is what the pipeline records when asked. It
+# reads its configuration with the scene loader's key-line scan (fxr_scene).
+fxr_block(timing fxr_common fxr_scene nlohmann_json::nlohmann_json)
 fxr_block(pipeline fxr_vertex fxr_clip fxr_setup fxr_raster fxr_interp fxr_depth fxr_texture
-          nlohmann_json::nlohmann_json)
+          fxr_timing nlohmann_json::nlohmann_json)
 fxr_block(shadow fxr_pipeline fxr_vertex fxr_clip fxr_depth fxr_scene glm::glm)
 fxr_block(displace fxr_scene fxr_texture glm::glm)
 fxr_block(shade fxr_pipeline fxr_shadow fxr_displace fxr_texture fxr_scene glm::glm

@@ -1,5 +1,7 @@
-// fxraster info [SCENE.json] [--set KEY=VALUE ...]
+// fxraster info [SCENE.json] [--set KEY=VALUE ...] [--timing] [--timing-config FILE.json]
+//              [--timing-set K=V ...]
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -8,13 +10,30 @@
 #include "fxr/pipeline/stats_json.hpp"
 #include "fxr/scene/scene.hpp"
 #include "fxr/shade/effects.hpp"
+#include "fxr/timing/timing.hpp"
 
 namespace fxr::cli {
 namespace {
 
 using nlohmann::ordered_json;
 
-int cmd_info(const std::string& scene_path, const std::vector<std::string>& sets) {
+struct InfoOptions {
+  std::string scene;
+  std::vector<std::string> sets;
+  std::string timing_file;
+  std::vector<std::string> timing_sets;
+  bool timing = false;
+};
+
+int cmd_info(const InfoOptions& o) {
+  const std::string& scene_path = o.scene;
+  const std::vector<std::string>& sets = o.sets;
+  // The timing configuration is read first, so that a bad one is refused whatever else is given.
+  std::optional<fxr::timing::TimingConfig> timing;
+  if (o.timing || !o.timing_file.empty() || !o.timing_sets.empty()) {
+    timing = o.timing_file.empty() ? fxr::timing::timing_config_from_overrides(o.timing_sets)
+                                   : fxr::timing::load_timing_config(o.timing_file, o.timing_sets);
+  }
   fxr::PrecisionConfig precision;
   ordered_json j = run_header("info", scene_path);
   if (!scene_path.empty()) {
@@ -57,14 +76,15 @@ int cmd_info(const std::string& scene_path, const std::vector<std::string>& sets
   const fxr::Budgets b = fxr::derive_budgets(precision);
   j["precision"] = fxr::precision_to_json(precision);
   j["budgets"] = fxr::budgets_to_json(b);
+  if (timing) j["timing"] = fxr::timing::timing_config_to_json(*timing);
   std::cout << j.dump(2) << "\n\nbit budgets:\n" << b.str();
+  if (timing) {
+    std::cout << "\ntiming stages (docs/timing.md; latencies for precision.recip_iterations = "
+              << precision.recip_iterations << "):\n"
+              << fxr::timing::timing_stage_table(*timing, precision.recip_iterations);
+  }
   return 0;
 }
-
-struct InfoOptions {
-  std::string scene;
-  std::vector<std::string> sets;
-};
 
 }  // namespace
 
@@ -74,7 +94,11 @@ Command add_info(CLI::App& app) {
       app.add_subcommand("info", "print the resolved configuration and every bit budget");
   info->add_option("scene", o->scene, "scene JSON file (default: the built-in defaults)");
   info->add_option("--set", o->sets, "override a scene key");
-  return {info, [o] { return cmd_info(o->scene, o->sets); }, o};
+  info->add_flag("--timing", o->timing, "also list the timing model's stages (docs/timing.md)");
+  info->add_option("--timing-config", o->timing_file,
+                   "timing configuration FILE.json (implies --timing)");
+  info->add_option("--timing-set", o->timing_sets, "override a timing key (implies --timing)");
+  return {info, [o] { return cmd_info(*o); }, o};
 }
 
 }  // namespace fxr::cli

@@ -1,4 +1,6 @@
 // fxraster render SCENE.json [-o DIR] [--set KEY=VALUE ...] [--compare-reference]
+//                 [--timing] [--timing-config FILE.json] [--timing-set KEY=VALUE ...]
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -16,6 +18,7 @@
 #include "fxr/reference/reference.hpp"
 #include "fxr/scene/scene.hpp"
 #include "fxr/shade/render.hpp"
+#include "fxr/timing/timing.hpp"
 
 namespace fxr::cli {
 namespace {
@@ -45,12 +48,33 @@ void write_images(const std::string& prefix, const fxr::Framebuffer& fb, const f
   }
 }
 
+struct TimingRequest {
+  bool on = false;
+  std::string file;  // empty: the defaults
+  std::vector<std::string> sets;
+};
+
 int cmd_render(const std::string& scene_path, const std::string& out_dir,
-               const std::vector<std::string>& sets, bool compare_reference) {
+               const std::vector<std::string>& sets, bool compare_reference,
+               const TimingRequest& timing) {
   const fxr::Scene scene = fxr::load_scene(scene_path, sets);
+  // The timing model runs only when asked (docs/timing.md); its configuration is checked first.
+  std::optional<fxr::timing::TimingConfig> tcfg;
+  if (timing.on) {
+    tcfg = timing.file.empty() ? fxr::timing::timing_config_from_overrides(timing.sets)
+                               : fxr::timing::load_timing_config(timing.file, timing.sets);
+  }
+  fxr::timing::WorkRecorder recorder;
   // The pipeline composed from what the scene's objects use (docs/effects.md).
-  const fxr::EffectsResult er = fxr::render_effects(scene);
+  const fxr::EffectsResult er = fxr::render_effects(scene, tcfg ? &recorder : nullptr);
   const fxr::RenderResult& r = er.main;
+  std::optional<fxr::timing::TimingReport> trep;
+  double timing_host_s = 0;
+  if (tcfg) {
+    const auto t0 = std::chrono::steady_clock::now();
+    trep = fxr::timing::run_timing(*tcfg, recorder.trace());
+    timing_host_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
   // Everything is computed before the first file is written: a failure leaves no outputs.
   std::optional<fxr::ReferenceImage> ref;
   std::optional<fxr::CompareReport> rep;
@@ -70,6 +94,7 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
   for (auto it = fx.begin(); it != fx.end(); ++it)
     stats["stats"][it.key()] = *it;
   if (rep) stats["reference"] = rep->to_json();
+  if (trep) stats["timing"] = fxr::timing::timing_to_json(*trep, *tcfg);
 
   fs::create_directories(out_dir);
   const std::string prefix = (fs::path(out_dir) / fs::path(scene_path).stem()).string();
@@ -86,6 +111,10 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
   std::printf("fxraster render %s: %dx%d, %s, %d subpixel bits\n", scene_path.c_str(), r.fb.width,
               r.fb.height, fxr::name(scene.precision.depth_format), scene.precision.subpixel_bits);
   print_summary(r.stats);
+  if (trep) {
+    std::printf("%s", fxr::timing::timing_summary(*trep).c_str());
+    std::printf("  timing model: %.3f s host\n", timing_host_s);
+  }
   {
     std::string units;
     for (const std::string& u : er.composition.units())
@@ -124,6 +153,7 @@ struct RenderOptions {
   std::string scene_path, out_dir = "out";
   std::vector<std::string> sets;
   bool compare = false;
+  TimingRequest timing;
 };
 
 }  // namespace
@@ -136,7 +166,18 @@ Command add_render(CLI::App& app) {
   render->add_option("--set", o->sets, "override a scene key, e.g. precision.subpixel_bits=4");
   render->add_flag("--compare-reference", o->compare,
                    "also render the float64 reference and report the error");
-  return {render, [o] { return cmd_render(o->scene_path, o->out_dir, o->sets, o->compare); }, o};
+  render->add_flag("--timing", o->timing.on,
+                   "also run the cycle-approximate timing model (docs/timing.md)");
+  render->add_option("--timing-config", o->timing.file,
+                     "timing configuration FILE.json (implies --timing)");
+  render->add_option("--timing-set", o->timing.sets,
+                     "override a timing key, e.g. interp.reciprocal_units=4 (implies --timing)");
+  return {render,
+          [o] {
+            o->timing.on = o->timing.on || !o->timing.file.empty() || !o->timing.sets.empty();
+            return cmd_render(o->scene_path, o->out_dir, o->sets, o->compare, o->timing);
+          },
+          o};
 }
 
 }  // namespace fxr::cli

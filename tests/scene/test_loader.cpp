@@ -390,7 +390,7 @@ TEST(SceneOverrides, ErrorsNameTheOverride) {
   expect_set_error("camera.fov=3", "camera.fov", "unknown key 'fov'");
   expect_set_error("framebuffer.width=10000", "framebuffer.width", "out of range [1, 4096]");
   expect_set_error("precision.tile_levels[1]=5", "precision.tile_levels",
-                   "is not in the scene file; set it whole");
+                   "is not in the file; set it whole");
   const std::string msg = load_error(d, R"({"objects": [],
   "precision": {"tile_levels": [64, 16]}})",
                                      {"precision.tile_levels[1]=5"});

@@ -21,22 +21,10 @@ RunResult run(const std::string& args) {
   return fxr::test::run_fxraster(args);
 }
 
-class CliEffects : public ::testing::Test {
+class CliEffects : public fxr::test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("fxr_clifx_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return (dir_ / name).string();
-  }
+  CliEffects() : TempDirTest("fxr_clifx_") {}
   bool out_empty() const { return !fs::exists(dir_ / "out") || fs::is_empty(dir_ / "out"); }
-  fs::path dir_;
 };
 
 const char* kGood = R"({"framebuffer": {"width": 64, "height": 48},

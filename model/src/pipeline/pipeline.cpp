@@ -1,6 +1,7 @@
 // The raster unit composed from its blocks (fxr/pipeline/pipeline.hpp).
 #include "fxr/pipeline/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -69,24 +70,78 @@ RasterCore::RasterCore(const RasterCoreConfig& cfg)
                     depth_from_double(depth_cfg_.format, depth_cfg_.rounding, cfg_.clear_depth));
 }
 
+void RasterCore::record(timing::WorkRecorder* rec) {
+  rec_ = rec;
+  if (rec_) {
+    rec_->raster_config(raster_cfg_.tile_levels,
+                        cfg_.precision.interpolation == InterpMode::Perspective,
+                        cfg_.precision.recip_iterations);
+  }
+}
+
+namespace {
+
+timing::SetupOutcome setup_outcome(const SetupStats& before, const SetupStats& after) {
+  using timing::SetupOutcome;
+  if (after.triangles_out > before.triangles_out) return SetupOutcome::Accepted;
+  if (after.zero_area > before.zero_area) return SetupOutcome::ZeroArea;
+  if (after.culled > before.culled) return SetupOutcome::Culled;
+  if (after.outside > before.outside) return SetupOutcome::Outside;
+  return SetupOutcome::RejectedRange;
+}
+
+}  // namespace
+
+// The tile counters since the last recorded group, as one tile group of `quads` quads.
+void RasterCore::record_tiles(std::size_t quads) {
+  const std::vector<RasterLevelStats>& now = stats_.raster.levels;
+  timing::TileGroupWork g;
+  bool any = quads > 0;
+  const std::size_t levels = std::min<std::size_t>(now.size(), timing::kMaxTileLevels);
+  for (std::size_t l = 0; l < levels; ++l) {
+    g.tested[l] = std::uint32_t(now[l].tested - rec_levels_[l].tested);
+    g.accepted[l] = std::uint32_t(now[l].accepted - rec_levels_[l].accepted);
+    any |= g.tested[l] > 0;
+  }
+  if (levels > 0)
+    g.partial_last = std::uint32_t(now[levels - 1].partial - rec_levels_[levels - 1].partial);
+  g.quads = std::uint32_t(quads);
+  rec_levels_ = now;
+  if (any) rec_->tile_group(g);
+}
+
 void RasterCore::draw(const WindowTriangle& tri) {
   auto t0 = Clock::now();
   setup_cfg_.need_attributes = tri.num_attributes > 0;
+  SetupStats setup_before;
+  if (rec_) setup_before = stats_.setup;
   std::optional<SetupTriangle> st = setup_triangle(setup_cfg_, tri, stats_.setup);
   auto t1 = Clock::now();
   stats_.host.setup += std::chrono::duration<double>(t1 - t0).count();
+  if (rec_) rec_->setup(setup_outcome(setup_before, stats_.setup), tri.num_attributes);
   if (!st) return;
   apply_depth_bias(bias_, st->depth);  // polygon offset (no-op when off)
   // The walk streams each top-level tile's quads into the fragment back end; host time is
   // reported for setup and for raster + fragments together.
   depth_eval_ = depth_quad_setup(st->depth, st->bbox, cfg_.precision.subpixel_bits);
+  if (rec_) {
+    rec_->walk_begin();
+    rec_levels_ = stats_.raster.levels;
+  }
   if (shader_) {
     rasterize_streamed(raster_cfg_, *st, quads_, stats_.raster,
-                       [&](const std::vector<Quad>& quads) { program_quads(*st, quads); });
+                       [&](const std::vector<Quad>& quads) {
+                         if (rec_) record_tiles(quads.size());
+                         program_quads(*st, quads);
+                       });
   } else {
     rasterize_streamed(raster_cfg_, *st, quads_, stats_.raster,
-                       [&](const std::vector<Quad>& quads) { shade_quads(*st, quads); });
+                       [&](const std::vector<Quad>& quads) {
+                         if (rec_) record_tiles(quads.size());
+                         shade_quads(*st, quads);
+                       });
   }
+  if (rec_) record_tiles(0);  // the tests after the last tile with quads
   stats_.host.raster += seconds_since(t1);
 }
 
@@ -107,12 +162,14 @@ void RasterCore::shade_quads(const SetupTriangle& tri, const std::vector<Quad>& 
   for (const Quad& q : quads) {
     depth_quad(depth_cfg_, dq, q.x, q.y, zq);
     const std::size_t base = std::size_t(q.y) * w + std::size_t(q.x);
+    unsigned live = 0;
     for (int bit = 0; bit < 4; ++bit) {
       if (!(q.mask & (1u << bit))) continue;
       const std::size_t idx = base + offset[bit];
       ++cov[idx];
       if (!depth_test(func, zq[bit], zbuf[idx])) continue;
       ++passed;
+      live |= 1u << bit;
       if (zwrite) {
         zbuf[idx] = zq[bit];
         ++written;
@@ -125,6 +182,10 @@ void RasterCore::shade_quads(const SetupTriangle& tri, const std::vector<Quad>& 
       } else {
         col[idx] = tri.flat_rgba;
       }
+    }
+    if (rec_) {
+      const int n = interpolate ? __builtin_popcount(live) : 0;
+      rec_->quad(q.mask, std::uint8_t(live), n, tri.num_attributes);
     }
   }
   DepthStats& ds = stats_.depth;
@@ -169,14 +230,18 @@ void RasterCore::program_quads(const SetupTriangle& tri, const std::vector<Quad>
         ++written;
       }
     }
-    if (!live) continue;
+    if (!live) {
+      if (rec_) rec_->quad(q.mask, 0, 0, tri.num_attributes);
+      continue;
+    }
     for (int bit = 0; bit < 4; ++bit) {
       if (!all4 && !(live & (1u << bit))) continue;
       const int px = q.x + (bit & 1), py = q.y + (bit >> 1);
       const auto bary = interp_.barycentrics(tri, px, py, stats_.interp);
       interp_.attributes(tri, bary, attr[std::size_t(bit)]);
     }
-    shader_->shade_quad(attr, live, out);
+    shader_->shade_quad(attr, live, out);  // records its FragmentWork when recording
+    if (rec_) rec_->quad(q.mask, live, all4 ? 4 : __builtin_popcount(live), tri.num_attributes);
     for (int bit = 0; bit < 4; ++bit)
       if (live & (1u << bit)) col[base + offset[bit]] = out[std::size_t(bit)];
   }
@@ -228,10 +293,19 @@ RenderResult finish(RasterCore& core, Clock::time_point t0) {
   return r;
 }
 
+timing::ClipOutcome clip_outcome(const ClipStats& before, const ClipStats& after) {
+  using timing::ClipOutcome;
+  if (after.trivially_accepted > before.trivially_accepted) return ClipOutcome::Accepted;
+  if (after.clipped > before.clipped) return ClipOutcome::Clipped;
+  if (after.culled > before.culled) return ClipOutcome::Culled;
+  return ClipOutcome::Rejected;
+}
+
 // first_id[i]: the id of object i's first triangle (ids are consecutive per object).
 void clip_and_draw(const std::vector<ClipTriangle>& tris, const ClipConfig& clip, RasterCore& core,
                    const std::vector<FragmentShader*>* shaders = nullptr,
                    const std::vector<std::uint32_t>* first_id = nullptr) {
+  timing::WorkRecorder* const rec = core.recorder();
   std::vector<WindowTriangle> win;
   std::size_t obj = 0;
   if (shaders && !shaders->empty()) core.bind((*shaders)[0]);
@@ -243,9 +317,12 @@ void clip_and_draw(const std::vector<ClipTriangle>& tris, const ClipConfig& clip
       if (obj != before) core.bind((*shaders)[obj]);
     }
     win.clear();
+    ClipStats clip_before;
+    if (rec) clip_before = core.stats().clip;
     auto t0 = Clock::now();
     clip_triangle(clip, t, win, core.stats().clip);
     core.stats().host.clip += seconds_since(t0);
+    if (rec) rec->clip(clip_outcome(clip_before, core.stats().clip), int(win.size()));
     for (const WindowTriangle& w : win)
       core.draw(w);
   }
@@ -253,24 +330,37 @@ void clip_and_draw(const std::vector<ClipTriangle>& tris, const ClipConfig& clip
 
 }  // namespace
 
-RenderResult render_scene(const Scene& scene) {
+void record_front_end(timing::WorkRecorder& rec, const Scene& scene, const VertexStats& stats) {
+  std::vector<timing::ObjectWork> objects;
+  objects.reserve(scene.objects.size());
+  for (const Object& o : scene.objects)
+    objects.push_back({o.mesh.positions.size(), o.mesh.triangles.size()});
+  rec.front_end(std::move(objects), stats.lit_vertices);
+}
+
+RenderResult render_scene(const Scene& scene, timing::WorkRecorder* rec) {
   const auto t0 = Clock::now();
   RasterCore core(raster_config_for(scene));
+  core.record(rec);
   const auto tv = Clock::now();
   const std::vector<ClipTriangle> tris = run_vertex_stage(scene, core.stats().vertex);
   core.stats().host.vertex = seconds_since(tv);
+  if (rec) record_front_end(*rec, scene, core.stats().vertex);
   clip_and_draw(tris, clip_config_for(scene), core);
   return finish(core, t0);
 }
 
-RenderResult render_scene(const Scene& scene, const std::vector<FragmentShader*>& shaders) {
+RenderResult render_scene(const Scene& scene, const std::vector<FragmentShader*>& shaders,
+                          timing::WorkRecorder* rec) {
   if (shaders.size() != scene.objects.size())
     throw std::invalid_argument("render_scene: one fragment program slot per object");
   const auto t0 = Clock::now();
   RasterCore core(raster_config_for(scene));
+  core.record(rec);
   const auto tv = Clock::now();
   const std::vector<ClipTriangle> tris = run_vertex_stage(scene, core.stats().vertex);
   core.stats().host.vertex = seconds_since(tv);
+  if (rec) record_front_end(*rec, scene, core.stats().vertex);
   std::vector<std::uint32_t> first_id;
   std::uint32_t id = 0;
   for (const Object& o : scene.objects) {
@@ -282,17 +372,20 @@ RenderResult render_scene(const Scene& scene, const std::vector<FragmentShader*>
 }
 
 RenderResult render_clip_triangles(const std::vector<ClipTriangle>& tris,
-                                   const RasterCoreConfig& cfg, const ClipConfig& clip) {
+                                   const RasterCoreConfig& cfg, const ClipConfig& clip,
+                                   timing::WorkRecorder* rec) {
   const auto t0 = Clock::now();
   RasterCore core(cfg);
+  core.record(rec);
   clip_and_draw(tris, clip, core);
   return finish(core, t0);
 }
 
 RenderResult render_window_triangles(const std::vector<WindowTriangle>& tris,
-                                     const RasterCoreConfig& cfg) {
+                                     const RasterCoreConfig& cfg, timing::WorkRecorder* rec) {
   const auto t0 = Clock::now();
   RasterCore core(cfg);
+  core.record(rec);
   for (const WindowTriangle& w : tris)
     core.draw(w);
   return finish(core, t0);

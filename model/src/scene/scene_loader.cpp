@@ -18,145 +18,26 @@
 #include <nlohmann/json.hpp>
 
 #include "fxr/scene/scene.hpp"
-#include "json_lines.hpp"
+#include "json_config.hpp"
 
 namespace fxr {
 namespace {
 
 using nlohmann::json;
+using scene_detail::boolean;
 using scene_detail::child_path;
+using scene_detail::Ctx;
+using scene_detail::fmt_num;
 using scene_detail::index_path;
+using scene_detail::integer;
 using scene_detail::KeyLines;
-
-struct Override {
-  std::string path;  // normalized key path it replaced
-  std::string text;  // KEY=VALUE as given
-};
-
-bool under(const std::string& path, const std::string& root) {
-  if (path.size() < root.size() || path.compare(0, root.size(), root) != 0) return false;
-  return path.size() == root.size() || path[root.size()] == '.' || path[root.size()] == '[';
-}
-
-std::string fmt_num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
-// What the loader knows about where values came from, to place its messages.
-class Ctx {
- public:
-  Ctx(std::string source, KeyLines lines, std::vector<Override> overrides,
-      std::filesystem::path base_dir)
-      : source_(std::move(source)),
-        lines_(std::move(lines)),
-        overrides_(std::move(overrides)),
-        base_dir_(std::move(base_dir)) {}
-
-  const std::string& source() const { return source_; }
-  const std::filesystem::path& base_dir() const { return base_dir_; }
-
-  std::string where(const std::string& path) const {
-    for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it)
-      if (under(path, it->path)) return source_ + ", --set " + it->text;
-    const int line = lines_.line_of(path);
-    return line > 0 ? source_ + ", line " + std::to_string(line) : source_;
-  }
-
-  [[noreturn]] void fail(const std::string& path, const std::string& msg) const {
-    throw ConfigError(path, msg + " (" + where(path) + ")");
-  }
-
- private:
-  std::string source_;
-  KeyLines lines_;
-  std::vector<Override> overrides_;
-  std::filesystem::path base_dir_;
-};
-
-std::string show(const json& j) {
-  std::string d = j.dump();
-  if (d.size() > 48) d = d.substr(0, 45) + "...";
-  return d + " (" + j.type_name() + ")";
-}
-
-// One JSON object whose keys are read by name; finish() refuses the keys nobody asked for.
-class Obj {
- public:
-  Obj(const Ctx& c, const json& j, std::string path) : c_(c), j_(j), path_(std::move(path)) {
-    if (!j.is_object()) c.fail(path_, "expected an object, got " + show(j));
-  }
-  const json* opt(const std::string& key) {
-    known_.push_back(key);
-    const auto it = j_.find(key);
-    return it == j_.end() ? nullptr : &*it;
-  }
-  const json& req(const std::string& key) {
-    const json* p = opt(key);
-    if (!p) c_.fail(at(key), "required key '" + key + "' is missing");
-    return *p;
-  }
-  std::string at(const std::string& key) const { return child_path(path_, key); }
-  const std::string& path() const { return path_; }
-  // `what` names the object for the message ("the camera", "a sphere object").
-  void finish(const std::string& what) const {
-    std::string known;
-    for (const auto& k : known_)
-      known += (known.empty() ? "" : ", ") + k;
-    for (const auto& [k, v] : j_.items()) {
-      if (std::find(known_.begin(), known_.end(), k) == known_.end())
-        c_.fail(at(k), "unknown key '" + k + "'; the keys of " + what + " are: " + known);
-    }
-  }
-
- private:
-  const Ctx& c_;
-  const json& j_;
-  std::string path_;
-  std::vector<std::string> known_;
-};
-
-double number(const Ctx& c, const json& j, const std::string& path) {
-  if (!j.is_number()) c.fail(path, "expected a number, got " + show(j));
-  const double v = j.get<double>();
-  if (!std::isfinite(v)) c.fail(path, "expected a finite number, got " + show(j));
-  return v;
-}
-
-// A number in the interval from lo to hi; open ends exclude the bound.
-double number_in(const Ctx& c, const json& j, const std::string& path, double lo, double hi,
-                 bool lo_open = false, bool hi_open = false) {
-  const double v = number(c, j, path);
-  if ((lo_open ? v <= lo : v < lo) || (hi_open ? v >= hi : v > hi)) {
-    c.fail(path, "value " + fmt_num(v) + " is out of range " + (lo_open ? "(" : "[") + fmt_num(lo) +
-                     ", " + fmt_num(hi) + (hi_open ? ")" : "]"));
-  }
-  return v;
-}
-
-int integer(const Ctx& c, const json& j, const std::string& path, long long lo, long long hi,
-            const std::string& why = "") {
-  if (!j.is_number_integer()) c.fail(path, "expected an integer, got " + show(j));
-  const bool big = j.is_number_unsigned() &&
-                   j.get<std::uint64_t>() > std::uint64_t(std::numeric_limits<long long>::max());
-  const long long v = big ? std::numeric_limits<long long>::max() : j.get<long long>();
-  if (big || v < lo || v > hi) {
-    c.fail(path, "value " + j.dump() + " is out of range [" + std::to_string(lo) + ", " +
-                     std::to_string(hi) + "]" + why);
-  }
-  return int(v);
-}
-
-bool boolean(const Ctx& c, const json& j, const std::string& path) {
-  if (!j.is_boolean()) c.fail(path, "expected true or false, got " + show(j));
-  return j.get<bool>();
-}
-
-std::string string(const Ctx& c, const json& j, const std::string& path) {
-  if (!j.is_string()) c.fail(path, "expected a string, got " + show(j));
-  return j.get<std::string>();
-}
+using scene_detail::number;
+using scene_detail::number_in;
+using scene_detail::Obj;
+using scene_detail::Override;
+using scene_detail::parse_json;
+using scene_detail::show;
+using scene_detail::string;
 
 template <class E>
 E enumeration(const Ctx& c, const json& j, const std::string& path) {
@@ -843,117 +724,6 @@ Scene build(const json& root, const Ctx& c) {
   return sc;
 }
 
-json parse_json(const std::string& text, const std::string& source) {
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    // e.byte counts the characters read; the offending one is the last of them.
-    const std::size_t end = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-    int line = 1;
-    std::size_t line_start = 0;
-    for (std::size_t i = 0; i < end; ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        line_start = i + 1;
-      }
-    }
-    std::string msg = e.what();  // "[json.exception.parse_error.101] parse error at ...: detail"
-    if (const auto colon = msg.find(": "); colon != std::string::npos) msg = msg.substr(colon + 2);
-    throw ConfigError("", source + ", line " + std::to_string(line) + ", column " +
-                              std::to_string(end - line_start + 1) + ": JSON " + msg);
-  } catch (const json::exception& e) {
-    // E.g. "number overflow parsing '1e999'": no position, so find the quoted token.
-    std::string msg = e.what();
-    if (const auto sp = msg.find("] "); sp != std::string::npos) msg = msg.substr(sp + 2);
-    std::string where = source;
-    const auto q0 = msg.find('\''), q1 = msg.rfind('\'');
-    if (q0 != std::string::npos && q1 > q0 + 1) {
-      if (const auto at = text.find(msg.substr(q0 + 1, q1 - q0 - 1)); at != std::string::npos)
-        where += ", line " + std::to_string(1 + std::count(text.begin(), text.begin() + at, '\n'));
-    }
-    throw ConfigError("", where + ": JSON " + msg);
-  }
-}
-
-// KEY=VALUE: KEY a dotted path with optional [i] indices; VALUE JSON, or a string if it is not.
-void apply_override(json& root, const std::string& spec, std::vector<Override>& applied) {
-  const auto eq = spec.find('=');
-  const std::string where = "--set " + spec;
-  if (eq == std::string::npos || eq == 0)
-    throw ConfigError("", where + ": expected KEY=VALUE (e.g. precision.subpixel_bits=4)");
-  const std::string key = spec.substr(0, eq), text = spec.substr(eq + 1);
-  json value;
-  try {
-    value = json::parse(text);
-  } catch (const json::parse_error&) {
-    value = text;
-  }
-  // Tokenize: names separated by '.', each followed by any number of [index].
-  struct Step {
-    bool is_index;
-    std::string name;
-    std::size_t index;
-  };
-  std::vector<Step> steps;
-  std::size_t i = 0;
-  auto bad = [&](const std::string& why) -> void {
-    throw ConfigError("", where + ": malformed key '" + key + "': " + why);
-  };
-  while (i < key.size()) {
-    std::size_t j = i;
-    while (j < key.size() && (std::isalnum(static_cast<unsigned char>(key[j])) || key[j] == '_'))
-      ++j;
-    if (j == i) bad("expected a key name at position " + std::to_string(i + 1));
-    steps.push_back({false, key.substr(i, j - i), 0});
-    i = j;
-    while (i < key.size() && key[i] == '[') {
-      std::size_t k = i + 1;
-      while (k < key.size() && std::isdigit(static_cast<unsigned char>(key[k])))
-        ++k;
-      if (k == i + 1 || k >= key.size() || key[k] != ']') bad("expected [index]");
-      steps.push_back({true, "", std::stoul(key.substr(i + 1, k - i - 1))});
-      i = k + 1;
-    }
-    if (i < key.size()) {
-      if (key[i] != '.' || i + 1 == key.size()) bad("expected '.' or '[' after a key name");
-      ++i;
-    }
-  }
-  json* node = &root;
-  std::string path;
-  for (std::size_t s = 0; s < steps.size(); ++s) {
-    const Step& st = steps[s];
-    const bool last = s + 1 == steps.size();
-    if (st.is_index) {
-      if (node->is_null()) {
-        throw ConfigError(
-            path,
-            where + ": '" + path + "' is not in the scene file; set it whole (" + path + "=[...])");
-      }
-      if (!node->is_array())
-        throw ConfigError(path,
-                          where + ": '" + path + "' is " + node->type_name() + ", not an array");
-      if (st.index >= node->size()) {
-        throw ConfigError(path, where + ": index " + std::to_string(st.index) +
-                                    " is out of range ('" + path + "' has " +
-                                    std::to_string(node->size()) + " elements)");
-      }
-      path = index_path(path, st.index);
-      node = &(*node)[st.index];
-    } else {
-      if (node->is_null()) *node = json::object();  // a block the file leaves out
-      if (!node->is_object()) {
-        throw ConfigError(path,
-                          where + ": '" + path + "' is " + node->type_name() + ", not an object");
-      }
-      path = child_path(path, st.name);
-      node = &(*node)[st.name];
-    }
-    if (last) *node = value;
-  }
-  applied.push_back({path, spec});
-}
-
 Scene load_text(const std::string& text, const std::string& source,
                 const std::vector<std::string>& overrides) {
   json root = parse_json(text, source);
@@ -962,8 +732,8 @@ Scene load_text(const std::string& text, const std::string& source,
   if (!overrides.empty() && !root.is_object())
     throw ConfigError("", source + ": the scene must be a JSON object");
   for (const std::string& o : overrides)
-    apply_override(root, o, applied);
-  const Ctx ctx(source, std::move(lines), std::move(applied),
+    scene_detail::apply_override(root, o, "--set", "precision.subpixel_bits=4", applied);
+  const Ctx ctx(source, std::move(lines), std::move(applied), "--set",
                 std::filesystem::path(source).parent_path());
   return build(root, ctx);
 }

@@ -55,7 +55,55 @@ glm::vec3 ObjectProgram::vec3_at(const std::array<std::int32_t, kMaxAttributes>&
           float(a[std::size_t(slot + 2)]) * inv_scale_};
 }
 
+namespace {
+
+// The program's work on one quad, from the units' counters before and after it (the recorder
+// only reads them).
+timing::FragmentWork fragment_work(const EffectStats& a, const EffectStats& b) {
+  timing::FragmentWork w;
+  auto d = [](std::uint64_t x, std::uint64_t y) { return std::uint32_t(y - x); };
+  w.texture_samples = d(a.texture.samples + a.normal_map.samples + a.bump.samples,
+                        b.texture.samples + b.normal_map.samples + b.bump.samples);
+  w.texture_taps = d(a.texture.texel_fetches + a.normal_map.texel_fetches + a.bump.texel_fetches,
+                     b.texture.texel_fetches + b.normal_map.texel_fetches + b.bump.texel_fetches);
+  w.cube_samples =
+      d(a.environment.samples + a.skybox.samples, b.environment.samples + b.skybox.samples);
+  w.cube_taps = d(a.environment.texel_fetches + a.skybox.texel_fetches,
+                  b.environment.texel_fetches + b.skybox.texel_fetches);
+  w.shadow_lookups = d(a.shadow.lookups, b.shadow.lookups);
+  w.shadow_taps = d(a.shadow.texel_compares, b.shadow.texel_compares);
+  w.light_terms = d(a.fragment_lighting.light_terms, b.fragment_lighting.light_terms);
+  w.perturbations =
+      d(a.bump_fragments + a.normal_map.samples, b.bump_fragments + b.normal_map.samples);
+  w.reflections =
+      d(a.environment_fragments + a.skybox_fragments, b.environment_fragments + b.skybox_fragments);
+  return w;
+}
+
+}  // namespace
+
 void ObjectProgram::shade_quad(const QuadAttributes& attr, std::uint8_t live, QuadColors& out) {
+  if (!s_.recorder) {
+    shade(attr, live, out);
+    return;
+  }
+  EffectStats& st = *s_.stats;
+  EffectStats before;  // the counters only (the pass vectors stay empty)
+  before.fragment_lighting = st.fragment_lighting;
+  before.texture = st.texture;
+  before.bump = st.bump;
+  before.bump_fragments = st.bump_fragments;
+  before.normal_map = st.normal_map;
+  before.environment = st.environment;
+  before.environment_fragments = st.environment_fragments;
+  before.skybox = st.skybox;
+  before.skybox_fragments = st.skybox_fragments;
+  before.shadow = st.shadow;
+  shade(attr, live, out);
+  s_.recorder->fragment(fragment_work(before, st));
+}
+
+void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadColors& out) {
   const AttributeLayout& L = s_.layout;
   const std::uint8_t need = s_.effects.needs_quad() ? 0xF : live;
   EffectStats& st = *s_.stats;

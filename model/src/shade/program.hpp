@@ -29,6 +29,7 @@ struct ProgramSetup {
   float reflectivity = 1;
   std::vector<const ShadowMap*> shadows;  // per light of env (nullptr: casts none); empty: none
   EffectStats* stats = nullptr;
+  timing::WorkRecorder* recorder = nullptr;  // set: each quad's FragmentWork is recorded
 };
 
 class ObjectProgram final : public FragmentShader {
@@ -38,6 +39,7 @@ class ObjectProgram final : public FragmentShader {
   void shade_quad(const QuadAttributes& attr, std::uint8_t live, QuadColors& out) override;
 
  private:
+  void shade(const QuadAttributes& attr, std::uint8_t live, QuadColors& out);
   std::int32_t to_coord(std::int32_t a) const;
   glm::vec3 vec3_at(const std::array<std::int32_t, kMaxAttributes>& a, int slot) const;
   ProgramSetup s_;

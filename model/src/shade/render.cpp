@@ -156,7 +156,7 @@ Scene prepare_scene(const Scene& scene, DisplaceStats* stats) {
   return s;
 }
 
-EffectsResult render_effects(const Scene& scene) {
+EffectsResult render_effects(const Scene& scene, timing::WorkRecorder* rec) {
   EffectsResult r;
   const auto t0 = Clock::now();
   r.composition = compose(scene);
@@ -188,8 +188,9 @@ EffectsResult render_effects(const Scene& scene) {
       sc.bias_clamp = l.shadow.bias_clamp;
       sc.pcf = l.shadow.pcf;
       sc.cull = l.shadow.cull;
+      if (rec) rec->begin_pass("shadow_depth[" + std::to_string(maps.size()) + "]", true);
       try {
-        maps.push_back(ShadowMap::render(s, sl, sc));
+        maps.push_back(ShadowMap::render(s, sl, sc, rec));
       } catch (const ConfigError& e) {
         throw ConfigError("lights[" + std::to_string(i) + "].shadow", e.what());
       }
@@ -236,6 +237,7 @@ EffectsResult render_effects(const Scene& scene) {
     ps.object_color = glm::vec4(o.color);
     ps.material = shade_material(o, glm::vec3(o.color));
     ps.stats = &r.effects;
+    ps.recorder = rec;
     if (o.material) {
       const Material& m = *o.material;
       ps.material_ka_set = m.ka.has_value();
@@ -266,7 +268,8 @@ EffectsResult render_effects(const Scene& scene) {
     shaders[i] = programs.back().get();
   }
   r.effects.programs = programs.size();
-  r.main = render_scene(s, shaders);
+  if (rec) rec->begin_pass("main", false);
+  r.main = render_scene(s, shaders, rec);
   r.main.stats.host.total = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
 }

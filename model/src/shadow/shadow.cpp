@@ -140,7 +140,8 @@ void shadow_light_frustum(const Scene& scene, const ShadowLight& light, Camera& 
   proj.far = 1.01 * dmax;
 }
 
-ShadowMap ShadowMap::render(const Scene& scene, const ShadowLight& light, const ShadowConfig& cfg) {
+ShadowMap ShadowMap::render(const Scene& scene, const ShadowLight& light, const ShadowConfig& cfg,
+                            timing::WorkRecorder* rec) {
   const int vmax = 1 << cfg.precision.max_viewport_bits;
   if (cfg.size < 1 || cfg.size > vmax)
     throw ConfigError("shadow.size", "must be within [1, " + std::to_string(vmax) +
@@ -190,7 +191,8 @@ ShadowMap ShadowMap::render(const Scene& scene, const ShadowLight& light, const 
 
   VertexStats vs;
   const std::vector<ClipTriangle> tris = run_vertex_stage(ls, vs);
-  RenderResult r = render_clip_triangles(tris, raster_config_for(ls), clip_config_for(ls));
+  if (rec) record_front_end(*rec, ls, vs);
+  RenderResult r = render_clip_triangles(tris, raster_config_for(ls), clip_config_for(ls), rec);
   m.pass1_ = r.stats;
   m.pass1_.vertex = vs;
   m.depth_ = std::move(r.fb.depth);

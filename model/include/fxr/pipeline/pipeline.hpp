@@ -4,6 +4,9 @@
 // RasterCore owns the back end (setup onwards) and the framebuffer; render_scene() drives the
 // front end (vertex stage, clipping) into it. Only what a triangle uses is run: a triangle with
 // no attribute channels skips attribute setup and interpolation altogether (flat colour).
+//
+// Every entry point takes an optional work recorder (fxr/timing/trace.hpp) for the timing model:
+// null records nothing; set, it copies out each block's work and the output stays bit-identical.
 #pragma once
 
 #include <array>
@@ -21,6 +24,7 @@
 #include "fxr/raster/raster.hpp"
 #include "fxr/scene/scene.hpp"
 #include "fxr/setup/setup.hpp"
+#include "fxr/timing/trace.hpp"
 #include "fxr/vertex/vertex.hpp"
 
 namespace fxr {
@@ -81,6 +85,9 @@ class RasterCore {
   void draw(const WindowTriangle& tri);
   // The fragment program for the triangles drawn next (nullptr: the fixed colour path).
   void bind(FragmentShader* shader) { shader_ = shader; }
+  // Record the work of what is drawn next into `rec` (nullptr: stop recording).
+  void record(timing::WorkRecorder* rec);
+  timing::WorkRecorder* recorder() const { return rec_; }
   const Framebuffer& framebuffer() const { return fb_; }
   Framebuffer& framebuffer() { return fb_; }
   PipelineStats& stats() { return stats_; }
@@ -92,6 +99,7 @@ class RasterCore {
  private:
   void shade_quads(const SetupTriangle& tri, const std::vector<Quad>& quads);
   void program_quads(const SetupTriangle& tri, const std::vector<Quad>& quads);
+  void record_tiles(std::size_t quads);
 
   RasterCoreConfig cfg_;
   SetupConfig setup_cfg_;
@@ -104,6 +112,8 @@ class RasterCore {
   std::vector<Quad> quads_;   // scratch: one top-level tile's quads
   DepthQuadEval depth_eval_;  // the current triangle's depth stepping
   FragmentShader* shader_ = nullptr;
+  timing::WorkRecorder* rec_ = nullptr;
+  std::vector<RasterLevelStats> rec_levels_;  // tile counters at the last recorded tile group
 };
 
 // The configuration of the back end that a scene implies.
@@ -119,17 +129,24 @@ struct RenderResult {
 // Render a whole scene: vertex stage, clipping, then the raster core, in submission order. The
 // fixed colour path only: triangles of objects that call for fragment programs get their colour
 // attributes or white. fxr/shade/render.hpp composes the full pipeline (render_effects()).
-RenderResult render_scene(const Scene& scene);
+RenderResult render_scene(const Scene& scene, timing::WorkRecorder* rec = nullptr);
 // The same with a fragment program per object (shaders[i] for scene.objects[i], nullptr for
 // none; shaders.size() == scene.objects.size()).
-RenderResult render_scene(const Scene& scene, const std::vector<FragmentShader*>& shaders);
+RenderResult render_scene(const Scene& scene, const std::vector<FragmentShader*>& shaders,
+                          timing::WorkRecorder* rec = nullptr);
 
 // Clip-space triangles (raw lists) through clip and the raster core.
 RenderResult render_clip_triangles(const std::vector<ClipTriangle>& tris,
-                                   const RasterCoreConfig& cfg, const ClipConfig& clip);
+                                   const RasterCoreConfig& cfg, const ClipConfig& clip,
+                                   timing::WorkRecorder* rec = nullptr);
 // Window-space triangles straight into the raster core (no clipping: window coordinates must
 // lie inside the guard band; those outside are dropped and counted by setup).
 RenderResult render_window_triangles(const std::vector<WindowTriangle>& tris,
-                                     const RasterCoreConfig& cfg);
+                                     const RasterCoreConfig& cfg,
+                                     timing::WorkRecorder* rec = nullptr);
+
+// The vertex stage's work for the recorder: per object its vertices and triangles, and the
+// pass's lighting evaluations (run_vertex_stage runs all objects at once).
+void record_front_end(timing::WorkRecorder& rec, const Scene& scene, const VertexStats& stats);
 
 }  // namespace fxr

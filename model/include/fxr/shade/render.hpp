@@ -63,7 +63,9 @@ CubeMap build_cube(const CubeDesc& d);
 Scene prepare_scene(const Scene& scene, DisplaceStats* stats = nullptr);
 
 // Render the scene through the composed pipeline. Throws ConfigError for a bad texture etc.
-EffectsResult render_effects(const Scene& scene);
+// With a recorder, each pass's work is recorded for the timing model (fxr/timing/trace.hpp): one
+// pass per shadow map ("shadow_depth[i]", depth only), then "main"; the output is unchanged.
+EffectsResult render_effects(const Scene& scene, timing::WorkRecorder* rec = nullptr);
 
 // One section per unit that ran (fxr/pipeline/stats_json.hpp has the core's), keyed by the
 // unit names of Composition::units().

@@ -96,8 +96,10 @@ class ShadowMap {
  public:
   ShadowMap() = default;
   // Pass 1. Throws ConfigError for a bad configuration (size outside [1, 2^max_viewport_bits],
-  // a zero direction, a cone outside (0, 180), an empty scene for fitting).
-  static ShadowMap render(const Scene& scene, const ShadowLight& light, const ShadowConfig& cfg);
+  // a zero direction, a cone outside (0, 180), an empty scene for fitting). `rec` (optional)
+  // records the pass's work for the timing model into its current pass.
+  static ShadowMap render(const Scene& scene, const ShadowLight& light, const ShadowConfig& cfg,
+                          timing::WorkRecorder* rec = nullptr);
 
   // Pass 2: visibility (u1.8) of a world-space point; the normal (world space, need not be
   // unit length) gives the slope-scaled bias term, without it only the constant term applies.

@@ -1,0 +1,191 @@
+// fxr/timing/timing.hpp — the cycle-approximate timing model of the whole raster unit
+// (docs/timing.md). It runs only when asked, over the work trace the functional model recorded
+// (fxr/timing/trace.hpp), and never changes the functional result.
+//
+// The unit is an in-order chain of stages
+//   vertex -> clip -> setup -> tile_walk -> coverage -> depth -> interp -> texture -> shade -> rop
+// (texture and shade only in a pass with fragment programs, interp only when something was
+// interpolated, no rop in a shadow depth pass, no vertex/clip for window-space input). Each
+// stage has a FIFO in front of it (depth in items), a latency and a cost per job in cycles that
+// the TimingConfig's rates turn the traced work into. The simulation is cycle-stepped and
+// deterministic (integers only):
+//   - a stage works on one job at a time; a job takes `work` cycles and hands `children` items
+//     to the next stage, child j once work_done * children >= (j + 1) * work, at most one per
+//     cycle; a job that `pops` first takes an item from its input FIFO, which must have arrived;
+//   - an item handed over in cycle c reserves a FIFO slot at once (credit flow control) and can
+//     be taken from cycle c + latency on; a full FIFO stalls the producer (backpressure);
+//   - within a cycle the stages are visited from the last to the first, so a slot freed by a pop
+//     is usable by the producer in the same cycle;
+//   - the frame ends when the last job's result is valid: its last cycle + its stage's latency.
+// N one-cycle jobs through one stage of latency L take L + N - 1 cycles (unit_timing.hpp's
+// definition). Every cycle of every stage is busy (a job made progress), stalled (its job could
+// only hand over an item and the FIFO downstream was full), starved (waiting for input) or idle
+// (all its jobs done).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fxr/timing/trace.hpp"
+#include "fxr/timing/unit_timing.hpp"
+
+namespace fxr::timing {
+
+// ---- the engine --------------------------------------------------------------------------
+
+struct Job {
+  std::uint32_t work = 0;      // cycles of work (0: a pass-through that still takes its cycle)
+  std::uint32_t children = 0;  // items handed to the next stage
+  bool pops = true;            // takes one item from the input FIFO when it starts
+};
+
+struct StageSpec {
+  std::string name;
+  int latency = 1;     // >= 1: an item handed over in cycle c is usable in cycle c + latency
+  int fifo_depth = 0;  // the FIFO in front of the stage (>= 1); ignored for the first stage,
+                       // which reads the command stream
+  std::vector<Job> jobs;
+};
+
+struct StageResult {
+  std::string name;
+  std::uint64_t jobs = 0, work = 0;  // jobs run, sum of their work cycles
+  std::uint64_t busy = 0, starved = 0, stalled = 0, idle = 0;
+  int latency = 0, fifo_depth = 0, fifo_high_water = 0;
+  double utilization(std::uint64_t cycles) const {
+    return cycles ? double(busy) / double(cycles) : 0.0;
+  }
+};
+
+struct ChainResult {
+  std::uint64_t cycles = 0;  // the frame (or pass): last result valid
+  std::vector<StageResult> stages;
+  int bottleneck = -1;  // the stage with the most busy cycles (the first of equals); -1: none
+};
+
+// Throws std::invalid_argument when the stages do not fit together: a latency or FIFO depth
+// below 1, or a stage's children not matching the jobs that pop in the next stage. The last
+// stage's children leave the unit (no FIFO).
+ChainResult simulate_chain(const std::vector<StageSpec>& stages);
+
+// ---- the configuration -------------------------------------------------------------------
+
+// Every default is argued in docs/timing.md ("Configuration"). Rates are integers: work is
+// converted to whole cycles per job by ceil(units / rate).
+struct TimingConfig {
+  double clock_mhz = 1000;  // frame time = cycles / clock_mhz microseconds
+  struct Vertex {
+    int cycles_per_vertex = 4;    // transform (model-view-projection, normal, attributes)
+    int cycles_per_lighting = 4;  // one vertex-lighting evaluation
+    int latency = 8;
+  } vertex;
+  struct Clip {
+    int cycles_per_triangle = 1;  // outcode test: trivially accepted or culled
+    int cycles_per_clipped = 8;   // extra per triangle that crosses a plane
+    int latency = 4;
+    int fifo = 8;
+  } clip;
+  struct Setup {
+    int cycles_per_triangle = 2;   // snap, edges, bounding box, depth plane
+    int cycles_per_dropped = 1;    // zero-area, culled, outside, out of range
+    int attributes_per_cycle = 4;  // attribute plane setup, channels per cycle
+    int latency = 8;
+    int fifo = 8;
+  } setup;
+  struct TileWalk {
+    std::vector<int> tiles_per_cycle{1, 4};  // per level; the last entry repeats for deeper ones
+    int latency = 2;
+    int fifo = 4;
+  } tile_walk;
+  struct Coverage {
+    int latency = coverage_quad_timing().latency;
+    int initiation_interval = coverage_quad_timing().initiation_interval;  // cycles per quad
+    int units = 1;  // quad evaluators side by side (quads per initiation interval)
+    int fifo = 4;
+  } coverage;
+  struct Depth {
+    int units = 4;  // depth units side by side (pixels per initiation interval)
+    int latency = depth_unit_timing().latency;
+    int initiation_interval = depth_unit_timing().initiation_interval;
+    int fifo = 8;
+  } depth;
+  struct Interp {
+    int pixels_per_cycle = 4;     // barycentric lanes
+    int channels_per_cycle = 32;  // attribute channels per cycle, all lanes together
+    int latency = 4;              // barycentric products and attribute sums; + the reciprocal
+    int reciprocal_units = 4;     // reciprocal units, one per lane (perspective only)
+    std::optional<int> reciprocal_latency;  // default reciprocal_timing(recip_iterations)
+    std::optional<int> reciprocal_ii;       // default reciprocal_timing(...).initiation_interval
+    bool reciprocal_pipelined = true;       // false: II = the reciprocal's latency
+    int fifo = 16;
+  } interp;
+  struct Texture {
+    int taps_per_cycle = 16;  // texel reads per cycle: one bilinear sample per pixel of a quad
+    int latency = 16;
+    int fifo = 16;
+  } texture;
+  struct Shade {
+    int lanes = 4;             // pixels per cycle; each live pixel costs 1 cycle of its lane plus:
+    int cycles_per_light = 1;  // per light term (Phong)
+    int cycles_per_perturbation = 1;  // per bump / normal-map perturbation
+    int cycles_per_reflection = 1;    // per environment reflection or skybox direction
+    int latency = 8;
+    int fifo = 16;
+  } shade;
+  struct Rop {
+    int pixels_per_cycle = 4;  // colour writes per cycle
+    int latency = 2;
+    int fifo = 16;
+  } rop;
+
+  // The reciprocal unit as the interpolator uses it for `iterations` Newton-Raphson steps.
+  UnitTiming reciprocal(int iterations) const;
+};
+
+// Strict JSON: every key optional with the default above; an unknown key, a wrong type or a value
+// out of range is a ConfigError naming the key path and the file and line (or the override).
+// `overrides` are KEY=VALUE with a dotted KEY (e.g. interp.reciprocal_units=4), VALUE JSON or a
+// string, applied before validation.
+TimingConfig parse_timing_config(const std::string& json_text, const std::string& source,
+                                 const std::vector<std::string>& overrides = {});
+TimingConfig load_timing_config(const std::string& path,
+                                const std::vector<std::string>& overrides = {});
+// The defaults with overrides only (no file).
+TimingConfig timing_config_from_overrides(const std::vector<std::string>& overrides);
+// Every key with its value (reciprocal_latency / reciprocal_ii: null when derived).
+nlohmann::ordered_json timing_config_to_json(const TimingConfig& c);
+
+// ---- the model ---------------------------------------------------------------------------
+
+// The stages and jobs of one traced pass under a configuration. Throws std::invalid_argument for
+// an inconsistent trace.
+std::vector<StageSpec> build_stages(const TimingConfig& cfg, const PassTrace& pass);
+
+struct PassTiming {
+  std::string name;
+  ChainResult chain;
+};
+
+struct TimingReport {
+  double clock_mhz = 1000;
+  std::uint64_t cycles = 0;  // the frame: the passes back to back
+  std::vector<PassTiming> passes;
+  std::vector<StageResult> stages;  // summed over the passes (absent in a pass: idle)
+  int bottleneck = -1;              // index into stages
+  double frame_time_us() const { return clock_mhz > 0 ? double(cycles) / clock_mhz : 0.0; }
+};
+
+// Passes run back to back: a shadow pass must finish before the main pass samples its map.
+TimingReport run_timing(const TimingConfig& cfg, const WorkTrace& trace);
+
+nlohmann::ordered_json timing_to_json(const TimingReport& r, const TimingConfig& cfg);
+// The lines the CLI prints (each starting with two spaces, ending with a newline).
+std::string timing_summary(const TimingReport& r);
+// One line per stage of the configuration: rate, latency, FIFO (fxraster info --timing).
+std::string timing_stage_table(const TimingConfig& cfg, int recip_iterations);
+
+}  // namespace fxr::timing

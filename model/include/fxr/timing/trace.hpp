@@ -1,0 +1,135 @@
+// fxr/timing/trace.hpp — the work trace: what each block of the functional pipeline did, in
+// order, recorded only when asked (docs/timing.md, "The work trace").
+//
+// The pipeline (RasterCore, render_scene, render_effects, the shadow passes) takes an optional
+// WorkRecorder pointer; null (the default) records nothing and changes nothing. When set, the
+// blocks' own counters and masks are copied out at the points where they are final — the
+// recorder never takes part in the arithmetic, so the image is bit-identical with and without it
+// (tests/timing checks that). The timing model (fxr/timing/timing.hpp) replays the trace
+// through a chain of stages.
+//
+// Granularity, per pass (one per shadow map, then the main pass):
+//   front end  per object: vertices transformed, triangles; per pass: lighting evaluations
+//   clip       per clip-space triangle: outcome and window triangles produced
+//   setup      per window triangle: outcome (accepted or why dropped) and attribute channels
+//   tile walk  per set-up triangle, per top-level tile that produced quads (a "tile group"),
+//              plus a tail for the tests after the last such tile: tiles tested and accepted
+//              per level, partial tiles of the last level, quads emitted
+//   quads      per quad in walk order: covered mask, depth-passing ("live") mask, pixels
+//              interpolated and channels, and for a fragment program the FragmentWork
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace fxr::timing {
+
+// Tile sizes are distinct powers of two in [2, 1024] (precision.tile_levels): at most 10 levels.
+inline constexpr int kMaxTileLevels = 10;
+inline constexpr std::uint32_t kNoFragment = 0xFFFFFFFFu;
+
+enum class ClipOutcome : std::uint8_t { Accepted, Clipped, Culled, Rejected };
+enum class SetupOutcome : std::uint8_t { Accepted, ZeroArea, Culled, Outside, RejectedRange };
+
+struct ObjectWork {
+  std::uint64_t vertices = 0;   // vertices transformed (each mesh vertex once)
+  std::uint64_t triangles = 0;  // clip-space triangles assembled, in submission order
+};
+
+struct ClipWork {
+  ClipOutcome outcome = ClipOutcome::Accepted;
+  std::uint16_t outputs = 0;  // window triangles produced (a clipped polygon's fan)
+};
+
+struct SetupWork {
+  SetupOutcome outcome = SetupOutcome::Accepted;
+  std::uint8_t attributes = 0;  // attribute channels (plane setup per channel)
+};
+
+// The walk of one top-level tile that handed quads to the back end, or the tail of a triangle's
+// walk (quads == 0): the tests since the previous group.
+struct TileGroupWork {
+  std::array<std::uint32_t, kMaxTileLevels> tested{};    // per level: tiles tested
+  std::array<std::uint32_t, kMaxTileLevels> accepted{};  // per level: trivially accepted
+  std::uint32_t partial_last = 0;  // partial tiles of the last level (quads tested per pixel)
+  std::uint32_t quads = 0;         // quads emitted: the QuadWork records that follow
+};
+
+// What one quad's fragment program did (counters of the fragment units, summed over the quad's
+// pixels). Taps are texel reads: nearest 1, bilinear 4, trilinear 8 per sample; shadow taps are
+// map texels compared (1, or 4 with 2x2 PCF).
+struct FragmentWork {
+  std::uint32_t texture_samples = 0, texture_taps = 0;  // 2D: material, normal and bump maps
+  std::uint32_t cube_samples = 0, cube_taps = 0;        // environment and skybox cube maps
+  std::uint32_t shadow_lookups = 0, shadow_taps = 0;    // shadow-map compares
+  std::uint32_t light_terms = 0;                        // per-light terms of the lighting
+  std::uint32_t perturbations = 0;  // bump / normal-map normal perturbations (pixels)
+  std::uint32_t reflections = 0;    // environment reflections and skybox directions (pixels)
+  std::uint32_t taps() const { return texture_taps + cube_taps + shadow_taps; }
+};
+
+struct QuadWork {
+  std::uint8_t covered = 0;              // coverage mask (bit i: pixel i of the quad)
+  std::uint8_t live = 0;                 // covered and passing the depth test
+  std::uint8_t interpolated = 0;         // pixels whose attributes were interpolated (0..4)
+  std::uint8_t channels = 0;             // attribute channels per interpolated pixel
+  std::uint32_t fragment = kNoFragment;  // index into Pass::fragments, or none (fixed path)
+};
+
+struct PassTrace {
+  std::string name = "main";
+  bool depth_only = false;  // a shadow depth pass: no colour writes
+  // Facts of the pass's precision block that change cycles.
+  std::vector<int> tile_levels{64, 16, 4};
+  bool perspective = true;
+  int recip_iterations = 1;
+
+  std::vector<ObjectWork> objects;         // empty: a raw triangle list (3 vertices per triangle)
+  std::uint64_t lit_evaluations = 0;       // vertex-stage lighting evaluations of the pass
+  bool has_front_end = false;              // the pass started from clip space (vertex and clip ran)
+  std::vector<ClipWork> clip;              // per clip-space triangle
+  std::vector<SetupWork> setup;            // per window triangle
+  std::vector<std::uint32_t> walk_groups;  // per accepted triangle: its TileGroupWork records
+  std::vector<TileGroupWork> groups;
+  std::vector<QuadWork> quads;
+  std::vector<FragmentWork> fragments;
+};
+
+struct WorkTrace {
+  std::vector<PassTrace> passes;
+};
+
+// The recording side. Blocks call it in pipeline order; it appends to the current pass (a pass
+// named "main" is begun by the first record when none was; a raster core attached to a pass
+// that already holds another core's work begins "pass[i]").
+class WorkRecorder {
+ public:
+  void begin_pass(const std::string& name, bool depth_only);
+  // The precision facts of the raster core that draws the current pass.
+  void raster_config(const std::vector<int>& tile_levels, bool perspective, int recip_iterations);
+  void front_end(std::vector<ObjectWork> objects, std::uint64_t lit_evaluations);
+  void clip(ClipOutcome outcome, int outputs);
+  void setup(SetupOutcome outcome, int attributes);
+  void walk_begin();  // an accepted triangle's walk starts
+  void tile_group(const TileGroupWork& g);
+  // The fragment program's work for the quad recorded next.
+  void fragment(const FragmentWork& w) {
+    pending_ = w;
+    has_pending_ = true;
+  }
+  void quad(std::uint8_t covered, std::uint8_t live, int interpolated, int channels);
+
+  const WorkTrace& trace() const { return trace_; }
+  WorkTrace take() { return std::move(trace_); }
+
+ private:
+  PassTrace& pass();
+  WorkTrace trace_;
+  FragmentWork pending_;
+  bool has_pending_ = false;
+};
+
+}  // namespace fxr::timing

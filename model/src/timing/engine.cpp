@@ -1,0 +1,156 @@
+// The cycle-stepped chain simulation (fxr/timing/timing.hpp has the rules; docs/timing.md,
+// "Simulation").
+#include <algorithm>
+#include <stdexcept>
+
+#include "fxr/timing/timing.hpp"
+
+namespace fxr::timing {
+namespace {
+
+// The FIFO in front of a stage: the cycle from which each reserved entry can be taken.
+class Fifo {
+ public:
+  explicit Fifo(int depth) : slots_(std::size_t(std::max(depth, 1))) {}
+  bool full() const { return count_ == slots_.size(); }
+  bool ready(std::uint64_t now) const { return count_ > 0 && slots_[head_] <= now; }
+  void push(std::uint64_t ready_at) {
+    slots_[(head_ + count_) % slots_.size()] = ready_at;
+    ++count_;
+    high_water_ = std::max(high_water_, count_);
+  }
+  void pop() {
+    head_ = (head_ + 1) % slots_.size();
+    --count_;
+  }
+  int high_water() const { return int(high_water_); }
+
+ private:
+  std::vector<std::uint64_t> slots_;
+  std::size_t head_ = 0, count_ = 0, high_water_ = 0;
+};
+
+struct Runtime {
+  std::size_t next = 0;  // next job
+  bool active = false;
+  std::uint32_t done = 0, emitted = 0;
+  std::uint64_t present = 0;  // cycles with a job in the stage
+};
+
+void check(const std::vector<StageSpec>& stages) {
+  for (std::size_t s = 0; s < stages.size(); ++s) {
+    const StageSpec& st = stages[s];
+    if (st.latency < 1)
+      throw std::invalid_argument("timing: stage " + st.name + ": latency must be >= 1");
+    if (s > 0 && st.fifo_depth < 1)
+      throw std::invalid_argument("timing: stage " + st.name + ": FIFO depth must be >= 1");
+    if (s + 1 < stages.size()) {
+      std::uint64_t out = 0, in = 0;
+      for (const Job& j : st.jobs)
+        out += j.children;
+      for (const Job& j : stages[s + 1].jobs)
+        in += j.pops ? 1 : 0;
+      if (out != in) {
+        throw std::invalid_argument("timing: stage " + st.name + " hands over " +
+                                    std::to_string(out) + " items but " + stages[s + 1].name +
+                                    " takes " + std::to_string(in));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+ChainResult simulate_chain(const std::vector<StageSpec>& stages) {
+  check(stages);
+  const std::size_t S = stages.size();
+  ChainResult res;
+  res.stages.resize(S);
+  std::vector<Fifo> fifo;
+  fifo.reserve(S);
+  std::vector<Runtime> rt(S);
+  std::size_t finished = 0;
+  int max_latency = 1;
+  for (std::size_t s = 0; s < S; ++s) {
+    const StageSpec& st = stages[s];
+    StageResult& r = res.stages[s];
+    r.name = st.name;
+    r.latency = st.latency;
+    r.fifo_depth = s > 0 ? st.fifo_depth : 0;
+    r.jobs = st.jobs.size();
+    for (const Job& j : st.jobs)
+      r.work += j.work;
+    fifo.emplace_back(s > 0 ? st.fifo_depth : 1);
+    if (st.jobs.empty()) ++finished;
+    max_latency = std::max(max_latency, st.latency);
+  }
+
+  std::uint64_t now = 0, end = 0, last_progress = 0;
+  while (finished < S) {
+    for (std::size_t s = S; s-- > 0;) {
+      const StageSpec& st = stages[s];
+      Runtime& r = rt[s];
+      StageResult& out = res.stages[s];
+      bool progress = false;
+      if (!r.active) {
+        if (r.next == st.jobs.size()) {
+          ++out.idle;
+          continue;
+        }
+        if (s > 0 && st.jobs[r.next].pops) {
+          if (!fifo[s].ready(now)) {
+            ++out.starved;
+            continue;
+          }
+          fifo[s].pop();
+        }
+        r.active = true;
+        r.done = r.emitted = 0;
+        progress = true;
+      }
+      const Job& j = st.jobs[r.next];
+      if (r.done < j.work) {
+        ++r.done;
+        progress = true;
+      }
+      if (r.emitted < j.children &&
+          std::uint64_t(r.done) * j.children >= std::uint64_t(r.emitted + 1) * j.work) {
+        if (s + 1 == S) {  // leaves the unit
+          ++r.emitted;
+          progress = true;
+        } else if (!fifo[s + 1].full()) {
+          fifo[s + 1].push(now + std::uint64_t(st.latency));
+          ++r.emitted;
+          progress = true;
+        }
+      }
+      ++r.present;
+      if (progress) last_progress = now;
+      if (r.done == j.work && r.emitted == j.children) {
+        // Busy: the cycles the job needs unimpeded (one work cycle and one hand-over per cycle);
+        // the rest of its cycles it was stalled by the FIFO downstream.
+        out.busy += std::max<std::uint64_t>({1, j.work, j.children});
+        r.active = false;
+        end = std::max(end, now + std::uint64_t(st.latency));
+        if (++r.next == st.jobs.size()) ++finished;
+      }
+    }
+    ++now;
+    if (now - last_progress > std::uint64_t(max_latency) + 2)
+      throw std::logic_error("timing: the chain made no progress (a model bug)");
+  }
+  res.cycles = std::max(end, now == 0 ? 0 : now);
+  for (std::size_t s = 0; s < S; ++s) {
+    res.stages[s].stalled = rt[s].present - res.stages[s].busy;
+    res.stages[s].idle += res.cycles - now;
+  }
+  for (std::size_t s = 0; s < S; ++s) {
+    res.stages[s].fifo_high_water = s > 0 ? fifo[s].high_water() : 0;
+    if (res.stages[s].busy > 0 &&
+        (res.bottleneck < 0 || res.stages[s].busy > res.stages[std::size_t(res.bottleneck)].busy))
+      res.bottleneck = int(s);
+  }
+  return res;
+}
+
+}  // namespace fxr::timing

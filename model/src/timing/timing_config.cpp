@@ -1,0 +1,229 @@
+// The timing configuration from JSON, strictly (fxr/timing/timing.hpp; the keys and defaults are
+// in docs/timing.md "Configuration"). Errors name the key path and the file and line of the key,
+// or the --timing-set override the value came from, with the scene loader's strict reader
+// (model/src/scene/json_config.hpp).
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "fxr/common/precision.hpp"
+#include "fxr/timing/timing.hpp"
+#include "scene/json_config.hpp"
+
+namespace fxr::timing {
+namespace {
+
+using nlohmann::json;
+using nlohmann::ordered_json;
+using scene_detail::Ctx;
+using scene_detail::integer;
+using scene_detail::KeyLines;
+using scene_detail::Obj;
+using scene_detail::Override;
+using scene_detail::show;
+
+void read_int(Obj& o, const std::string& key, int& out, int lo, int hi) {
+  if (const json* v = o.opt(key)) out = integer(o.ctx(), *v, o.at(key), lo, hi);
+}
+
+constexpr int kMaxRate = 1 << 16;  // items per cycle / cycles per item
+constexpr int kMaxLatency = 1 << 16;
+constexpr int kMaxFifo = 1 << 20;
+
+void read_latency_fifo(Obj& o, int& latency, int* fifo) {
+  read_int(o, "latency", latency, 1, kMaxLatency);
+  if (fifo) read_int(o, "fifo", *fifo, 1, kMaxFifo);
+}
+
+TimingConfig build(const json& root, const Ctx& c) {
+  TimingConfig t;
+  Obj top(c, root, "");
+  if (const json* v = top.opt("clock_mhz")) {
+    if (!v->is_number() || !std::isfinite(v->get<double>()) || !(v->get<double>() > 0))
+      c.fail("clock_mhz", "expected a positive number, got " + show(*v));
+    t.clock_mhz = v->get<double>();
+  }
+  auto section = [&](const std::string& name, auto&& read) {
+    if (const json* v = top.opt(name)) {
+      Obj o(c, *v, name);
+      read(o);
+      o.finish(name);
+    }
+  };
+  section("vertex", [&](Obj& o) {
+    read_int(o, "cycles_per_vertex", t.vertex.cycles_per_vertex, 0, kMaxRate);
+    read_int(o, "cycles_per_lighting", t.vertex.cycles_per_lighting, 0, kMaxRate);
+    read_latency_fifo(o, t.vertex.latency, nullptr);
+  });
+  section("clip", [&](Obj& o) {
+    read_int(o, "cycles_per_triangle", t.clip.cycles_per_triangle, 1, kMaxRate);
+    read_int(o, "cycles_per_clipped", t.clip.cycles_per_clipped, 0, kMaxRate);
+    read_latency_fifo(o, t.clip.latency, &t.clip.fifo);
+  });
+  section("setup", [&](Obj& o) {
+    read_int(o, "cycles_per_triangle", t.setup.cycles_per_triangle, 1, kMaxRate);
+    read_int(o, "cycles_per_dropped", t.setup.cycles_per_dropped, 1, kMaxRate);
+    read_int(o, "attributes_per_cycle", t.setup.attributes_per_cycle, 1, kMaxRate);
+    read_latency_fifo(o, t.setup.latency, &t.setup.fifo);
+  });
+  section("tile_walk", [&](Obj& o) {
+    if (const json* v = o.opt("tiles_per_cycle")) {
+      const std::string p = o.at("tiles_per_cycle");
+      if (v->is_number()) {
+        t.tile_walk.tiles_per_cycle = {integer(c, *v, p, 1, kMaxRate)};
+      } else {
+        if (!v->is_array() || v->empty() || v->size() > std::size_t(kMaxTileLevels))
+          c.fail(p,
+                 "expected a number or an array of 1 to 10 numbers (tiles per cycle per "
+                 "level), got " +
+                     show(*v));
+        t.tile_walk.tiles_per_cycle.clear();
+        for (std::size_t i = 0; i < v->size(); ++i)
+          t.tile_walk.tiles_per_cycle.push_back(
+              integer(c, (*v)[i], scene_detail::index_path(p, i), 1, kMaxRate));
+      }
+    }
+    read_latency_fifo(o, t.tile_walk.latency, &t.tile_walk.fifo);
+  });
+  section("coverage", [&](Obj& o) {
+    read_int(o, "initiation_interval", t.coverage.initiation_interval, 1, kMaxRate);
+    read_int(o, "units", t.coverage.units, 1, kMaxRate);
+    read_latency_fifo(o, t.coverage.latency, &t.coverage.fifo);
+  });
+  section("depth", [&](Obj& o) {
+    read_int(o, "units", t.depth.units, 1, kMaxRate);
+    read_int(o, "initiation_interval", t.depth.initiation_interval, 1, kMaxRate);
+    read_latency_fifo(o, t.depth.latency, &t.depth.fifo);
+  });
+  section("interp", [&](Obj& o) {
+    read_int(o, "pixels_per_cycle", t.interp.pixels_per_cycle, 1, kMaxRate);
+    read_int(o, "channels_per_cycle", t.interp.channels_per_cycle, 1, kMaxRate);
+    read_int(o, "reciprocal_units", t.interp.reciprocal_units, 1, kMaxRate);
+    if (const json* v = o.opt("reciprocal_latency"); v && !v->is_null())
+      t.interp.reciprocal_latency = integer(c, *v, o.at("reciprocal_latency"), 1, kMaxLatency);
+    if (const json* v = o.opt("reciprocal_ii"); v && !v->is_null())
+      t.interp.reciprocal_ii = integer(c, *v, o.at("reciprocal_ii"), 1, kMaxRate);
+    if (const json* v = o.opt("reciprocal_pipelined")) {
+      if (!v->is_boolean())
+        c.fail(o.at("reciprocal_pipelined"), "expected true or false, got " + show(*v));
+      t.interp.reciprocal_pipelined = v->get<bool>();
+      if (!t.interp.reciprocal_pipelined && t.interp.reciprocal_ii)
+        c.fail(o.at("reciprocal_pipelined"),
+               "false sets the reciprocal's II to its latency; give reciprocal_ii or this, not "
+               "both");
+    }
+    read_latency_fifo(o, t.interp.latency, &t.interp.fifo);
+  });
+  section("texture", [&](Obj& o) {
+    read_int(o, "taps_per_cycle", t.texture.taps_per_cycle, 1, kMaxRate);
+    read_latency_fifo(o, t.texture.latency, &t.texture.fifo);
+  });
+  section("shade", [&](Obj& o) {
+    read_int(o, "lanes", t.shade.lanes, 1, kMaxRate);
+    read_int(o, "cycles_per_light", t.shade.cycles_per_light, 0, kMaxRate);
+    read_int(o, "cycles_per_perturbation", t.shade.cycles_per_perturbation, 0, kMaxRate);
+    read_int(o, "cycles_per_reflection", t.shade.cycles_per_reflection, 0, kMaxRate);
+    read_latency_fifo(o, t.shade.latency, &t.shade.fifo);
+  });
+  section("rop", [&](Obj& o) {
+    read_int(o, "pixels_per_cycle", t.rop.pixels_per_cycle, 1, kMaxRate);
+    read_latency_fifo(o, t.rop.latency, &t.rop.fifo);
+  });
+  top.finish("the timing configuration");
+  return t;
+}
+
+TimingConfig load_text(const std::string& text, const std::string& source,
+                       const std::vector<std::string>& overrides) {
+  json root = scene_detail::parse_json(text, source);
+  KeyLines lines = KeyLines::scan(text, source);
+  std::vector<Override> applied;
+  for (const std::string& o : overrides)
+    scene_detail::apply_override(root, o, "--timing-set", "interp.reciprocal_units=4", applied);
+  const Ctx ctx(source, std::move(lines), std::move(applied), "--timing-set");
+  return build(root, ctx);
+}
+
+}  // namespace
+
+TimingConfig parse_timing_config(const std::string& json_text, const std::string& source,
+                                 const std::vector<std::string>& overrides) {
+  return load_text(json_text, source, overrides);
+}
+
+TimingConfig load_timing_config(const std::string& path,
+                                const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError("", "cannot read timing configuration '" + path + "'");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return load_text(ss.str(), path, overrides);
+}
+
+TimingConfig timing_config_from_overrides(const std::vector<std::string>& overrides) {
+  return load_text("{}", "the default timing configuration", overrides);
+}
+
+ordered_json timing_config_to_json(const TimingConfig& c) {
+  auto opt = [](const std::optional<int>& v) { return v ? ordered_json(*v) : ordered_json(); };
+  return {
+      {"clock_mhz", c.clock_mhz},
+      {"vertex",
+       {{"cycles_per_vertex", c.vertex.cycles_per_vertex},
+        {"cycles_per_lighting", c.vertex.cycles_per_lighting},
+        {"latency", c.vertex.latency}}},
+      {"clip",
+       {{"cycles_per_triangle", c.clip.cycles_per_triangle},
+        {"cycles_per_clipped", c.clip.cycles_per_clipped},
+        {"latency", c.clip.latency},
+        {"fifo", c.clip.fifo}}},
+      {"setup",
+       {{"cycles_per_triangle", c.setup.cycles_per_triangle},
+        {"cycles_per_dropped", c.setup.cycles_per_dropped},
+        {"attributes_per_cycle", c.setup.attributes_per_cycle},
+        {"latency", c.setup.latency},
+        {"fifo", c.setup.fifo}}},
+      {"tile_walk",
+       {{"tiles_per_cycle", c.tile_walk.tiles_per_cycle},
+        {"latency", c.tile_walk.latency},
+        {"fifo", c.tile_walk.fifo}}},
+      {"coverage",
+       {{"initiation_interval", c.coverage.initiation_interval},
+        {"units", c.coverage.units},
+        {"latency", c.coverage.latency},
+        {"fifo", c.coverage.fifo}}},
+      {"depth",
+       {{"units", c.depth.units},
+        {"initiation_interval", c.depth.initiation_interval},
+        {"latency", c.depth.latency},
+        {"fifo", c.depth.fifo}}},
+      {"interp",
+       {{"pixels_per_cycle", c.interp.pixels_per_cycle},
+        {"channels_per_cycle", c.interp.channels_per_cycle},
+        {"reciprocal_units", c.interp.reciprocal_units},
+        {"reciprocal_latency", opt(c.interp.reciprocal_latency)},
+        {"reciprocal_ii", opt(c.interp.reciprocal_ii)},
+        {"reciprocal_pipelined", c.interp.reciprocal_pipelined},
+        {"latency", c.interp.latency},
+        {"fifo", c.interp.fifo}}},
+      {"texture",
+       {{"taps_per_cycle", c.texture.taps_per_cycle},
+        {"latency", c.texture.latency},
+        {"fifo", c.texture.fifo}}},
+      {"shade",
+       {{"lanes", c.shade.lanes},
+        {"cycles_per_light", c.shade.cycles_per_light},
+        {"cycles_per_perturbation", c.shade.cycles_per_perturbation},
+        {"cycles_per_reflection", c.shade.cycles_per_reflection},
+        {"latency", c.shade.latency},
+        {"fifo", c.shade.fifo}}},
+      {"rop",
+       {{"pixels_per_cycle", c.rop.pixels_per_cycle},
+        {"latency", c.rop.latency},
+        {"fifo", c.rop.fifo}}},
+  };
+}
+
+}  // namespace fxr::timing

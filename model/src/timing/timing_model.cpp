@@ -1,0 +1,457 @@
+// The raster unit's stages built from a traced pass (fxr/timing/timing.hpp, docs/timing.md
+// "Stages"), the frame report and its JSON / text forms.
+#include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+
+#include "fxr/timing/timing.hpp"
+
+namespace fxr::timing {
+namespace {
+
+std::uint32_t ceil_div(std::uint64_t a, std::uint64_t b) {
+  return std::uint32_t((a + b - 1) / b);
+}
+
+int popcount4(std::uint8_t m) {
+  return __builtin_popcount(unsigned(m) & 0xFu);
+}
+
+// part i of `total` spread over n parts as evenly as integers allow (the parts sum to total).
+std::uint64_t share(std::uint64_t total, std::uint64_t i, std::uint64_t n) {
+  return (i + 1) * total / n - i * total / n;
+}
+
+int tiles_per_cycle(const TimingConfig& c, std::size_t level) {
+  const std::vector<int>& t = c.tile_walk.tiles_per_cycle;
+  return t.empty() ? 1 : t[std::min(level, t.size() - 1)];
+}
+
+[[noreturn]] void bad_trace(const PassTrace& p, const std::string& what) {
+  throw std::invalid_argument("timing: pass " + p.name + ": inconsistent trace: " + what);
+}
+
+std::vector<Job> vertex_jobs(const TimingConfig& c, const PassTrace& p) {
+  const std::size_t n = p.clip.size();
+  std::vector<Job> jobs(n);
+  const std::uint64_t cpv = std::uint64_t(c.vertex.cycles_per_vertex);
+  if (p.objects.empty()) {  // a raw triangle list: three vertices per triangle
+    for (Job& j : jobs)
+      j.work = std::uint32_t(3 * cpv);
+  } else {
+    std::size_t t = 0;
+    for (const ObjectWork& o : p.objects) {
+      if (t + o.triangles > n) bad_trace(p, "objects have more triangles than clip records");
+      for (std::uint64_t i = 0; i < o.triangles; ++i)
+        jobs[t + i].work = std::uint32_t(share(o.vertices * cpv, i, o.triangles));
+      t += std::size_t(o.triangles);
+    }
+    if (t != n) bad_trace(p, "objects have fewer triangles than clip records");
+  }
+  const std::uint64_t lighting = p.lit_evaluations * std::uint64_t(c.vertex.cycles_per_lighting);
+  for (std::size_t i = 0; i < n; ++i) {
+    jobs[i].work += std::uint32_t(share(lighting, i, n));
+    jobs[i].children = 1;
+  }
+  return jobs;
+}
+
+std::vector<Job> clip_jobs(const TimingConfig& c, const PassTrace& p) {
+  std::vector<Job> jobs;
+  jobs.reserve(p.clip.size());
+  for (const ClipWork& w : p.clip) {
+    Job j;
+    j.work = std::uint32_t(c.clip.cycles_per_triangle);
+    if (w.outcome == ClipOutcome::Clipped) j.work += std::uint32_t(c.clip.cycles_per_clipped);
+    j.children = w.outputs;
+    jobs.push_back(j);
+  }
+  return jobs;
+}
+
+std::vector<Job> setup_jobs(const TimingConfig& c, const PassTrace& p, const UnitTiming& recip) {
+  std::vector<Job> jobs;
+  jobs.reserve(p.setup.size());
+  for (const SetupWork& w : p.setup) {
+    Job j;
+    if (w.outcome == SetupOutcome::Accepted) {
+      j.work = std::uint32_t(c.setup.cycles_per_triangle);
+      if (w.attributes > 0) {
+        j.work += ceil_div(w.attributes, std::uint64_t(c.setup.attributes_per_cycle));
+        // Affine: the divisor sum(E) = 2 * area is constant, one reciprocal per triangle here.
+        if (!p.perspective) j.work += std::uint32_t(recip.initiation_interval);
+      }
+      j.children = 1;
+    } else {
+      j.work = std::uint32_t(c.setup.cycles_per_dropped);
+    }
+    jobs.push_back(j);
+  }
+  return jobs;
+}
+
+std::vector<Job> walk_jobs(const TimingConfig& c, const PassTrace& p) {
+  std::vector<Job> jobs;
+  std::size_t g = 0;
+  const std::size_t levels = std::min<std::size_t>(p.tile_levels.size(), kMaxTileLevels);
+  for (const std::uint32_t n : p.walk_groups) {
+    if (n == 0) {  // an empty bounding box: nothing tested
+      jobs.push_back(Job{0, 0, true});
+      continue;
+    }
+    for (std::uint32_t i = 0; i < n; ++i, ++g) {
+      if (g >= p.groups.size()) bad_trace(p, "walk groups beyond the tile-group records");
+      const TileGroupWork& w = p.groups[g];
+      Job j;
+      for (std::size_t l = 0; l < levels; ++l)
+        j.work += ceil_div(w.tested[l], std::uint64_t(tiles_per_cycle(c, l)));
+      j.children = w.quads > 0 ? 1 : 0;
+      j.pops = i == 0;
+      jobs.push_back(j);
+    }
+  }
+  if (g != p.groups.size()) bad_trace(p, "tile-group records not claimed by a triangle");
+  return jobs;
+}
+
+// The coverage unit takes one tile job per group with quads: it tests every quad of the group's
+// partial last-level tiles and passes the quads of its accepted tiles through, one quad per
+// initiation interval per quad evaluator (coverage.units of them side by side).
+std::vector<Job> coverage_jobs(const TimingConfig& c, const PassTrace& p) {
+  std::vector<Job> jobs;
+  const std::size_t levels = std::min<std::size_t>(p.tile_levels.size(), kMaxTileLevels);
+  for (const TileGroupWork& w : p.groups) {
+    if (w.quads == 0) continue;
+    std::uint64_t slots = 0;
+    for (std::size_t l = 0; l < levels; ++l) {
+      const std::uint64_t q = std::uint64_t(p.tile_levels[l] / 2);
+      slots += std::uint64_t(w.accepted[l]) * q * q;
+    }
+    const std::uint64_t ql = std::uint64_t(p.tile_levels[levels - 1] / 2);
+    slots += std::uint64_t(w.partial_last) * ql * ql;
+    slots = std::max<std::uint64_t>(slots, w.quads);
+    const std::uint64_t units = std::uint64_t(c.coverage.units);
+    const std::uint64_t cycles =
+        (slots * std::uint64_t(c.coverage.initiation_interval) + units - 1) / units;
+    jobs.push_back(Job{std::uint32_t(cycles), w.quads, true});
+  }
+  return jobs;
+}
+
+}  // namespace
+
+UnitTiming TimingConfig::reciprocal(int iterations) const {
+  const UnitTiming unit = reciprocal_timing(iterations);
+  UnitTiming r;
+  r.latency = interp.reciprocal_latency.value_or(unit.latency);
+  r.initiation_interval = interp.reciprocal_pipelined
+                              ? interp.reciprocal_ii.value_or(unit.initiation_interval)
+                              : r.latency;
+  return r;
+}
+
+namespace {
+
+// A configuration built in code bypasses the JSON checks: refuse what would divide by zero.
+void check_config(const TimingConfig& c) {
+  const int rates[] = {c.clip.cycles_per_triangle,
+                       c.setup.cycles_per_triangle,
+                       c.setup.cycles_per_dropped,
+                       c.setup.attributes_per_cycle,
+                       c.coverage.initiation_interval,
+                       c.coverage.units,
+                       c.depth.units,
+                       c.depth.initiation_interval,
+                       c.interp.pixels_per_cycle,
+                       c.interp.channels_per_cycle,
+                       c.interp.reciprocal_units,
+                       c.texture.taps_per_cycle,
+                       c.shade.lanes,
+                       c.rop.pixels_per_cycle};
+  const int costs[] = {c.vertex.cycles_per_vertex,      c.vertex.cycles_per_lighting,
+                       c.clip.cycles_per_clipped,       c.shade.cycles_per_light,
+                       c.shade.cycles_per_perturbation, c.shade.cycles_per_reflection};
+  bool ok = c.interp.reciprocal_latency.value_or(1) >= 1 && c.interp.reciprocal_ii.value_or(1) >= 1;
+  for (int r : rates)
+    ok &= r >= 1;
+  for (int r : costs)
+    ok &= r >= 0;
+  for (int t : c.tile_walk.tiles_per_cycle)
+    ok &= t >= 1;
+  if (!ok) throw std::invalid_argument("timing: a rate below 1 or a cost below 0 in TimingConfig");
+}
+
+}  // namespace
+
+std::vector<StageSpec> build_stages(const TimingConfig& c, const PassTrace& p) {
+  check_config(c);
+  if (p.tile_levels.empty() || p.tile_levels.size() > std::size_t(kMaxTileLevels))
+    bad_trace(p, "tile levels");
+  const UnitTiming recip = c.reciprocal(p.recip_iterations);
+  bool any_interp = false, any_attr = false, any_taps = false;
+  for (const QuadWork& q : p.quads)
+    any_interp |= q.interpolated > 0;
+  for (const SetupWork& s : p.setup)
+    any_attr |= s.outcome == SetupOutcome::Accepted && s.attributes > 0;
+  for (const FragmentWork& f : p.fragments)
+    any_taps |= f.taps() > 0;
+  const bool any_program = !p.fragments.empty();
+
+  std::vector<StageSpec> st;
+  if (p.has_front_end) {
+    st.push_back({"vertex", c.vertex.latency, 0, vertex_jobs(c, p)});
+    st.push_back({"clip", c.clip.latency, c.clip.fifo, clip_jobs(c, p)});
+  }
+  const int setup_latency = c.setup.latency + (!p.perspective && any_attr ? recip.latency : 0);
+  st.push_back({"setup", setup_latency, c.setup.fifo, setup_jobs(c, p, recip)});
+  st.push_back({"tile_walk", c.tile_walk.latency, c.tile_walk.fifo, walk_jobs(c, p)});
+  st.push_back({"coverage", c.coverage.latency, c.coverage.fifo, coverage_jobs(c, p)});
+
+  StageSpec depth{"depth", c.depth.latency, c.depth.fifo, {}};
+  StageSpec interp{
+      "interp", c.interp.latency + (p.perspective ? recip.latency : 0), c.interp.fifo, {}};
+  StageSpec texture{"texture", c.texture.latency, c.texture.fifo, {}};
+  StageSpec shade{"shade", c.shade.latency, c.shade.fifo, {}};
+  StageSpec rop{"rop", c.rop.latency, c.rop.fifo, {}};
+  depth.jobs.reserve(p.quads.size());
+  const std::uint64_t depth_rate = std::uint64_t(c.depth.units);
+  for (const QuadWork& q : p.quads) {
+    const std::uint64_t px = std::uint64_t(popcount4(q.covered));
+    const std::uint32_t w = ceil_div(px * std::uint64_t(c.depth.initiation_interval), depth_rate);
+    depth.jobs.push_back(Job{w, q.live ? 1u : 0u, true});
+    if (!q.live) continue;
+    const std::uint64_t live = std::uint64_t(popcount4(q.live));
+    if (any_interp) {
+      std::uint32_t iw = 0;
+      if (q.interpolated > 0) {
+        const std::uint64_t n = q.interpolated;
+        iw = std::max(ceil_div(n, std::uint64_t(c.interp.pixels_per_cycle)),
+                      ceil_div(n * q.channels, std::uint64_t(c.interp.channels_per_cycle)));
+        if (p.perspective)  // one reciprocal per interpolated pixel
+          iw = std::max(iw, ceil_div(n * std::uint64_t(recip.initiation_interval),
+                                     std::uint64_t(c.interp.reciprocal_units)));
+      }
+      interp.jobs.push_back(Job{iw, 1, true});
+    }
+    const FragmentWork* f = q.fragment != kNoFragment ? &p.fragments.at(q.fragment) : nullptr;
+    if (any_taps) {
+      const std::uint32_t tw = f ? ceil_div(f->taps(), std::uint64_t(c.texture.taps_per_cycle)) : 0;
+      texture.jobs.push_back(Job{tw, 1, true});
+    }
+    if (any_program) {
+      std::uint32_t sw = 0;
+      if (f) {
+        const std::uint64_t ops =
+            live + std::uint64_t(f->light_terms) * std::uint64_t(c.shade.cycles_per_light) +
+            std::uint64_t(f->perturbations) * std::uint64_t(c.shade.cycles_per_perturbation) +
+            std::uint64_t(f->reflections) * std::uint64_t(c.shade.cycles_per_reflection);
+        sw = ceil_div(ops, std::uint64_t(c.shade.lanes));
+      }
+      shade.jobs.push_back(Job{sw, 1, true});
+    }
+    if (!p.depth_only)
+      rop.jobs.push_back(Job{ceil_div(live, std::uint64_t(c.rop.pixels_per_cycle)), 0, true});
+  }
+  st.push_back(std::move(depth));
+  if (any_interp) st.push_back(std::move(interp));
+  if (any_taps) st.push_back(std::move(texture));
+  if (any_program) st.push_back(std::move(shade));
+  if (!p.depth_only) st.push_back(std::move(rop));
+  for (Job& j : st.back().jobs)  // results leave the unit
+    j.children = 0;
+  return st;
+}
+
+TimingReport run_timing(const TimingConfig& cfg, const WorkTrace& trace) {
+  TimingReport rep;
+  rep.clock_mhz = cfg.clock_mhz;
+  for (const PassTrace& p : trace.passes) {
+    PassTiming pt;
+    pt.name = p.name;
+    pt.chain = simulate_chain(build_stages(cfg, p));
+    rep.cycles += pt.chain.cycles;
+    rep.passes.push_back(std::move(pt));
+  }
+  // Summed by stage name in chain order; a stage a pass does not build is idle for that pass.
+  static const char* kOrder[] = {"vertex", "clip",   "setup",   "tile_walk", "coverage",
+                                 "depth",  "interp", "texture", "shade",     "rop"};
+  for (const char* name : kOrder) {
+    StageResult sum;
+    sum.name = name;
+    bool present = false;
+    for (const PassTiming& pt : rep.passes) {
+      const auto it = std::find_if(pt.chain.stages.begin(), pt.chain.stages.end(),
+                                   [&](const StageResult& s) { return s.name == name; });
+      if (it == pt.chain.stages.end()) {
+        sum.idle += pt.chain.cycles;
+        continue;
+      }
+      present = true;
+      sum.jobs += it->jobs;
+      sum.work += it->work;
+      sum.busy += it->busy;
+      sum.starved += it->starved;
+      sum.stalled += it->stalled;
+      sum.idle += it->idle;
+      sum.latency = std::max(sum.latency, it->latency);
+      sum.fifo_depth = std::max(sum.fifo_depth, it->fifo_depth);
+      sum.fifo_high_water = std::max(sum.fifo_high_water, it->fifo_high_water);
+    }
+    if (present) rep.stages.push_back(sum);
+  }
+  for (std::size_t s = 0; s < rep.stages.size(); ++s) {
+    if (rep.stages[s].busy > 0 &&
+        (rep.bottleneck < 0 || rep.stages[s].busy > rep.stages[std::size_t(rep.bottleneck)].busy))
+      rep.bottleneck = int(s);
+  }
+  return rep;
+}
+
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json stages_json(const std::vector<StageResult>& stages, std::uint64_t cycles) {
+  ordered_json a = ordered_json::array();
+  for (const StageResult& s : stages) {
+    a.push_back({{"name", s.name},
+                 {"jobs", s.jobs},
+                 {"work", s.work},
+                 {"busy", s.busy},
+                 {"starved", s.starved},
+                 {"stalled", s.stalled},
+                 {"idle", s.idle},
+                 {"utilization", s.utilization(cycles)},
+                 {"latency", s.latency},
+                 {"fifo_depth", s.fifo_depth},
+                 {"fifo_high_water", s.fifo_high_water}});
+  }
+  return a;
+}
+
+std::string bottleneck_name(const std::vector<StageResult>& s, int b) {
+  return b >= 0 ? s[std::size_t(b)].name : std::string("none");
+}
+
+}  // namespace
+
+ordered_json timing_to_json(const TimingReport& r, const TimingConfig& cfg) {
+  ordered_json passes = ordered_json::array();
+  for (const PassTiming& p : r.passes) {
+    passes.push_back({{"name", p.name},
+                      {"cycles", p.chain.cycles},
+                      {"bottleneck", bottleneck_name(p.chain.stages, p.chain.bottleneck)},
+                      {"stages", stages_json(p.chain.stages, p.chain.cycles)}});
+  }
+  return {{"clock_mhz", r.clock_mhz},
+          {"cycles", r.cycles},
+          {"frame_time_us", r.frame_time_us()},
+          {"frames_per_s", r.cycles ? r.clock_mhz * 1e6 / double(r.cycles) : 0.0},
+          {"bottleneck", bottleneck_name(r.stages, r.bottleneck)},
+          {"stages", stages_json(r.stages, r.cycles)},
+          {"passes", passes},
+          {"config", timing_config_to_json(cfg)}};
+}
+
+std::string timing_summary(const TimingReport& r) {
+  std::string out;
+  char buf[256];
+  const double util =
+      r.bottleneck >= 0 ? r.stages[std::size_t(r.bottleneck)].utilization(r.cycles) : 0.0;
+  std::snprintf(buf, sizeof buf,
+                "  timing: %llu cycles = %.1f us per frame at %g MHz (%.0f frames/s); "
+                "bottleneck %s (%.0f%% busy)\n",
+                (unsigned long long)r.cycles, r.frame_time_us(), r.clock_mhz,
+                r.cycles ? r.clock_mhz * 1e6 / double(r.cycles) : 0.0,
+                bottleneck_name(r.stages, r.bottleneck).c_str(), 100.0 * util);
+  out += buf;
+  if (r.passes.size() > 1) {
+    out += "  timing passes:";
+    for (const PassTiming& p : r.passes) {
+      std::snprintf(buf, sizeof buf, " %s %llu (%s)", p.name.c_str(),
+                    (unsigned long long)p.chain.cycles,
+                    bottleneck_name(p.chain.stages, p.chain.bottleneck).c_str());
+      out += buf;
+    }
+    out += "\n";
+  }
+  std::snprintf(buf, sizeof buf, "    %-10s %10s %10s %10s %10s %10s %6s %8s %5s\n", "stage",
+                "jobs", "busy", "starved", "stalled", "idle", "util", "fifo hw", "lat");
+  out += buf;
+  for (const StageResult& s : r.stages) {
+    std::snprintf(
+        buf, sizeof buf, "    %-10s %10llu %10llu %10llu %10llu %10llu %5.1f%% %3d/%-4d %5d\n",
+        s.name.c_str(), (unsigned long long)s.jobs, (unsigned long long)s.busy,
+        (unsigned long long)s.starved, (unsigned long long)s.stalled, (unsigned long long)s.idle,
+        100.0 * s.utilization(r.cycles), s.fifo_high_water, s.fifo_depth, s.latency);
+    out += buf;
+  }
+  return out;
+}
+
+std::string timing_stage_table(const TimingConfig& c, int k) {
+  const UnitTiming recip = c.reciprocal(k);
+  std::string tpc;
+  for (int t : c.tile_walk.tiles_per_cycle) {
+    if (!tpc.empty()) tpc += ',';
+    tpc += std::to_string(t);
+  }
+  struct Row {
+    const char* name;
+    std::string rate;
+    int latency, fifo;
+  };
+  const Row rows[] = {
+      {"vertex",
+       std::to_string(c.vertex.cycles_per_vertex) + " cycles/vertex, " +
+           std::to_string(c.vertex.cycles_per_lighting) + " cycles/lighting evaluation",
+       c.vertex.latency, 0},
+      {"clip",
+       std::to_string(c.clip.cycles_per_triangle) + " cycle/triangle, +" +
+           std::to_string(c.clip.cycles_per_clipped) + " when clipped",
+       c.clip.latency, c.clip.fifo},
+      {"setup",
+       std::to_string(c.setup.cycles_per_triangle) + " cycles/triangle + channels/" +
+           std::to_string(c.setup.attributes_per_cycle) + " (affine: + reciprocal II " +
+           std::to_string(recip.initiation_interval) + ")",
+       c.setup.latency, c.setup.fifo},
+      {"tile_walk", "tiles/cycle per level [" + tpc + "]", c.tile_walk.latency, c.tile_walk.fifo},
+      {"coverage",
+       std::to_string(c.coverage.units) + " quad(s) / " +
+           std::to_string(c.coverage.initiation_interval) + " cycle(s) (coverage_quad)",
+       c.coverage.latency, c.coverage.fifo},
+      {"depth",
+       std::to_string(c.depth.units) + " pixels / " + std::to_string(c.depth.initiation_interval) +
+           " cycle(s) (depth_unit)",
+       c.depth.latency, c.depth.fifo},
+      {"interp",
+       std::to_string(c.interp.pixels_per_cycle) + " pixels, " +
+           std::to_string(c.interp.channels_per_cycle) + " channels, " +
+           std::to_string(c.interp.reciprocal_units) + " reciprocal(s) / " +
+           std::to_string(recip.initiation_interval) + " cycle(s); latency " +
+           std::to_string(c.interp.latency) + " + reciprocal " + std::to_string(recip.latency) +
+           " (perspective)",
+       c.interp.latency + recip.latency, c.interp.fifo},
+      {"texture", std::to_string(c.texture.taps_per_cycle) + " taps/cycle", c.texture.latency,
+       c.texture.fifo},
+      {"shade",
+       std::to_string(c.shade.lanes) + " lanes; per pixel 1 + " +
+           std::to_string(c.shade.cycles_per_light) + "/light, " +
+           std::to_string(c.shade.cycles_per_perturbation) + "/perturbation, " +
+           std::to_string(c.shade.cycles_per_reflection) + "/reflection",
+       c.shade.latency, c.shade.fifo},
+      {"rop", std::to_string(c.rop.pixels_per_cycle) + " pixels/cycle", c.rop.latency, c.rop.fifo},
+  };
+  std::string out;
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "%-10s %5s %5s  %s\n", "stage", "lat", "fifo", "rate");
+  out += buf;
+  for (const Row& r : rows) {
+    std::snprintf(buf, sizeof buf, "%-10s %5d %5s  %s\n", r.name, r.latency,
+                  r.fifo ? std::to_string(r.fifo).c_str() : "-", r.rate.c_str());
+    out += buf;
+  }
+  return out;
+}
+
+}  // namespace fxr::timing
