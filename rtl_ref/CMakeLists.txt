@@ -24,6 +24,7 @@ set(FXR_RTL_COMMON ${FXR_RTL_DIR}/fxr_pipe_ctrl.sv)
 set(FXR_RTL_VARIANTS
     "coverage|fxr_coverage|S=8,CW=25,EW=48,PW=12"
     "coverage_s4|fxr_coverage|S=4,CW=21,EW=40,PW=12"
+    "tile|fxr_tile|S=8,CW=25,EW=48,PW=12,LW=4"
     "depth_d24|fxr_depth|S=8,N=24,P=28,RNE=1,ZW=53,DW=76,XW=24,PW=12"
     "depth_d16|fxr_depth|S=8,N=16,P=28,RNE=1,ZW=45,DW=68,XW=24,PW=12"
     "depth_d16_trn|fxr_depth|S=8,N=16,P=28,RNE=0,ZW=45,DW=68,XW=24,PW=12"
@@ -84,7 +85,7 @@ add_executable(fxraster-cosim ${CMAKE_CURRENT_SOURCE_DIR}/cosim/main.cpp)
 target_link_libraries(fxraster-cosim PRIVATE fxr_cosim CLI11::CLI11)
 set_target_properties(fxraster-cosim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/model)
 
-# The plain SystemVerilog testbench (no C++ model): one binary holding the three unit benches,
+# The plain SystemVerilog testbench (no C++ model): one binary holding the four unit benches,
 # built by `verilator --binary` at the default precision.
 set(FXR_TB_DIR ${CMAKE_CURRENT_BINARY_DIR}/tb_obj)
 set(FXR_TB_BIN ${FXR_TB_DIR}/fxr_tb)
@@ -93,9 +94,10 @@ add_custom_command(
   OUTPUT ${FXR_TB_BIN}
   COMMAND ${VERILATOR_BIN} --binary -j 2 -Wall -Wno-fatal --top-module fxr_tb -O3
           --Mdir ${FXR_TB_DIR} -o fxr_tb ${_tb_srcs} ${FXR_RTL_DIR}/fxr_coverage.sv
+          ${FXR_RTL_DIR}/fxr_tile.sv ${FXR_RTL_DIR}/fxr_depth.sv ${FXR_RTL_DIR}/fxr_recip.sv
+          ${FXR_RTL_COMMON}
+  DEPENDS ${_tb_srcs} ${FXR_RTL_DIR}/fxr_coverage.sv ${FXR_RTL_DIR}/fxr_tile.sv
           ${FXR_RTL_DIR}/fxr_depth.sv ${FXR_RTL_DIR}/fxr_recip.sv ${FXR_RTL_COMMON}
-  DEPENDS ${_tb_srcs} ${FXR_RTL_DIR}/fxr_coverage.sv ${FXR_RTL_DIR}/fxr_depth.sv
-          ${FXR_RTL_DIR}/fxr_recip.sv ${FXR_RTL_COMMON}
   COMMENT "verilator --binary: the SystemVerilog vector testbench"
   VERBATIM)
 add_custom_target(fxr_tb ALL DEPENDS ${FXR_TB_BIN})
@@ -108,7 +110,8 @@ if(FXR_BUILD_TESTS)
   # their ranges.
   foreach(_v ${FXR_RTL_VARIANTS}
           "recip_k0|fxr_recip|M=8,T=4,K=0,R=10" "recip_wide|fxr_recip|M=40,T=16,K=3,R=40"
-          "coverage_s0|fxr_coverage|S=0,CW=17,EW=32,PW=12")
+          "coverage_s0|fxr_coverage|S=0,CW=17,EW=32,PW=12"
+          "tile_s0|fxr_tile|S=0,CW=17,EW=32,PW=12,LW=3")
     string(REPLACE "|" ";" _f "${_v}")
     list(GET _f 0 _name)
     list(GET _f 1 _top)

@@ -18,9 +18,7 @@ int stored_bits(DepthFormat f) {
   return f == DepthFormat::D16 ? 16 : f == DepthFormat::D24 ? 24 : 32;
 }
 
-}  // namespace
-
-std::vector<VField> coverage_layout(const PrecisionConfig& p) {
+std::vector<VField> edge_fields(const PrecisionConfig& p) {
   const Budgets b = derive_budgets(p);
   std::vector<VField> f;
   for (int i = 0; i < 3; ++i) {
@@ -30,9 +28,46 @@ std::vector<VField> coverage_layout(const PrecisionConfig& p) {
     f.push_back(in("c" + k, b.edge_value_bits, true));
     f.push_back(in("bias" + k, 1));
   }
+  return f;
+}
+
+// The three edges of row r (field indices looked up once in `ix`).
+struct EdgeIndex {
+  std::size_t a[3], b[3], c[3], bias[3];
+  explicit EdgeIndex(const Vectors& v) {
+    for (int i = 0; i < 3; ++i) {
+      const std::string k = std::to_string(i);
+      a[i] = v.index("a" + k);
+      b[i] = v.index("b" + k);
+      c[i] = v.index("c" + k);
+      bias[i] = v.index("bias" + k);
+    }
+  }
+  std::array<EdgeEq, 3> get(const std::vector<i128>& r) const {
+    std::array<EdgeEq, 3> e{};
+    for (int i = 0; i < 3; ++i)
+      e[i] = EdgeEq{std::int64_t(r[a[i]]), std::int64_t(r[b[i]]), std::int64_t(r[c[i]]),
+                    std::int64_t(r[bias[i]])};
+    return e;
+  }
+};
+
+}  // namespace
+
+std::vector<VField> coverage_layout(const PrecisionConfig& p) {
+  std::vector<VField> f = edge_fields(p);
   f.push_back(in("qx", p.max_viewport_bits));
   f.push_back(in("qy", p.max_viewport_bits));
   f.push_back(out("mask", 4));
+  return f;
+}
+
+std::vector<VField> tile_layout(const PrecisionConfig& p) {
+  std::vector<VField> f = edge_fields(p);
+  f.push_back(in("tx", p.max_viewport_bits));
+  f.push_back(in("ty", p.max_viewport_bits));
+  f.push_back(in("log2_size", 4));
+  f.push_back(out("class", 2));
   return f;
 }
 
@@ -73,6 +108,19 @@ std::vector<std::vector<i128>> coverage_rows(const std::vector<CoverageIn>& in,
   return rows;
 }
 
+std::vector<std::vector<i128>> tile_rows(const std::vector<TileIn>& in,
+                                         const std::vector<TileOut>& out) {
+  std::vector<std::vector<i128>> rows;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    std::vector<i128> r;
+    for (const EdgeEq& e : in[i].edge)
+      r.insert(r.end(), {e.a, e.b, e.c, e.bias});
+    r.insert(r.end(), {in[i].tx, in[i].ty, in[i].log2_size, out[i].cls});
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
 std::vector<std::vector<i128>> depth_rows(const std::vector<DepthIn>& in,
                                           const std::vector<DepthOut>& out) {
   std::vector<std::vector<i128>> rows;
@@ -94,24 +142,30 @@ std::vector<std::vector<i128>> recip_rows(const std::vector<RecipIn>& in,
 }
 
 void coverage_from(const Vectors& v, std::vector<CoverageIn>& in, std::vector<CoverageOut>& out) {
-  std::size_t a[3], b[3], c[3], bias[3];
-  for (int i = 0; i < 3; ++i) {
-    const std::string k = std::to_string(i);
-    a[i] = v.index("a" + k);
-    b[i] = v.index("b" + k);
-    c[i] = v.index("c" + k);
-    bias[i] = v.index("bias" + k);
-  }
+  const EdgeIndex e(v);
   const std::size_t qx = v.index("qx"), qy = v.index("qy"), mask = v.index("mask");
   for (const auto& r : v.rows) {
     CoverageIn t;
-    for (int i = 0; i < 3; ++i)
-      t.edge[i] = EdgeEq{std::int64_t(r[a[i]]), std::int64_t(r[b[i]]), std::int64_t(r[c[i]]),
-                         std::int64_t(r[bias[i]])};
+    t.edge = e.get(r);
     t.qx = int(r[qx]);
     t.qy = int(r[qy]);
     in.push_back(t);
     out.push_back({std::uint8_t(r[mask])});
+  }
+}
+
+void tile_from(const Vectors& v, std::vector<TileIn>& in, std::vector<TileOut>& out) {
+  const EdgeIndex e(v);
+  const std::size_t tx = v.index("tx"), ty = v.index("ty"), l = v.index("log2_size"),
+                    cls = v.index("class");
+  for (const auto& r : v.rows) {
+    TileIn t;
+    t.edge = e.get(r);
+    t.tx = int(r[tx]);
+    t.ty = int(r[ty]);
+    t.log2_size = int(r[l]);
+    in.push_back(t);
+    out.push_back({std::uint8_t(r[cls])});
   }
 }
 

@@ -1,7 +1,7 @@
 // fxraster-cosim — checks a golden vector file (vectors/README.md) against the Verilated RTL
 // reference unit, in lockstep with the C++ block (docs/rtl.md).
 //
-//   fxraster-cosim --unit depth|coverage|reciprocal FILE.hex [--trace out.fst] [--seed S]
+//   fxraster-cosim --unit depth|coverage|tile|reciprocal FILE.hex [--trace out.fst] [--seed S]
 //                  [--gap PCT] [--stall PCT] [--bench SECONDS]
 //
 // Exit status: 0 every vector agrees (file, C++ block and RTL); 1 a mismatch; 2 bad input (the
@@ -20,6 +20,7 @@
 #include "Vfxr_depth_d24.h"
 #include "Vfxr_recip.h"
 #include "Vfxr_recip_small.h"
+#include "Vfxr_tile.h"
 #include "file_units.hpp"
 #include "lockstep.hpp"
 #include "units.hpp"
@@ -163,6 +164,18 @@ int run(const Options& o) {
     bad(o.file + ".json: precision.subpixel_bits/max_viewport_bits: " + std::to_string(S) + "/" +
         std::to_string(V) + " has no verilated coverage unit (built: 8/12, 4/12)");
   }
+  if (o.unit == "tile") {
+    const int V = v.precision("max_viewport_bits").get<int>();
+    if (S == params::tile::S && V == params::tile::PW) {
+      check_layout(v, tile_layout(coverage_precision(S)), "tile");
+      std::vector<TileIn> in;
+      std::vector<TileOut> exp;
+      tile_from(v, in, exp);
+      return check(TileUnit<Vfxr_tile, params::tile>{}, o, "tile", in, exp);
+    }
+    bad(o.file + ".json: precision.subpixel_bits/max_viewport_bits: " + std::to_string(S) + "/" +
+        std::to_string(V) + " has no verilated tile unit (built: 8/12)");
+  }
   if (o.unit == "depth") {
     const auto fmt = v.precision("depth_format").get<std::string>();
     const auto rnd = v.precision("depth_rounding").get<std::string>();
@@ -208,7 +221,7 @@ int run(const Options& o) {
         std::to_string(c.output_bits) + " has no verilated reciprocal unit (built: 24/8/1/24, " +
         "12/4/2/12)");
   }
-  bad("--unit: unknown unit '" + o.unit + "' (expected coverage, depth or reciprocal)");
+  bad("--unit: unknown unit '" + o.unit + "' (expected coverage, tile, depth or reciprocal)");
 }
 
 }  // namespace
@@ -218,7 +231,7 @@ int main(int argc, char** argv) {
       "Check a golden vector file against the Verilated RTL reference unit, in lockstep "
       "with the C++ block (docs/rtl.md)"};
   Options o;
-  app.add_option("--unit", o.unit, "coverage, depth or reciprocal")->required();
+  app.add_option("--unit", o.unit, "coverage, tile, depth or reciprocal")->required();
   app.add_option("file", o.file, "vector file FILE.hex (with FILE.hex.json beside it)")->required();
   app.add_option("--trace", o.trace, "write an FST waveform of the run (GTKWave)");
   app.add_option("--seed", o.seed, "seed of the random input gaps and output stalls");

@@ -101,6 +101,20 @@ std::string str(const CoverageOut& v) {
   return "mask=" + std::to_string(int(v.mask));
 }
 
+std::string str(const TileIn& v) {
+  std::ostringstream o;
+  for (int i = 0; i < 3; ++i)
+    o << "a" << i << "=" << v.edge[i].a << " b" << i << "=" << v.edge[i].b << " c" << i << "="
+      << v.edge[i].c << " bias" << i << "=" << v.edge[i].bias << " ";
+  o << "tx=" << v.tx << " ty=" << v.ty << " log2_size=" << v.log2_size;
+  return o.str();
+}
+std::string str(const TileOut& v) {
+  static const char* const kNames[] = {"reject", "partial", "accept"};
+  return "class=" + std::to_string(int(v.cls)) +
+         (v.cls < 3 ? std::string(" (") + kNames[v.cls] + ")" : std::string());
+}
+
 std::string str(const DepthIn& v) {
   std::ostringstream o;
   o << "z0=" << i128_str(v.plane.z0) << " dzdx=" << i128_str(v.plane.dzdx)
@@ -166,6 +180,61 @@ std::vector<CoverageIn> random_coverage(std::mt19937_64& rng, std::size_t n,
         in.edge = t.edge;
         in.qx = in.qy = q;
         out.push_back(in);
+      }
+      corners = false;
+    }
+  }
+  out.resize(n);
+  return out;
+}
+
+std::vector<TileIn> random_tile(std::mt19937_64& rng, std::size_t n, const PrecisionConfig& p) {
+  const SetupConfig sc = setup_config(p);
+  const int V = 1 << p.max_viewport_bits;
+  std::vector<int> log2s{1};  // 2x2, then every tile level
+  for (const int t : p.tile_levels) {
+    int l = 0;
+    while ((2 << l) <= t)
+      ++l;
+    log2s.push_back(l);
+  }
+  std::uniform_int_distribution<std::size_t> level(0, log2s.size() - 1);
+  std::uniform_int_distribution<int> edge(0, 2), frac(0, 1024), side(0, 2);
+  std::vector<TileIn> out;
+  out.reserve(n);
+  bool corners = true;
+  while (out.size() < n) {
+    const SetupTriangle t = random_triangle(rng, sc);
+    for (int q = 0; q < 16 && out.size() < n; ++q) {
+      const int l = log2s[level(rng)], T = 1 << l;
+      std::uniform_int_distribution<int> px(t.bbox.x0 - 2 * T, t.bbox.x1 + 2 * T),
+          py(t.bbox.y0 - 2 * T, t.bbox.y1 + 2 * T);
+      std::int64_t x = px(rng), y = py(rng);
+      const int k = side(rng);
+      if (k == 1) {  // a tile on an edge: a point of the edge, in pixels (floor)
+        const int i = edge(rng), j = (i + 1) % 3, f = frac(rng);
+        x = (t.x[i] + (t.x[j] - t.x[i]) * f / 1024) >> (p.subpixel_bits + 1);
+        y = (t.y[i] + (t.y[j] - t.y[i]) * f / 1024) >> (p.subpixel_bits + 1);
+      } else if (k == 2) {  // a tile at the centroid (inside the triangle: accepts)
+        x = ((t.x[0] + t.x[1] + t.x[2]) / 3) >> (p.subpixel_bits + 1);
+        y = ((t.y[0] + t.y[1] + t.y[2]) / 3) >> (p.subpixel_bits + 1);
+      }
+      TileIn in;
+      in.edge = t.edge;
+      in.log2_size = l;
+      in.tx = int(std::clamp<std::int64_t>(x, 0, V - T)) & ~(T - 1);
+      in.ty = int(std::clamp<std::int64_t>(y, 0, V - T)) & ~(T - 1);
+      out.push_back(in);
+    }
+    if (corners) {  // the viewport's first and last tile of each size
+      for (const int l : log2s) {
+        for (const int q : {0, V - (1 << l)}) {
+          TileIn in;
+          in.edge = t.edge;
+          in.log2_size = l;
+          in.tx = in.ty = q;
+          out.push_back(in);
+        }
       }
       corners = false;
     }

@@ -1,4 +1,4 @@
-// units.hpp — the three RTL reference units as lockstep adaptors (lockstep.hpp): transactions,
+// units.hpp — the four RTL reference units as lockstep adaptors (lockstep.hpp): transactions,
 // the C++ block each one is checked against, port packing for each verilated configuration
 // (fxr_rtl_params.hpp), and random transactions built through the model (random triangles ->
 // setup_triangle -> edges and depth planes).
@@ -38,20 +38,27 @@ inline CoverageOut coverage_model(const CoverageIn& in, int subpixel_bits) {
   return {std::uint8_t(quad_coverage(in.edge, in.qx, in.qy, subpixel_bits))};
 }
 
+// The three edges on the ports in_a, in_b, in_c (CW, CW, EW bits each, edge 0 in the low bits)
+// and in_bias (bit i: edge i), as the coverage and tile units take them.
+template <class Prm, class D>
+void drive_edges(D& d, const std::array<EdgeEq, 3>& edge) {
+  std::uint8_t bias = 0;
+  for (int i = 0; i < 3; ++i) {
+    put_bits(d.in_a, i * Prm::CW, Prm::CW, edge[i].a);
+    put_bits(d.in_b, i * Prm::CW, Prm::CW, edge[i].b);
+    put_bits(d.in_c, i * Prm::EW, Prm::EW, edge[i].c);
+    bias |= std::uint8_t((edge[i].bias & 1) << i);
+  }
+  d.in_bias = bias;
+}
+
 template <class D, class Prm>
 struct CoverageUnit {
   using Dut = D;
   using In = CoverageIn;
   using Out = CoverageOut;
   static void drive(D& d, const In& in) {
-    std::uint8_t bias = 0;
-    for (int i = 0; i < 3; ++i) {
-      put_bits(d.in_a, i * Prm::CW, Prm::CW, in.edge[i].a);
-      put_bits(d.in_b, i * Prm::CW, Prm::CW, in.edge[i].b);
-      put_bits(d.in_c, i * Prm::EW, Prm::EW, in.edge[i].c);
-      bias |= std::uint8_t((in.edge[i].bias & 1) << i);
-    }
-    d.in_bias = bias;
+    drive_edges<Prm>(d, in.edge);
     d.in_qx = in.qx;
     d.in_qy = in.qy;
   }
@@ -60,6 +67,42 @@ struct CoverageUnit {
   static std::string str(const In& v) { return rtl::str(v); }
   static std::string str(const Out& v) { return rtl::str(v); }
   static timing::UnitTiming timing() { return timing::coverage_quad_timing(); }
+};
+
+// ---------------------------------------------------------------- tile
+struct TileIn {
+  std::array<EdgeEq, 3> edge{};
+  int tx = 0, ty = 0;  // the tile's first pixel (a multiple of its size)
+  int log2_size = 1;   // the tile is 2^log2_size pixels square
+};
+struct TileOut {
+  std::uint8_t cls = 0;  // TileTest's code: 0 reject, 1 partial, 2 accept (the vectors' `class`)
+  bool operator==(const TileOut&) const = default;
+};
+std::string str(const TileIn&);
+std::string str(const TileOut&);
+// The C++ block: the tile walk's int64 tile test, fxr::tile_class (fxr/raster/raster.hpp; the
+// test of Walker::tile() without the bounding box).
+inline TileOut tile_model(const TileIn& in, int subpixel_bits) {
+  return {std::uint8_t(tile_class(in.edge, in.tx, in.ty, 1 << in.log2_size, subpixel_bits))};
+}
+
+template <class D, class Prm>
+struct TileUnit {
+  using Dut = D;
+  using In = TileIn;
+  using Out = TileOut;
+  static void drive(D& d, const In& in) {
+    drive_edges<Prm>(d, in.edge);
+    d.in_tx = in.tx;
+    d.in_ty = in.ty;
+    d.in_log2_size = in.log2_size;
+  }
+  static Out read(const D& d) { return {std::uint8_t(d.out_class)}; }
+  Out model(const In& in) const { return tile_model(in, Prm::S); }
+  static std::string str(const In& v) { return rtl::str(v); }
+  static std::string str(const Out& v) { return rtl::str(v); }
+  static timing::UnitTiming timing() { return timing::tile_class_timing(); }
 };
 
 // ---------------------------------------------------------------- depth
@@ -155,6 +198,10 @@ struct RecipUnit {
 // the viewport); the viewport's first and last quads are included.
 std::vector<CoverageIn> random_coverage(std::mt19937_64& rng, std::size_t n,
                                         const PrecisionConfig& p);
+// Tile: the edges of such triangles with tiles of every size of p.tile_levels and 2x2 (aligned,
+// inside the viewport), in and around the bounding box, on its edges and at its centroid (so that
+// all three classes are common); the viewport's first and last tile of each size are included.
+std::vector<TileIn> random_tile(std::mt19937_64& rng, std::size_t n, const PrecisionConfig& p);
 // Depth: the planes of such triangles, pixels inside and outside them (clamp active), stored
 // values below, equal to and above the incoming depth, every function, write on and off.
 std::vector<DepthIn> random_depth(std::mt19937_64& rng, std::size_t n, const PrecisionConfig& p);

@@ -17,6 +17,14 @@ package fxr_tb_pkg;
     logic [3:0]  mask;     // out
   } coverage_vec_t;
 
+  typedef struct packed {  // 327 bits in 82 hex digits: 1 bit of padding
+    logic        pad;
+    edge_t       e0, e1, e2;
+    logic [11:0] tx, ty;
+    logic [3:0]  log2_size;
+    logic [1:0]  cls;      // out: 0 reject, 1 partial, 2 accept
+  } tile_vec_t;
+
   typedef struct packed {  // 460 bits in 115 hex digits
     logic [52:0] z0;
     logic [75:0] dzdx, dzdy;

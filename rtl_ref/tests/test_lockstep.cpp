@@ -17,6 +17,7 @@
 #include "Vfxr_depth_d24.h"
 #include "Vfxr_recip.h"
 #include "Vfxr_recip_small.h"
+#include "Vfxr_tile.h"
 #include "common/seed.hpp"
 #include "lockstep.hpp"
 #include "units.hpp"
@@ -26,6 +27,7 @@ namespace {
 
 using Coverage = CoverageUnit<Vfxr_coverage, params::coverage>;
 using CoverageS4 = CoverageUnit<Vfxr_coverage_s4, params::coverage_s4>;
+using Tile = TileUnit<Vfxr_tile, params::tile>;
 using DepthD16Rne = DepthUnit<Vfxr_depth_d16, params::depth_d16>;
 using DepthD24 = DepthUnit<Vfxr_depth_d24, params::depth_d24>;
 using DepthD16 = DepthUnit<Vfxr_depth_d16_trn, params::depth_d16_trn>;
@@ -117,6 +119,78 @@ TEST(Lockstep, CoverageWidthLimits) {
     t.qy = pick(rng) == 0 ? (1 << P::PW) - 2 : 2 * q(rng);
   }
   lockstep(Coverage{}, txns, rng());
+}
+
+// An independent oracle of the tile class: the rasterizer's 128-bit per-sample test covers() at
+// the tile's four corner pixel centres, one edge at a time (vectors/README.md's definition).
+int tile_oracle(const TileIn& t, int S) {
+  const int T = 1 << t.log2_size;
+  const int cx[4] = {t.tx, t.tx + T - 1, t.tx, t.tx + T - 1};
+  const int cy[4] = {t.ty, t.ty, t.ty + T - 1, t.ty + T - 1};
+  bool all = true;
+  for (int i = 0; i < 3; ++i) {
+    SetupTriangle one;  // edge i alone: the other two include every sample (0x + 0y + 0 >= 0)
+    one.edge[i] = t.edge[i];
+    one.bbox = Rect{0, 0, 1 << 17, 1 << 17};  // no bounding box: any corner of a port value
+    bool any = false;
+    for (int k = 0; k < 4; ++k) {
+      const bool in = covers(one, cx[k], cy[k], S);
+      any = any || in;
+      all = all && in;
+    }
+    if (!any) return 0;
+  }
+  return all ? 2 : 1;
+}
+
+TEST(Lockstep, TileDefault) {
+  std::mt19937_64 rng(test::test_seed(21));
+  const PrecisionConfig p = coverage_precision(params::tile::S);
+  const Budgets b = derive_budgets(p);
+  ASSERT_EQ(b.edge_coef_bits, params::tile::CW);
+  ASSERT_EQ(b.edge_value_bits, params::tile::EW);
+  ASSERT_EQ(p.max_viewport_bits, params::tile::PW);
+  ASSERT_GE(1 << ((1 << params::tile::LW) - 1), p.tile_levels.front());  // log2_size's width
+  const auto txns = random_tile(rng, 20000, p);
+  // The C++ block against the oracle, and all three classes common.
+  int count[3] = {0, 0, 0};
+  for (const auto& t : txns) {
+    const int c = tile_model(t, p.subpixel_bits).cls;
+    ASSERT_EQ(c, tile_oracle(t, p.subpixel_bits)) << str(t);
+    ++count[c];
+  }
+  std::printf("[cosim] reject %d, partial %d, accept %d\n", count[0], count[1], count[2]);
+  EXPECT_GT(count[0], 2000);
+  EXPECT_GT(count[1], 2000);
+  EXPECT_GT(count[2], 2000);
+  lockstep(Tile{}, txns, rng());
+}
+
+// The port widths driven to their limits: a, b, c anywhere in their signed ranges (extremes
+// included), any tile position (aligned or not) and any log2_size of the port, 0 and 15 included.
+// At these widths tile_class's int64 arithmetic is still exact (|a·x| < 2^46, |a·ext| < 2^49), and
+// so is the RTL's internal width.
+TEST(Lockstep, TileWidthLimits) {
+  std::mt19937_64 rng(test::test_seed(22));
+  using P = params::tile;
+  const std::int64_t amax = (std::int64_t(1) << (P::CW - 1)) - 1;
+  const std::int64_t cmax = (std::int64_t(1) << (P::EW - 1)) - 1;
+  std::uniform_int_distribution<std::int64_t> a(-amax - 1, amax), c(-cmax - 1, cmax);
+  std::uniform_int_distribution<int> q(0, (1 << P::PW) - 1), pick(0, 3), l(0, (1 << P::LW) - 1);
+  std::vector<TileIn> txns(20000);
+  for (auto& t : txns) {
+    for (auto& e : t.edge) {
+      auto ext = [&](std::int64_t m, std::int64_t v) {
+        return pick(rng) == 0 ? m : pick(rng) == 0 ? -m - 1 : v;
+      };
+      e = {ext(amax, a(rng)), ext(amax, a(rng)), ext(cmax, c(rng)), std::int64_t(pick(rng) & 1)};
+    }
+    t.tx = pick(rng) == 0 ? (1 << P::PW) - 1 : q(rng);
+    t.ty = pick(rng) == 0 ? (1 << P::PW) - 1 : q(rng);
+    t.log2_size = pick(rng) == 0 ? (pick(rng) & 1) * ((1 << P::LW) - 1) : l(rng);
+    ASSERT_EQ(tile_model(t, P::S).cls, tile_oracle(t, P::S)) << str(t);
+  }
+  lockstep(Tile{}, txns, rng());
 }
 
 TEST(Lockstep, DepthD24RndConv) {

@@ -77,6 +77,14 @@ void write_default_files(const VectorFiles& t, std::uint64_t seed, int n,
                   coverage_rows(in, out), extra(p, seed));
   }
   {
+    const auto in = random_tile(rng, std::size_t(n), p);
+    std::vector<TileOut> out;
+    for (const auto& i : in)
+      out.push_back(tile_model(i, p.subpixel_bits));
+    write_vectors(t.path(prefix + "tile.hex"), "tile", tile_layout(p), tile_rows(in, out),
+                  extra(p, seed));
+  }
+  {
     const auto in = random_depth(rng, std::size_t(n), p);
     std::vector<DepthOut> out;
     for (const auto& i : in)
@@ -105,12 +113,13 @@ TEST_F(VectorFiles, WrittenFilesReadBack) {
   EXPECT_EQ(v.hex_digits, 115);
   EXPECT_EQ(v.rows.size(), 50u);
   EXPECT_EQ(read_vectors(path("coverage.hex")).word_bits, 325);
+  EXPECT_EQ(read_vectors(path("tile.hex")).word_bits, 327);  // the default tile word
   EXPECT_EQ(read_vectors(path("reciprocal.hex")).word_bits, 50);
 }
 
 TEST_F(VectorFiles, SystemVerilogTestbenchPasses) {
   write_default_files(*this, test::test_seed(12), 3000, "");
-  for (const char* unit : {"coverage", "depth", "reciprocal"}) {
+  for (const char* unit : {"coverage", "tile", "depth", "reciprocal"}) {
     const Proc r =
         run(kTb + " +unit=" + unit + " +vectors=" + path(std::string(unit) + ".hex") + " +seed=7");
     EXPECT_EQ(r.status, 0) << r.out;
@@ -136,7 +145,7 @@ TEST_F(VectorFiles, SystemVerilogTestbenchCatchesAWrongVector) {
 
 TEST_F(VectorFiles, CosimCommandPassesFailsAndRejects) {
   write_default_files(*this, test::test_seed(14), 1000, "");
-  for (const char* unit : {"coverage", "depth", "reciprocal"}) {
+  for (const char* unit : {"coverage", "tile", "depth", "reciprocal"}) {
     const Proc r = run(kCosim + " --unit " + unit + " " + path(std::string(unit) + ".hex"));
     EXPECT_EQ(r.status, 0) << r.out;
     EXPECT_NE(r.out.find("mismatches 0"), std::string::npos) << r.out;
@@ -178,7 +187,7 @@ TEST_F(VectorFiles, CosimCommandPassesFailsAndRejects) {
 TEST(GoldenVectors, AgreeWithTheRtl) {
   const fs::path root = fs::path(FXR_SOURCE_DIR) / "vectors";
   int checked = 0;
-  for (const char* unit : {"coverage", "depth", "reciprocal"}) {
+  for (const char* unit : {"coverage", "tile", "depth", "reciprocal"}) {
     if (!fs::exists(root / unit)) continue;
     for (const auto& e : fs::directory_iterator(root / unit)) {
       if (e.path().extension() != ".hex") continue;
@@ -193,6 +202,7 @@ TEST(GoldenVectors, AgreeWithTheRtl) {
       const Vectors v = read_vectors(f);
       const bool tb_layout =
           (std::string(unit) == "coverage" && v.word_bits == 325) ||
+          (std::string(unit) == "tile" && v.word_bits == 327) ||
           (std::string(unit) == "depth" && v.word_bits == 460 &&
            v.precision("depth_format") == "d24" && v.precision("depth_rounding") == "rnd_conv") ||
           (std::string(unit) == "reciprocal" && v.word_bits == 50 &&
@@ -206,6 +216,30 @@ TEST(GoldenVectors, AgreeWithTheRtl) {
   }
   std::printf("[golden] %d golden files checked against the RTL\n", checked);
   if (checked == 0) GTEST_SKIP() << "no golden vector files in vectors/ yet";
+}
+
+// The tile unit's golden file (written by `fxraster vectors --unit tile`, whose model classifies
+// by the 128-bit per-sample test covers() at the four corners): the file, the C++ block
+// (tile_class, the walk's int64 datapath) and the RTL agree on every vector, through
+// fxraster-cosim and through fxr_tb.
+TEST(GoldenVectors, TileDefault) {
+  const std::string f = std::string(FXR_SOURCE_DIR) + "/vectors/tile/tile_default.hex";
+  ASSERT_TRUE(fs::exists(f)) << f;
+  const Vectors v = read_vectors(f);
+  ASSERT_EQ(v.rows.size(), 600u);
+  int count[3] = {0, 0, 0};
+  for (const auto& row : v.rows)
+    ++count[int(row[v.index("class")]) % 3];
+  EXPECT_GT(count[0], 0);
+  EXPECT_GT(count[1], 0);
+  EXPECT_GT(count[2], 0);
+  const Proc r = run(kCosim + " --unit tile " + f + " --seed 3");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("C++ block vs file: 0 of 600 vectors mismatch"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("sent 600, received 600, mismatches 0"), std::string::npos) << r.out;
+  const Proc t = run(kTb + " +unit=tile +vectors=" + f + " +seed=3");
+  EXPECT_EQ(t.status, 0) << t.out;
+  EXPECT_NE(t.out.find("PASS tile: 600 vectors"), std::string::npos) << t.out;
 }
 
 }  // namespace

@@ -101,8 +101,9 @@ class Walker {
       // smallest E' over them are at the corners picked by the signs of a and b.
       const std::int64_t ext = std::int64_t(size_[l] - 1) * unit_;
       for (int i = 0; i < 3; ++i) {
-        hi_[l][i] = std::max<std::int64_t>(a_[i], 0) * ext + std::max<std::int64_t>(b_[i], 0) * ext;
-        lo_[l][i] = std::min<std::int64_t>(a_[i], 0) * ext + std::min<std::int64_t>(b_[i], 0) * ext;
+        const TileOffsets o = tile_offsets(a_[i], b_[i], ext);
+        hi_[l][i] = o.hi;
+        lo_[l][i] = o.lo;
       }
     }
     if (stats_.levels.size() != std::size_t(levels_)) stats_.levels.resize(levels_);
@@ -134,26 +135,22 @@ class Walker {
     const int T = size_[level];
     const std::int64_t sx = sample(tx), sy = sample(ty);
     std::array<std::int64_t, 3> e{};
-    std::int64_t some_out = 0, all_in = 0;  // OR of the maxima, OR of the minima
     for (int i = 0; i < 3; ++i) {
       e[i] = a_[i] * sx + b_[i] * sy + c_[i];
-      const std::int64_t emax = e[i] + hi_[level][i];
-      const std::int64_t emin = e[i] + lo_[level][i];
       if constexpr (Probe::enabled) {
         const std::int64_t ext = std::int64_t(T - 1) * unit_;
         probe_(i, sx, sy, e[i]);
-        probe_(i, sx + (a_[i] > 0 ? ext : 0), sy + (b_[i] > 0 ? ext : 0), emax);
-        probe_(i, sx + (a_[i] < 0 ? ext : 0), sy + (b_[i] < 0 ? ext : 0), emin);
+        probe_(i, sx + (a_[i] > 0 ? ext : 0), sy + (b_[i] > 0 ? ext : 0), e[i] + hi_[level][i]);
+        probe_(i, sx + (a_[i] < 0 ? ext : 0), sy + (b_[i] < 0 ? ext : 0), e[i] + lo_[level][i]);
       }
-      some_out |= emax;
-      all_in |= emin;
     }
-    if (some_out < 0) {  // some edge is outside at all four corners
+    const TileTest test = tile_test(e, hi_[level], lo_[level]);  // fxr/raster/raster.hpp
+    if (test == TileTest::Reject) {  // some edge is outside at all four corners
       ++ls.rejected;
       return;
     }
     const bool inside = tx >= bb_.x0 && ty >= bb_.y0 && tx + T <= bb_.x1 && ty + T <= bb_.y1;
-    if (all_in >= 0 && inside) {
+    if (test == TileTest::Accept && inside) {
       ++ls.accepted;
       emit_full(tx, ty, T);
       return;

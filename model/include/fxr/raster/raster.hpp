@@ -9,6 +9,7 @@
 // (viewport ∩ scissor ∩ triangle bounds) are never covered.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -114,6 +115,58 @@ inline unsigned quad_coverage(const std::array<EdgeEq, 3>& edge, int qx, int qy,
     dy[i] = edge[i].b * unit;
   }
   return quad_mask(e, dx, dy);
+}
+
+// The walk's tile test (Walker::tile() in model/src/raster/raster.cpp, the stage rtl_ref/'s tile
+// unit implements), without the bounding box. Edge values are E' = E - bias.
+enum class TileTest : std::uint8_t { Reject = 0, Partial = 1, Accept = 2 };  // the vectors' codes
+
+// The corner offsets of a tile for an edge with coefficients (a, b): the tile's corner samples are
+// its origin sample plus 0 or ext = (T - 1) * 2^(S+1) in x and y, so over them E' is largest at
+// origin + hi and smallest at origin + lo (E' is linear; the corners picked by the signs of a, b).
+struct TileOffsets {
+  std::int64_t hi = 0, lo = 0;
+};
+inline TileOffsets tile_offsets(std::int64_t a, std::int64_t b, std::int64_t ext) {
+  return {std::max<std::int64_t>(a, 0) * ext + std::max<std::int64_t>(b, 0) * ext,
+          std::min<std::int64_t>(a, 0) * ext + std::min<std::int64_t>(b, 0) * ext};
+}
+
+// From e[i] = E'_i at the tile's origin sample and the offsets: Reject when some edge's largest
+// corner value is negative (the OR of the maxima has its sign bit set), Accept when no edge's
+// smallest corner value is (the OR of the minima is >= 0), else Partial.
+inline TileTest tile_test(const std::array<std::int64_t, 3>& e,
+                          const std::array<std::int64_t, 3>& hi,
+                          const std::array<std::int64_t, 3>& lo) {
+  std::int64_t some_out = 0, all_in = 0;  // OR of the maxima, OR of the minima
+  for (int i = 0; i < 3; ++i) {
+    some_out |= e[i] + hi[i];
+    all_in |= e[i] + lo[i];
+  }
+  if (some_out < 0) return TileTest::Reject;
+  return all_in >= 0 ? TileTest::Accept : TileTest::Partial;
+}
+
+// One tile of `size` pixels with first pixel (tx, ty) on its own, through the walk's int64
+// datapath: E' at the origin sample (two products per edge), the corner offsets, tile_test().
+// No bounding box, so Accept is the walk's trivial accept before its bounding-box condition. Exact
+// wherever the walk's datapath is (every corner inside the edge budget). The RTL tile unit is
+// checked against it per transaction; the `tile` vector unit classifies with covers() at the four
+// corners instead, so the golden files check it independently.
+inline TileTest tile_class(const std::array<EdgeEq, 3>& edge, int tx, int ty, int size,
+                           int subpixel_bits) {
+  const std::int64_t unit = std::int64_t(1) << (subpixel_bits + 1);
+  const std::int64_t half = std::int64_t(1) << subpixel_bits;
+  const std::int64_t sx = std::int64_t(tx) * unit + half, sy = std::int64_t(ty) * unit + half;
+  const std::int64_t ext = std::int64_t(size - 1) * unit;
+  std::array<std::int64_t, 3> e{}, hi{}, lo{};
+  for (int i = 0; i < 3; ++i) {
+    e[i] = edge[i].a * sx + edge[i].b * sy + (edge[i].c - edge[i].bias);
+    const TileOffsets o = tile_offsets(edge[i].a, edge[i].b, ext);
+    hi[i] = o.hi;
+    lo[i] = o.lo;
+  }
+  return tile_test(e, hi, lo);
 }
 
 }  // namespace fxr

@@ -18,6 +18,12 @@ constexpr UnitTiming coverage_quad_timing() {
   return {3, 1};
 }
 
+// Tile classification (the walk's trivial reject / accept of one tile): products and corner
+// offsets, each edge's largest and smallest corner value, sign tests.
+constexpr UnitTiming tile_class_timing() {
+  return {3, 1};
+}
+
 // Depth unit: sample offsets, products, sum, clamp, UNORM rounding, compare and write select.
 constexpr UnitTiming depth_unit_timing() {
   return {6, 1};
