@@ -110,6 +110,17 @@ void RasterCore::record_tiles(std::size_t quads) {
   if (any) rec_->tile_group(g);
 }
 
+// The depth unit's counters after a batch of quads: every covered sample so far was tested.
+void RasterCore::count_depth(std::uint64_t passed, std::uint64_t written) {
+  DepthStats& ds = stats_.depth;
+  const std::uint64_t tested = std::uint64_t(stats_.raster.fragments) - ds.tested;
+  ds.tested += tested;
+  ds.passed += passed;
+  ds.failed += tested - passed;
+  ds.written += written;
+  stats_.pixels_written += passed;
+}
+
 void RasterCore::draw(const WindowTriangle& tri) {
   auto t0 = Clock::now();
   setup_cfg_.need_attributes = tri.num_attributes > 0;
@@ -188,13 +199,7 @@ void RasterCore::shade_quads(const SetupTriangle& tri, const std::vector<Quad>& 
       rec_->quad(q.mask, std::uint8_t(live), n, tri.num_attributes);
     }
   }
-  DepthStats& ds = stats_.depth;
-  const std::uint64_t tested = std::uint64_t(stats_.raster.fragments) - ds.tested;
-  ds.tested += tested;
-  ds.passed += passed;
-  ds.failed += tested - passed;
-  ds.written += written;
-  stats_.pixels_written += passed;
+  count_depth(passed, written);
 }
 
 // The fragment-program path: the depth test first (early z: a program never changes depth),
@@ -245,13 +250,7 @@ void RasterCore::program_quads(const SetupTriangle& tri, const std::vector<Quad>
     for (int bit = 0; bit < 4; ++bit)
       if (live & (1u << bit)) col[base + offset[bit]] = out[std::size_t(bit)];
   }
-  DepthStats& ds = stats_.depth;
-  const std::uint64_t tested = std::uint64_t(stats_.raster.fragments) - ds.tested;
-  ds.tested += tested;
-  ds.passed += passed;
-  ds.failed += tested - passed;
-  ds.written += written;
-  stats_.pixels_written += passed;
+  count_depth(passed, written);
 }
 
 RasterCoreConfig raster_config_for(const Scene& s) {

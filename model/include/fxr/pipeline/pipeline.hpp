@@ -100,6 +100,7 @@ class RasterCore {
   void shade_quads(const SetupTriangle& tri, const std::vector<Quad>& quads);
   void program_quads(const SetupTriangle& tri, const std::vector<Quad>& quads);
   void record_tiles(std::size_t quads);
+  void count_depth(std::uint64_t passed, std::uint64_t written);
 
   RasterCoreConfig cfg_;
   SetupConfig setup_cfg_;
