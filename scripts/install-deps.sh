@@ -2,8 +2,11 @@
 # Install fxraster's build dependencies from Debian packages. Idempotent: packages already
 # installed are skipped, and nothing is done when all are present.
 set -euo pipefail
-pkgs=(build-essential cmake git pkg-config libglm-dev libopenimageio-dev libgtest-dev libgmock-dev
-      libbenchmark-dev nlohmann-json3-dev libcli11-dev libtinyobjloader-dev verilator zlib1g-dev
+# openimageio-tools: Debian's OpenImageIO CMake config imports its command-line tools as targets
+# and fails the configure step when /usr/bin/iconvert and the others are missing.
+pkgs=(build-essential cmake git pkg-config libglm-dev libopenimageio-dev openimageio-tools
+      libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
+      libtinyobjloader-dev verilator zlib1g-dev
       clang libclang-rt-dev clang-format)  # clang, libclang-rt-dev: libFuzzer; clang-format: CI
 missing=()
 for p in "${pkgs[@]}"; do
