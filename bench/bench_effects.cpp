@@ -2,11 +2,17 @@
 // a sphere, 400 x 300) rendered through render_effects() with one effect added at a time, and
 // a scene that declares a texture no object uses against the same scene without it.
 // Run: build/bench/fxr_bench --benchmark_filter=Effects
+// The texture unit alone (docs/texture.md, "Cost"): build/bench/fxr_bench
+// --benchmark_filter=Texture
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <random>
 #include <string>
+#include <vector>
 
 #include "fxr/shade/render.hpp"
+#include "fxr/texture/texture.hpp"
 
 namespace {
 
@@ -86,5 +92,50 @@ void BM_EffectsUnusedTexture(benchmark::State& state) {
   state.SetLabel(declare ? "declares an unused texture" : "no texture declared");
 }
 BENCHMARK(BM_EffectsUnusedTexture)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The texture unit alone: sample_quad on a 256x256 random RGBA8 texture (mipmapped), 4096 quads
+// whose footprints give lambda spread over about 0.2..2.6, per filter: 0 nearest, 1 bilinear,
+// 2 bilinear + nearest mip, 3 trilinear. Rate: filtered samples per second.
+void BM_TextureFilter(benchmark::State& state) {
+  const int k = int(state.range(0));
+  std::mt19937 rng(5);
+  std::vector<fxr::Texel> texels(256 * 256);
+  for (fxr::Texel& t : texels)
+    for (auto& c : t)
+      c = std::uint8_t(rng() & 0xFF);
+  const fxr::Texture tex = fxr::Texture::from_rgba8(256, 256, std::move(texels), true);
+  fxr::SamplerConfig cfg;
+  cfg.mag = cfg.min = k == 0 ? fxr::Filter::Nearest : fxr::Filter::Linear;
+  cfg.mip =
+      k < 2 ? fxr::MipFilter::None : (k == 2 ? fxr::MipFilter::Nearest : fxr::MipFilter::Linear);
+  const int CF = cfg.precision.coord_frac_bits;
+  struct Q {
+    std::array<std::int32_t, 4> s, t;
+  };
+  std::vector<Q> quads(4096);
+  std::uniform_real_distribution<double> pos(0.0, 4.0), lam(0.2, 2.6);
+  for (Q& q : quads) {
+    // One pixel step = 2^lambda texels of level 0: ds = 2^lambda / 256 in normalized units.
+    const double step = std::exp2(lam(rng)) / 256.0, s0 = pos(rng), t0 = pos(rng);
+    for (int i = 0; i < 4; ++i) {
+      q.s[i] = std::int32_t(std::lround((s0 + (i & 1) * step) * double(1 << CF)));
+      q.t[i] = std::int32_t(std::lround((t0 + (i >> 1) * step) * double(1 << CF)));
+    }
+  }
+  fxr::TextureStats stats;
+  std::array<fxr::Texel, 4> out{};
+  for (auto _ : state) {
+    for (const Q& q : quads) {
+      fxr::sample_quad(tex, cfg, q.s, q.t, 0xF, out, stats);
+      benchmark::DoNotOptimize(out.data());
+    }
+  }
+  static const char* names[] = {"nearest", "bilinear", "bilinear + nearest mip", "trilinear"};
+  state.SetLabel(names[k]);
+  state.counters["samples/s"] = benchmark::Counter(
+      double(quads.size()) * 4 * double(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["fetches/sample"] = double(stats.texel_fetches) / double(stats.samples);
+}
+BENCHMARK(BM_TextureFilter)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -7,7 +7,8 @@ set -euo pipefail
 pkgs=(build-essential cmake git pkg-config libglm-dev libopenimageio-dev openimageio-tools
       libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
       libtinyobjloader-dev verilator zlib1g-dev
-      clang libclang-rt-dev clang-format)  # clang, libclang-rt-dev: libFuzzer; clang-format: CI
+      clang libclang-rt-dev clang-format  # clang, libclang-rt-dev: libFuzzer; clang-format: CI
+      python3)  # scripts/output-hashes.sh (the bit-identity check of a refactor)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
