@@ -14,29 +14,22 @@ function(fxr_block name)
   target_link_libraries(fxr_${name} PUBLIC ${ARGN})
 endfunction()
 
-fxr_block(common fixedpoint)
-fxr_block(depth fxr_common)
-fxr_block(setup fxr_common fxr_depth)
-fxr_block(raster fxr_setup)
-fxr_block(interp fxr_setup)
-fxr_block(scene fxr_common fxr_texture glm::glm nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader)
-fxr_block(vertex fxr_scene glm::glm)  # + fxr/shade/lighting.hpp, effects.hpp (header-only)
-fxr_block(clip fxr_common)
-fxr_block(texture fxr_common OpenImageIO::OpenImageIO)
-# The timing model (docs/timing.md): its work trace is what the pipeline records when asked. It
-# reads its configuration with the scene loader's key-line scan (fxr_scene).
-fxr_block(timing fxr_common fxr_scene nlohmann_json::nlohmann_json)
-fxr_block(pipeline fxr_vertex fxr_clip fxr_setup fxr_raster fxr_interp fxr_depth fxr_texture
-          fxr_timing nlohmann_json::nlohmann_json)
-fxr_block(shadow fxr_pipeline fxr_vertex fxr_clip fxr_depth fxr_scene glm::glm)
-fxr_block(displace fxr_scene fxr_texture glm::glm)
-fxr_block(shade fxr_pipeline fxr_shadow fxr_displace fxr_texture fxr_scene glm::glm
-          nlohmann_json::nlohmann_json)
-fxr_block(reference fxr_shade fxr_scene fxr_pipeline glm::glm nlohmann_json::nlohmann_json)
-fxr_block(io fxr_pipeline fxr_reference OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
-fxr_block(vectors fxr_setup fxr_raster fxr_depth fxr_interp fxr_scene fxr_pipeline fxr_io
-          nlohmann_json::nlohmann_json)
-fxr_block(study fxr_io fxr_pipeline fxr_clip nlohmann_json::nlohmann_json)
+# The blocks, their order and their link dependencies are declared once, in layers.txt
+# ("BLOCK: BLOCKS | LIBRARIES"); tests/layering checks every #include against the same file.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/layers.txt fxr_layer_lines REGEX "^[a-z_]+:")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/layers.txt)
+foreach(line IN LISTS fxr_layer_lines)
+  string(REGEX REPLACE "^([a-z_]+):.*$" "\\1" block "${line}")
+  string(REGEX REPLACE "^[a-z_]+:([^|]*).*$" "\\1" uses "${line}")
+  set(libs "")
+  if(line MATCHES "\\|(.*)$")
+    set(libs "${CMAKE_MATCH_1}")
+  endif()
+  separate_arguments(uses UNIX_COMMAND "${uses}")
+  separate_arguments(libs UNIX_COMMAND "${libs}")
+  list(TRANSFORM uses PREPEND fxr_)
+  fxr_block(${block} ${uses} ${libs})
+endforeach()
 target_compile_definitions(fxr_common PRIVATE FXR_GIT_VERSION="${FXR_GIT_VERSION}")
 
 add_library(fxr_model INTERFACE)

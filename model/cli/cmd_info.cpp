@@ -8,8 +8,8 @@
 #include "cli.hpp"
 #include "fxr/io/json_io.hpp"
 #include "fxr/pipeline/stats_json.hpp"
+#include "fxr/scene/effects.hpp"
 #include "fxr/scene/scene.hpp"
-#include "fxr/shade/effects.hpp"
 #include "fxr/timing/timing.hpp"
 
 namespace fxr::cli {

@@ -1,4 +1,4 @@
-// The seed's illumination equation (fxr/shade/lighting.hpp) against a direct float64 evaluation
+// The seed's illumination equation (fxr/lighting/lighting.hpp) against a direct float64 evaluation
 // written here from the equation, and the shading modes' structure.
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <random>
 
 #include "common/seed.hpp"
-#include "fxr/shade/effects.hpp"
-#include "fxr/shade/lighting.hpp"
+#include "fxr/lighting/lighting.hpp"
+#include "fxr/scene/effects.hpp"
 
 namespace fxr {
 namespace {

@@ -21,6 +21,17 @@ int signed_bits_for(fxp::i128 magnitude) {  // two's complement width holding [-
 
 }  // namespace
 
+void validate(const TexturePrecision& p, const std::string& key_prefix) {
+  auto check = [&](const char* key, int v, int lo, int hi) {
+    if (v < lo || v > hi)
+      throw ConfigError(key_prefix + "." + key, "is " + std::to_string(v) + "; must be " +
+                                                    std::to_string(lo) + ".." + std::to_string(hi));
+  };
+  check("subtexel_bits", p.subtexel_bits, 0, 16);
+  check("lod_frac_bits", p.lod_frac_bits, 0, 16);
+  check("coord_frac_bits", p.coord_frac_bits, 4, 24);
+}
+
 Budgets derive_budgets(const PrecisionConfig& c) {
   check_range("subpixel_bits", c.subpixel_bits, 0, 16);
   check_range("guard_band_bits", c.guard_band_bits, 4, 20);

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "fxr/shade/effects.hpp"
+#include "fxr/scene/effects.hpp"
 #include "fxr/shade/render.hpp"  // build_texture / build_cube: the texel data only
 
 namespace fxr::refx {

@@ -71,7 +71,7 @@ struct Occluders {
   bool occluded(const glm::dvec3& P, const glm::dvec3& D, double tmax) const;
 };
 
-// The scene's lights in double (the legacy light converted as in fxr/shade/lighting.hpp).
+// The scene's lights in double (the legacy light converted as in fxr/lighting/lighting.hpp).
 struct Env {
   std::vector<SceneLight> lights;
   glm::dvec3 ambient{0};

@@ -138,17 +138,6 @@ Texel sample_one(const Texture& tex, const SamplerConfig& cfg, std::int32_t s, s
 
 }  // namespace
 
-void validate(const TexturePrecision& p, const std::string& key_prefix) {
-  auto check = [&](const char* key, int v, int lo, int hi) {
-    if (v < lo || v > hi)
-      throw ConfigError(key_prefix + "." + key, "is " + std::to_string(v) + "; must be " +
-                                                    std::to_string(lo) + ".." + std::to_string(hi));
-  };
-  check("subtexel_bits", p.subtexel_bits, 0, 16);
-  check("lod_frac_bits", p.lod_frac_bits, 0, 16);
-  check("coord_frac_bits", p.coord_frac_bits, 4, 24);
-}
-
 TextureStats& TextureStats::operator+=(const TextureStats& o) {
   quads += o.quads;
   samples += o.samples;

@@ -12,13 +12,13 @@
 //
 // Objects that call for the seed's illumination equation (a `lights` array, a material, Phong
 // shading, or a fragment program) take the effects path instead (docs/effects.md): attributes
-// laid out by attribute_layout() (fxr/shade/effects.hpp), lighting by illuminate()
-// (fxr/shade/lighting.hpp) per vertex (Gouraud) or once per triangle at its centroid with the
+// laid out by attribute_layout() (fxr/scene/effects.hpp), lighting by illuminate()
+// (fxr/lighting/lighting.hpp) per vertex (Gouraud) or once per triangle at its centroid with the
 // face normal (flat).
 #include <cmath>
 
-#include "fxr/shade/effects.hpp"
-#include "fxr/shade/lighting.hpp"
+#include "fxr/lighting/lighting.hpp"
+#include "fxr/scene/effects.hpp"
 #include "fxr/vertex/vertex.hpp"
 
 namespace fxr {

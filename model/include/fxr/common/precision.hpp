@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "fixedpoint/core.hpp"
-#include "fxr/texture/texture.hpp"  // TexturePrecision (a plain struct; no link dependency)
 
 namespace fxr {
 
@@ -27,6 +26,19 @@ class ConfigError : public std::runtime_error {
  private:
   std::string path_;
 };
+
+// The texture unit's precision knobs (PrecisionConfig::texture, scene key precision.texture;
+// fxr/texture/texture.hpp uses them).
+struct TexturePrecision {
+  int subtexel_bits = 8;     // SB, 0..16: bilinear weights α, β as u0.SB (Vulkan
+                             // subTexelPrecisionBits), round half up from the CF-bit fraction
+  int lod_frac_bits = 8;     // LF, 0..16: λ as signed fixed point with LF fraction bits, and the
+                             // trilinear blend weight δ = frac(λ) as u0.LF (mipmapPrecisionBits)
+  int coord_frac_bits = 16;  // CF, 4..24: fraction bits of the incoming s, t (int32)
+};
+
+// Throws ConfigError naming `key_prefix` + ".subtexel_bits" etc. when a knob is out of range.
+void validate(const TexturePrecision& p, const std::string& key_prefix = "precision.texture");
 
 // Which edges own the samples that lie exactly on them.
 enum class TieRule : std::uint8_t {

@@ -52,4 +52,11 @@ struct Rect {
   int height() const { return y1 - y0; }
 };
 
+// Internal-unit coordinate of the centre of pixel p. Setup, the rasterizer, depth and the
+// interpolators work in internal units of 2^-(S+1) pixel (fxr/setup/setup.hpp), where the centre
+// of pixel p is 2^(S+1) * p + 2^S.
+inline std::int64_t sample_coord(int p, int subpixel_bits) {
+  return (std::int64_t(p) << (subpixel_bits + 1)) + (std::int64_t(1) << subpixel_bits);
+}
+
 }  // namespace fxr

@@ -13,9 +13,19 @@
 #include <vector>
 
 #include "fxr/common/precision.hpp"
-#include "fxr/setup/setup.hpp"
+#include "fxr/common/records.hpp"
 
 namespace fxr {
+
+// The depth plane of a triangle (made by setup with make_depth_plane()) in output units: Z(x, y) =
+// z0 + dzdx*(x - x_ref) + dzdy*(y - y_ref), scaled by 2^frac (P below one output LSB). Clamped to
+// [zmin, zmax], the vertices' own range.
+struct DepthPlane {
+  fxp::i128 z0 = 0, dzdx = 0, dzdy = 0;
+  std::int64_t x_ref = 0, y_ref = 0;
+  fxp::i128 zmin = 0, zmax = 0;
+  int frac = 0;
+};
 
 struct DepthConfig {
   DepthFormat format = DepthFormat::D24;

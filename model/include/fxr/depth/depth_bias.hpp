@@ -13,7 +13,7 @@
 #include <cstdint>
 
 #include "fxr/common/precision.hpp"
-#include "fxr/setup/setup.hpp"
+#include "fxr/depth/depth.hpp"
 
 namespace fxr {
 

@@ -17,6 +17,7 @@
 
 #include "fxr/common/precision.hpp"
 #include "fxr/common/records.hpp"
+#include "fxr/depth/depth.hpp"  // DepthPlane
 
 namespace fxr {
 
@@ -48,15 +49,6 @@ struct EdgeEq {
   std::int64_t eval(std::int64_t x, std::int64_t y) const { return a * x + b * y + c; }
 };
 
-// Depth plane in output units: Z(x, y) = z0 + dzdx*(x - x_ref) + dzdy*(y - y_ref), scaled by
-// 2^frac (P below one output LSB). Clamped to [zmin, zmax], the vertices' own range.
-struct DepthPlane {
-  fxp::i128 z0 = 0, dzdx = 0, dzdy = 0;
-  std::int64_t x_ref = 0, y_ref = 0;
-  fxp::i128 zmin = 0, zmax = 0;
-  int frac = 0;
-};
-
 struct SetupTriangle {
   std::uint32_t id = 0;
   bool front_facing = true;
@@ -82,10 +74,5 @@ std::optional<SetupTriangle> setup_triangle(const SetupConfig& cfg, const Window
 // Snap one window coordinate (pixels, FP32) to internal units: 2 * round(v * 2^S) with the given
 // rounding. Throws fxp::OverflowError beyond 62 bits, std::domain_error for NaN/Inf.
 std::int64_t snap_coordinate(float v, int subpixel_bits, fxp::Quant rounding);
-
-// Internal-unit coordinate of the centre of pixel p.
-inline std::int64_t sample_coord(int p, int subpixel_bits) {
-  return (std::int64_t(p) << (subpixel_bits + 1)) + (std::int64_t(1) << subpixel_bits);
-}
 
 }  // namespace fxr

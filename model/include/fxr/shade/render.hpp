@@ -14,10 +14,10 @@
 #include <nlohmann/json.hpp>
 
 #include "fxr/displace/displace.hpp"
+#include "fxr/lighting/lighting.hpp"
 #include "fxr/pipeline/pipeline.hpp"
+#include "fxr/scene/effects.hpp"
 #include "fxr/scene/scene.hpp"
-#include "fxr/shade/effects.hpp"
-#include "fxr/shade/lighting.hpp"
 #include "fxr/shadow/shadow.hpp"
 #include "fxr/texture/texture.hpp"
 

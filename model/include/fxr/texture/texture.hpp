@@ -24,19 +24,9 @@
 #include <string>
 #include <vector>
 
+#include "fxr/common/precision.hpp"  // TexturePrecision
+
 namespace fxr {
-
-// The texture unit's precision knobs (PrecisionConfig::texture, scene key precision.texture).
-struct TexturePrecision {
-  int subtexel_bits = 8;     // SB, 0..16: bilinear weights α, β as u0.SB (Vulkan
-                             // subTexelPrecisionBits), round half up from the CF-bit fraction
-  int lod_frac_bits = 8;     // LF, 0..16: λ as signed fixed point with LF fraction bits, and the
-                             // trilinear blend weight δ = frac(λ) as u0.LF (mipmapPrecisionBits)
-  int coord_frac_bits = 16;  // CF, 4..24: fraction bits of the incoming s, t (int32)
-};
-
-// Throws ConfigError naming `key_prefix` + ".subtexel_bits" etc. when a knob is out of range.
-void validate(const TexturePrecision& p, const std::string& key_prefix = "precision.texture");
 
 enum class Wrap : std::uint8_t { Repeat, ClampToEdge, MirroredRepeat };
 enum class Filter : std::uint8_t { Nearest, Linear };

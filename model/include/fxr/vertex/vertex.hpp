@@ -24,7 +24,7 @@ struct VertexStats {
 // c = k * (ambient + (1 - ambient) * max(N.L, 0)) * light colour, alpha = k.a
 // (docs/vertex-clip.md, "Vertex stage"). Objects that call for the seed's illumination
 // equation or a fragment program carry the attributes of attribute_layout()
-// (fxr/shade/effects.hpp, docs/effects.md). Throws ConfigError for a malformed mesh.
+// (fxr/scene/effects.hpp, docs/effects.md). Throws ConfigError for a malformed mesh.
 std::vector<ClipTriangle> run_vertex_stage(const Scene& scene, VertexStats& stats);
 
 }  // namespace fxr

@@ -1,4 +1,4 @@
-// fxr/shade/lighting.hpp — the seed's illumination equation in FP32 (shader arithmetic, GLM),
+// fxr/lighting/lighting.hpp — the seed's illumination equation in FP32 (shader arithmetic, GLM),
 // shared by the vertex stage (flat, Gouraud) and the fragment programs (Phong):
 //
 //   I = I_a k_a + sum_p  A_p I_p (k_d max(N.L_p, 0) + k_s max(R_p.V, 0)^n)     per channel,

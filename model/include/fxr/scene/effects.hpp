@@ -1,4 +1,4 @@
-// fxr/shade/effects.hpp — what each object of a scene calls for, the attribute channels its
+// fxr/scene/effects.hpp — what each object of a scene calls for, the attribute channels its
 // vertices carry, and the units and passes the scene composes (docs/effects.md). Header-only:
 // the vertex stage fills the layout that the fragment programs read.
 #pragma once
