@@ -108,10 +108,8 @@ BENCHMARK(BM_Tiny100k)->Unit(benchmark::kMillisecond);
 // The blocks alone on the grid mesh: setup (snapping, edges, bbox, depth plane, 1/w), and the
 // tile walk over triangles set up beforehand (quads into a vector, no fragment work).
 fxr::SetupConfig setup_config(int size) {
-  fxr::SetupConfig c;
-  c.budgets = fxr::derive_budgets(c.precision);
-  c.viewport = c.scissor = {0, 0, size, size};
-  return c;
+  const fxr::PrecisionConfig p;
+  return fxr::make_setup_config(p, fxr::derive_budgets(p), {0, 0, size, size});
 }
 
 void BM_SetupOnlyGridMesh(benchmark::State& state) {
@@ -135,7 +133,7 @@ void BM_RasterOnlyGridMesh(benchmark::State& state) {
   fxr::SetupStats st;
   for (const WindowTriangle& t : tris)
     set_up.push_back(*fxr::setup_triangle(scfg, t, st));
-  const fxr::RasterConfig rcfg;
+  const fxr::RasterConfig rcfg = fxr::make_raster_config(scfg.precision, scfg.budgets);
   std::vector<fxr::Quad> quads;
   std::uint64_t frags = 0;
   for (auto _ : state) {

@@ -174,10 +174,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (int t = 0; t < count; ++t) {
     fxr::RasterCore core(alone);
     core.draw(tris[t]);
-    fxr::SetupConfig sc = core.setup_config();
-    sc.need_attributes = tris[t].num_attributes > 0;
     fxr::SetupStats ss;
-    const auto st = fxr::setup_triangle(sc, tris[t], ss);
+    const auto st = fxr::setup_triangle(core.setup_config(), tris[t], ss);
     const fxr::Framebuffer& fb = core.framebuffer();
     for (int py = 0; py < fb.height; ++py)
       for (int px = 0; px < fb.width; ++px) {

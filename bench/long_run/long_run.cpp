@@ -26,17 +26,11 @@ int bits_of(fxp::i128 v) {
 }
 
 void run(const char* label, fxr::PrecisionConfig p, std::uint64_t n, std::uint64_t seed) {
-  fxr::SetupConfig cfg;
-  cfg.precision = p;
-  cfg.budgets = fxr::derive_budgets(p);
+  const fxr::Budgets budgets = fxr::derive_budgets(p);
   const int S = p.subpixel_bits, g = p.guard_band_bits, v = p.max_viewport_bits;
-  fxr::RasterConfig rcfg;
-  rcfg.subpixel_bits = S;
-  rcfg.tile_levels = p.tile_levels;
-  fxr::DepthConfig dcfg;
-  dcfg.format = p.depth_format;
-  dcfg.vertex_frac_bits = p.depth_vertex_frac_bits;
-  const fxp::i128 edge_limit = fxp::i128(1) << (cfg.budgets.edge_value_bits - 1);
+  const fxr::RasterConfig rcfg = fxr::make_raster_config(p, budgets);
+  const fxr::DepthConfig dcfg = fxr::make_depth_config(p);
+  const fxp::i128 edge_limit = fxp::i128(1) << (budgets.edge_value_bits - 1);
 
   std::mt19937_64 rng(seed);
   // Vertices anywhere in the guard band, on the subpixel grid (exact in float for S <= 10; for
@@ -51,7 +45,7 @@ void run(const char* label, fxr::PrecisionConfig p, std::uint64_t n, std::uint64
   fxr::RasterStats rs;
   for (std::uint64_t k = 0; k < n; ++k) {
     const int ox = origin(rng), oy = origin(rng);
-    cfg.viewport = cfg.scissor = {ox, oy, ox + 64, oy + 64};
+    const fxr::SetupConfig cfg = fxr::make_setup_config(p, budgets, {ox, oy, ox + 64, oy + 64});
     fxr::WindowTriangle tri;
     for (auto& vert : tri.v) {
       vert.x = float(coord(rng));
@@ -92,8 +86,7 @@ void run(const char* label, fxr::PrecisionConfig p, std::uint64_t n, std::uint64
               " zero area, %" PRIu64 " outside), %" PRIu64 " fragments, %" PRIu64
               " edge values checked (widest %d bits of %d), %" PRIu64 " overflow traps\n",
               label, t.triangles, t.set_up, ss.rejected_range, ss.zero_area, ss.outside,
-              t.fragments, t.edge_values, t.widest_edge_bits + 1, cfg.budgets.edge_value_bits,
-              t.traps);
+              t.fragments, t.edge_values, t.widest_edge_bits + 1, budgets.edge_value_bits, t.traps);
   if (t.traps) std::exit(1);
 }
 

@@ -71,14 +71,8 @@ SetupTriangle random_triangle(std::mt19937_64& rng, const SetupConfig& sc) {
 }
 
 SetupConfig setup_config(const PrecisionConfig& p) {
-  SetupConfig sc;
-  sc.precision = p;
-  sc.budgets = derive_budgets(p);
   const int V = 1 << p.max_viewport_bits;
-  sc.viewport = Rect{0, 0, V, V};
-  sc.scissor = sc.viewport;
-  sc.need_attributes = false;
-  return sc;
+  return make_setup_config(p, derive_budgets(p), Rect{0, 0, V, V});
 }
 
 // A pixel in or around the bounding box (up to 8 pixels outside), inside the viewport.
@@ -251,9 +245,7 @@ std::vector<DepthIn> random_depth(std::mt19937_64& rng, std::size_t n, const Pre
   std::uniform_int_distribution<std::uint32_t> any(0, max);
   std::vector<DepthIn> out;
   out.reserve(n);
-  DepthConfig dc;
-  dc.format = p.depth_format;
-  dc.rounding = p.depth_rounding;
+  const DepthConfig dc = make_depth_config(p);
   while (out.size() < n) {
     const SetupTriangle t = random_triangle(rng, sc);
     for (int q = 0; q < 16 && out.size() < n; ++q) {

@@ -123,11 +123,7 @@ std::string str(const DepthIn&);
 std::string str(const DepthOut&);
 // The C++ block: the depth unit's 64-bit datapath (depth_at64, exact, 128 bits where it must),
 // depth_test and the write mask.
-inline DepthOut depth_model(const DepthIn& in, DepthFormat format, fxp::Quant rounding,
-                            int subpixel_bits) {
-  DepthConfig cfg;
-  cfg.format = format;
-  cfg.rounding = rounding;
+inline DepthOut depth_model(const DepthIn& in, const DepthConfig& cfg, int subpixel_bits) {
   DepthOut out;
   out.z = depth_at64(cfg, in.plane, in.px, in.py, subpixel_bits);
   out.pass = depth_test(in.func, out.z, in.stored);
@@ -157,10 +153,18 @@ struct DepthUnit {
   static Out read(const D& d) { return {d.out_z, bool(d.out_pass), d.out_value}; }
   static DepthFormat format() { return Prm::N == 16 ? DepthFormat::D16 : DepthFormat::D24; }
   static fxp::Quant rounding() { return Prm::RNE ? fxp::Quant::RndConv : fxp::Quant::Trn; }
-  Out model(const In& in) const { return depth_model(in, format(), rounding(), Prm::S); }
+  static PrecisionConfig precision() {
+    PrecisionConfig p;
+    p.subpixel_bits = Prm::S;
+    p.depth_format = format();
+    p.depth_rounding = rounding();
+    return p;
+  }
+  Out model(const In& in) const { return depth_model(in, cfg_, Prm::S); }
   static std::string str(const In& v) { return rtl::str(v); }
   static std::string str(const Out& v) { return rtl::str(v); }
   static timing::UnitTiming timing() { return timing::depth_unit_timing(); }
+  const DepthConfig cfg_ = make_depth_config(precision());  // built once per unit
 };
 
 // ---------------------------------------------------------------- reciprocal

@@ -203,8 +203,9 @@ TEST(Lockstep, DepthD24RndConv) {
   ASSERT_EQ(b.depth_out_bits + b.depth_plane_frac + 1, params::depth_d24::ZW);
   const auto txns = random_depth(rng, 20000, p);
   int pass = 0;
+  const DepthConfig dc = make_depth_config(p);
   for (const auto& t : txns)
-    pass += depth_model(t, p.depth_format, p.depth_rounding, 8).pass;
+    pass += depth_model(t, dc, 8).pass;
   EXPECT_GT(pass, 4000);  // both outcomes common
   EXPECT_LT(pass, 16000);
   lockstep(DepthD24{}, txns, rng());

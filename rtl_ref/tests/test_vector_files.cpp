@@ -87,8 +87,9 @@ void write_default_files(const VectorFiles& t, std::uint64_t seed, int n,
   {
     const auto in = random_depth(rng, std::size_t(n), p);
     std::vector<DepthOut> out;
+    const DepthConfig dc = make_depth_config(p);
     for (const auto& i : in)
-      out.push_back(depth_model(i, p.depth_format, p.depth_rounding, 8));
+      out.push_back(depth_model(i, dc, 8));
     write_vectors(t.path(prefix + "depth.hex"), "depth", depth_layout(p), depth_rows(in, out),
                   extra(p, seed));
   }

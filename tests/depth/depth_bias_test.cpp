@@ -282,8 +282,7 @@ TEST(DepthBias, StoredDepthOfABiasedPlaneAgainstTheOracle) {
   for (DepthFormat fmt : {DepthFormat::D16, DepthFormat::D24, DepthFormat::D32F}) {
     const PrecisionConfig p = precision(fmt, DepthBiasR::Exact, DepthBiasSlope::Sqrt);
     const Budgets b = derive_budgets(p);
-    DepthConfig dc;
-    dc.format = fmt;
+    const DepthConfig dc = make_depth_config(p);
     const int S = p.subpixel_bits;
     std::uniform_real_distribution<double> uc(-3000, 3000), us(-4, 4);
     for (int i = 0; i < 300; ++i) {
@@ -402,8 +401,7 @@ TEST(DepthBias, BudgetHoldsForEveryAcceptedPrecisionAndSaturatesAtTheLimit) {
   // 2^9 depth units = 2^9 (2^16 - 1) 2^P plane units.
   EXPECT_EQ(tr16.const_term, ((i128(1) << 16) - 1) << (9 + b16.depth_plane_frac));
   apply_depth_bias(s16, pl16);
-  DepthConfig dc;
-  dc.format = DepthFormat::D16;
+  const DepthConfig dc = make_depth_config(p16);
   EXPECT_EQ(depth_at(dc, pl16, 0, 0, p16.subpixel_bits), 65535u);
 }
 

@@ -34,13 +34,7 @@ struct DepthCase {
     p.depth_rounding = rounding;
     return p;
   }
-  DepthConfig depth_config() const {
-    DepthConfig c;
-    c.format = format;
-    c.rounding = rounding;
-    c.vertex_frac_bits = zf;
-    return c;
-  }
+  DepthConfig depth_config() const { return make_depth_config(precision()); }
 };
 
 // A triangle with its snapped vertices (ccw), depths and plane.

@@ -59,9 +59,7 @@ long long check_triangle(const PrecisionConfig& p, Rect vp, const WindowTriangle
   rasterize_brute_force(rc, *st, brute);
   EXPECT_EQ(quad_pixels(brute), got);
 
-  DepthConfig dc;
-  dc.format = p.depth_format;
-  dc.vertex_frac_bits = p.depth_vertex_frac_bits;
+  const DepthConfig dc = make_depth_config(p);
   std::array<std::int64_t, 3> zv{};
   // The oracle's vertex depths: a clockwise input is reordered 0, 2, 1 (ccw); its sign comes
   // from the oracle's own snapped vertices.
@@ -384,10 +382,11 @@ TEST(HardCases, MaximumSizeViewport) {
     std::vector<Quad> scratch;
     RasterStats rs;
     std::uint64_t bits = 0;
-    rasterize_streamed(raster_config(p), *st, scratch, rs, [&](const std::vector<Quad>& qs) {
-      for (const Quad& q : qs)
-        bits += std::uint64_t(__builtin_popcount(q.mask));
-    });
+    rasterize_streamed(raster_config(p), *st, scratch, rs,
+                       [&](const std::vector<Quad>& qs, const TileCounts&) {
+                         for (const Quad& q : qs)
+                           bits += std::uint64_t(__builtin_popcount(q.mask));
+                       });
     EXPECT_EQ(bits, std::uint64_t(n) * n);
     EXPECT_EQ(rs.fragments, std::uint64_t(n) * n);
   }
@@ -407,7 +406,7 @@ TEST(HardCases, MaximumSizeViewport) {
     const auto st = setup_triangle(sc, big, ss);
     ASSERT_TRUE(st);
     EXPECT_EQ(st->bbox.width(), n);
-    DepthConfig dc;
+    const DepthConfig dc = make_depth_config(p);
     const std::array<std::int64_t, 3> zv = {quantize_vertex_depth(0.0f, 32),
                                             quantize_vertex_depth(1.0f, 32),
                                             quantize_vertex_depth(0.25f, 32)};

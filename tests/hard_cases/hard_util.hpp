@@ -33,19 +33,11 @@ inline WindowTriangle wtri(double x0, double y0, double x1, double y1, double x2
 }
 
 inline SetupConfig setup_config(const PrecisionConfig& p, Rect viewport) {
-  SetupConfig c;
-  c.precision = p;
-  c.budgets = derive_budgets(p);
-  c.viewport = viewport;
-  c.scissor = viewport;
-  return c;
+  return make_setup_config(p, derive_budgets(p), viewport);
 }
 
 inline RasterConfig raster_config(const PrecisionConfig& p) {
-  RasterConfig r;
-  r.subpixel_bits = p.subpixel_bits;
-  r.tile_levels = p.tile_levels;
-  return r;
+  return make_raster_config(p, derive_budgets(p));
 }
 
 inline RasterCoreConfig core_config(int w, int h) {

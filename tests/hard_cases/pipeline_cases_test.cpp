@@ -11,6 +11,7 @@
 #include <numbers>
 #include <random>
 
+#include "common/blocks.hpp"
 #include "common/seed.hpp"
 #include "depth/depth_oracle.hpp"
 #include "hard_cases/hard_util.hpp"
@@ -233,7 +234,7 @@ TEST(HardCases, PerspectiveWithWRatioOfAMillion) {
   std::uniform_real_distribution<double> pos(0.0, 64.0), val(-4.0, 4.0);
   PrecisionConfig p;
   const SetupConfig sc = setup_config(p, {0, 0, 64, 64});
-  const Interpolator ip(InterpConfig{p});
+  const Interpolator ip = test::make_interpolator(p);
   std::uint64_t samples = 0;
   for (int k = 0; k < 60; ++k) {
     WindowTriangle t = wtri(pos(rng), pos(rng), pos(rng), pos(rng), pos(rng), pos(rng));

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <random>
 
+#include "common/blocks.hpp"
 #include "fxr/interp/interp.hpp"
 #include "interp/recip_bound.hpp"
 #include "interp/tri_builder.hpp"
@@ -165,7 +166,7 @@ TEST(Interp, PerspectiveMatchesFloat64WithinTheBound) {
   for (const InterpCase& c : kCases) {
     SCOPED_TRACE(c.name);
     Rng rng(seed);
-    const Interpolator ip(InterpConfig{c.precision()});
+    const Interpolator ip = make_interpolator(c.precision());
     InterpStats st;
     Worst w;
     int failures = 0;
@@ -193,7 +194,7 @@ TEST(Interp, ExtremeWRatioStaysInRange) {
   const std::uint64_t seed = test_seed("Interp.ExtremeWRatioStaysInRange", 99);
   Rng rng(seed);
   for (const InterpCase& c : kCases) {
-    const Interpolator ip(InterpConfig{c.precision()});
+    const Interpolator ip = make_interpolator(c.precision());
     const std::int64_t qmax = (std::int64_t(1) << c.QF) - 1;
     const std::int64_t qmin = std::max<std::int64_t>(1, std::llround(double(qmax) / 1e6));
     InterpStats st;
@@ -224,7 +225,7 @@ TEST(Interp, AffineEqualsScreenSpaceBarycentrics) {
     Rng rng(seed);
     PrecisionConfig pa = c.precision(), pp = c.precision();
     pa.interpolation = InterpMode::Affine;
-    const Interpolator affine(InterpConfig{pa}), persp(InterpConfig{pp});
+    const Interpolator affine = make_interpolator(pa), persp = make_interpolator(pp);
     InterpStats st;
     double worst = 0;
     int samples = 0;
@@ -256,7 +257,7 @@ TEST(Interp, AffineEqualsScreenSpaceBarycentrics) {
 }
 
 TEST(Interp, SamplesOutsideTheTriangle) {
-  const Interpolator ip(InterpConfig{PrecisionConfig{}});
+  const Interpolator ip = make_interpolator(PrecisionConfig{});
   InterpStats st;
   const std::int64_t one = std::int64_t(1) << 16;
   // Extrapolated sum(E q) <= 0: negative edge values clamp to 0, lambda = (0, 5/11, 6/11).
@@ -297,7 +298,7 @@ TEST(Interp, ProductWidthAtItsLimit) {
   const Budgets b = derive_budgets(p);
   p.recip_output_bits = 128 - b.edge_value_bits - p.inv_w_bits;
   ASSERT_GE(p.recip_output_bits, 16);
-  const Interpolator ip(InterpConfig{p});
+  const Interpolator ip = make_interpolator(p);
   EXPECT_EQ(ip.product_bits(), 128);
   const i128 emax = (i128(1) << (b.edge_value_bits - 1)) - 1;
   const std::int64_t qmax = (std::int64_t(1) << 40) - 1;
@@ -319,18 +320,18 @@ TEST(Interp, ProductWidthAtItsLimit) {
   }
   p.recip_output_bits += 1;  // 129 bits: refused
   try {
-    Interpolator bad{InterpConfig{p}};
+    make_interp_config(p, derive_budgets(p));
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.path(), "precision.recip_output_bits");
   }
   const PrecisionConfig d;
-  EXPECT_EQ(Interpolator(InterpConfig{d}).product_bits(),
+  EXPECT_EQ(make_interpolator(d).product_bits(),
             derive_budgets(d).edge_value_bits + d.inv_w_bits + d.recip_output_bits);
 }
 
 TEST(Interp, AttributesRoundHalfEvenAndUnusedChannelsZero) {
-  const Interpolator ip(InterpConfig{PrecisionConfig{}});
+  const Interpolator ip = make_interpolator(PrecisionConfig{});
   SetupTriangle t;
   t.num_attributes = 2;
   t.attr[0][0] = 1;

@@ -109,10 +109,11 @@ void run_limit(int S, int seed_offset, long& total_samples, int& max_bits) {
   long kept = 0, quads = 0;
   for (int n = 0; n < 400; ++n) {
     const bool full = n % 100 == 0;
-    Ctx ctx = make_ctx(S, kAllRules[rng() % 5], Rect{0, 0, 4096, 4096},
-                       full ? lists[1] : lists[rng() % lists.size()]);
+    const TieRule rule = kAllRules[rng() % 5];
+    const std::vector<int>& levels = full ? lists[1] : lists[rng() % lists.size()];
+    const Rect scissor = full ? scissors.back() : scissors[rng() % (scissors.size() - 1)];
+    const Ctx ctx = make_ctx(ctx_precision(S, rule, levels), Rect{0, 0, 4096, 4096}, scissor);
     pc.bits = ctx.setup.budgets.edge_value_bits;
-    ctx.setup.scissor = full ? scissors.back() : scissors[rng() % (scissors.size() - 1)];
     WindowTriangle w;
     for (int i = 0; i < 3; ++i) {
       const auto& p = pts[rng() % pts.size()];

@@ -40,12 +40,14 @@ TEST(Walk, EqualsBruteForceOnRandomTriangles) {
     const int vw = 16 + int(rng() % 497), vh = 16 + int(rng() % 497);
     const int vx = int(rng() % (4096 - vw)), vy = int(rng() % (4096 - vh));
     const Rect vp{vx, vy, vx + vw, vy + vh};
-    Ctx ctx = make_ctx(S, rule, vp, random_levels(rng));
+    const std::vector<int> levels = random_levels(rng);
+    std::optional<Rect> scissor;
     if (rng() % 3 == 0) {
       const int sx = vx + int(rng() % vw), sy = vy + int(rng() % vh);
-      ctx.setup.scissor =
-          Rect{sx, sy, sx + 1 + int(rng() % (vp.x1 - sx)), sy + 1 + int(rng() % (vp.y1 - sy))};
+      const int sw = 1 + int(rng() % (vp.x1 - sx));
+      scissor = Rect{sx, sy, sx + sw, sy + 1 + int(rng() % (vp.y1 - sy))};
     }
+    const Ctx ctx = make_ctx(ctx_precision(S, rule, levels), vp, scissor);
     const double scale = scales[rng() % std::size(scales)];
     const double cx = vx - 20 + u(rng) * (vw + 40), cy = vy - 20 + u(rng) * (vh + 40);
     WindowTriangle w;
@@ -126,8 +128,9 @@ TEST(Walk, StatsHandDerived) {
   EXPECT_EQ(rs.fragments, 4096u);
   EXPECT_EQ(rs.triangles, 1u);
 
-  ctx.setup.scissor = Rect{0, 0, 60, 60};
-  st = setup_triangle(ctx.setup, w, ss);
+  const Ctx scissored =
+      make_ctx(ctx_precision(8, TieRule::TopLeft), Rect{0, 0, 64, 64}, Rect{0, 0, 60, 60});
+  st = setup_triangle(scissored.setup, w, ss);
   ASSERT_TRUE(st);
   RasterStats rs2;
   q.clear();
@@ -165,22 +168,19 @@ TEST(Walk, StatsHandDerived) {
   EXPECT_EQ(rs.triangles, 2u);
 }
 
+// The tile-level rule is checked once, when the precision block is (derive_budgets), naming the
+// level; a walk is only ever configured from a checked block (make_raster_config).
 TEST(Walk, RefusesBadTileLevels) {
-  Ctx ctx = make_ctx(8, TieRule::TopLeft, Rect{0, 0, 64, 64});
-  WindowTriangle w;
-  w.v[1].x = 10;
-  w.v[2].y = 10;
-  SetupStats ss;
-  auto st = setup_triangle(ctx.setup, w, ss);
-  ASSERT_TRUE(st);
-  std::vector<Quad> q;
-  RasterStats rs;
   for (const std::vector<int>& bad :
        {std::vector<int>{}, {3}, {16, 32}, {16, 6}, {1}, {2048}, {64, 16, 4, 1}}) {
-    RasterConfig rc = ctx.raster;
-    rc.tile_levels = bad;
-    EXPECT_THROW(rasterize(rc, *st, q, rs), ConfigError);
+    PrecisionConfig p;
+    p.tile_levels = bad;
+    EXPECT_THROW(derive_budgets(p), ConfigError) << ::testing::PrintToString(bad);
   }
+  PrecisionConfig ten;  // the longest legal list: every power of two from 1024 down to 2
+  ten.tile_levels = {1024, 512, 256, 128, 64, 32, 16, 8, 4, 2};
+  EXPECT_NO_THROW(derive_budgets(ten));
+  EXPECT_EQ(int(ten.tile_levels.size()), kMaxTileLevels);
 }
 
 }  // namespace

@@ -54,11 +54,24 @@ TEST(Setup, GuardBandRangeIsChecked) {
   EXPECT_EQ(st.triangles_out, 1u);
 }
 
-TEST(Setup, RequiresDerivedBudgets) {
-  Ctx c = make_ctx(8, TieRule::TopLeft, Rect{0, 0, 64, 64});
-  c.setup.budgets = Budgets{};
-  SetupStats st;
-  EXPECT_THROW(setup_triangle(c.setup, tri(0, 0, 10, 0, 0, 10), st), ConfigError);
+TEST(Setup, ConfigurationIsBuiltFromDerivedBudgets) {
+  // The budgets must be those of the precision block: anything else is a caller's bug.
+  PrecisionConfig p;
+  PrecisionConfig q = p;
+  q.subpixel_bits = 4;
+  const Rect vp{0, 0, 64, 64};
+  EXPECT_NO_THROW(make_setup_config(p, derive_budgets(p), vp));
+  EXPECT_THROW(make_setup_config(p, derive_budgets(q), vp), InternalError);
+  EXPECT_THROW(make_setup_config(p, Budgets{}, vp), InternalError);
+  EXPECT_THROW(make_raster_config(p, derive_budgets(q)), InternalError);
+  // A viewport beyond 2^max_viewport_bits or empty is bad input, named.
+  try {
+    make_setup_config(p, derive_budgets(p), Rect{0, 0, 4097, 64});
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.path(), "viewport");
+  }
+  EXPECT_THROW(make_setup_config(p, derive_budgets(p), Rect{5, 5, 5, 9}), ConfigError);
 }
 
 TEST(Setup, ZeroArea) {
@@ -68,8 +81,8 @@ TEST(Setup, ZeroArea) {
   // Distinct in FP32, equal after snapping to whole pixels (S = 0).
   EXPECT_FALSE(setup_triangle(c.setup, tri(3.1f, 3.2f, 3.3f, 2.9f, 20, 20), st));
   EXPECT_EQ(st.zero_area, 2u);
-  c = make_ctx(4, TieRule::TopLeft, Rect{0, 0, 64, 64});  // at S = 4 the second one survives
-  EXPECT_TRUE(setup_triangle(c.setup, tri(3.1f, 3.2f, 3.3f, 2.9f, 20, 20), st));
+  const Ctx c4 = make_ctx(4, TieRule::TopLeft, Rect{0, 0, 64, 64});  // at S = 4 it survives
+  EXPECT_TRUE(setup_triangle(c4.setup, tri(3.1f, 3.2f, 3.3f, 2.9f, 20, 20), st));
 }
 
 TEST(Setup, CullingForEveryModeAndWinding) {
@@ -85,9 +98,8 @@ TEST(Setup, CullingForEveryModeAndWinding) {
       {CullMode::Front, true, false, true}, {CullMode::Front, false, true, false},
   };
   for (const Row& r : rows) {
-    Ctx c = make_ctx(8, TieRule::TopLeft, Rect{0, 0, 64, 64});
-    c.setup.cull = r.cull;
-    c.setup.front_ccw = r.front_ccw;
+    const Ctx c = make_ctx(ctx_precision(8, TieRule::TopLeft), Rect{0, 0, 64, 64}, std::nullopt,
+                           r.cull, r.front_ccw);
     SetupStats st;
     auto a = setup_triangle(c.setup, ccw, st);
     auto b = setup_triangle(c.setup, cw, st);
@@ -214,8 +226,9 @@ TEST(Setup, BoundingBoxIsThePixelsWhoseCentreCanBeInside) {
 }
 
 TEST(Setup, BoundingBoxClampsToViewportScissorAndSampleRange) {
-  Ctx c = make_ctx(4, TieRule::TopLeft, Rect{10, 20, 50, 60});
-  c.setup.scissor = Rect{15, 10, 70, 40};  // deliberately not inside the viewport
+  // The scissor deliberately not inside the viewport.
+  const Ctx c =
+      make_ctx(ctx_precision(4, TieRule::TopLeft), Rect{10, 20, 50, 60}, Rect{15, 10, 70, 40});
   SetupStats st;
   auto t = setup_triangle(c.setup, tri(-100, -100, 300, -100, -100, 300), st);
   ASSERT_TRUE(t);
@@ -226,9 +239,9 @@ TEST(Setup, BoundingBoxClampsToViewportScissorAndSampleRange) {
   // Triangle inside the viewport but outside the scissor.
   EXPECT_FALSE(setup_triangle(c.setup, tri(20, 45, 30, 45, 25, 55), st));
   EXPECT_EQ(st.outside, 1u);
-  // A viewport beyond 2^v (v = 4: 16 px) is clamped to the budget's sample range.
-  c = make_ctx(4, TieRule::TopLeft, Rect{0, 0, 64, 64}, {8, 4}, 13, 4);
-  t = setup_triangle(c.setup, tri(-100, -100, 300, -100, -100, 300), st);
+  // At v = 4 (16 px) the viewport may be the whole sample range [0, 16)^2.
+  const Ctx c16 = make_ctx(4, TieRule::TopLeft, Rect{0, 0, 16, 16}, {8, 4}, 13, 4);
+  t = setup_triangle(c16.setup, tri(-100, -100, 300, -100, -100, 300), st);
   ASSERT_TRUE(t);
   EXPECT_EQ(t->bbox.x1, 16);
   EXPECT_EQ(t->bbox.y1, 16);
@@ -256,18 +269,20 @@ TEST(Setup, AttributesAsS15AFRoundedAndSaturated) {
   for (int i = 7; i < kMaxAttributes; ++i)
     EXPECT_EQ(t->attr[1][i], 0);
   // AF = 8: s15.8 is 24 bits, max 2^23 - 1.
-  c.setup.precision.attr_frac_bits = 8;
-  c.setup.budgets = derive_budgets(c.setup.precision);
+  PrecisionConfig p8 = ctx_precision(8, TieRule::TopLeft);
+  p8.attr_frac_bits = 8;
+  const Ctx c8 = make_ctx(p8, Rect{0, 0, 64, 64});
   w.v[1].attr[0] = 32767.998f;  // * 256 = 8388607.5 (FP32 value 32767.998046875): ties to even
   w.v[1].attr[1] = 32768.0f;
-  t = setup_triangle(c.setup, w, st);
+  t = setup_triangle(c8.setup, w, st);
   ASSERT_TRUE(t);
   EXPECT_EQ(t->attr[1][0], 8388607);  // 8388607.5 -> 8388608 (even) -> saturated to 8388607
   EXPECT_EQ(t->attr[1][1], 8388607);
-  // need_attributes = false: no attribute setup.
-  c.setup.need_attributes = false;
-  t = setup_triangle(c.setup, w, st);
+  // No attribute channels (a flat-coloured triangle): no attribute setup.
+  w.num_attributes = 0;
+  t = setup_triangle(c8.setup, w, st);
   ASSERT_TRUE(t);
+  EXPECT_EQ(t->num_attributes, 0);
   EXPECT_EQ(t->attr[1][0], 0);
 }
 
@@ -283,17 +298,19 @@ TEST(Setup, InverseWBlockNormalized) {
   ASSERT_TRUE(t);
   EXPECT_EQ(t->q, (std::array<std::int64_t, 3>{3LL << 28, 1LL << 28, 1}));
   // QF = 16, max = 1 - 2^-24: e = 0, q = 65536 - 2^-8 rounds to 65536, clamped to 2^16 - 1.
-  c.setup.precision.inv_w_bits = 16;
-  c.setup.budgets = derive_budgets(c.setup.precision);
+  PrecisionConfig p16 = ctx_precision(8, TieRule::TopLeft);
+  p16.inv_w_bits = 16;
+  const Ctx c16 = make_ctx(p16, Rect{0, 0, 64, 64});
   w.v[0].inv_w = std::nextafter(1.0f, 0.0f);
   w.v[1].inv_w = 0.5f;
   w.v[2].inv_w = 0.25f;
-  t = setup_triangle(c.setup, w, st);
+  t = setup_triangle(c16.setup, w, st);
   ASSERT_TRUE(t);
   EXPECT_EQ(t->q, (std::array<std::int64_t, 3>{65535, 32768, 16384}));
   // Affine: every weight 2^(QF-1).
-  c.setup.precision.interpolation = InterpMode::Affine;
-  t = setup_triangle(c.setup, w, st);
+  p16.interpolation = InterpMode::Affine;
+  const Ctx affine = make_ctx(p16, Rect{0, 0, 64, 64});
+  t = setup_triangle(affine.setup, w, st);
   ASSERT_TRUE(t);
   EXPECT_EQ(t->q, (std::array<std::int64_t, 3>{32768, 32768, 32768}));
 }

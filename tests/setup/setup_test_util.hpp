@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <random>
 #include <string>
 #include <utility>
@@ -27,13 +28,21 @@ namespace fxr::test {
 
 using fxp::i128;
 
+// A setup and a raster configuration built the one way the model builds them (make_*_config).
 struct Ctx {
   SetupConfig setup;
   RasterConfig raster;
 };
 
-inline Ctx make_ctx(int S, TieRule rule, Rect viewport, std::vector<int> levels = {64, 16, 4},
-                    int g = 13, int v = 12) {
+inline Ctx make_ctx(const PrecisionConfig& p, Rect viewport,
+                    const std::optional<Rect>& scissor = std::nullopt,
+                    CullMode cull = CullMode::None, bool front_ccw = true) {
+  const Budgets b = derive_budgets(p);
+  return Ctx{make_setup_config(p, b, viewport, scissor, cull, front_ccw), make_raster_config(p, b)};
+}
+
+inline PrecisionConfig ctx_precision(int S, TieRule rule, std::vector<int> levels = {64, 16, 4},
+                                     int g = 13, int v = 12) {
   PrecisionConfig p;
   p.subpixel_bits = S;
   p.tie_rule = rule;
@@ -42,14 +51,12 @@ inline Ctx make_ctx(int S, TieRule rule, Rect viewport, std::vector<int> levels 
   p.tile_levels = levels;
   // At g + S = 29 (S = 16) the depth plane's budget needs k <= 2 (docs/setup.md, "Bit budget").
   if (g + S >= 29) p.depth_plane_guard_bits = 2;
-  Ctx c;
-  c.setup.precision = p;
-  c.setup.budgets = derive_budgets(p);
-  c.setup.viewport = viewport;
-  c.setup.scissor = viewport;
-  c.raster.subpixel_bits = S;
-  c.raster.tile_levels = levels;
-  return c;
+  return p;
+}
+
+inline Ctx make_ctx(int S, TieRule rule, Rect viewport, std::vector<int> levels = {64, 16, 4},
+                    int g = 13, int v = 12) {
+  return make_ctx(ctx_precision(S, rule, std::move(levels), g, v), viewport);
 }
 
 inline constexpr std::array<TieRule, 5> kAllRules{TieRule::TopLeft, TieRule::TopLeftYUp,

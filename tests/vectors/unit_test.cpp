@@ -24,11 +24,7 @@ void depth_against_exact_plane(DepthFormat fmt) {
   PrecisionConfig p;
   p.depth_format = fmt;
   const Budgets b = derive_budgets(p);
-  SetupConfig cfg;
-  cfg.precision = p;
-  cfg.budgets = b;
-  cfg.viewport = cfg.scissor = Rect{0, 0, 4096, 4096};
-  cfg.need_attributes = false;
+  const SetupConfig cfg = make_setup_config(p, b, Rect{0, 0, 4096, 4096});
   std::mt19937_64 rng(fxr::test::test_seed(fmt == DepthFormat::D16 ? 16 : 24));
   std::uniform_int_distribution<int> pos(0, 64 << 8), zk(0, 1 << 24);
   const int S = p.subpixel_bits, ZF = p.depth_vertex_frac_bits;

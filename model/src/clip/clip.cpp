@@ -193,18 +193,32 @@ WindowVertex to_window(const ClipConfig& cfg, const ClipVertex& v, int num_attri
   return out;
 }
 
-void clip_triangle(const ClipConfig& cfg, const ClipTriangle& tri, std::vector<WindowTriangle>& out,
-                   ClipStats& stats) {
+const char* name(ClipOutcome o) {
+  switch (o) {
+    case ClipOutcome::Accepted:
+      return "accepted";
+    case ClipOutcome::Clipped:
+      return "clipped";
+    case ClipOutcome::Culled:
+      return "culled";
+    case ClipOutcome::Rejected:
+      return "rejected";
+  }
+  return "?";
+}
+
+ClipOutcome clip_triangle(const ClipConfig& cfg, const ClipTriangle& tri,
+                          std::vector<WindowTriangle>& out, ClipStats& stats) {
   ++stats.triangles_in;
   if (!finite(tri.v[0]) || !finite(tri.v[1]) || !finite(tri.v[2])) {
     ++stats.rejected_nonfinite;
-    return;
+    return ClipOutcome::Rejected;
   }
   const Planes pl(cfg);
   if ((frustum_outcode(pl, tri.v[0]) & frustum_outcode(pl, tri.v[1]) &
        frustum_outcode(pl, tri.v[2])) != 0) {
     ++stats.culled;
-    return;
+    return ClipOutcome::Culled;
   }
   const int na = std::clamp(tri.num_attributes, 0, kMaxAttributes);
   const unsigned any_out =
@@ -223,9 +237,10 @@ void clip_triangle(const ClipConfig& cfg, const ClipTriangle& tri, std::vector<W
   }
   if (cur->n < 3) {  // crossed planes, yet nothing is left inside: as good as culled
     ++stats.culled;
-    return;
+    return ClipOutcome::Culled;
   }
-  ++(any_out == 0 ? stats.trivially_accepted : stats.clipped);
+  const ClipOutcome outcome = any_out == 0 ? ClipOutcome::Accepted : ClipOutcome::Clipped;
+  ++(outcome == ClipOutcome::Accepted ? stats.trivially_accepted : stats.clipped);
 
   // The clip planes bound x_w, y_w and z_w up to FP32 rounding; the clamps make the bounds
   // exact (they move a coordinate by a few ulps of the quotient, see docs/vertex-clip.md).
@@ -248,6 +263,7 @@ void clip_triangle(const ClipConfig& cfg, const ClipTriangle& tri, std::vector<W
     out.push_back(t);
     ++stats.triangles_out;
   }
+  return outcome;
 }
 
 }  // namespace fxr

@@ -46,9 +46,10 @@ Budgets derive_budgets(const PrecisionConfig& c) {
   for (std::size_t i = 0; i < c.tile_levels.size(); ++i) {
     const int t = c.tile_levels[i];
     const std::string key = "precision.tile_levels[" + std::to_string(i) + "]";
-    if (t < 2 || t > 1024 || (t & (t - 1)) != 0)
-      throw ConfigError(key,
-                        "tile size " + std::to_string(t) + " must be a power of two in [2, 1024]");
+    if (t < kMinTileSize || t > kMaxTileSize || (t & (t - 1)) != 0)
+      throw ConfigError(key, "tile size " + std::to_string(t) + " must be a power of two in [" +
+                                 std::to_string(kMinTileSize) + ", " +
+                                 std::to_string(kMaxTileSize) + "]");
     if (i > 0 && (t >= c.tile_levels[i - 1] || c.tile_levels[i - 1] % t != 0))
       throw ConfigError(key, "tile size " + std::to_string(t) +
                                  " must be smaller than and divide the level before (" +

@@ -137,6 +137,13 @@ i128 depth_plane_value(const DepthPlane& plane, std::int64_t xs, std::int64_t ys
   return t.sum;
 }
 
+DepthConfig make_depth_config(const PrecisionConfig& p, DepthFunc func, bool write, double clear) {
+  derive_budgets(p);  // the ranges of the depth keys (and every other)
+  if (!(clear >= 0.0 && clear <= 1.0)) throw ConfigError("clear.depth", "must be in [0, 1]");
+  return DepthConfig(p.depth_format, p.depth_rounding, func, write, clear,
+                     p.depth_vertex_frac_bits);
+}
+
 std::uint32_t depth_encode(const DepthConfig& cfg, i128 z, int frac) {
   if (z < 0) z = 0;
   if (cfg.format == DepthFormat::D32F) {

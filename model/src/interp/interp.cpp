@@ -29,19 +29,23 @@ InterpStats& InterpStats::operator+=(const InterpStats& o) {
   return *this;
 }
 
-Interpolator::Interpolator(const InterpConfig& cfg)
-    : cfg_(cfg), recip_(recip_config(cfg.precision)) {
-  const Budgets b = derive_budgets(cfg.precision);
+InterpConfig make_interp_config(const PrecisionConfig& p, const Budgets& b) {
+  if (!(b == derive_budgets(p)))
+    throw InternalError("make_interp_config: the budgets were not derived from this precision");
   // |E_i| < 2^(edge_value_bits - 1), q_i < 2^QF, r <= 2^R: E_i * q_i * r needs
   // edge_value_bits + QF + R signed bits (= persp_sum_bits + R - 1).
-  product_bits_ = b.edge_value_bits + cfg.precision.inv_w_bits + cfg.precision.recip_output_bits;
-  if (product_bits_ > 128) {
+  const int bits = b.edge_value_bits + p.inv_w_bits + p.recip_output_bits;
+  if (bits > 128) {
     throw ConfigError("precision.recip_output_bits",
-                      "the barycentric product E*q*r needs " + std::to_string(product_bits_) +
+                      "the barycentric product E*q*r needs " + std::to_string(bits) +
                           " bits; the widest supported is 128: lower recip_output_bits or "
                           "inv_w_bits");
   }
+  return InterpConfig(p, bits);
 }
+
+Interpolator::Interpolator(const InterpConfig& cfg)
+    : cfg_(cfg), recip_(recip_config(cfg.precision)) {}
 
 std::array<std::int64_t, 3> Interpolator::barycentrics_from_edges(
     const std::array<i128, 3>& e, const std::array<std::int64_t, 3>& q_in,

@@ -12,12 +12,28 @@
 
 namespace fxr {
 
+RasterConfig make_raster_config(const PrecisionConfig& p, const Budgets& b) {
+  if (!(b == derive_budgets(p)))
+    throw InternalError("make_raster_config: the budgets were not derived from this precision");
+  return RasterConfig(p.subpixel_bits, p.tile_levels);
+}
+
 RasterLevelStats& RasterLevelStats::operator+=(const RasterLevelStats& o) {
   if (tile_size == 0) tile_size = o.tile_size;
   tested += o.tested;
   rejected += o.rejected;
   accepted += o.accepted;
   partial += o.partial;
+  return *this;
+}
+
+RasterStats& RasterStats::operator+=(const TileCounts& t) {
+  for (std::size_t l = 0; l < levels.size() && l < std::size_t(kMaxTileLevels); ++l) {
+    levels[l].tested += t.tested[l];
+    levels[l].rejected += t.rejected[l];
+    levels[l].accepted += t.accepted[l];
+    levels[l].partial += t.partial[l];
+  }
   return *this;
 }
 
@@ -35,29 +51,6 @@ namespace {
 
 // Set bits of a 4-bit quad mask.
 constexpr std::array<std::uint8_t, 16> kBits{0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
-
-// Tile sizes are distinct powers of two in [2, 1024], so there are at most 10 levels.
-constexpr int kMaxLevels = 10;
-
-void check_config(const RasterConfig& cfg) {
-  if (cfg.subpixel_bits < 0 || cfg.subpixel_bits > 16) {
-    throw ConfigError("precision.subpixel_bits",
-                      "value " + std::to_string(cfg.subpixel_bits) + " is out of range [0, 16]");
-  }
-  const std::vector<int>& t = cfg.tile_levels;
-  if (t.empty() || t.size() > std::size_t(kMaxLevels)) {
-    throw ConfigError("precision.tile_levels", "needs 1 to 10 levels");
-  }
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    const bool pow2 = t[i] >= 2 && t[i] <= 1024 && (t[i] & (t[i] - 1)) == 0;
-    if (!pow2 || (i > 0 && (t[i] >= t[i - 1] || t[i - 1] % t[i] != 0))) {
-      throw ConfigError("precision.tile_levels[" + std::to_string(i) + "]",
-                        "tile size " + std::to_string(t[i]) +
-                            " must be a power of two in [2, 1024], smaller than and dividing "
-                            "the level before");
-    }
-  }
-}
 
 struct NoProbe {
   static constexpr bool enabled = false;
@@ -111,27 +104,36 @@ class Walker {
       stats_.levels[l].tile_size = size_[l];
   }
 
-  void run() {
+  // The walk; returns the tile tests not yet handed to the sink (without one: all of them).
+  TileCounts run() {
     ++stats_.triangles;
-    if (bb_.empty()) return;
+    if (bb_.empty()) return {};
     const int T = size_[0];
     for (int ty = bb_.y0 & ~(T - 1); ty < bb_.y1; ty += T) {
       for (int tx = bb_.x0 & ~(T - 1); tx < bb_.x1; tx += T) {
         tile(0, tx, ty);
         if (sink_ && !out_.empty()) {  // hand over each top-level tile's quads while in cache
-          (*sink_)(out_);
+          stats_ += group_;
+          (*sink_)(out_, group_);
           out_.clear();
+          clear_group();
         }
       }
     }
+    stats_ += group_;
+    return group_;
   }
 
  private:
   std::int64_t sample(int p) const { return std::int64_t(p) * unit_ + half_; }
 
+  void clear_group() {  // only the levels in use are ever counted
+    for (int l = 0; l < levels_; ++l)
+      group_.tested[l] = group_.rejected[l] = group_.accepted[l] = group_.partial[l] = 0;
+  }
+
   void tile(int level, int tx, int ty) {
-    RasterLevelStats& ls = stats_.levels[level];
-    ++ls.tested;
+    ++group_.tested[level];
     const int T = size_[level];
     const std::int64_t sx = sample(tx), sy = sample(ty);
     std::array<std::int64_t, 3> e{};
@@ -146,16 +148,16 @@ class Walker {
     }
     const TileTest test = tile_test(e, hi_[level], lo_[level]);  // fxr/raster/raster.hpp
     if (test == TileTest::Reject) {  // some edge is outside at all four corners
-      ++ls.rejected;
+      ++group_.rejected[level];
       return;
     }
     const bool inside = tx >= bb_.x0 && ty >= bb_.y0 && tx + T <= bb_.x1 && ty + T <= bb_.y1;
     if (test == TileTest::Accept && inside) {
-      ++ls.accepted;
+      ++group_.accepted[level];
       emit_full(tx, ty, T);
       return;
     }
-    ++ls.partial;
+    ++group_.partial[level];
     if (level + 1 < levels_) {
       const int C = size_[level + 1];
       const int x0 = std::max(tx, bb_.x0 & ~(C - 1)), x1 = std::min(tx + T, bb_.x1);
@@ -232,29 +234,28 @@ class Walker {
   RasterStats& stats_;
   Probe probe_;
   const QuadSink* sink_;
+  TileCounts group_;  // tile tests since the last hand-over to the sink
   std::array<std::int64_t, 3> a_{}, b_{}, c_{}, dx_{}, dy_{};
-  std::array<int, kMaxLevels> size_{};
-  std::array<std::array<std::int64_t, 3>, kMaxLevels> hi_{}, lo_{};
+  std::array<int, kMaxTileLevels> size_{};
+  std::array<std::array<std::int64_t, 3>, kMaxTileLevels> hi_{}, lo_{};
 };
 
 }  // namespace
 
 void rasterize(const RasterConfig& cfg, const SetupTriangle& tri, std::vector<Quad>& out,
                RasterStats& stats) {
-  check_config(cfg);
   Walker<NoProbe>(cfg, tri, out, stats, NoProbe{}).run();
 }
 
-void rasterize_streamed(const RasterConfig& cfg, const SetupTriangle& tri,
-                        std::vector<Quad>& scratch, RasterStats& stats, const QuadSink& sink) {
-  check_config(cfg);
+TileCounts rasterize_streamed(const RasterConfig& cfg, const SetupTriangle& tri,
+                              std::vector<Quad>& scratch, RasterStats& stats,
+                              const QuadSink& sink) {
   scratch.clear();
-  Walker<NoProbe>(cfg, tri, scratch, stats, NoProbe{}, &sink).run();
+  return Walker<NoProbe>(cfg, tri, scratch, stats, NoProbe{}, &sink).run();
 }
 
 void rasterize_probed(const RasterConfig& cfg, const SetupTriangle& tri, std::vector<Quad>& out,
                       RasterStats& stats, const EdgeProbe& probe) {
-  check_config(cfg);
   Walker<FunctionProbe>(cfg, tri, out, stats, FunctionProbe{&probe}).run();
 }
 

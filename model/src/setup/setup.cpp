@@ -110,16 +110,45 @@ std::array<std::int64_t, 3> inverse_w_fixed(const std::array<float, 3>& inv_w, i
 
 }  // namespace
 
-std::optional<SetupTriangle> setup_triangle(const SetupConfig& cfg, const WindowTriangle& in,
-                                            SetupStats& stats) {
+SetupConfig make_setup_config(const PrecisionConfig& p, const Budgets& b, const Rect& viewport,
+                              const std::optional<Rect>& scissor, CullMode cull, bool front_ccw) {
+  if (!(b == derive_budgets(p)))
+    throw InternalError("make_setup_config: the budgets were not derived from this precision");
+  const int vmax = 1 << p.max_viewport_bits;
+  if (viewport.empty() || viewport.x0 < 0 || viewport.y0 < 0 || viewport.x1 > vmax ||
+      viewport.y1 > vmax) {
+    throw ConfigError("viewport", "must be non-empty and inside [0, " + std::to_string(vmax) +
+                                      ")^2 (precision.max_viewport_bits)");
+  }
+  Rect s = scissor.value_or(viewport);
+  s.x0 = std::max(s.x0, viewport.x0);
+  s.y0 = std::max(s.y0, viewport.y0);
+  s.x1 = std::min(s.x1, viewport.x1);
+  s.y1 = std::min(s.y1, viewport.y1);
+  return SetupConfig(p, b, cull, front_ccw, viewport, s);
+}
+
+const char* name(SetupOutcome o) {
+  switch (o) {
+    case SetupOutcome::Accepted:
+      return "accepted";
+    case SetupOutcome::ZeroArea:
+      return "zero_area";
+    case SetupOutcome::Culled:
+      return "culled";
+    case SetupOutcome::Outside:
+      return "outside";
+    case SetupOutcome::RejectedRange:
+      return "rejected_range";
+  }
+  return "?";
+}
+
+SetupResult setup_triangle(const SetupConfig& cfg, const WindowTriangle& in, SetupStats& stats) {
   const PrecisionConfig& p = cfg.precision;
   const int S = p.subpixel_bits;
-  if (cfg.budgets.edge_value_bits < 2 || cfg.budgets.edge_value_bits > 64) {
-    throw ConfigError("setup.budgets",
-                      "not derived: fill SetupConfig::budgets with "
-                      "derive_budgets(precision)");
-  }
   ++stats.triangles_in;
+  SetupResult r;  // every return names r (one object, constructed in place)
 
   // Snap. The guard band bound |X| <= 2^(g+S+1) is what the edge budget assumes.
   const std::int64_t limit = std::int64_t(1) << (p.guard_band_bits + S + 1);
@@ -128,7 +157,8 @@ std::optional<SetupTriangle> setup_triangle(const SetupConfig& cfg, const Window
     if (!snap_checked(in.v[i].x, S, p.snap_rounding, limit, sx[i]) ||
         !snap_checked(in.v[i].y, S, p.snap_rounding, limit, sy[i])) {
       ++stats.rejected_range;
-      return std::nullopt;
+      r.outcome = SetupOutcome::RejectedRange;
+      return r;
     }
   }
 
@@ -136,18 +166,21 @@ std::optional<SetupTriangle> setup_triangle(const SetupConfig& cfg, const Window
   const i128 area = i128(sx[1] - sx[0]) * (sy[2] - sy[0]) - i128(sx[2] - sx[0]) * (sy[1] - sy[0]);
   if (area == 0) {
     ++stats.zero_area;
-    return std::nullopt;
+    r.outcome = SetupOutcome::ZeroArea;
+    return r;
   }
   const bool front = (area > 0) == cfg.front_ccw;
   if ((cfg.cull == CullMode::Back && !front) || (cfg.cull == CullMode::Front && front)) {
     ++stats.culled;
-    return std::nullopt;
+    r.outcome = SetupOutcome::Culled;
+    return r;
   }
 
   // Counter-clockwise order: swap vertices 1 and 2 of a clockwise triangle.
   const std::array<int, 3> order =
       area > 0 ? std::array<int, 3>{0, 1, 2} : std::array<int, 3>{0, 2, 1};
-  SetupTriangle t;
+  r.outcome = SetupOutcome::Accepted;
+  SetupTriangle& t = r.tri;
   t.id = in.id;
   t.front_facing = front;
   t.area2 = static_cast<std::int64_t>(area > 0 ? area : -area);
@@ -180,7 +213,8 @@ std::optional<SetupTriangle> setup_triangle(const SetupConfig& cfg, const Window
   by1 = std::min<std::int64_t>({by1, cfg.viewport.y1, cfg.scissor.y1, vmax});
   if (bx1 <= bx0 || by1 <= by0) {
     ++stats.outside;
-    return std::nullopt;
+    r.outcome = SetupOutcome::Outside;
+    return r;
   }
   t.bbox = Rect{int(bx0), int(by0), int(bx1), int(by1)};
 
@@ -192,12 +226,9 @@ std::optional<SetupTriangle> setup_triangle(const SetupConfig& cfg, const Window
 
   t.num_attributes = std::clamp(in.num_attributes, 0, kMaxAttributes);
   t.flat_rgba = in.flat_rgba;
-  if (cfg.need_attributes) {
-    for (int i = 0; i < 3; ++i) {
-      for (int c = 0; c < t.num_attributes; ++c) {
-        t.attr[i][c] = attribute_fixed(in.v[order[i]].attr[c], p.attr_frac_bits);
-      }
-    }
+  for (int i = 0; i < 3; ++i) {  // none for a flat-coloured triangle ("only what is used")
+    for (int c = 0; c < t.num_attributes; ++c)
+      t.attr[i][c] = attribute_fixed(in.v[order[i]].attr[c], p.attr_frac_bits);
   }
   // The 1/w weights are set even without attributes (three conversions): barycentrics stay
   // well defined for any consumer.
@@ -209,7 +240,7 @@ std::optional<SetupTriangle> setup_triangle(const SetupConfig& cfg, const Window
   }
 
   ++stats.triangles_out;
-  return t;
+  return r;
 }
 
 }  // namespace fxr

@@ -198,12 +198,9 @@ ShadowMap ShadowMap::render(const Scene& scene, const ShadowLight& light, const 
   m.depth_ = std::move(r.fb.depth);
   m.render_stats_.texels_written = r.stats.depth.written;
 
-  m.depth_cfg_.format = cfg.format;
-  m.depth_cfg_.rounding = ls.precision.depth_rounding;
-  m.depth_cfg_.func = DepthFunc::LEqual;
-  m.depth_cfg_.write = false;
-  m.depth_cfg_.clear = 1.0;
-  m.depth_cfg_.vertex_frac_bits = ls.precision.depth_vertex_frac_bits;
+  // The map's format, rounding and ZF (ls.precision.depth_format is cfg.format); looked up with
+  // lequal, no writes.
+  m.depth_cfg_.emplace(make_depth_config(ls.precision, DepthFunc::LEqual, false, 1.0));
   m.clip_cfg_ = clip_config_for(ls);
   m.view_ = view_matrix(m.lcam_);
   m.proj_ = projection_matrix(m.lproj_, 1.0, ClipDepth::NegOneToOne);
@@ -279,8 +276,8 @@ ShadowLookup ShadowMap::lookup(const glm::vec3& world_pos, const glm::vec3* worl
     if (cfg_.bias_clamp > 0) bias = std::min(bias, float(cfg_.bias_clamp));
   }
   out.bias = bias;
-  const std::int64_t q = quantize_vertex_depth(wv.z - bias, depth_cfg_.vertex_frac_bits);
-  out.ref = encode_ref(depth_cfg_, q);
+  const std::int64_t q = quantize_vertex_depth(wv.z - bias, depth_cfg_->vertex_frac_bits);
+  out.ref = encode_ref(*depth_cfg_, q);
 
   // Fixed-point texel addressing: window x, y as s.F (F = pcf_subtexel_bits, round to nearest
   // even); texels clamped to the map's edge.

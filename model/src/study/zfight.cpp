@@ -83,9 +83,7 @@ void draw_all(RasterCore& core, const ClipConfig& cc, const std::vector<ClipTria
     for (const WindowTriangle& w : win) {
       if (setups) {
         SetupStats ss;
-        SetupConfig sc = core.setup_config();
-        sc.need_attributes = false;
-        if (auto st = setup_triangle(sc, w, ss)) {
+        if (auto st = setup_triangle(core.setup_config(), w, ss)) {
           apply_depth_bias(core.depth_bias(), st->depth);
           setups->push_back(*st);
         }

@@ -92,10 +92,8 @@ void write_zfight_vectors(const ZfightResult& r, const std::string& dir) {
     for (const Field& f : fields)
       word_bits += f.width;
     const int hex_digits = (word_bits + 3) / 4;
-    DepthConfig dc;
-    dc.format = s.format;
-    dc.vertex_frac_bits = s.vertex_frac_bits;  // D32F encodes depth * 2^(ZF + P)
-    dc.func = s.reversed ? DepthFunc::Greater : DepthFunc::Less;
+    // p's format and ZF (D32F encodes depth * 2^(ZF + P)), rnd_conv.
+    const DepthConfig dc = make_depth_config(p, s.reversed ? DepthFunc::Greater : DepthFunc::Less);
     const int S = p.subpixel_bits;
     std::ostringstream hex;
     int count = 0;

@@ -37,12 +37,7 @@ DepthOut depth_model(const PrecisionConfig& p, const Budgets& b, const DepthIn& 
     if (!fxp::fits(v, b.depth_eval_bits, true))
       throw std::invalid_argument("depth: a partial sum of the plane evaluation leaves the " +
                                   std::to_string(b.depth_eval_bits) + "-bit budget");
-  DepthConfig dc;
-  dc.format = p.depth_format;
-  dc.rounding = p.depth_rounding;
-  dc.func = in.func;
-  dc.write = in.write;
-  dc.vertex_frac_bits = p.depth_vertex_frac_bits;
+  const DepthConfig dc = make_depth_config(p, in.func, in.write);
   DepthOut o;
   o.z = depth_at(dc, in.plane, in.px, in.py, S);
   o.pass = depth_test(in.func, o.z, in.stored);

@@ -39,12 +39,13 @@ SetupOut setup_model(const PrecisionConfig& p, const Budgets& b, const SetupIn& 
   }
   const SetupConfig cfg = vector_setup_config(p, b, in.cull, in.front_ccw);
   SetupStats st;
-  const std::optional<SetupTriangle> t = setup_triangle(cfg, w, st);
+  const SetupResult t = setup_triangle(cfg, w, st);
   SetupOut o;
-  o.zero_area = st.zero_area != 0;
-  o.culled = st.culled != 0;
-  o.outside = st.outside != 0;
-  if (st.rejected_range != 0) throw std::invalid_argument("setup: vertex outside the guard band");
+  o.zero_area = t.outcome == SetupOutcome::ZeroArea;
+  o.culled = t.outcome == SetupOutcome::Culled;
+  o.outside = t.outcome == SetupOutcome::Outside;
+  if (t.outcome == SetupOutcome::RejectedRange)
+    throw std::invalid_argument("setup: vertex outside the guard band");
   if (!t) return o;
   o.valid = true;
   o.front_facing = t->front_facing;

@@ -47,16 +47,8 @@ std::array<EdgeEq, 3> get_edges(const Rec& r) {
 
 SetupConfig vector_setup_config(const PrecisionConfig& p, const Budgets& b, CullMode cull,
                                 bool front_ccw) {
-  SetupConfig c;
-  c.precision = p;
-  c.budgets = b;
-  c.cull = cull;
-  c.front_ccw = front_ccw;
   const int v = 1 << p.max_viewport_bits;
-  c.viewport = Rect{0, 0, v, v};
-  c.scissor = c.viewport;
-  c.need_attributes = false;
-  return c;
+  return make_setup_config(p, b, Rect{0, 0, v, v}, std::nullopt, cull, front_ccw);
 }
 
 float pixel_coord(std::int64_t k, int e) {

@@ -36,10 +36,16 @@ struct ClipStats {
   ClipStats& operator+=(const ClipStats& o);
 };
 
+// What clipping did with a triangle (the one counter of ClipStats besides the totals that moved;
+// the timing trace records it): passed unclipped, clipped, culled (wholly outside, or nothing
+// left inside), rejected (a non-finite position).
+enum class ClipOutcome : std::uint8_t { Accepted, Clipped, Culled, Rejected };
+const char* name(ClipOutcome);
+
 // Clip one triangle and transform the result to window coordinates; appends to `out`
 // (a clipped polygon becomes a fan from its first vertex, in order).
-void clip_triangle(const ClipConfig& cfg, const ClipTriangle& tri, std::vector<WindowTriangle>& out,
-                   ClipStats& stats);
+ClipOutcome clip_triangle(const ClipConfig& cfg, const ClipTriangle& tri,
+                          std::vector<WindowTriangle>& out, ClipStats& stats);
 
 // Perspective divide and viewport transform of one vertex (no clipping).
 WindowVertex to_window(const ClipConfig& cfg, const ClipVertex& v, int num_attributes);

@@ -13,19 +13,9 @@
 #include <vector>
 
 #include "fixedpoint/core.hpp"
+#include "fxr/common/errors.hpp"
 
 namespace fxr {
-
-// Error in a configuration or input, carrying the path of the offending key ("precision.x").
-class ConfigError : public std::runtime_error {
- public:
-  ConfigError(std::string path, const std::string& msg)
-      : std::runtime_error(path.empty() ? msg : path + ": " + msg), path_(std::move(path)) {}
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
 
 // The texture unit's precision knobs (PrecisionConfig::texture, scene key precision.texture;
 // fxr/texture/texture.hpp uses them).
@@ -102,6 +92,13 @@ bool parse(const std::string&, DepthBiasSlope&);
 template <class E>
 std::string names_of();
 
+// Tile sizes are distinct powers of two in [kMinTileSize, kMaxTileSize], each dividing the one
+// before, so a walk has at most kMaxTileLevels levels (derive_budgets() checks the rule; the
+// rasterizer and the timing model size their per-level arrays by it).
+inline constexpr int kMinTileSize = 2, kMaxTileSize = 1024;
+inline constexpr int kMaxTileLevels = 10;  // log2(kMaxTileSize / kMinTileSize) + 1
+static_assert((kMaxTileSize >> (kMaxTileLevels - 1)) == kMinTileSize);
+
 struct PrecisionConfig {
   // -- setup / snapping --
   int subpixel_bits = 8;  // S, 0..16
@@ -150,6 +147,7 @@ struct Budgets {
   int depth_num_bits = 0;    // widest intermediate of depth plane setup (must be <= 127)
   int persp_sum_bits = 0;    // width of sum(E_i * q_i)
   std::string str() const;   // one line per budget, for `fxraster info`
+  bool operator==(const Budgets&) const = default;
 };
 
 // Checks ranges and budgets; throws ConfigError naming "precision.KEY" when the configuration

@@ -27,14 +27,27 @@ struct DepthPlane {
   int frac = 0;
 };
 
-struct DepthConfig {
-  DepthFormat format = DepthFormat::D24;
-  fxp::Quant rounding = fxp::Quant::RndConv;  // UNORM only; D32F always rounds to nearest even
-  DepthFunc func = DepthFunc::Less;
-  bool write = true;          // depth write mask
-  double clear = 1.0;         // clear depth in [0, 1]
-  int vertex_frac_bits = 32;  // ZF
+// The depth unit's configuration: built once by make_depth_config(), immutable afterwards.
+class DepthConfig {
+ public:
+  const DepthFormat format;
+  const fxp::Quant rounding;  // UNORM: rnd_conv or trn; D32F always rounds to nearest even
+  const DepthFunc func;
+  const bool write;            // depth write mask
+  const double clear;          // clear depth in [0, 1]
+  const int vertex_frac_bits;  // ZF
+
+ private:
+  DepthConfig(DepthFormat f, fxp::Quant r, DepthFunc fn, bool w, double c, int zf)
+      : format(f), rounding(r), func(fn), write(w), clear(c), vertex_frac_bits(zf) {}
+  friend DepthConfig make_depth_config(const PrecisionConfig&, DepthFunc, bool, double);
 };
+
+// From the precision block (depth_format, depth_rounding, depth_vertex_frac_bits: checked by
+// derive_budgets(), a ConfigError naming the key) and the depth state; `clear` must be in
+// [0, 1] (ConfigError "clear.depth").
+DepthConfig make_depth_config(const PrecisionConfig& precision, DepthFunc func = DepthFunc::Less,
+                              bool write = true, double clear = 1.0);
 
 struct DepthStats {
   std::uint64_t tested = 0, passed = 0, failed = 0, written = 0;

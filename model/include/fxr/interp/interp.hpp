@@ -18,9 +18,20 @@
 
 namespace fxr {
 
-struct InterpConfig {
-  PrecisionConfig precision;
+// The interpolators' configuration: built once by make_interp_config(), immutable afterwards.
+class InterpConfig {
+ public:
+  const PrecisionConfig precision;
+  const int product_bits;  // signed width of the widest product E_i * q_i * r (at most 128)
+
+ private:
+  InterpConfig(const PrecisionConfig& p, int bits) : precision(p), product_bits(bits) {}
+  friend InterpConfig make_interp_config(const PrecisionConfig&, const Budgets&);
 };
+
+// `budgets` must be derive_budgets(precision) (InternalError otherwise). Throws ConfigError
+// ("precision.recip_output_bits") when E_i * q_i * r would need more than 128 bits.
+InterpConfig make_interp_config(const PrecisionConfig& precision, const Budgets& budgets);
 
 struct InterpStats {
   std::uint64_t fragments = 0;
@@ -33,8 +44,6 @@ struct InterpStats {
 
 class Interpolator {
  public:
-  // Throws ConfigError when the precision block is out of range (derive_budgets) or when the
-  // product E_i * q_i * r would need more than 128 bits ("precision.recip_output_bits").
   explicit Interpolator(const InterpConfig& cfg);
   // Barycentrics at the centre of pixel (px, py): u1.BF each, summing to exactly 2^BF.
   std::array<std::int64_t, 3> barycentrics(const SetupTriangle& tri, int px, int py,
@@ -50,12 +59,11 @@ class Interpolator {
                   std::array<std::int32_t, kMaxAttributes>& out) const;
   const Reciprocal& reciprocal() const { return recip_; }
   // Signed width of the widest product E_i * q_i * r (at most 128).
-  int product_bits() const { return product_bits_; }
+  int product_bits() const { return cfg_.product_bits; }
 
  private:
   InterpConfig cfg_;
   Reciprocal recip_;
-  int product_bits_ = 0;
 };
 
 // RGBA8 from colour attributes 0..3 (s15.AF): round-half-even of clamp(c, 0, 1) * 255.

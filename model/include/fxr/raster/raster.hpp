@@ -19,15 +19,38 @@
 
 namespace fxr {
 
-struct RasterConfig {
-  int subpixel_bits = 8;
-  std::vector<int> tile_levels{64, 16, 4};
+// The rasterizer's configuration: built once by make_raster_config() from a precision block and
+// its budgets (derive_budgets() has checked the tile-level rule), immutable afterwards; the walk
+// trusts it.
+class RasterConfig {
+ public:
+  const int subpixel_bits;
+  const std::vector<int> tile_levels;  // at most kMaxTileLevels
+
+ private:
+  RasterConfig(int s, std::vector<int> levels) : subpixel_bits(s), tile_levels(std::move(levels)) {}
+  friend RasterConfig make_raster_config(const PrecisionConfig&, const Budgets&);
 };
+
+// `budgets` must be derive_budgets(precision) (InternalError otherwise).
+RasterConfig make_raster_config(const PrecisionConfig& precision, const Budgets& budgets);
 
 struct RasterLevelStats {
   int tile_size = 0;
   std::uint64_t tested = 0, rejected = 0, accepted = 0, partial = 0;
   RasterLevelStats& operator+=(const RasterLevelStats& o);
+};
+
+// The tile tests of one stretch of a walk, per level (index = level): what the walker hands to
+// the back end with each top-level tile's quads, and what RasterStats::levels sums. 32 bits
+// suffice: a level has at most (2^16 / 2)^2 = 2^30 tiles in a viewport of at most 2^16 pixels.
+struct TileCounts {
+  std::array<std::uint32_t, kMaxTileLevels> tested{}, rejected{}, accepted{}, partial{};
+  bool any() const {
+    for (std::uint32_t t : tested)
+      if (t) return true;
+    return false;
+  }
 };
 
 struct RasterStats {
@@ -36,6 +59,7 @@ struct RasterStats {
   std::uint64_t fragments = 0;           // covered samples
   std::uint64_t triangles = 0;
   RasterStats& operator+=(const RasterStats& o);
+  RasterStats& operator+=(const TileCounts& t);  // into levels (which must have their sizes)
 };
 
 // A 2x2 quad: pixels (x, y), (x+1, y), (x, y+1), (x+1, y+1) are mask bits 0, 1, 2, 3.
@@ -52,10 +76,13 @@ void rasterize(const RasterConfig& cfg, const SetupTriangle& tri, std::vector<Qu
 
 // rasterize() handing the quads of each top-level tile to `sink` as soon as that tile has been
 // walked (the same walk and order; `scratch` holds one tile's quads at a time and is left
-// empty), so that the back end consumes quads while they and their pixels are in cache.
-using QuadSink = std::function<void(const std::vector<Quad>&)>;
-void rasterize_streamed(const RasterConfig& cfg, const SetupTriangle& tri,
-                        std::vector<Quad>& scratch, RasterStats& stats, const QuadSink& sink);
+// empty), so that the back end consumes quads while they and their pixels are in cache. With
+// the quads comes the tile group: the tile tests since the previous call (those of this
+// top-level tile, and of the tiles before it that produced no quads). Returns the tail: the
+// tests after the last tile that produced quads. The counts are also added to stats.
+using QuadSink = std::function<void(const std::vector<Quad>&, const TileCounts&)>;
+TileCounts rasterize_streamed(const RasterConfig& cfg, const SetupTriangle& tri,
+                              std::vector<Quad>& scratch, RasterStats& stats, const QuadSink& sink);
 
 // One edge value the walk computed, for budget tests: edge index, the sample position in
 // internal units, and the value E(x, y) - bias as the int64 datapath produced it.

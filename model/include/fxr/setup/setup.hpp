@@ -8,7 +8,6 @@
 // snapped to the 2^-S grid is X = 2 * round(x_w * 2^S), and the centre of pixel p is sampled at
 // 2^(S+1) * p + 2^S. With this doubling, pixel centres lie on the grid for every S, S = 0
 // included, and edge functions are exact integers (docs/setup.md: formats, bit budget, tie rules).
-// setup_triangle() throws ConfigError if `budgets` was not filled by derive_budgets().
 #pragma once
 
 #include <array>
@@ -21,15 +20,31 @@
 
 namespace fxr {
 
-struct SetupConfig {
-  PrecisionConfig precision;
-  Budgets budgets;  // from derive_budgets(precision)
-  CullMode cull = CullMode::None;
-  bool front_ccw = true;        // GL default: counter-clockwise in window space is front-facing
-  Rect viewport;                // in window pixels
-  Rect scissor;                 // clamped to the viewport; equal to it when scissor is off
-  bool need_attributes = true;  // false: skip attribute setup (flat colour, "only what is used")
+// Setup's configuration: built once by make_setup_config(), which checks it, and immutable
+// afterwards (setup_triangle() trusts it).
+class SetupConfig {
+ public:
+  const PrecisionConfig precision;
+  const Budgets budgets;  // derive_budgets(precision)
+  const CullMode cull;
+  const bool front_ccw;  // GL default: counter-clockwise in window space is front-facing
+  const Rect viewport;   // in window pixels
+  const Rect scissor;    // clamped to the viewport; equal to it when scissor is off
+
+ private:
+  SetupConfig(const PrecisionConfig& p, const Budgets& b, CullMode c, bool ccw, const Rect& v,
+              const Rect& s)
+      : precision(p), budgets(b), cull(c), front_ccw(ccw), viewport(v), scissor(s) {}
+  friend SetupConfig make_setup_config(const PrecisionConfig&, const Budgets&, const Rect&,
+                                       const std::optional<Rect>&, CullMode, bool);
 };
+
+// `budgets` must be derive_budgets(precision) (InternalError otherwise: a caller's bug); the
+// viewport must be non-empty and inside [0, 2^max_viewport_bits)^2 (ConfigError "viewport").
+// The scissor, when given, is clamped to the viewport.
+SetupConfig make_setup_config(const PrecisionConfig& precision, const Budgets& budgets,
+                              const Rect& viewport, const std::optional<Rect>& scissor = {},
+                              CullMode cull = CullMode::None, bool front_ccw = true);
 
 struct SetupStats {
   std::uint64_t triangles_in = 0;
@@ -59,7 +74,7 @@ struct SetupTriangle {
   std::int64_t area2 = 0;  // twice the signed area in internal units^2, > 0
   Rect bbox;  // pixels to visit: triangle bounds ∩ viewport ∩ scissor ∩ [0, 2^v)^2
   DepthPlane depth;
-  // Attributes: per-vertex values as s15.AF (zero without need_attributes), and per-vertex 1/w
+  // Attributes: per-vertex values as s15.AF (the first num_attributes channels), and per-vertex 1/w
   // as block-normalized u0.QF in [1, 2^QF - 1] (all equal to 2^(QF-1) in affine mode; always
   // set).
   int num_attributes = 0;
@@ -68,8 +83,25 @@ struct SetupTriangle {
   std::array<std::uint8_t, 4> flat_rgba{255, 255, 255, 255};
 };
 
-std::optional<SetupTriangle> setup_triangle(const SetupConfig& cfg, const WindowTriangle& tri,
-                                            SetupStats& stats);
+// What setup did with a triangle: accepted, or the reason it was dropped (the one counter of
+// SetupStats that moved; the timing trace records it).
+enum class SetupOutcome : std::uint8_t { Accepted, ZeroArea, Culled, Outside, RejectedRange };
+const char* name(SetupOutcome);
+
+// setup_triangle()'s result: the outcome and, when accepted, the set-up triangle. Reads like an
+// optional: `if (r) use(*r)`.
+struct SetupResult {
+  SetupOutcome outcome = SetupOutcome::RejectedRange;
+  SetupTriangle tri;  // meaningful only when accepted
+  bool accepted() const { return outcome == SetupOutcome::Accepted; }
+  explicit operator bool() const { return accepted(); }
+  const SetupTriangle& operator*() const { return tri; }
+  SetupTriangle& operator*() { return tri; }
+  const SetupTriangle* operator->() const { return &tri; }
+  SetupTriangle* operator->() { return &tri; }
+};
+
+SetupResult setup_triangle(const SetupConfig& cfg, const WindowTriangle& tri, SetupStats& stats);
 
 // Snap one window coordinate (pixels, FP32) to internal units: 2 * round(v * 2^S) with the given
 // rounding. Throws fxp::OverflowError beyond 62 bits, std::domain_error for NaN/Inf.

@@ -112,7 +112,7 @@ class ShadowMap {
   const DepthBuffer& depth() const { return depth_; }
   const ShadowConfig& config() const { return cfg_; }
   const ShadowLight& light() const { return light_; }
-  const DepthConfig& depth_config() const { return depth_cfg_; }
+  const DepthConfig& depth_config() const { return *depth_cfg_; }
   const glm::dmat4& view() const { return view_; }               // light view (double)
   const glm::dmat4& projection() const { return proj_; }         // light projection (double)
   const glm::mat4& view_projection() const { return vp_f_; }     // P*V rounded once to FP32
@@ -124,7 +124,7 @@ class ShadowMap {
  private:
   ShadowConfig cfg_;
   ShadowLight light_;
-  DepthConfig depth_cfg_;
+  std::optional<DepthConfig> depth_cfg_;  // set by render()
   ClipConfig clip_cfg_;
   Camera lcam_;
   Projection lproj_;

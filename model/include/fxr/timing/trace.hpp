@@ -25,14 +25,17 @@
 #include <utility>
 #include <vector>
 
+#include "fxr/clip/clip.hpp"  // ClipOutcome
+#include "fxr/common/precision.hpp"
+#include "fxr/setup/setup.hpp"  // SetupOutcome
+
 namespace fxr::timing {
 
-// Tile sizes are distinct powers of two in [2, 1024] (precision.tile_levels): at most 10 levels.
-inline constexpr int kMaxTileLevels = 10;
+using fxr::kMaxTileLevels;  // fxr/common/precision.hpp
 inline constexpr std::uint32_t kNoFragment = 0xFFFFFFFFu;
 
-enum class ClipOutcome : std::uint8_t { Accepted, Clipped, Culled, Rejected };
-enum class SetupOutcome : std::uint8_t { Accepted, ZeroArea, Culled, Outside, RejectedRange };
+using fxr::ClipOutcome;   // the clip block's returned outcome
+using fxr::SetupOutcome;  // the setup block's returned outcome
 
 struct ObjectWork {
   std::uint64_t vertices = 0;   // vertices transformed (each mesh vertex once)

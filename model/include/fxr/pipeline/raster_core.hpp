@@ -1,0 +1,125 @@
+// fxr/pipeline/raster_core.hpp — the raster unit's back end: setup -> rasterizer ->
+// interpolators -> depth/ROP, with the framebuffer it draws into.
+//
+// RasterCore builds each block's configuration once (from the precision block, its budgets and
+// the viewport), then draws window triangles one at a time: setup returns its outcome, the tile
+// walk streams each top-level tile's quads and tile counts into the fragment back end (one depth
+// stage, then the fixed colour path or the bound fragment program; model/src/pipeline/
+// fragment_back_end.hpp). Only what a triangle uses is run: a triangle with no attribute
+// channels skips attribute setup and interpolation altogether (flat colour).
+//
+// A work recorder (fxr/timing/trace.hpp) may be attached: null records nothing; set, it copies
+// out each block's returned outcome and counts and the output stays bit-identical.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "fxr/clip/clip.hpp"  // ClipStats
+#include "fxr/common/precision.hpp"
+#include "fxr/common/records.hpp"
+#include "fxr/depth/depth.hpp"
+#include "fxr/depth/depth_bias.hpp"
+#include "fxr/interp/interp.hpp"
+#include "fxr/pipeline/framebuffer.hpp"
+#include "fxr/raster/raster.hpp"
+#include "fxr/setup/setup.hpp"
+#include "fxr/timing/trace.hpp"
+#include "fxr/vertex/vertex.hpp"  // VertexStats
+
+namespace fxr {
+
+namespace back_end {
+struct Targets;  // model/src/pipeline/fragment_back_end.hpp
+}
+
+// Host time spent per block (seconds, steady clock). Reported, never used by the model.
+struct HostTimes {
+  double vertex = 0, clip = 0, setup = 0;
+  double raster = 0;  // tile walk and the fragment back end it streams into
+  double total = 0;
+};
+
+struct PipelineStats {
+  VertexStats vertex;
+  ClipStats clip;
+  SetupStats setup;
+  RasterStats raster;
+  InterpStats interp;
+  DepthStats depth;
+  std::uint64_t pixels_written = 0;  // colour writes
+  HostTimes host;
+};
+
+// The attribute channels (s15.AF) of the four pixels of a 2x2 quad, in Quad mask order.
+using QuadAttributes = std::array<std::array<std::int32_t, kMaxAttributes>, 4>;
+using QuadColors = std::array<std::array<std::uint8_t, 4>, 4>;
+
+// A fragment program bound to the triangles of one object (fxr/shade/ composes them from what
+// the object's material calls for). RasterCore hands it each quad with at least one live pixel
+// (covered and passing the depth test); it returns an RGBA8 colour per live pixel.
+class FragmentShader {
+ public:
+  virtual ~FragmentShader() = default;
+  // true: all four pixels' attributes are interpolated, helper pixels (outside the triangle or
+  // failing the depth test) included, for derivatives; false: the live pixels' only.
+  virtual bool needs_quad() const = 0;
+  virtual void shade_quad(const QuadAttributes& attr, std::uint8_t live, QuadColors& out) = 0;
+};
+
+struct RasterCoreConfig {
+  int width = 640, height = 480;  // framebuffer
+  Rect viewport{0, 0, 640, 480};
+  std::optional<Rect> scissor;
+  PrecisionConfig precision;
+  CullMode cull = CullMode::None;
+  bool front_ccw = true;
+  DepthFunc depth_func = DepthFunc::Less;
+  bool depth_write = true;
+  double clear_depth = 1.0;
+  std::array<std::uint8_t, 4> clear_rgba{0, 0, 0, 255};
+  DepthBiasFactors depth_bias;  // polygon offset, applied to each triangle's depth plane
+};
+
+class RasterCore {
+ public:
+  // Builds each block's configuration once (make_setup_config, make_raster_config,
+  // make_depth_config, make_interp_config). Throws ConfigError when the precision block has no
+  // fitting width or the viewport does not fit the framebuffer or the precision's max viewport.
+  explicit RasterCore(const RasterCoreConfig& cfg);
+  void draw(const WindowTriangle& tri);
+  // The fragment program for the triangles drawn next (nullptr: the fixed colour path).
+  void bind(FragmentShader* shader) { shader_ = shader; }
+  // Record the work of what is drawn next into `rec` (nullptr: stop recording).
+  void record(timing::WorkRecorder* rec);
+  timing::WorkRecorder* recorder() const { return rec_; }
+  const Framebuffer& framebuffer() const { return fb_; }
+  Framebuffer& framebuffer() { return fb_; }
+  PipelineStats& stats() { return stats_; }
+  const Budgets& budgets() const { return setup_cfg_.budgets; }
+  const SetupConfig& setup_config() const { return setup_cfg_; }
+  const RasterConfig& raster_config() const { return raster_cfg_; }
+  const DepthConfig& depth_config() const { return depth_cfg_; }
+  const DepthBiasSetup& depth_bias() const { return bias_; }
+
+ private:
+  template <class ColourStage>
+  void walk(const SetupTriangle& tri, const back_end::Targets& targets, ColourStage& colour);
+
+  const RasterCoreConfig cfg_;
+  const SetupConfig setup_cfg_;
+  const RasterConfig raster_cfg_;
+  const DepthConfig depth_cfg_;
+  const DepthBiasSetup bias_;
+  const Interpolator interp_;
+  Framebuffer fb_;
+  PipelineStats stats_;
+  std::vector<Quad> quads_;   // scratch: one top-level tile's quads
+  DepthQuadEval depth_eval_;  // the current triangle's depth stepping
+  FragmentShader* shader_ = nullptr;
+  timing::WorkRecorder* rec_ = nullptr;
+};
+
+}  // namespace fxr

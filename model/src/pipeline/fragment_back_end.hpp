@@ -1,0 +1,196 @@
+// The raster core's fragment back end (private to fxr_pipeline): per quad, one depth stage that
+// returns the quad's live mask, then one colour stage. A new per-sample step (stencil, a sample
+// mask, depth bounds, a memory access for the timing trace) goes into DepthStage::run once and
+// holds for every colour stage.
+//
+//   DepthStage         coverage count, depth evaluation, depth test, depth write -> live mask
+//   FixedColourStage   the fixed colour path: the triangle's flat colour, or its interpolated
+//                      colour attributes (channels 0..3), written for each live pixel
+//   ProgramColourStage a fragment program (fxr/shade/): the attributes of the live pixels (or of
+//                      all four, for derivatives), the program, the colour writes of the live
+//                      pixels
+//
+// run_quads() drives a batch of quads through the two; its template parameter is the colour
+// stage, so each combination is compiled as one loop.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "fxr/depth/depth.hpp"
+#include "fxr/interp/interp.hpp"
+#include "fxr/pipeline/framebuffer.hpp"
+#include "fxr/pipeline/raster_core.hpp"
+#include "fxr/raster/raster.hpp"
+#include "fxr/timing/trace.hpp"
+
+namespace fxr::back_end {
+
+// Set bits of a 4-bit quad mask (a table: no popcount instruction is assumed of the host).
+inline constexpr std::array<std::uint8_t, 16> kBits{0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+inline int bits(unsigned mask4) {
+  return kBits[mask4 & 0xF];
+}
+
+// The framebuffer as the stages address it: a quad's first pixel index and the offsets of its
+// four pixels (mask bit order of fxr/raster/raster.hpp).
+struct Targets {
+  explicit Targets(Framebuffer& fb)
+      : coverage(fb.coverage.data()),
+        depth(fb.depth.data_ptr()),
+        color(fb.color.data()),
+        width(std::size_t(fb.width)),
+        offset{0, 1, width, width + 1} {}
+  std::size_t base(const Quad& q) const { return std::size_t(q.y) * width + std::size_t(q.x); }
+  std::uint32_t* coverage;
+  std::uint32_t* depth;
+  std::array<std::uint8_t, 4>* color;
+  std::size_t width;
+  std::size_t offset[4];
+};
+
+// The stages keep copies of what their loops read (not references), and run_quads() works on
+// local copies of them: no store into the framebuffer can then alias a configuration field, so
+// the compiler keeps them in registers.
+
+// The depth / ROP stage of one quad: each covered sample is counted in the coverage buffer and
+// tested against the stored depth; those that pass are live and, with depth writes on, stored.
+class DepthStage {
+ public:
+  DepthStage(const DepthConfig& cfg, const DepthQuadEval& eval, const Targets& t)
+      : cfg_(cfg), eval_(eval), t_(t) {}
+
+  std::uint8_t run(const Quad& q, std::size_t base) {
+    std::array<std::uint32_t, 4> z{};
+    depth_quad(cfg_, eval_, q.x, q.y, z);
+    unsigned live = 0;
+    for (int bit = 0; bit < 4; ++bit) {
+      if (!(q.mask & (1u << bit))) continue;
+      const std::size_t idx = base + t_.offset[bit];
+      ++t_.coverage[idx];
+      if (!depth_test(cfg_.func, z[std::size_t(bit)], t_.depth[idx])) continue;
+      live |= 1u << bit;
+      if (cfg_.write) t_.depth[idx] = z[std::size_t(bit)];
+    }
+    tested += unsigned(bits(q.mask));
+    passed += unsigned(bits(live));
+    return std::uint8_t(live);
+  }
+
+  std::uint64_t tested = 0, passed = 0;  // samples (written: passed when cfg.write)
+
+ private:
+  DepthConfig cfg_;
+  DepthQuadEval eval_;
+  Targets t_;
+};
+
+// The fixed colour path. Returns the pixels whose attributes were interpolated.
+class FixedColourStage {
+ public:
+  FixedColourStage(const SetupTriangle& tri, const Interpolator& interp, InterpStats& stats,
+                   int attr_frac_bits, const Targets& t)
+      : tri_(&tri),
+        interp_(&interp),
+        stats_(&stats),
+        af_(attr_frac_bits),
+        interpolate_(tri.num_attributes > 0),
+        colour_attrs_(tri.num_attributes >= 4),
+        flat_(tri.flat_rgba),
+        t_(t) {}
+
+  int run(const Quad& q, std::size_t base, std::uint8_t live) {
+    if (!interpolate_) {
+      for (int bit = 0; bit < 4; ++bit)
+        if (live & (1u << bit)) t_.color[base + t_.offset[bit]] = flat_;
+      written += unsigned(bits(live));
+      return 0;
+    }
+    for (int bit = 0; bit < 4; ++bit) {
+      if (!(live & (1u << bit))) continue;
+      const auto bary = interp_->barycentrics(*tri_, q.x + (bit & 1), q.y + (bit >> 1), *stats_);
+      interp_->attributes(*tri_, bary, attr_);
+      t_.color[base + t_.offset[bit]] = colour_attrs_ ? pack_rgba8(attr_, af_) : flat_;
+    }
+    const int n = bits(live);
+    written += unsigned(n);
+    return n;
+  }
+
+  std::uint64_t written = 0;  // colour writes
+
+ private:
+  const SetupTriangle* tri_;
+  const Interpolator* interp_;
+  InterpStats* stats_;
+  int af_;
+  bool interpolate_, colour_attrs_;
+  std::array<std::uint8_t, 4> flat_;
+  Targets t_;
+  std::array<std::int32_t, kMaxAttributes> attr_{};
+};
+
+// A fragment program (early z: a program never changes depth, so the depth stage ran first).
+// Returns the pixels whose attributes were interpolated.
+class ProgramColourStage {
+ public:
+  ProgramColourStage(const SetupTriangle& tri, const Interpolator& interp, InterpStats& stats,
+                     FragmentShader& shader, const Targets& t)
+      : tri_(&tri),
+        interp_(&interp),
+        stats_(&stats),
+        shader_(&shader),
+        all4_(shader.needs_quad()),
+        t_(t) {}
+
+  int run(const Quad& q, std::size_t base, std::uint8_t live) {
+    if (!live) return 0;
+    for (int bit = 0; bit < 4; ++bit) {
+      if (!all4_ && !(live & (1u << bit))) continue;
+      const auto bary = interp_->barycentrics(*tri_, q.x + (bit & 1), q.y + (bit >> 1), *stats_);
+      interp_->attributes(*tri_, bary, attr_[std::size_t(bit)]);
+    }
+    shader_->shade_quad(attr_, live, out_);  // records its FragmentWork when recording
+    for (int bit = 0; bit < 4; ++bit)
+      if (live & (1u << bit)) t_.color[base + t_.offset[bit]] = out_[std::size_t(bit)];
+    written += unsigned(bits(live));
+    return all4_ ? 4 : bits(live);
+  }
+
+  std::uint64_t written = 0;  // colour writes
+
+ private:
+  const SetupTriangle* tri_;
+  const Interpolator* interp_;
+  InterpStats* stats_;
+  FragmentShader* shader_;
+  bool all4_;
+  Targets t_;
+  QuadAttributes attr_{};
+  QuadColors out_{};
+};
+
+// A batch of quads through the depth stage and then the colour stage, each quad's work recorded
+// for the timing model when `rec` is set (after the colour stage, whose fragment program has
+// recorded its FragmentWork for the quad). The stages are run as local copies and their counts
+// handed back at the end.
+template <class ColourStage>
+void run_quads(const std::vector<Quad>& quads, const Targets& targets, DepthStage& depth_io,
+               ColourStage& colour_io, timing::WorkRecorder* rec, int channels) {
+  const Targets t = targets;
+  DepthStage depth = depth_io;
+  ColourStage colour = colour_io;
+  for (const Quad& q : quads) {
+    const std::size_t base = t.base(q);
+    const std::uint8_t live = depth.run(q, base);
+    const int interpolated = colour.run(q, base, live);
+    if (rec) rec->quad(q.mask, live, interpolated, channels);
+  }
+  depth_io.tested = depth.tested;
+  depth_io.passed = depth.passed;
+  colour_io.written = colour.written;
+}
+
+}  // namespace fxr::back_end

@@ -1,0 +1,113 @@
+// The raster core (fxr/pipeline/raster_core.hpp): each block's configuration built once, then per
+// window triangle: setup (its outcome returned), the depth plane's bias and stepping, the tile
+// walk streaming each top-level tile's quads and tile counts into the fragment back end
+// (fragment_back_end.hpp: the depth stage, then the fixed colour path or the bound fragment
+// program). The work trace, when recording, is copied from the same returned facts
+// (work_trace.hpp).
+#include "fxr/pipeline/raster_core.hpp"
+
+#include <chrono>
+
+#include "fragment_back_end.hpp"
+#include "work_trace.hpp"
+
+namespace fxr {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The framebuffer must fit the precision's max viewport and hold the viewport.
+const RasterCoreConfig& checked(const RasterCoreConfig& c) {
+  const int vmax = 1 << c.precision.max_viewport_bits;
+  if (c.width < 1 || c.height < 1 || c.width > vmax || c.height > vmax) {
+    throw ConfigError("framebuffer", "size " + std::to_string(c.width) + "x" +
+                                         std::to_string(c.height) + " must be within [1, " +
+                                         std::to_string(vmax) + "] (precision.max_viewport_bits)");
+  }
+  const Rect& v = c.viewport;
+  if (v.empty() || v.x0 < 0 || v.y0 < 0 || v.x1 > c.width || v.y1 > c.height) {
+    throw ConfigError("viewport", "must be non-empty and inside the framebuffer");
+  }
+  return c;
+}
+
+}  // namespace
+
+RasterCore::RasterCore(const RasterCoreConfig& cfg)
+    : cfg_(checked(cfg)),
+      setup_cfg_(make_setup_config(cfg.precision, derive_budgets(cfg.precision), cfg.viewport,
+                                   cfg.scissor, cfg.cull, cfg.front_ccw)),
+      raster_cfg_(make_raster_config(cfg.precision, setup_cfg_.budgets)),
+      depth_cfg_(
+          make_depth_config(cfg.precision, cfg.depth_func, cfg.depth_write, cfg.clear_depth)),
+      bias_(make_depth_bias(cfg.depth_bias, cfg.precision, setup_cfg_.budgets)),
+      interp_(make_interp_config(cfg.precision, setup_cfg_.budgets)),
+      fb_(cfg.width, cfg.height, depth_cfg_.format, cfg.clear_rgba,
+          depth_from_double(depth_cfg_.format, depth_cfg_.rounding, cfg.clear_depth)) {
+  stats_.raster.levels.resize(raster_cfg_.tile_levels.size());
+  for (std::size_t i = 0; i < raster_cfg_.tile_levels.size(); ++i)
+    stats_.raster.levels[i].tile_size = raster_cfg_.tile_levels[i];
+}
+
+void RasterCore::record(timing::WorkRecorder* rec) {
+  rec_ = rec;
+  if (rec_) {
+    rec_->raster_config(raster_cfg_.tile_levels,
+                        cfg_.precision.interpolation == InterpMode::Perspective,
+                        cfg_.precision.recip_iterations);
+  }
+}
+
+// The walk of one set-up triangle through the depth stage and `colour`.
+template <class ColourStage>
+void RasterCore::walk(const SetupTriangle& tri, const back_end::Targets& targets,
+                      ColourStage& colour) {
+  back_end::DepthStage depth(depth_cfg_, depth_eval_, targets);
+  const std::size_t levels = raster_cfg_.tile_levels.size();
+  // What the sink needs, behind one pointer (the std::function keeps it without allocating).
+  struct Sink {
+    const back_end::Targets& targets;
+    back_end::DepthStage& depth;
+    ColourStage& colour;
+    timing::WorkRecorder* rec;
+    std::size_t levels;
+    int channels;
+  } sink{targets, depth, colour, rec_, levels, tri.num_attributes};
+  const TileCounts tail = rasterize_streamed(
+      raster_cfg_, tri, quads_, stats_.raster,
+      [s = &sink](const std::vector<Quad>& quads, const TileCounts& tiles) {
+        if (s->rec) s->rec->tile_group(tile_group_work(tiles, s->levels, quads.size()));
+        back_end::run_quads(quads, s->targets, s->depth, s->colour, s->rec, s->channels);
+      });
+  if (rec_ && tail.any()) rec_->tile_group(tile_group_work(tail, levels, 0));
+  stats_.depth.tested += depth.tested;
+  stats_.depth.passed += depth.passed;
+  stats_.depth.failed += depth.tested - depth.passed;
+  stats_.depth.written += depth_cfg_.write ? depth.passed : 0;
+  stats_.pixels_written += colour.written;
+}
+
+void RasterCore::draw(const WindowTriangle& tri) {
+  const auto t0 = Clock::now();
+  SetupResult st = setup_triangle(setup_cfg_, tri, stats_.setup);
+  const auto t1 = Clock::now();
+  stats_.host.setup += std::chrono::duration<double>(t1 - t0).count();
+  if (rec_) rec_->setup(st.outcome, tri.num_attributes);
+  if (!st) return;
+  apply_depth_bias(bias_, st->depth);  // polygon offset (no-op when off)
+  depth_eval_ = depth_quad_setup(st->depth, st->bbox, cfg_.precision.subpixel_bits);
+  if (rec_) rec_->walk_begin();
+  const back_end::Targets targets(fb_);
+  if (shader_) {
+    back_end::ProgramColourStage colour(*st, interp_, stats_.interp, *shader_, targets);
+    walk(*st, targets, colour);
+  } else {
+    back_end::FixedColourStage colour(*st, interp_, stats_.interp, cfg_.precision.attr_frac_bits,
+                                      targets);
+    walk(*st, targets, colour);
+  }
+  // Host time is reported for setup and for raster + fragments together.
+  stats_.host.raster += std::chrono::duration<double>(Clock::now() - t1).count();
+}
+
+}  // namespace fxr

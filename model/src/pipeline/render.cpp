@@ -1,0 +1,151 @@
+// The drivers of the raster unit (fxr/pipeline/pipeline.hpp): a scene through the vertex stage,
+// clipping and the raster core; raw clip-space or window-space triangle lists into the same core.
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include "fxr/pipeline/pipeline.hpp"
+
+namespace fxr {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::array<std::uint8_t, 4> to_rgba8(const std::array<double, 4>& c) {
+  std::array<std::uint8_t, 4> out{};
+  for (int i = 0; i < 4; ++i) {
+    const double v = c[i] < 0 ? 0 : (c[i] > 1 ? 1 : c[i]);
+    out[i] = static_cast<std::uint8_t>(fxp::from_double(v * 255.0, 0, fxp::Quant::RndConv));
+  }
+  return out;
+}
+
+RenderResult finish(RasterCore& core, Clock::time_point t0) {
+  RenderResult r;
+  r.stats = core.stats();
+  r.stats.host.total = seconds_since(t0);
+  r.budgets = core.budgets();
+  r.fb = std::move(core.framebuffer());
+  return r;
+}
+
+// The fragment programs of a scene's objects: shaders[i] for the triangles of object i (ids are
+// consecutive per object, in submission order; first_id[i] is object i's first).
+struct ObjectPrograms {
+  const std::vector<FragmentShader*>& shaders;
+  std::vector<std::uint32_t> first_id;
+};
+
+// Clip each clip-space triangle and draw what it becomes, binding the program of its object.
+void clip_and_draw(const std::vector<ClipTriangle>& tris, const ClipConfig& clip, RasterCore& core,
+                   const ObjectPrograms* programs = nullptr) {
+  timing::WorkRecorder* const rec = core.recorder();
+  std::vector<WindowTriangle> win;
+  std::size_t obj = 0;
+  if (programs && !programs->shaders.empty()) core.bind(programs->shaders[0]);
+  for (const ClipTriangle& t : tris) {
+    if (programs) {
+      const std::size_t before = obj;
+      while (obj + 1 < programs->first_id.size() && t.id >= programs->first_id[obj + 1])
+        ++obj;
+      if (obj != before) core.bind(programs->shaders[obj]);
+    }
+    win.clear();
+    const auto t0 = Clock::now();
+    const ClipOutcome outcome = clip_triangle(clip, t, win, core.stats().clip);
+    core.stats().host.clip += seconds_since(t0);
+    if (rec) rec->clip(outcome, int(win.size()));
+    for (const WindowTriangle& w : win)
+      core.draw(w);
+  }
+}
+
+// A scene through the front end into a raster core; `shaders` null: the fixed colour path.
+RenderResult render(const Scene& scene, const std::vector<FragmentShader*>* shaders,
+                    timing::WorkRecorder* rec) {
+  const auto t0 = Clock::now();
+  RasterCore core(raster_config_for(scene));
+  core.record(rec);
+  const auto tv = Clock::now();
+  const std::vector<ClipTriangle> tris = run_vertex_stage(scene, core.stats().vertex);
+  core.stats().host.vertex = seconds_since(tv);
+  if (rec) record_front_end(*rec, scene, core.stats().vertex);
+  if (shaders) {
+    ObjectPrograms programs{*shaders, {}};
+    std::uint32_t id = 0;
+    for (const Object& o : scene.objects) {
+      programs.first_id.push_back(id);
+      id += std::uint32_t(o.mesh.triangles.size());
+    }
+    clip_and_draw(tris, clip_config_for(scene), core, &programs);
+  } else {
+    clip_and_draw(tris, clip_config_for(scene), core);
+  }
+  return finish(core, t0);
+}
+
+}  // namespace
+
+RasterCoreConfig raster_config_for(const Scene& s) {
+  RasterCoreConfig c;
+  c.width = s.width;
+  c.height = s.height;
+  c.viewport = s.viewport;
+  c.scissor = s.scissor;
+  c.precision = s.precision;
+  c.cull = s.cull;
+  c.front_ccw = s.front_ccw;
+  c.depth_func = s.depth_func;
+  c.depth_write = s.depth_write;
+  c.clear_depth = s.clear_depth;
+  c.clear_rgba = to_rgba8(s.clear_color);
+  c.depth_bias = depth_bias_factors(s.depth_bias.constant, s.depth_bias.slope, s.depth_bias.clamp);
+  return c;
+}
+
+ClipConfig clip_config_for(const Scene& s) {
+  ClipConfig c;
+  c.viewport = s.viewport;
+  c.depth_near = s.depth_near;
+  c.depth_far = s.depth_far;
+  c.convention = s.viewport_convention;
+  c.clip_depth = s.clip_depth;
+  c.guard_band_bits = s.precision.guard_band_bits;
+  return c;
+}
+
+RenderResult render_scene(const Scene& scene, timing::WorkRecorder* rec) {
+  return render(scene, nullptr, rec);
+}
+
+RenderResult render_scene(const Scene& scene, const std::vector<FragmentShader*>& shaders,
+                          timing::WorkRecorder* rec) {
+  if (shaders.size() != scene.objects.size())
+    throw InternalError("render_scene: one fragment program slot per object");
+  return render(scene, &shaders, rec);
+}
+
+RenderResult render_clip_triangles(const std::vector<ClipTriangle>& tris,
+                                   const RasterCoreConfig& cfg, const ClipConfig& clip,
+                                   timing::WorkRecorder* rec) {
+  const auto t0 = Clock::now();
+  RasterCore core(cfg);
+  core.record(rec);
+  clip_and_draw(tris, clip, core);
+  return finish(core, t0);
+}
+
+RenderResult render_window_triangles(const std::vector<WindowTriangle>& tris,
+                                     const RasterCoreConfig& cfg, timing::WorkRecorder* rec) {
+  const auto t0 = Clock::now();
+  RasterCore core(cfg);
+  core.record(rec);
+  for (const WindowTriangle& w : tris)
+    core.draw(w);
+  return finish(core, t0);
+}
+
+}  // namespace fxr
