@@ -8,8 +8,8 @@ endif()
 
 set(FXR_FUZZ_SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined
                  -fno-omit-frame-pointer -g)
-foreach(lib fxr_common fxr_depth fxr_setup fxr_raster fxr_interp fxr_scene fxr_vertex fxr_clip
-            fxr_timing fxr_pipeline fxr_reference fxr_io)
+foreach(lib fxr_common fxr_json fxr_depth fxr_setup fxr_raster fxr_interp fxr_scene fxr_vertex
+            fxr_clip fxr_timing fxr_pipeline fxr_reference fxr_io)
   get_target_property(_type ${lib} TYPE)
   if(NOT _type STREQUAL "INTERFACE_LIBRARY")
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${FXR_FUZZ_SAN})

@@ -15,17 +15,21 @@ function(fxr_block name)
 endfunction()
 
 fxr_block(common fixedpoint)
+# The strict JSON configuration reader (fxr/json/reader.hpp) of the scene loader and the timing
+# configuration.
+fxr_block(json fxr_common nlohmann_json::nlohmann_json)
 fxr_block(depth fxr_common)
 fxr_block(setup fxr_common fxr_depth)
 fxr_block(raster fxr_setup)
 fxr_block(interp fxr_setup)
-fxr_block(scene fxr_common fxr_texture glm::glm nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader)
+fxr_block(scene fxr_common fxr_json fxr_texture glm::glm nlohmann_json::nlohmann_json
+          tinyobjloader::tinyobjloader)
 fxr_block(vertex fxr_scene glm::glm)  # + fxr/shade/lighting.hpp, effects.hpp (header-only)
 fxr_block(clip fxr_common)
 fxr_block(texture fxr_common OpenImageIO::OpenImageIO)
 # The timing model (docs/timing.md): its work trace is what the pipeline records when asked. It
-# reads its configuration with the scene loader's key-line scan (fxr_scene).
-fxr_block(timing fxr_common fxr_scene nlohmann_json::nlohmann_json)
+# reads its configuration with the strict JSON reader the scene loader uses (fxr_json).
+fxr_block(timing fxr_common fxr_json nlohmann_json::nlohmann_json)
 fxr_block(pipeline fxr_vertex fxr_clip fxr_setup fxr_raster fxr_interp fxr_depth fxr_texture
           fxr_timing nlohmann_json::nlohmann_json)
 fxr_block(shadow fxr_pipeline fxr_vertex fxr_clip fxr_depth fxr_scene glm::glm)

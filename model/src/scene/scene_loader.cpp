@@ -17,27 +17,27 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fxr/json/reader.hpp"
 #include "fxr/scene/scene.hpp"
-#include "json_config.hpp"
 
 namespace fxr {
 namespace {
 
+using jsonr::boolean;
+using jsonr::child_path;
+using jsonr::Ctx;
+using jsonr::fmt_num;
+using jsonr::index_path;
+using jsonr::integer;
+using jsonr::KeyLines;
+using jsonr::number;
+using jsonr::number_in;
+using jsonr::Obj;
+using jsonr::Override;
+using jsonr::parse_json;
+using jsonr::show;
+using jsonr::string;
 using nlohmann::json;
-using scene_detail::boolean;
-using scene_detail::child_path;
-using scene_detail::Ctx;
-using scene_detail::fmt_num;
-using scene_detail::index_path;
-using scene_detail::integer;
-using scene_detail::KeyLines;
-using scene_detail::number;
-using scene_detail::number_in;
-using scene_detail::Obj;
-using scene_detail::Override;
-using scene_detail::parse_json;
-using scene_detail::show;
-using scene_detail::string;
 
 template <class E>
 E enumeration(const Ctx& c, const json& j, const std::string& path) {
@@ -732,7 +732,7 @@ Scene load_text(const std::string& text, const std::string& source,
   if (!overrides.empty() && !root.is_object())
     throw ConfigError("", source + ": the scene must be a JSON object");
   for (const std::string& o : overrides)
-    scene_detail::apply_override(root, o, "--set", "precision.subpixel_bits=4", applied);
+    jsonr::apply_override(root, o, "--set", "precision.subpixel_bits=4", applied);
   const Ctx ctx(source, std::move(lines), std::move(applied), "--set",
                 std::filesystem::path(source).parent_path());
   return build(root, ctx);

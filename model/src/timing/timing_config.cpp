@@ -1,7 +1,7 @@
 // The timing configuration from JSON, strictly (fxr/timing/timing.hpp; the keys and defaults are
 // in docs/timing.md "Configuration"). Errors name the key path and the file and line of the key,
-// or the --timing-set override the value came from, with the scene loader's strict reader
-// (model/src/scene/json_config.hpp).
+// or the --timing-set override the value came from, with the strict reader the scene loader uses
+// too (fxr/json/reader.hpp, library fxr_json).
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -9,20 +9,20 @@
 #include <sstream>
 
 #include "fxr/common/precision.hpp"
+#include "fxr/json/reader.hpp"
 #include "fxr/timing/timing.hpp"
-#include "scene/json_config.hpp"
 
 namespace fxr::timing {
 namespace {
 
+using jsonr::Ctx;
+using jsonr::integer;
+using jsonr::KeyLines;
+using jsonr::Obj;
+using jsonr::Override;
+using jsonr::show;
 using nlohmann::json;
 using nlohmann::ordered_json;
-using scene_detail::Ctx;
-using scene_detail::integer;
-using scene_detail::KeyLines;
-using scene_detail::Obj;
-using scene_detail::Override;
-using scene_detail::show;
 
 void read_int(Obj& o, const std::string& key, int& out, int lo, int hi) {
   if (const json* v = o.opt(key)) out = integer(o.ctx(), *v, o.at(key), lo, hi);
@@ -82,7 +82,7 @@ TimingConfig build(const json& root, const Ctx& c) {
         t.tile_walk.tiles_per_cycle.clear();
         for (std::size_t i = 0; i < v->size(); ++i)
           t.tile_walk.tiles_per_cycle.push_back(
-              integer(c, (*v)[i], scene_detail::index_path(p, i), 1, kMaxRate));
+              integer(c, (*v)[i], jsonr::index_path(p, i), 1, kMaxRate));
       }
     }
     read_latency_fifo(o, t.tile_walk.latency, &t.tile_walk.fifo);
@@ -137,11 +137,11 @@ TimingConfig build(const json& root, const Ctx& c) {
 
 TimingConfig load_text(const std::string& text, const std::string& source,
                        const std::vector<std::string>& overrides) {
-  json root = scene_detail::parse_json(text, source);
+  json root = jsonr::parse_json(text, source);
   KeyLines lines = KeyLines::scan(text, source);
   std::vector<Override> applied;
   for (const std::string& o : overrides)
-    scene_detail::apply_override(root, o, "--timing-set", "interp.reciprocal_units=4", applied);
+    jsonr::apply_override(root, o, "--timing-set", "interp.reciprocal_units=4", applied);
   const Ctx ctx(source, std::move(lines), std::move(applied), "--timing-set");
   return build(root, ctx);
 }

@@ -1,7 +1,9 @@
 // The strict JSON configuration reader shared by the scene loader and the timing configuration:
 // a source map that places each message (the file and line of a key, or the command-line
 // override a value came from), objects whose unknown keys are refused, typed readers with
-// ranges, the JSON parse with the position of a syntax error, and KEY=VALUE overrides.
+// ranges, the JSON parse with the position of a syntax error, and KEY=VALUE overrides. The
+// namespace is fxr::jsonr, not fxr::json, so that `json` stays the nlohmann type where the
+// reader is used.
 #pragma once
 
 #include <filesystem>
@@ -10,9 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "json_lines.hpp"
+#include "fxr/json/key_lines.hpp"
 
-namespace fxr::scene_detail {
+namespace fxr::jsonr {
 
 using nlohmann::json;
 
@@ -87,4 +89,4 @@ json parse_json(const std::string& text, const std::string& source);
 void apply_override(json& root, const std::string& spec, const std::string& option,
                     const std::string& example, std::vector<Override>& applied);
 
-}  // namespace fxr::scene_detail
+}  // namespace fxr::jsonr

@@ -1,14 +1,15 @@
-// Key paths of a JSON text and the lines they are on, so that scene errors can name the line of
-// the offending key. A position scan over text that nlohmann::json has already accepted: it
-// records, for every value, the line of its key (object members) or of its first character
-// (array elements, the root), and refuses duplicate keys (which nlohmann would silently merge).
+// Key paths of a JSON text and the lines they are on, so that configuration errors (scene,
+// timing) can name the line of the offending key. A position scan over text that nlohmann::json has
+// already accepted: it records, for every value, the line of its key (object members) or of its
+// first character (array elements, the root), and refuses duplicate keys (which nlohmann would
+// silently merge).
 #pragma once
 
 #include <cstddef>
 #include <string>
 #include <unordered_map>
 
-namespace fxr::scene_detail {
+namespace fxr::jsonr {
 
 // "a.b" / "a[3]" from a parent path and a key / index ("" is the root).
 std::string child_path(const std::string& parent, const std::string& key);
@@ -29,4 +30,4 @@ class KeyLines {
 // The parent of a key path ("a.b[2]" -> "a.b", "a.b" -> "a", "a" -> ""), for a non-empty path.
 std::string parent_path(const std::string& path);
 
-}  // namespace fxr::scene_detail
+}  // namespace fxr::jsonr

@@ -1,6 +1,6 @@
-// The strict JSON configuration reader (json_config.hpp), shared by the scene loader and the
-// timing configuration.
-#include "json_config.hpp"
+// The strict JSON configuration reader (fxr/json/reader.hpp, library fxr_json), shared by the
+// scene loader and the timing configuration.
+#include "fxr/json/reader.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -10,7 +10,7 @@
 
 #include "fxr/common/precision.hpp"
 
-namespace fxr::scene_detail {
+namespace fxr::jsonr {
 
 bool under(const std::string& path, const std::string& root) {
   if (path.size() < root.size() || path.compare(0, root.size(), root) != 0) return false;
@@ -223,4 +223,4 @@ void apply_override(json& root, const std::string& spec, const std::string& opti
   }
   applied.push_back({path, spec});
 }
-}  // namespace fxr::scene_detail
+}  // namespace fxr::jsonr

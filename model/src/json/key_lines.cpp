@@ -1,11 +1,11 @@
-// Position scan of a JSON text: key path -> line (see json_lines.hpp). The text has already been
-// accepted by nlohmann::json, so the scan only follows the structure; it decodes keys the way
+// Position scan of a JSON text: key path -> line (see fxr/json/key_lines.hpp). The text has already
+// been accepted by nlohmann::json, so the scan only follows the structure; it decodes keys the way
 // nlohmann does for the escapes a key name can reasonably hold.
-#include "json_lines.hpp"
+#include "fxr/json/key_lines.hpp"
 
 #include "fxr/common/precision.hpp"
 
-namespace fxr::scene_detail {
+namespace fxr::jsonr {
 
 std::string child_path(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
@@ -194,4 +194,4 @@ int KeyLines::line_of(std::string path) const {
   }
 }
 
-}  // namespace fxr::scene_detail
+}  // namespace fxr::jsonr
