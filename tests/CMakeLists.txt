@@ -14,6 +14,7 @@ function(fxr_test dir)
 endfunction()
 
 fxr_test(fixedpoint fixedpoint)
+fxr_test(layering)  # reads the sources only (Layering.*)
 fxr_test(setup fxr_setup fxr_raster)
 fxr_test(raster fxr_raster)
 fxr_test(depth fxr_depth fxr_setup)
