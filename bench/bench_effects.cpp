@@ -70,7 +70,7 @@ void BM_Effects(benchmark::State& state) {
   std::uint64_t px = 0;
   for (auto _ : state) {
     const fxr::EffectsResult r = fxr::render_effects(s);
-    px = r.main.stats.pixels_written;
+    px = r.main.stats.rop.pixels_written;
     benchmark::DoNotOptimize(r.main.fb.color.data());
   }
   state.SetLabel(kNames[k]);

@@ -2,7 +2,8 @@
 // is added by one function of the form `Command add_NAME(CLI::App& app)`, listed in main.cpp.
 //
 // Exit status: 0 success, 2 bad input (one line naming the file / key / line), 1 other failure
-// (an output could not be written). Outputs are written atomically (fxr/io/atomic_file.hpp).
+// (an output could not be written), 70 internal error (fxr::InternalError, a broken invariant of
+// the model). Outputs are written atomically (fxr/io/atomic_file.hpp).
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -18,7 +18,7 @@ void print_summary(const fxr::PipelineStats& s) {
       (unsigned long long)s.setup.outside);
   std::printf("  fragments: %llu in %llu quads, %llu passed depth, %llu pixels written\n",
               (unsigned long long)s.raster.fragments, (unsigned long long)s.raster.quads,
-              (unsigned long long)s.depth.passed, (unsigned long long)s.pixels_written);
+              (unsigned long long)s.depth.passed, (unsigned long long)s.rop.pixels_written);
   const double back = s.host.setup + s.host.raster;
   std::printf("  host time: %.3f s total, back end %.3f s (%.3g covered px/s)\n", s.host.total,
               back, back > 0 ? double(s.raster.fragments) / back : 0.0);

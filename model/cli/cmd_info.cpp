@@ -1,5 +1,6 @@
 // fxraster info [SCENE.json] [--set KEY=VALUE ...] [--timing] [--timing-config FILE.json]
 //              [--timing-set K=V ...]
+// fxraster info --fields
 #include <iostream>
 #include <optional>
 #include <string>
@@ -8,8 +9,10 @@
 #include "cli.hpp"
 #include "fxr/io/json_io.hpp"
 #include "fxr/pipeline/stats_json.hpp"
+#include "fxr/reference/reference.hpp"
 #include "fxr/scene/effects.hpp"
 #include "fxr/scene/scene.hpp"
+#include "fxr/shade/render.hpp"
 #include "fxr/timing/timing.hpp"
 
 namespace fxr::cli {
@@ -23,9 +26,24 @@ struct InfoOptions {
   std::string timing_file;
   std::vector<std::string> timing_sets;
   bool timing = false;
+  bool fields = false;
 };
 
 int cmd_info(const InfoOptions& o) {
+  if (o.fields) {  // the tables of fxr/common/precision.hpp and of each statistics struct
+    std::cout << "precision keys (precision.KEY; docs/scene-format.md):\n"
+              << fxr::precision_keys_reference()
+              << "\nstatistics (stats.json \"stats\"; a section per unit that ran):\n"
+              << fxr::pipeline_counters_reference();
+    for (const char* t : {"texture", "bump", "normal_map", "environment", "skybox"})
+      std::cout << fxr::counters_reference<fxr::TextureStats>(t);
+    std::cout << fxr::counters_reference<fxr::LightingStats>("fragment_lighting")
+              << fxr::counters_reference<fxr::ShadowStats>("shadow_lookup")
+              << fxr::counters_reference<fxr::DisplaceStats>("displacement")
+              << "\nthe float64 reference (stats.json \"reference.counts\", --compare-reference):\n"
+              << fxr::counters_reference<fxr::ReferenceStats>("reference.counts");
+    return 0;
+  }
   const std::string& scene_path = o.scene;
   const std::vector<std::string>& sets = o.sets;
   // The timing configuration is read first, so that a bad one is refused whatever else is given.
@@ -98,6 +116,8 @@ Command add_info(CLI::App& app) {
   info->add_option("--timing-config", o->timing_file,
                    "timing configuration FILE.json (implies --timing)");
   info->add_option("--timing-set", o->timing_sets, "override a timing key (implies --timing)");
+  info->add_flag("--fields", o->fields,
+                 "list every precision key (range, unit, meaning) and every statistic");
   return {info, [o] { return cmd_info(*o); }, o};
 }
 

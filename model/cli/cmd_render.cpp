@@ -93,7 +93,10 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
   const ordered_json fx = fxr::effects_stats_to_json(er.composition, er.effects);
   for (auto it = fx.begin(); it != fx.end(); ++it)
     stats["stats"][it.key()] = *it;
-  if (rep) stats["reference"] = rep->to_json();
+  if (rep) {
+    stats["reference"] = rep->to_json();
+    stats["reference"]["counts"] = fxr::counters_to_json(ref->stats);  // the reference's own
+  }
   if (trep) stats["timing"] = fxr::timing::timing_to_json(*trep, *tcfg);
 
   fs::create_directories(out_dir);

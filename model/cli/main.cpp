@@ -1,11 +1,14 @@
 // fxraster — the command-line front end of the model. One subcommand per cmd_*.cpp (cli.hpp):
 //
-//   fxraster render SCENE.json [-o DIR] [--set KEY=VALUE ...] [--compare-reference]
+//   fxraster render SCENE.json [-o DIR] [--set KEY=VALUE ...] [--compare-reference] [--timing ...]
 //   fxraster raster TRIS.txt --size WxH [--window] [--subpixel-bits S] [--depth F] ... -o PREFIX
-//   fxraster info [SCENE.json] [--set KEY=VALUE ...]
+//   fxraster info [SCENE.json] [--set KEY=VALUE ...] [--timing ...] | info --fields
+//   fxraster zfight [--quick] [-o DIR] [--vectors DIR]
+//   fxraster vectors --unit U --count N --seed S [--set precision.K=V] -o FILE.hex | --check FILE
 //
-// Exit status: 0 success, 2 bad input (one line naming the file / key / line), 1 other failure
-// (an output could not be written). Outputs are written atomically (fxr/io/atomic_file.hpp).
+// Exit status (docs/cli.md): 0 success, 2 bad input (one line naming the file / key / line),
+// 1 other failure (an output could not be written), 70 an internal error (a broken invariant of
+// the model: a bug, whatever the input). Outputs are written atomically (fxr/io/atomic_file.hpp).
 #include <cstdio>
 #include <vector>
 
@@ -37,6 +40,10 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::fprintf(stderr, "fxraster: error: %s\n", e.what());
     return 2;
+  } catch (const fxr::InternalError& e) {
+    std::fprintf(stderr, "fxraster: internal error: %s (a bug in the model, not in the input)\n",
+                 e.what());
+    return fxr::kExitInternal;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fxraster: error: %s\n", e.what());
     return 1;

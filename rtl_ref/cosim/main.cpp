@@ -256,6 +256,9 @@ int main(int argc, char** argv) {
   } catch (const fxr::ConfigError& e) {
     std::fprintf(stderr, "fxraster-cosim: error: %s: %s\n", o.file.c_str(), e.what());
     return 2;
+  } catch (const fxr::InternalError& e) {  // a broken invariant of the model: not the input
+    std::fprintf(stderr, "fxraster-cosim: internal error: %s (a bug in the model)\n", e.what());
+    return fxr::kExitInternal;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fxraster-cosim: error: %s\n", e.what());
     return 2;

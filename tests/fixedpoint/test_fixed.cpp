@@ -164,6 +164,31 @@ std::uint64_t check_all_pairs() {
   return t.cases;
 }
 
+// from_scaled: a value of a format known only at run time (raw, from_frac) into Fixed<W, F, S, Q,
+// O>, for every raw value of a 10-bit source and from_frac -2..12, against the oracle.
+template <int W, int F, bool S, Quant Q, Overflow O>
+void check_from_scaled() {
+  using T = Fixed<W, F, S, Q, O>;
+  for (int from_frac = -2; from_frac <= 12; ++from_frac) {
+    for (i128 raw = -512; raw < 512; ++raw) {
+      const std::optional<i128> want = oracle::convert(raw, from_frac, W, F, S, Q, O);
+      if (!want) {
+        EXPECT_THROW(T::from_scaled(raw, from_frac), fxp::OverflowError);
+        continue;
+      }
+      EXPECT_EQ(T::from_scaled(raw, from_frac).raw(), *want)
+          << T::format().str() << " from " << oracle::str(raw) << " * 2^-" << from_frac;
+    }
+  }
+}
+
+TEST(Fixed, FromScaledMatchesOracle) {
+  check_from_scaled<8, 0, false, Quant::RndConv, Overflow::Sat>();  // fxr::Unorm8
+  check_from_scaled<6, 2, true, Quant::Trn, Overflow::Wrap>();
+  check_from_scaled<5, 3, false, Quant::Rnd, Overflow::SatSym>();
+  check_from_scaled<7, -1, true, Quant::RndInf, Overflow::Checked>();
+}
+
 TEST(Fixed, ArithmeticExhaustiveSmallFormatsIsExact) {
   const std::uint64_t cases =
       check_all_pairs<Fixed<1, 0, true>, Fixed<1, 0, false>, Fixed<3, 1, true>, Fixed<3, -2, false>,

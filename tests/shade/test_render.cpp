@@ -48,26 +48,26 @@ TEST(ShadingModes, FlatGouraudPhongStructure) {
     const Scene s = scene_of(std::string(kLights) + "\"objects\": [" + sphere(mode, mat) + "]");
     const EffectsResult r = render_effects(s);
     const PipelineStats& st = r.main.stats;
-    ASSERT_GT(st.pixels_written, 500u);
+    ASSERT_GT(st.rop.pixels_written, 500u);
     const std::string m = mode;
     if (m == "flat") {
       // One evaluation per triangle in the vertex stage, no attributes, no fragment program:
       // at most one colour per drawn triangle (+ the clear colour).
-      EXPECT_EQ(st.vertex.lit_vertices, st.vertex.triangles);
+      EXPECT_EQ(st.vertex.lighting.evaluations, st.vertex.triangles);
       EXPECT_EQ(st.interp.fragments, 0u);
       EXPECT_EQ(r.effects.programs, 0u);
       EXPECT_LE(colours(r.main.fb).size(), st.setup.triangles_out + 1);
     } else if (m == "gouraud") {
       // Once per vertex, colours interpolated, no fragment program.
-      EXPECT_EQ(st.vertex.lit_vertices, st.vertex.vertices);
-      EXPECT_EQ(st.interp.fragments, st.pixels_written);
+      EXPECT_EQ(st.vertex.lighting.evaluations, st.vertex.vertices);
+      EXPECT_EQ(st.interp.fragments, st.rop.pixels_written);
       EXPECT_EQ(r.effects.programs, 0u);
       EXPECT_EQ(r.effects.fragment_lighting.evaluations, 0u);
     } else {
       // Per fragment: one evaluation per live pixel, none in the vertex stage.
-      EXPECT_EQ(st.vertex.lit_vertices, 0u);
+      EXPECT_EQ(st.vertex.lighting.evaluations, 0u);
       EXPECT_EQ(r.effects.programs, 1u);
-      EXPECT_EQ(r.effects.fragment_lighting.evaluations, st.pixels_written);
+      EXPECT_EQ(r.effects.fragment_lighting.evaluations, st.rop.pixels_written);
       EXPECT_GT(colours(r.main.fb).size(), st.setup.triangles_out);
     }
   }
@@ -178,7 +178,7 @@ TEST(Texture, CheckerFloorUsesMipLevelsAndRepeats) {
                               "floor.json");
   const EffectsResult r = render_effects(s);
   const TextureStats& t = r.effects.texture;
-  EXPECT_EQ(t.samples, r.main.stats.pixels_written);
+  EXPECT_EQ(t.samples, r.main.stats.rop.pixels_written);
   EXPECT_GT(t.minified, 0u);
   EXPECT_GT(t.trilinear, 0u);
   EXPECT_GT(t.level_samples[3], 0u);

@@ -135,7 +135,7 @@ TEST(WorkTrace, AgreesWithEveryBlocksCounters) {
     for (const auto& o : main.objects)
       vertices += o.vertices;
     EXPECT_EQ(vertices, r.main.stats.vertex.vertices);
-    EXPECT_EQ(main.lit_evaluations, r.main.stats.vertex.lit_vertices);
+    EXPECT_EQ(main.lit_evaluations, r.main.stats.vertex.lighting.evaluations);
     for (const auto& f : main.fragments) {
       tex += f.texture_taps;
       shadow += f.shadow_taps;

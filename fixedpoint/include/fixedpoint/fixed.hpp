@@ -45,6 +45,11 @@ class Fixed {
   static constexpr Fixed from_raw(i128 raw) {
     return Fixed(Tag{}, overflow(raw, W, F, S, O, "raw"));
   }
+  // The exact value raw * 2^-from_frac of a format chosen at run time (e.g. an attribute with a
+  // configured number of fraction bits), quantized with Q and brought into range with O.
+  static constexpr Fixed from_scaled(i128 raw, int from_frac) {
+    return Fixed(Tag{}, convert(raw, from_frac, W, F, S, Q, O, "value"));
+  }
   // The exact binary value of v, quantized with Q and brought into range with O.
   // Throws std::domain_error for NaN and infinities.
   static Fixed from_double(double v) { return Fixed(Tag{}, fxp::from_double(v, format())); }

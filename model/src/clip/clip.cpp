@@ -20,16 +20,6 @@
 
 namespace fxr {
 
-ClipStats& ClipStats::operator+=(const ClipStats& o) {
-  triangles_in += o.triangles_in;
-  trivially_accepted += o.trivially_accepted;
-  clipped += o.clipped;
-  culled += o.culled;
-  rejected_nonfinite += o.rejected_nonfinite;
-  triangles_out += o.triangles_out;
-  return *this;
-}
-
 namespace {
 
 constexpr float kMinW = 0x1p-20f;

@@ -8,12 +8,24 @@
 namespace fxr {
 namespace {
 
-void check_range(const std::string& key, long long v, long long lo, long long hi) {
+void check_range(const std::string& path, long long v, long long lo, long long hi) {
   if (v < lo || v > hi) {
-    throw ConfigError("precision." + key, "value " + std::to_string(v) + " is out of range [" +
-                                              std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw ConfigError(path, "value " + std::to_string(v) + " is out of range [" +
+                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
 }
+
+// The range of every integer key (the table's); the rules between keys follow in derive_budgets.
+struct RangeCheck {
+  void operator()(const PrecisionKey& k, int v) const {
+    check_range(std::string("precision.") + k.name, v, k.lo, k.hi);
+  }
+  void operator()(const PrecisionKey&, const TexturePrecision& t) const {
+    validate(t, "precision.texture");
+  }
+  template <class Other>
+  void operator()(const PrecisionKey&, const Other&) const {}  // enums, rounding, tile levels
+};
 
 int signed_bits_for(fxp::i128 magnitude) {  // two's complement width holding [-m, m]
   return fxp::bit_length(static_cast<fxp::u128>(magnitude)) + 1;
@@ -22,20 +34,13 @@ int signed_bits_for(fxp::i128 magnitude) {  // two's complement width holding [-
 }  // namespace
 
 void validate(const TexturePrecision& p, const std::string& key_prefix) {
-  auto check = [&](const char* key, int v, int lo, int hi) {
-    if (v < lo || v > hi)
-      throw ConfigError(key_prefix + "." + key, "is " + std::to_string(v) + "; must be " +
-                                                    std::to_string(lo) + ".." + std::to_string(hi));
-  };
-  check("subtexel_bits", p.subtexel_bits, 0, 16);
-  check("lod_frac_bits", p.lod_frac_bits, 0, 16);
-  check("coord_frac_bits", p.coord_frac_bits, 4, 24);
+  visit_texture_keys(p, [&](const PrecisionKey& k, int v) {
+    check_range(key_prefix + "." + k.name, v, k.lo, k.hi);
+  });
 }
 
 Budgets derive_budgets(const PrecisionConfig& c) {
-  check_range("subpixel_bits", c.subpixel_bits, 0, 16);
-  check_range("guard_band_bits", c.guard_band_bits, 4, 20);
-  check_range("max_viewport_bits", c.max_viewport_bits, 1, 16);
+  visit_precision_keys(c, RangeCheck{});
   if (c.max_viewport_bits > c.guard_band_bits) {
     throw ConfigError("precision.max_viewport_bits",
                       "the viewport (2^" + std::to_string(c.max_viewport_bits) +
@@ -57,15 +62,9 @@ Budgets derive_budgets(const PrecisionConfig& c) {
   }
   if (c.depth_rounding != fxp::Quant::RndConv && c.depth_rounding != fxp::Quant::Trn)
     throw ConfigError("precision.depth_rounding", "must be rnd_conv or trn");
-  check_range("depth_vertex_frac_bits", c.depth_vertex_frac_bits, 8, 60);
-  check_range("depth_plane_guard_bits", c.depth_plane_guard_bits, 1, 16);
-  check_range("inv_w_bits", c.inv_w_bits, 8, 40);
-  check_range("bary_frac_bits", c.bary_frac_bits, 4, 30);
-  check_range("attr_frac_bits", c.attr_frac_bits, 4, 16);
-  check_range("recip_input_bits", c.recip_input_bits, 4, 40);
-  check_range("recip_table_bits", c.recip_table_bits, 1, std::min(16, c.recip_input_bits));
-  check_range("recip_iterations", c.recip_iterations, 0, 4);
-  check_range("recip_output_bits", c.recip_output_bits, 4, 40);
+  // The seed table indexes the top T bits of the M-bit mantissa.
+  check_range("precision.recip_table_bits", c.recip_table_bits, 1,
+              std::min(16, c.recip_input_bits));
 
   using fxp::i128;
   const int S = c.subpixel_bits, g = c.guard_band_bits, v = c.max_viewport_bits;
@@ -91,7 +90,7 @@ Budgets derive_budgets(const PrecisionConfig& c) {
                           ", guard_band_bits=" + std::to_string(g) +
                           "); the widest supported accumulator is 64 bits: lower one of them");
   }
-  b.edge_accum_bits = b.edge_value_bits <= 32 ? 32 : 64;
+  b.edge_accum_bits = 64;  // the walk evaluates every edge in int64 (model/src/raster)
 
   // Depth plane (docs/formats.md, "Depth"): output scale 2^n - 1 (UNORM) or 2^ZF (D32F),
   // P = (g + S + 3) + k fraction bits below the output LSB. A covered sample is within

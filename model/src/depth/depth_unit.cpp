@@ -64,14 +64,6 @@ std::uint64_t f64_bits_of_ratio(std::uint64_t num, std::uint64_t den) {
 
 }  // namespace
 
-DepthStats& DepthStats::operator+=(const DepthStats& o) {
-  tested += o.tested;
-  passed += o.passed;
-  failed += o.failed;
-  written += o.written;
-  return *this;
-}
-
 std::uint32_t depth_max_value(DepthFormat f) {
   if (f == DepthFormat::D32F) return 0x3f800000u;  // 1.0f
   return (std::uint32_t(1) << unorm_bits(f)) - 1;

@@ -10,15 +10,6 @@
 
 namespace fxr {
 
-DisplaceStats& DisplaceStats::operator+=(const DisplaceStats& o) {
-  vertices_in += o.vertices_in;
-  vertices_out += o.vertices_out;
-  triangles_in += o.triangles_in;
-  triangles_out += o.triangles_out;
-  height_samples += o.height_samples;
-  return *this;
-}
-
 HeightMap HeightMap::constant(float h) {
   HeightMap m;
   m.width = m.height = 1;

@@ -22,13 +22,6 @@ RecipConfig recip_config(const PrecisionConfig& p) {
 
 }  // namespace
 
-InterpStats& InterpStats::operator+=(const InterpStats& o) {
-  fragments += o.fragments;
-  reciprocals += o.reciprocals;
-  clamped_outside += o.clamped_outside;
-  return *this;
-}
-
 InterpConfig make_interp_config(const PrecisionConfig& p, const Budgets& b) {
   if (!(b == derive_budgets(p)))
     throw InternalError("make_interp_config: the budgets were not derived from this precision");
@@ -143,12 +136,9 @@ void Interpolator::attributes(const SetupTriangle& tri, const std::array<std::in
 
 std::array<std::uint8_t, 4> pack_rgba8(const std::array<std::int32_t, kMaxAttributes>& attr,
                                        int attr_frac_bits) {
-  const std::int64_t one = std::int64_t(1) << attr_frac_bits;
   std::array<std::uint8_t, 4> px{};
-  for (int c = 0; c < 4; ++c) {
-    const std::int64_t v = std::clamp<std::int64_t>(attr[c], 0, one);
-    px[c] = std::uint8_t(fxp::round_shift(i128(v) * 255, attr_frac_bits, fxp::Quant::RndConv));
-  }
+  for (int c = 0; c < 4; ++c)
+    px[c] = std::uint8_t(Unorm8::from_scaled(i128(attr[c]) * 255, attr_frac_bits).raw());
   return px;
 }
 

@@ -84,7 +84,7 @@ void RasterCore::walk(const SetupTriangle& tri, const back_end::Targets& targets
   stats_.depth.passed += depth.passed;
   stats_.depth.failed += depth.tested - depth.passed;
   stats_.depth.written += depth_cfg_.write ? depth.passed : 0;
-  stats_.pixels_written += colour.written;
+  stats_.rop.pixels_written += colour.written;
 }
 
 void RasterCore::draw(const WindowTriangle& tri) {

@@ -14,11 +14,13 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// The clear colour (each channel in [0, 1], the loader checked) as RGBA8: round(c * 255), half
+// to even, from the double c * 255.
 std::array<std::uint8_t, 4> to_rgba8(const std::array<double, 4>& c) {
   std::array<std::uint8_t, 4> out{};
   for (int i = 0; i < 4; ++i) {
     const double v = c[i] < 0 ? 0 : (c[i] > 1 ? 1 : c[i]);
-    out[i] = static_cast<std::uint8_t>(fxp::from_double(v * 255.0, 0, fxp::Quant::RndConv));
+    out[i] = static_cast<std::uint8_t>(Unorm8::from_double(v * 255.0).raw());
   }
   return out;
 }

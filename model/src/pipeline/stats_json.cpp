@@ -1,6 +1,8 @@
 // Statistics and configuration as JSON (fxr/pipeline/stats_json.hpp).
 #include "fxr/pipeline/stats_json.hpp"
 
+#include <cstdio>
+
 namespace fxr {
 
 using nlohmann::ordered_json;
@@ -13,44 +15,24 @@ double rate(double n, double seconds) {
 
 ordered_json stats_to_json(const PipelineStats& s) {
   ordered_json j;
-  j["vertex"] = {{"vertices", s.vertex.vertices}, {"triangles", s.vertex.triangles}};
-  if (s.vertex.lit_vertices > 0) j["vertex_lighting"] = {{"evaluations", s.vertex.lit_vertices}};
-  j["clip"] = {{"triangles_in", s.clip.triangles_in},
-               {"trivially_accepted", s.clip.trivially_accepted},
-               {"clipped", s.clip.clipped},
-               {"culled", s.clip.culled},
-               {"rejected_nonfinite", s.clip.rejected_nonfinite},
-               {"triangles_out", s.clip.triangles_out}};
-  j["setup"] = {{"triangles_in", s.setup.triangles_in},
-                {"zero_area", s.setup.zero_area},
-                {"culled", s.setup.culled},
-                {"outside", s.setup.outside},
-                {"rejected_range", s.setup.rejected_range},
-                {"triangles_out", s.setup.triangles_out}};
+  j["vertex"] = counters_to_json(s.vertex);
+  if (s.vertex.lighting.evaluations > 0) j["vertex_lighting"] = counters_to_json(s.vertex.lighting);
+  j["clip"] = counters_to_json(s.clip);
+  j["setup"] = counters_to_json(s.setup);
   ordered_json levels = ordered_json::array();
   for (const RasterLevelStats& l : s.raster.levels) {
-    levels.push_back({{"tile_size", l.tile_size},
-                      {"tested", l.tested},
-                      {"rejected", l.rejected},
-                      {"accepted", l.accepted},
-                      {"partial", l.partial},
-                      {"reject_ratio", l.tested ? double(l.rejected) / double(l.tested) : 0.0}});
+    ordered_json lj = {{"tile_size", l.tile_size}};
+    lj.update(counters_to_json(l));
+    lj["reject_ratio"] = l.tested ? double(l.rejected) / double(l.tested) : 0.0;
+    levels.push_back(lj);
   }
-  j["raster"] = {
-      {"triangles", s.raster.triangles},
-      {"quads", s.raster.quads},
-      {"fragments", s.raster.fragments},
-      {"quad_occupancy",
-       s.raster.quads ? double(s.raster.fragments) / (4.0 * double(s.raster.quads)) : 0.0},
-      {"levels", levels}};
-  if (s.interp.fragments > 0) {  // only when some triangle was interpolated
-    j["interp"] = {{"fragments", s.interp.fragments}, {"reciprocals", s.interp.reciprocals}};
-  }
-  j["depth"] = {{"tested", s.depth.tested},
-                {"passed", s.depth.passed},
-                {"failed", s.depth.failed},
-                {"written", s.depth.written}};
-  j["rop"] = {{"pixels_written", s.pixels_written}};
+  j["raster"] = counters_to_json(s.raster);
+  j["raster"]["quad_occupancy"] =
+      s.raster.quads ? double(s.raster.fragments) / (4.0 * double(s.raster.quads)) : 0.0;
+  j["raster"]["levels"] = levels;
+  if (s.interp.fragments > 0) j["interp"] = counters_to_json(s.interp);  // when interpolated
+  j["depth"] = counters_to_json(s.depth);
+  j["rop"] = counters_to_json(s.rop);
   const double back_end = s.host.setup + s.host.raster;
   j["host"] = {{"vertex_s", s.host.vertex},
                {"clip_s", s.host.clip},
@@ -70,31 +52,103 @@ ordered_json budgets_to_json(const Budgets& b) {
           {"depth_eval_bits", b.depth_eval_bits}, {"persp_sum_bits", b.persp_sum_bits}};
 }
 
+namespace {
+
+// One JSON member per key of the precision table, in its order.
+struct KeyWriter {
+  ordered_json& j;
+  void operator()(const PrecisionKey& k, int v) const { j[k.name] = v; }
+  void operator()(const PrecisionKey& k, fxp::Quant v) const { j[k.name] = fxp::name(v); }
+  void operator()(const PrecisionKey& k, const std::vector<int>& v) const { j[k.name] = v; }
+  void operator()(const PrecisionKey& k, const TexturePrecision& t) const {
+    ordered_json tj = ordered_json::object();
+    visit_texture_keys(t, KeyWriter{tj});
+    j[k.name] = tj;
+  }
+  template <class E>
+  void operator()(const PrecisionKey& k, E v) const {
+    j[k.name] = name(v);
+  }
+};
+
+}  // namespace
+
+namespace {
+
+std::string row(const std::string& key, const std::string& values, const std::string& unit,
+                const std::string& desc) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "  %-34s %-24s %-10s %s\n", key.c_str(), values.c_str(),
+                unit.c_str(), desc.c_str());
+  return buf;
+}
+
+std::string quant_names() {
+  std::string n;
+  for (fxp::Quant m : {fxp::Quant::Trn, fxp::Quant::TrnZero, fxp::Quant::Rnd, fxp::Quant::RndZero,
+                       fxp::Quant::RndMinInf, fxp::Quant::RndInf, fxp::Quant::RndConv}) {
+    if (!n.empty()) n += '|';
+    n += fxp::name(m);
+  }
+  return n;
+}
+
+// One line per precision key: its range or its choices.
+struct KeyLister {
+  std::string prefix;
+  std::string& out;
+  void operator()(const PrecisionKey& k, int) const {
+    char range[48];
+    std::snprintf(range, sizeof range, "[%d, %d]", k.lo, k.hi);
+    out += row(prefix + k.name, range, k.unit, k.desc);
+  }
+  void operator()(const PrecisionKey& k, fxp::Quant) const {
+    out += row(prefix + k.name, quant_names(), k.unit, k.desc);
+  }
+  void operator()(const PrecisionKey& k, const std::vector<int>&) const {
+    out += row(prefix + k.name, "[T0, T1, ...]", k.unit, k.desc);
+  }
+  void operator()(const PrecisionKey& k, const TexturePrecision& t) const {
+    visit_texture_keys(t, KeyLister{prefix + k.name + ".", out});
+  }
+  template <class E>
+  void operator()(const PrecisionKey& k, E) const {
+    std::string n;
+    for (char ch : names_of<E>()) {  // "a, b" -> "a|b"
+      if (ch == ' ') continue;
+      n += ch == ',' ? '|' : ch;
+    }
+    out += row(prefix + k.name, n, k.unit, k.desc);
+  }
+};
+
+}  // namespace
+
+std::string field_row(const std::string& key, const char* unit, const char* desc) {
+  return row(key, "", unit, desc);
+}
+
+std::string precision_keys_reference() {
+  std::string out;
+  const PrecisionConfig defaults;
+  visit_precision_keys(defaults, KeyLister{"precision.", out});
+  return out;
+}
+
+std::string pipeline_counters_reference() {
+  return counters_reference<VertexStats>("vertex") +
+         counters_reference<LightingStats>("vertex_lighting") +
+         counters_reference<ClipStats>("clip") + counters_reference<SetupStats>("setup") +
+         counters_reference<RasterStats>("raster") +
+         counters_reference<RasterLevelStats>("raster.levels[i]") +
+         counters_reference<InterpStats>("interp") + counters_reference<DepthStats>("depth") +
+         counters_reference<RopStats>("rop");
+}
+
 ordered_json precision_to_json(const PrecisionConfig& p) {
-  return {{"subpixel_bits", p.subpixel_bits},
-          {"snap_rounding", fxp::name(p.snap_rounding)},
-          {"tie_rule", name(p.tie_rule)},
-          {"guard_band_bits", p.guard_band_bits},
-          {"max_viewport_bits", p.max_viewport_bits},
-          {"tile_levels", p.tile_levels},
-          {"depth_format", name(p.depth_format)},
-          {"depth_rounding", fxp::name(p.depth_rounding)},
-          {"depth_vertex_frac_bits", p.depth_vertex_frac_bits},
-          {"depth_plane_guard_bits", p.depth_plane_guard_bits},
-          {"depth_bias_r", name(p.depth_bias_r)},
-          {"depth_bias_slope", name(p.depth_bias_slope)},
-          {"interpolation", name(p.interpolation)},
-          {"inv_w_bits", p.inv_w_bits},
-          {"bary_frac_bits", p.bary_frac_bits},
-          {"attr_frac_bits", p.attr_frac_bits},
-          {"recip_input_bits", p.recip_input_bits},
-          {"recip_table_bits", p.recip_table_bits},
-          {"recip_iterations", p.recip_iterations},
-          {"recip_output_bits", p.recip_output_bits},
-          {"texture",
-           {{"subtexel_bits", p.texture.subtexel_bits},
-            {"lod_frac_bits", p.texture.lod_frac_bits},
-            {"coord_frac_bits", p.texture.coord_frac_bits}}}};
+  ordered_json j = ordered_json::object();
+  visit_precision_keys(p, KeyWriter{j});
+  return j;
 }
 
 }  // namespace fxr

@@ -25,7 +25,7 @@ void record_front_end(timing::WorkRecorder& rec, const Scene& scene, const Verte
   objects.reserve(scene.objects.size());
   for (const Object& o : scene.objects)
     objects.push_back({o.mesh.positions.size(), o.mesh.triangles.size()});
-  rec.front_end(std::move(objects), stats.lit_vertices);
+  rec.front_end(std::move(objects), stats.lighting.evaluations);
 }
 
 }  // namespace fxr

@@ -18,15 +18,6 @@ RasterConfig make_raster_config(const PrecisionConfig& p, const Budgets& b) {
   return RasterConfig(p.subpixel_bits, p.tile_levels);
 }
 
-RasterLevelStats& RasterLevelStats::operator+=(const RasterLevelStats& o) {
-  if (tile_size == 0) tile_size = o.tile_size;
-  tested += o.tested;
-  rejected += o.rejected;
-  accepted += o.accepted;
-  partial += o.partial;
-  return *this;
-}
-
 RasterStats& RasterStats::operator+=(const TileCounts& t) {
   for (std::size_t l = 0; l < levels.size() && l < std::size_t(kMaxTileLevels); ++l) {
     levels[l].tested += t.tested[l];
@@ -41,10 +32,7 @@ RasterStats& RasterStats::operator+=(const RasterStats& o) {
   if (levels.size() < o.levels.size()) levels.resize(o.levels.size());
   for (std::size_t i = 0; i < o.levels.size(); ++i)
     levels[i] += o.levels[i];
-  quads += o.quads;
-  fragments += o.fragments;
-  triangles += o.triangles;
-  return *this;
+  return add_counters(*this, o);
 }
 
 namespace {

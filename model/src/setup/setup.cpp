@@ -15,16 +15,6 @@ namespace fxr {
 
 using fxp::i128;
 
-SetupStats& SetupStats::operator+=(const SetupStats& o) {
-  triangles_in += o.triangles_in;
-  zero_area += o.zero_area;
-  culled += o.culled;
-  outside += o.outside;
-  rejected_range += o.rejected_range;
-  triangles_out += o.triangles_out;
-  return *this;
-}
-
 std::int64_t snap_coordinate(float v, int subpixel_bits, fxp::Quant rounding) {
   const i128 s = fxp::from_double(v, subpixel_bits, rounding);
   if (!fxp::fits(s, 62, true)) {
@@ -74,17 +64,13 @@ std::int64_t ceil_shift(std::int64_t v, int k) {
   return -((-v) >> k);
 }
 
-// An attribute as s15.AF: round half to even from its exact binary value, saturate. NaN maps to
-// 0; magnitudes >= 2^16 saturate without conversion (they are far outside s15 anyway).
+// An attribute as s15.AF (a format fixed at run time by precision.attr_frac_bits): round half to
+// even from its exact binary value, saturate. NaN maps to 0, infinities saturate.
 std::int32_t attribute_fixed(float v, int AF) {
-  const int width = 16 + AF;
+  const fxp::Format s15{16 + AF, AF, true, fxp::Quant::RndConv, fxp::Overflow::Sat};  // s15.AF
   if (std::isnan(v)) return 0;
-  if (std::isinf(v) || std::ilogb(v) >= 16) {
-    return static_cast<std::int32_t>(std::signbit(v) ? fxp::min_raw(width, true)
-                                                     : fxp::max_raw(width, true));
-  }
-  const i128 r = fxp::from_double(v, AF, fxp::Quant::RndConv);
-  return static_cast<std::int32_t>(fxp::overflow(r, width, AF, true, fxp::Overflow::Sat));
+  if (std::isinf(v)) return static_cast<std::int32_t>(std::signbit(v) ? s15.min() : s15.max());
+  return static_cast<std::int32_t>(fxp::from_double(v, s15));
 }
 
 // Block-normalized 1/w: the largest of the three scaled into [2^(QF-1), 2^QF), the others by the

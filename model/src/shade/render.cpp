@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "fxr/pipeline/stats_json.hpp"
 #include "program.hpp"
 
 namespace fxr {
@@ -283,10 +284,8 @@ nlohmann::ordered_json texture_json(const TextureStats& t) {
     if (t.level_samples[std::size_t(i)]) last = i + 1;
   for (int i = 0; i < last; ++i)
     levels.push_back(t.level_samples[std::size_t(i)]);
-  nlohmann::ordered_json j = {
-      {"quads", t.quads},         {"samples", t.samples},   {"texel_fetches", t.texel_fetches},
-      {"magnified", t.magnified}, {"minified", t.minified}, {"trilinear", t.trilinear},
-      {"level_samples", levels}};
+  nlohmann::ordered_json j = counters_to_json(t);
+  j["level_samples"] = levels;
   std::uint64_t cube = 0;
   for (auto f : t.cube_faces)
     cube += f;
@@ -294,37 +293,20 @@ nlohmann::ordered_json texture_json(const TextureStats& t) {
   return j;
 }
 
-nlohmann::ordered_json shadow_json(const ShadowStats& s) {
-  return {{"texels_written", s.texels_written},
-          {"lookups", s.lookups},
-          {"outside", s.outside},
-          {"lit", s.lit},
-          {"shadowed", s.shadowed},
-          {"partial", s.partial},
-          {"texel_compares", s.texel_compares}};
-}
-
 }  // namespace
 
 nlohmann::ordered_json effects_stats_to_json(const Composition& c, const EffectStats& s) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  if (c.displacement)
-    j["displacement"] = {{"vertices_in", s.displacement.vertices_in},
-                         {"vertices_out", s.displacement.vertices_out},
-                         {"triangles_in", s.displacement.triangles_in},
-                         {"triangles_out", s.displacement.triangles_out},
-                         {"height_samples", s.displacement.height_samples}};
+  if (c.displacement) j["displacement"] = counters_to_json(s.displacement);
   if (c.texture) j["texture"] = texture_json(s.texture);
   if (c.bump) {
     j["bump"] = texture_json(s.bump);
     j["bump"]["fragments"] = s.bump_fragments;
   }
   if (c.normal_map) j["normal_map"] = texture_json(s.normal_map);
-  if (c.fragment_lighting)
-    j["fragment_lighting"] = {{"evaluations", s.fragment_lighting.evaluations},
-                              {"light_terms", s.fragment_lighting.light_terms}};
+  if (c.fragment_lighting) j["fragment_lighting"] = counters_to_json(s.fragment_lighting);
   if (c.shadow_lookup) {
-    j["shadow_lookup"] = shadow_json(s.shadow);
+    j["shadow_lookup"] = counters_to_json(s.shadow);
     nlohmann::ordered_json passes = nlohmann::ordered_json::array();
     for (std::size_t i = 0; i < s.shadow_pass_stats.size(); ++i) {
       const PipelineStats& p = s.shadow_pass_pipeline[i];

@@ -12,17 +12,6 @@
 
 namespace fxr {
 
-ShadowStats& ShadowStats::operator+=(const ShadowStats& o) {
-  texels_written += o.texels_written;
-  lookups += o.lookups;
-  outside += o.outside;
-  lit += o.lit;
-  shadowed += o.shadowed;
-  partial += o.partial;
-  texel_compares += o.texel_compares;
-  return *this;
-}
-
 namespace {
 
 // An up vector for the light's lookAt frame that is not parallel to the direction.

@@ -139,17 +139,11 @@ Texel sample_one(const Texture& tex, const SamplerConfig& cfg, std::int32_t s, s
 }  // namespace
 
 TextureStats& TextureStats::operator+=(const TextureStats& o) {
-  quads += o.quads;
-  samples += o.samples;
-  texel_fetches += o.texel_fetches;
-  magnified += o.magnified;
-  minified += o.minified;
-  trilinear += o.trilinear;
   for (std::size_t i = 0; i < level_samples.size(); ++i)
     level_samples[i] += o.level_samples[i];
   for (std::size_t i = 0; i < cube_faces.size(); ++i)
     cube_faces[i] += o.cube_faces[i];
-  return *this;
+  return add_counters(*this, o);
 }
 
 // ---- the pyramid ----

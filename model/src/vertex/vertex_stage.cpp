@@ -23,13 +23,6 @@
 
 namespace fxr {
 
-VertexStats& VertexStats::operator+=(const VertexStats& o) {
-  vertices += o.vertices;
-  triangles += o.triangles;
-  lit_vertices += o.lit_vertices;
-  return *this;
-}
-
 namespace {
 
 struct LightF {          // the scene's light, rounded once to float
@@ -197,7 +190,7 @@ void effects_object(const Scene& scene, const Object& ob, const ObjectEffects& f
     out.push_back(ct);
   }
   stats.triangles += m.triangles.size();
-  stats.lit_vertices += ls.evaluations;
+  stats.lighting += ls;
 }
 
 }  // namespace

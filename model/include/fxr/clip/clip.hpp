@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "fxr/common/fields.hpp"
 #include "fxr/common/precision.hpp"
 #include "fxr/common/records.hpp"
 
@@ -27,14 +28,28 @@ struct ClipConfig {
 };
 
 struct ClipStats {
-  std::uint64_t triangles_in = 0;
-  std::uint64_t trivially_accepted = 0;  // no plane crossed
-  std::uint64_t clipped = 0;             // crossed near/far/w or the guard band
-  std::uint64_t culled = 0;              // wholly outside the view volume
-  std::uint64_t rejected_nonfinite = 0;  // NaN or Inf in a position
-  std::uint64_t triangles_out = 0;       // window triangles produced
-  ClipStats& operator+=(const ClipStats& o);
+  std::uint64_t triangles_in = 0, trivially_accepted = 0, clipped = 0, culled = 0;
+  std::uint64_t rejected_nonfinite = 0, triangles_out = 0;
+  ClipStats& operator+=(const ClipStats& o) { return add_counters(*this, o); }
 };
+inline constexpr CounterField<ClipStats> kClipStatsFields[] = {
+    {"triangles_in", &ClipStats::triangles_in, "triangles", "clip-space triangles received"},
+    {"trivially_accepted", &ClipStats::trivially_accepted, "triangles",
+     "passed unclipped: no plane crossed"},
+    {"clipped", &ClipStats::clipped, "triangles",
+     "crossed the near, far or w plane or the guard band"},
+    {"culled", &ClipStats::culled, "triangles",
+     "wholly outside the view volume, or nothing left inside"},
+    {"rejected_nonfinite", &ClipStats::rejected_nonfinite, "triangles",
+     "a position with NaN or infinity"},
+    {"triangles_out", &ClipStats::triangles_out, "triangles",
+     "window triangles produced (a clipped polygon is a fan)"},
+};
+constexpr std::span<const CounterField<ClipStats>> stat_fields(const ClipStats*) {
+  return kClipStatsFields;
+}
+static_assert(table_complete(kClipStatsFields),
+              "ClipStats: a member is missing from its field table");
 
 // What clipping did with a triangle (the one counter of ClipStats besides the totals that moved;
 // the timing trace records it): passed unclipped, clipped, culled (wholly outside, or nothing

@@ -12,6 +12,10 @@
 
 namespace fxr {
 
+// The exit status of the commands for a broken invariant (BSD sysexits' EX_SOFTWARE); bad input
+// exits with 2, an output that could not be written with 1 (docs/cli.md).
+inline constexpr int kExitInternal = 70;
+
 // Error in a configuration or input, carrying the path of the offending key ("precision.x").
 class ConfigError : public std::runtime_error {
  public:

@@ -27,7 +27,8 @@ struct TexturePrecision {
   int coord_frac_bits = 16;  // CF, 4..24: fraction bits of the incoming s, t (int32)
 };
 
-// Throws ConfigError naming `key_prefix` + ".subtexel_bits" etc. when a knob is out of range.
+// Throws ConfigError naming `key_prefix` + ".subtexel_bits" etc. when a knob is out of the range
+// of its key (visit_texture_keys).
 void validate(const TexturePrecision& p, const std::string& key_prefix = "precision.texture");
 
 // Which edges own the samples that lie exactly on them.
@@ -134,12 +135,89 @@ struct PrecisionConfig {
   TexturePrecision texture;
 };
 
+// ---- the precision keys, declared once ----
+//
+// One key of the precision block (scene key precision.NAME, --set precision.NAME=VALUE): its
+// name, unit and meaning, and for an integer key its range, which derive_budgets() checks. The
+// loader (model/src/scene/load_precision.cpp), precision_to_json(), the range checks and
+// `fxraster info --fields` all walk the same visit functions below, so a key added there is
+// parsed, written, checked and listed.
+struct PrecisionKey {
+  const char* name;
+  const char* unit;  // "bits", "steps", or "" for a named choice
+  const char* desc;
+  int lo = 0, hi = 0;  // integer keys: the range
+};
+
+// v(key, member) for each texture-unit key (precision.texture.NAME), in documentation order.
+template <class T, class V>  // T = TexturePrecision or const TexturePrecision
+void visit_texture_keys(T& t, V&& v) {
+  v(PrecisionKey{"subtexel_bits", "bits",
+                 "SB: bilinear weights as u0.SB (Vulkan subTexelPrecisionBits)", 0, 16},
+    t.subtexel_bits);
+  v(PrecisionKey{"lod_frac_bits", "bits",
+                 "LF: fraction bits of lambda and of the trilinear weight (mipmapPrecisionBits)", 0,
+                 16},
+    t.lod_frac_bits);
+  v(PrecisionKey{"coord_frac_bits", "bits", "CF: fraction bits of the incoming s, t", 4, 24},
+    t.coord_frac_bits);
+}
+
+// v(key, member) for each key of the precision block, in documentation order. member is an int,
+// one of the enums above, an fxp::Quant, the tile-level list (std::vector<int>) or, for
+// "texture", the TexturePrecision group (whose keys visit_texture_keys() lists).
+template <class P, class V>  // P = PrecisionConfig or const PrecisionConfig
+void visit_precision_keys(P& p, V&& v) {
+  v(PrecisionKey{"subpixel_bits", "bits", "S: vertices snap to a 2^-S pixel grid", 0, 16},
+    p.subpixel_bits);
+  v(PrecisionKey{"snap_rounding", "", "rounding of the snap to the subpixel grid"},
+    p.snap_rounding);
+  v(PrecisionKey{"tie_rule", "", "which edges own the samples exactly on them"}, p.tie_rule);
+  v(PrecisionKey{"guard_band_bits", "bits",
+                 "g: window x, y are clipped to [-2^g + 1, 2^g - 1] pixels", 4, 20},
+    p.guard_band_bits);
+  v(PrecisionKey{"max_viewport_bits", "bits",
+                 "v: the viewport lies inside [0, 2^v) pixels (v <= g)", 1, 16},
+    p.max_viewport_bits);
+  v(PrecisionKey{"tile_levels", "pixels",
+                 "tile sizes of the walk: decreasing powers of two in [2, 1024], each dividing the "
+                 "one before"},
+    p.tile_levels);
+  v(PrecisionKey{"depth_format", "", "stored depth: d16, d24 (UNORM) or d32f"}, p.depth_format);
+  v(PrecisionKey{"depth_rounding", "", "UNORM depth conversion: rnd_conv or trn"},
+    p.depth_rounding);
+  v(PrecisionKey{"depth_vertex_frac_bits", "bits", "ZF: vertex depth quantized to u0.ZF", 8, 60},
+    p.depth_vertex_frac_bits);
+  v(PrecisionKey{"depth_plane_guard_bits", "bits",
+                 "k: the plane's error at any sample is below 2^-k output LSB", 1, 16},
+    p.depth_plane_guard_bits);
+  v(PrecisionKey{"depth_bias_r", "", "depth bias: the r convention"}, p.depth_bias_r);
+  v(PrecisionKey{"depth_bias_slope", "", "depth bias: m, the max or sqrt form"},
+    p.depth_bias_slope);
+  v(PrecisionKey{"interpolation", "", "perspective-correct or affine attributes"}, p.interpolation);
+  v(PrecisionKey{"inv_w_bits", "bits", "QF: 1/w per vertex as a block-normalized u0.QF", 8, 40},
+    p.inv_w_bits);
+  v(PrecisionKey{"bary_frac_bits", "bits", "BF: perspective barycentrics as u1.BF", 4, 30},
+    p.bary_frac_bits);
+  v(PrecisionKey{"attr_frac_bits", "bits", "AF: attributes as s15.AF", 4, 16}, p.attr_frac_bits);
+  v(PrecisionKey{"recip_input_bits", "bits", "M: reciprocal input mantissa fraction bits", 4, 40},
+    p.recip_input_bits);
+  v(PrecisionKey{"recip_table_bits", "bits",
+                 "T: reciprocal seed table index bits (at most recip_input_bits)", 1, 16},
+    p.recip_table_bits);
+  v(PrecisionKey{"recip_iterations", "steps", "Newton-Raphson steps after the seed", 0, 4},
+    p.recip_iterations);
+  v(PrecisionKey{"recip_output_bits", "bits", "R: reciprocal output fraction bits", 4, 40},
+    p.recip_output_bits);
+  v(PrecisionKey{"texture", "", "the texture unit (precision.texture.*)"}, p.texture);
+}
+
 // Widths that a configuration needs, derived (and checked) by derive_budgets().
 struct Budgets {
   int coord_bits = 0;        // signed width of internal vertex coordinates (units 2^-(S+1) px)
   int edge_coef_bits = 0;    // signed width of A and B
   int edge_value_bits = 0;   // signed width of E = A*x + B*y + C and of C
-  int edge_accum_bits = 0;   // chosen accumulator width (32 or 64)
+  int edge_accum_bits = 0;   // the walk's accumulator width: 64, the one datapath (<= 64 checked)
   int depth_out_bits = 0;    // n for UNORM, ZF for D32F (the plane's integer scale)
   int depth_plane_frac = 0;  // P: fraction bits of the depth plane below the output LSB
   int depth_coef_bits = 0;   // signed width of the depth plane coefficients dz/dx, dz/dy

@@ -8,7 +8,13 @@
 #include <array>
 #include <cstdint>
 
+#include "fixedpoint/fixed.hpp"
+
 namespace fxr {
+
+// One RGBA8 channel as the ROP stores it: u8.0, round half to even, saturating — a width fixed at
+// compile time, so the compile-time fixed-point type (fixedpoint/fixed.hpp).
+using Unorm8 = fxp::Fixed<8, 0, false, fxp::Quant::RndConv, fxp::Overflow::Sat>;
 
 // Attribute channels carried per vertex (colour RGBA is channels 0..3 when present).
 inline constexpr int kMaxAttributes = 16;

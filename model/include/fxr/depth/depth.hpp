@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "fxr/common/fields.hpp"
 #include "fxr/common/precision.hpp"
 #include "fxr/common/records.hpp"
 
@@ -51,8 +52,20 @@ DepthConfig make_depth_config(const PrecisionConfig& precision, DepthFunc func =
 
 struct DepthStats {
   std::uint64_t tested = 0, passed = 0, failed = 0, written = 0;
-  DepthStats& operator+=(const DepthStats& o);
+  DepthStats& operator+=(const DepthStats& o) { return add_counters(*this, o); }
 };
+inline constexpr CounterField<DepthStats> kDepthStatsFields[] = {
+    {"tested", &DepthStats::tested, "samples", "covered samples tested against the stored depth"},
+    {"passed", &DepthStats::passed, "samples", "passed the depth test (live)"},
+    {"failed", &DepthStats::failed, "samples", "failed the depth test"},
+    {"written", &DepthStats::written, "samples",
+     "depth values written (passed, with depth writes on)"},
+};
+constexpr std::span<const CounterField<DepthStats>> stat_fields(const DepthStats*) {
+  return kDepthStatsFields;
+}
+static_assert(table_complete(kDepthStatsFields),
+              "DepthStats: a member is missing from its field table");
 
 // The largest stored value of an UNORM format (2^n - 1); for D32F the bits of 1.0f.
 std::uint32_t depth_max_value(DepthFormat f);

@@ -11,6 +11,7 @@
 
 #include <glm/glm.hpp>
 
+#include "fxr/common/fields.hpp"
 #include "fxr/scene/scene.hpp"
 #include "fxr/texture/texture.hpp"
 
@@ -35,8 +36,23 @@ struct DisplaceStats {
   std::uint64_t vertices_in = 0, vertices_out = 0;
   std::uint64_t triangles_in = 0, triangles_out = 0;
   std::uint64_t height_samples = 0;
-  DisplaceStats& operator+=(const DisplaceStats& o);
+  DisplaceStats& operator+=(const DisplaceStats& o) { return add_counters(*this, o); }
 };
+inline constexpr CounterField<DisplaceStats> kDisplaceStatsFields[] = {
+    {"vertices_in", &DisplaceStats::vertices_in, "vertices", "mesh vertices before subdivision"},
+    {"vertices_out", &DisplaceStats::vertices_out, "vertices",
+     "vertices after subdivision, displaced"},
+    {"triangles_in", &DisplaceStats::triangles_in, "triangles",
+     "mesh triangles before subdivision"},
+    {"triangles_out", &DisplaceStats::triangles_out, "triangles", "triangles after subdivision"},
+    {"height_samples", &DisplaceStats::height_samples, "samples",
+     "height-map samples (one per displaced vertex)"},
+};
+constexpr std::span<const CounterField<DisplaceStats>> stat_fields(const DisplaceStats*) {
+  return kDisplaceStatsFields;
+}
+static_assert(table_complete(kDisplaceStatsFields),
+              "DisplaceStats: a member is missing from its field table");
 
 inline constexpr int kMaxDisplaceLevel = 8;
 

@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 
+#include "fxr/common/fields.hpp"
 #include "fxr/common/precision.hpp"
 #include "fxr/interp/reciprocal.hpp"
 #include "fxr/setup/setup.hpp"
@@ -34,13 +35,21 @@ class InterpConfig {
 InterpConfig make_interp_config(const PrecisionConfig& precision, const Budgets& budgets);
 
 struct InterpStats {
-  std::uint64_t fragments = 0;
-  std::uint64_t reciprocals = 0;
-  // Samples outside the triangle (helper pixels) where the extrapolated sum(E_j * q_j) was <= 0
-  // and the negative edge values were clamped to 0 (docs/interp.md, "Samples outside").
-  std::uint64_t clamped_outside = 0;
-  InterpStats& operator+=(const InterpStats& o);
+  std::uint64_t fragments = 0, reciprocals = 0, clamped_outside = 0;
+  InterpStats& operator+=(const InterpStats& o) { return add_counters(*this, o); }
 };
+inline constexpr CounterField<InterpStats> kInterpStatsFields[] = {
+    {"fragments", &InterpStats::fragments, "samples", "samples whose barycentrics were formed"},
+    {"reciprocals", &InterpStats::reciprocals, "operations", "reciprocal unit operations"},
+    {"clamped_outside", &InterpStats::clamped_outside, "samples",
+     "helper samples outside the triangle whose extrapolated sum(E_j * q_j) was <= 0: negative "
+     "edge values clamped to 0 (docs/interp.md, \"Samples outside\")"},
+};
+constexpr std::span<const CounterField<InterpStats>> stat_fields(const InterpStats*) {
+  return kInterpStatsFields;
+}
+static_assert(table_complete(kInterpStatsFields),
+              "InterpStats: a member is missing from its field table");
 
 class Interpolator {
  public:
@@ -66,7 +75,8 @@ class Interpolator {
   Reciprocal recip_;
 };
 
-// RGBA8 from colour attributes 0..3 (s15.AF): round-half-even of clamp(c, 0, 1) * 255.
+// RGBA8 from colour attributes 0..3 (s15.AF): round-half-even of clamp(c, 0, 1) * 255, i.e. the
+// exact product c * 255 (AF fraction bits) converted to Unorm8 (fxr/common/records.hpp).
 std::array<std::uint8_t, 4> pack_rgba8(const std::array<std::int32_t, kMaxAttributes>& attr,
                                        int attr_frac_bits);
 

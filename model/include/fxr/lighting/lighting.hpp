@@ -18,6 +18,7 @@
 
 #include <glm/glm.hpp>
 
+#include "fxr/common/fields.hpp"
 #include "fxr/scene/scene.hpp"
 
 namespace fxr {
@@ -48,14 +49,19 @@ struct ShadeMaterial {
 };
 
 struct LightingStats {
-  std::uint64_t evaluations = 0;  // illuminate() calls
-  std::uint64_t light_terms = 0;  // per-light terms evaluated
-  LightingStats& operator+=(const LightingStats& o) {
-    evaluations += o.evaluations;
-    light_terms += o.light_terms;
-    return *this;
-  }
+  std::uint64_t evaluations = 0, light_terms = 0;
+  LightingStats& operator+=(const LightingStats& o) { return add_counters(*this, o); }
 };
+inline constexpr CounterField<LightingStats> kLightingStatsFields[] = {
+    {"evaluations", &LightingStats::evaluations, "evaluations",
+     "illuminate() calls (vertices or faces; fragments for Phong)"},
+    {"light_terms", &LightingStats::light_terms, "terms", "per-light terms evaluated"},
+};
+constexpr std::span<const CounterField<LightingStats>> stat_fields(const LightingStats*) {
+  return kLightingStatsFields;
+}
+static_assert(table_complete(kLightingStatsFields),
+              "LightingStats: a member is missing from its field table");
 
 // The scene's lights rounded once to float. The legacy single `light` {direction, colour,
 // ambient a} becomes one directional light of intensity (1 - a) * colour and I_a = a * colour,

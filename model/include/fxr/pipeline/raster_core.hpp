@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "fxr/clip/clip.hpp"  // ClipStats
+#include "fxr/common/fields.hpp"
 #include "fxr/common/precision.hpp"
 #include "fxr/common/records.hpp"
 #include "fxr/depth/depth.hpp"
@@ -42,6 +43,20 @@ struct HostTimes {
   double total = 0;
 };
 
+// The colour side of the ROP.
+struct RopStats {
+  std::uint64_t pixels_written = 0;
+  RopStats& operator+=(const RopStats& o) { return add_counters(*this, o); }
+};
+inline constexpr CounterField<RopStats> kRopStatsFields[] = {
+    {"pixels_written", &RopStats::pixels_written, "pixels", "colour writes (live pixels)"},
+};
+constexpr std::span<const CounterField<RopStats>> stat_fields(const RopStats*) {
+  return kRopStatsFields;
+}
+static_assert(table_complete(kRopStatsFields), "RopStats: a member is missing from its table");
+
+// Every block's statistics of a run (stats.json's "stats", fxr/pipeline/stats_json.hpp).
 struct PipelineStats {
   VertexStats vertex;
   ClipStats clip;
@@ -49,7 +64,7 @@ struct PipelineStats {
   RasterStats raster;
   InterpStats interp;
   DepthStats depth;
-  std::uint64_t pixels_written = 0;  // colour writes
+  RopStats rop;
   HostTimes host;
 };
 

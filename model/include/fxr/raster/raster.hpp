@@ -15,6 +15,7 @@
 #include <functional>
 #include <vector>
 
+#include "fxr/common/fields.hpp"
 #include "fxr/setup/setup.hpp"
 
 namespace fxr {
@@ -38,8 +39,25 @@ RasterConfig make_raster_config(const PrecisionConfig& precision, const Budgets&
 struct RasterLevelStats {
   int tile_size = 0;
   std::uint64_t tested = 0, rejected = 0, accepted = 0, partial = 0;
-  RasterLevelStats& operator+=(const RasterLevelStats& o);
+  RasterLevelStats& operator+=(const RasterLevelStats& o) {
+    if (tile_size == 0) tile_size = o.tile_size;
+    return add_counters(*this, o);
+  }
 };
+inline constexpr CounterField<RasterLevelStats> kRasterLevelStatsFields[] = {
+    {"tested", &RasterLevelStats::tested, "tiles", "tiles of this level tested against the edges"},
+    {"rejected", &RasterLevelStats::rejected, "tiles", "trivially rejected: outside an edge"},
+    {"accepted", &RasterLevelStats::accepted, "tiles",
+     "trivially accepted: inside every edge and the bounding box (quads emitted whole)"},
+    {"partial", &RasterLevelStats::partial, "tiles",
+     "partial: descended to the next level, or walked per quad at the last"},
+};
+constexpr std::span<const CounterField<RasterLevelStats>> stat_fields(const RasterLevelStats*) {
+  return kRasterLevelStatsFields;
+}
+// Besides the counters: tile_size (an int, padded to 8 bytes).
+static_assert(table_complete(kRasterLevelStatsFields, sizeof(std::uint64_t)),
+              "RasterLevelStats: a member is missing from its field table");
 
 // The tile tests of one stretch of a walk, per level (index = level): what the walker hands to
 // the back end with each top-level tile's quads, and what RasterStats::levels sums. 32 bits
@@ -55,12 +73,21 @@ struct TileCounts {
 
 struct RasterStats {
   std::vector<RasterLevelStats> levels;  // one per tile level, in order
-  std::uint64_t quads = 0;               // quads emitted with a non-empty mask
-  std::uint64_t fragments = 0;           // covered samples
-  std::uint64_t triangles = 0;
+  std::uint64_t triangles = 0, quads = 0, fragments = 0;
   RasterStats& operator+=(const RasterStats& o);
   RasterStats& operator+=(const TileCounts& t);  // into levels (which must have their sizes)
 };
+inline constexpr CounterField<RasterStats> kRasterStatsFields[] = {
+    {"triangles", &RasterStats::triangles, "triangles", "triangles walked"},
+    {"quads", &RasterStats::quads, "quads", "2x2 quads emitted with a non-empty coverage mask"},
+    {"fragments", &RasterStats::fragments, "samples", "covered samples (pixel centres)"},
+};
+constexpr std::span<const CounterField<RasterStats>> stat_fields(const RasterStats*) {
+  return kRasterStatsFields;
+}
+// Besides the counters: `levels`, whose elements have their own table.
+static_assert(table_complete(kRasterStatsFields, sizeof(std::vector<RasterLevelStats>)),
+              "RasterStats: a member is missing from its field table");
 
 // A 2x2 quad: pixels (x, y), (x+1, y), (x, y+1), (x+1, y+1) are mask bits 0, 1, 2, 3.
 // x and y are even. A set bit means the pixel centre is covered.

@@ -29,6 +29,7 @@
 
 #include <glm/glm.hpp>
 
+#include "fxr/common/fields.hpp"
 #include "fxr/common/precision.hpp"
 #include "fxr/scene/scene.hpp"
 
@@ -41,16 +42,29 @@ struct ReferenceMatrices {
 };
 
 struct ReferenceStats {
-  std::uint64_t triangles_in = 0;        // mesh triangles submitted
-  std::uint64_t rejected_nonfinite = 0;  // a clip-space coordinate was NaN or infinite
-  std::uint64_t clipped = 0;             // crossed the near, far or w plane
-  std::uint64_t culled_volume = 0;       // nothing left after clipping
-  std::uint64_t zero_area = 0;           // window-space area exactly zero
-  std::uint64_t culled_face = 0;         // dropped by the cull mode
-  std::uint64_t triangles_drawn = 0;     // window triangles rasterized (clipped fans count each)
-  std::uint64_t fragments = 0;           // covered pixel centres inside viewport and scissor
-  std::uint64_t depth_passed = 0;        // fragments that passed the depth test
+  std::uint64_t triangles_in = 0, rejected_nonfinite = 0, clipped = 0, culled_volume = 0;
+  std::uint64_t zero_area = 0, culled_face = 0, triangles_drawn = 0, fragments = 0;
+  std::uint64_t depth_passed = 0;
 };
+inline constexpr CounterField<ReferenceStats> kReferenceStatsFields[] = {
+    {"triangles_in", &ReferenceStats::triangles_in, "triangles", "mesh triangles submitted"},
+    {"rejected_nonfinite", &ReferenceStats::rejected_nonfinite, "triangles",
+     "a clip-space coordinate was NaN or infinite"},
+    {"clipped", &ReferenceStats::clipped, "triangles", "crossed the near, far or w plane"},
+    {"culled_volume", &ReferenceStats::culled_volume, "triangles", "nothing left after clipping"},
+    {"zero_area", &ReferenceStats::zero_area, "triangles", "window-space area exactly zero"},
+    {"culled_face", &ReferenceStats::culled_face, "triangles", "dropped by the cull mode"},
+    {"triangles_drawn", &ReferenceStats::triangles_drawn, "triangles",
+     "window triangles rasterized (each triangle of a clipped fan)"},
+    {"fragments", &ReferenceStats::fragments, "samples",
+     "covered pixel centres inside viewport and scissor"},
+    {"depth_passed", &ReferenceStats::depth_passed, "samples", "passed the depth test"},
+};
+constexpr std::span<const CounterField<ReferenceStats>> stat_fields(const ReferenceStats*) {
+  return kReferenceStatsFields;
+}
+static_assert(table_complete(kReferenceStatsFields),
+              "ReferenceStats: a member is missing from its field table");
 
 // All per-pixel arrays have width*height entries, row-major, row 0 = the bottom row (GL window
 // coordinates), index y*width + x.

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "fxr/common/fields.hpp"
 #include "fxr/common/precision.hpp"
 #include "fxr/common/records.hpp"
 #include "fxr/depth/depth.hpp"  // DepthPlane
@@ -47,14 +48,26 @@ SetupConfig make_setup_config(const PrecisionConfig& precision, const Budgets& b
                               CullMode cull = CullMode::None, bool front_ccw = true);
 
 struct SetupStats {
-  std::uint64_t triangles_in = 0;
-  std::uint64_t zero_area = 0;       // dropped: snapped area is zero
-  std::uint64_t culled = 0;          // dropped by the cull mode
-  std::uint64_t outside = 0;         // dropped: bounding box misses viewport/scissor
-  std::uint64_t rejected_range = 0;  // dropped: a coordinate outside the guard band (clip failed)
+  std::uint64_t triangles_in = 0, zero_area = 0, culled = 0, outside = 0, rejected_range = 0;
   std::uint64_t triangles_out = 0;
-  SetupStats& operator+=(const SetupStats& o);
+  SetupStats& operator+=(const SetupStats& o) { return add_counters(*this, o); }
 };
+inline constexpr CounterField<SetupStats> kSetupStatsFields[] = {
+    {"triangles_in", &SetupStats::triangles_in, "triangles", "window triangles received"},
+    {"zero_area", &SetupStats::zero_area, "triangles", "dropped: the snapped area is zero"},
+    {"culled", &SetupStats::culled, "triangles", "dropped by the cull mode"},
+    {"outside", &SetupStats::outside, "triangles",
+     "dropped: the bounding box misses viewport and scissor"},
+    {"rejected_range", &SetupStats::rejected_range, "triangles",
+     "dropped: a coordinate outside the guard band (clipping failed)"},
+    {"triangles_out", &SetupStats::triangles_out, "triangles",
+     "set up and handed to the rasterizer"},
+};
+constexpr std::span<const CounterField<SetupStats>> stat_fields(const SetupStats*) {
+  return kSetupStatsFields;
+}
+static_assert(table_complete(kSetupStatsFields),
+              "SetupStats: a member is missing from its field table");
 
 // One edge: E(x, y) = a*x + b*y + c over internal units. A sample is inside the edge when
 // E >= bias; bias is 0 on an inclusive edge and 1 on an exclusive one (E is an integer).

@@ -23,6 +23,7 @@
 
 #include <glm/glm.hpp>
 
+#include "fxr/common/fields.hpp"
 #include "fxr/common/precision.hpp"
 #include "fxr/depth/depth.hpp"
 #include "fxr/pipeline/pipeline.hpp"
@@ -70,15 +71,25 @@ struct ShadowConfig {
 };
 
 struct ShadowStats {
-  std::uint64_t texels_written = 0;  // pass 1: depth writes into the map
-  std::uint64_t lookups = 0;         // pass 2: visibility queries
-  std::uint64_t outside = 0;         // queries outside the light frustum (lit)
-  std::uint64_t lit = 0;             // visibility == 1
-  std::uint64_t shadowed = 0;        // visibility == 0
-  std::uint64_t partial = 0;         // 0 < visibility < 1 (PCF only)
-  std::uint64_t texel_compares = 0;  // map texels compared (1 or 4 per query inside)
-  ShadowStats& operator+=(const ShadowStats& o);
+  std::uint64_t texels_written = 0, lookups = 0, outside = 0, lit = 0, shadowed = 0;
+  std::uint64_t partial = 0, texel_compares = 0;
+  ShadowStats& operator+=(const ShadowStats& o) { return add_counters(*this, o); }
 };
+inline constexpr CounterField<ShadowStats> kShadowStatsFields[] = {
+    {"texels_written", &ShadowStats::texels_written, "texels", "pass 1: depth writes into the map"},
+    {"lookups", &ShadowStats::lookups, "queries", "pass 2: visibility queries"},
+    {"outside", &ShadowStats::outside, "queries", "queries outside the light frustum (lit)"},
+    {"lit", &ShadowStats::lit, "queries", "visibility 1"},
+    {"shadowed", &ShadowStats::shadowed, "queries", "visibility 0"},
+    {"partial", &ShadowStats::partial, "queries", "0 < visibility < 1 (PCF only)"},
+    {"texel_compares", &ShadowStats::texel_compares, "texels",
+     "map texels compared (1, or 4 with PCF, per query inside)"},
+};
+constexpr std::span<const CounterField<ShadowStats>> stat_fields(const ShadowStats*) {
+  return kShadowStatsFields;
+}
+static_assert(table_complete(kShadowStatsFields),
+              "ShadowStats: a member is missing from its field table");
 
 // One pass-2 query in detail (for tests, the study and debugging).
 struct ShadowLookup {

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "fxr/common/fields.hpp"
 #include "fxr/common/precision.hpp"  // TexturePrecision
 
 namespace fxr {
@@ -127,6 +128,24 @@ struct TextureStats {
   std::array<std::uint64_t, 6> cube_faces{};                 // cube samples per face
   TextureStats& operator+=(const TextureStats& o);
 };
+inline constexpr CounterField<TextureStats> kTextureStatsFields[] = {
+    {"quads", &TextureStats::quads, "quads", "sample_quad calls with a non-empty live mask"},
+    {"samples", &TextureStats::samples, "samples",
+     "filtered results produced (live pixels and single samples)"},
+    {"texel_fetches", &TextureStats::texel_fetches, "texels",
+     "texels read (1 per nearest, 4 per bilinear, per level)"},
+    {"magnified", &TextureStats::magnified, "samples", "samples with lambda <= 0"},
+    {"minified", &TextureStats::minified, "samples", "samples with lambda > 0"},
+    {"trilinear", &TextureStats::trilinear, "samples", "samples that blended two levels"},
+};
+constexpr std::span<const CounterField<TextureStats>> stat_fields(const TextureStats*) {
+  return kTextureStatsFields;
+}
+// Besides the counters: the histograms level_samples (samples per level, written up to the last
+// level read) and cube_faces (written when a cube map was sampled).
+static_assert(table_complete(kTextureStatsFields, sizeof(TextureStats::level_samples) +
+                                                      sizeof(TextureStats::cube_faces)),
+              "TextureStats: a member is missing from its field table");
 
 // λ for "no derivative" (all four coordinates equal): below any real LOD; selects
 // magnification.

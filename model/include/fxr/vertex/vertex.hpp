@@ -6,17 +6,32 @@
 #include <cstdint>
 #include <vector>
 
+#include "fxr/common/fields.hpp"
 #include "fxr/common/records.hpp"
+#include "fxr/lighting/lighting.hpp"
 #include "fxr/scene/scene.hpp"
 
 namespace fxr {
 
 struct VertexStats {
-  std::uint64_t vertices = 0;      // vertices transformed
-  std::uint64_t triangles = 0;     // triangles assembled
-  std::uint64_t lit_vertices = 0;  // illuminate() evaluations (effects path: vertices, faces)
-  VertexStats& operator+=(const VertexStats& o);
+  std::uint64_t vertices = 0, triangles = 0;
+  LightingStats lighting;  // the vertex-lighting unit: per vertex (Gouraud) or face (flat)
+  VertexStats& operator+=(const VertexStats& o) {
+    lighting += o.lighting;
+    return add_counters(*this, o);
+  }
 };
+inline constexpr CounterField<VertexStats> kVertexStatsFields[] = {
+    {"vertices", &VertexStats::vertices, "vertices",
+     "vertices transformed (each mesh vertex once)"},
+    {"triangles", &VertexStats::triangles, "triangles", "clip-space triangles assembled"},
+};
+constexpr std::span<const CounterField<VertexStats>> stat_fields(const VertexStats*) {
+  return kVertexStatsFields;
+}
+// Besides the counters: `lighting`, which has its own table.
+static_assert(table_complete(kVertexStatsFields, sizeof(LightingStats)),
+              "VertexStats: a member is missing from its field table");
 
 // Transform every object of the scene; triangles are numbered in submission order.
 // Gouraud objects carry colour RGBA in attributes 0..3; flat objects carry none (flat_rgba,
