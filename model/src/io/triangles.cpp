@@ -1,15 +1,13 @@
 // Raw triangle lists in plain text (fxr/io/triangles.hpp; format and errors in docs/outputs.md).
 #include "fxr/io/triangles.hpp"
 
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <limits>
 #include <sstream>
 
 #include "fixedpoint/core.hpp"
+#include "fxr/common/input_file.hpp"
 #include "fxr/common/precision.hpp"
 
 namespace fxr {
@@ -58,15 +56,15 @@ double parse_number(const LineContext& ctx, const char* field, const std::string
   double v = 0;
   const auto [ptr, ec] = std::from_chars(b, e, v, std::chars_format::general);
   if (ec == std::errc::result_out_of_range)
-    throw ctx.field_error(field, "'" + tok + "' is out of the double range");
+    throw ctx.field_error(field, "'" + printable(tok) + "' is out of the double range");
   if (ec != std::errc() || ptr != e || b == e)
-    throw ctx.field_error(field, "'" + tok + "' is not a number");
+    throw ctx.field_error(field, "'" + printable(tok) + "' is not a number");
   return v;
 }
 
 float to_float(const LineContext& ctx, const char* field, const std::string& tok, double v) {
   if (std::isfinite(v) && std::fabs(v) > double(std::numeric_limits<float>::max()))
-    throw ctx.field_error(field, "'" + tok + "' is outside the float range");
+    throw ctx.field_error(field, "'" + printable(tok) + "' is outside the float range");
   return static_cast<float>(v);
 }
 
@@ -88,6 +86,10 @@ std::vector<Tri> parse(std::istream& in, const std::string& source, Space space)
   std::string raw;
   for (int line = 1; std::getline(in, raw); ++line) {
     const LineContext ctx{source, line};
+    // A NUL would cut the message that quotes the field, and no number holds one.
+    if (const auto at = raw.find('\0'); at != std::string::npos)
+      throw ctx.error("a NUL byte at column " + std::to_string(at + 1) +
+                      "; a triangle list is text");
     const std::vector<std::string> tok = split_fields(raw);
     if (tok.empty()) continue;
     if (tok.size() != nfields) {
@@ -134,10 +136,11 @@ std::vector<Tri> parse(std::istream& in, const std::string& source, Space space)
   return tris;
 }
 
-std::ifstream open(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path, std::string("cannot open: ") + std::strerror(errno));
-  return in;
+// The whole file through the bounded reader (fxr/common/input_file.hpp: a regular file of at
+// most kTriangleFile.limit bytes); "PATH: cannot open: REASON" when it cannot be opened.
+std::istringstream open(const std::string& path) {
+  return std::istringstream(
+      guard_input(path, [&] { return read_input_file(path, kTriangleFile); }));
 }
 
 }  // namespace
@@ -151,13 +154,13 @@ std::vector<WindowTriangle> parse_window_triangles(std::istream& in, const std::
 }
 
 std::vector<ClipTriangle> load_clip_triangles(const std::string& path) {
-  std::ifstream in = open(path);
-  return parse_clip_triangles(in, path);
+  std::istringstream in = open(path);
+  return guard_input(path, [&] { return parse_clip_triangles(in, path); });
 }
 
 std::vector<WindowTriangle> load_window_triangles(const std::string& path) {
-  std::ifstream in = open(path);
-  return parse_window_triangles(in, path);
+  std::istringstream in = open(path);
+  return guard_input(path, [&] { return parse_window_triangles(in, path); });
 }
 
 }  // namespace fxr

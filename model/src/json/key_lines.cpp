@@ -3,6 +3,7 @@
 // nlohmann does for the escapes a key name can reasonably hold.
 #include "fxr/json/key_lines.hpp"
 
+#include "fxr/common/input_file.hpp"
 #include "fxr/common/precision.hpp"
 
 namespace fxr::jsonr {
@@ -126,9 +127,10 @@ class Scanner {
         const std::string key = string();
         const std::string p = child_path(path, key);
         if (auto [it, fresh] = seen.emplace(key, key_line); !fresh) {
-          throw ConfigError(p, "duplicate key '" + key + "', first given at line " +
-                                   std::to_string(it->second) + " (" + source_ + ", line " +
-                                   std::to_string(key_line) + ")");
+          throw ConfigError(printable(p, 512), "duplicate key '" + printable(key) +
+                                                   "', first given at line " +
+                                                   std::to_string(it->second) + " (" + source_ +
+                                                   ", line " + std::to_string(key_line) + ")");
         }
         lines_[p] = key_line;
         skip_ws();

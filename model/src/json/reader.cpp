@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "fxr/common/input_file.hpp"
 #include "fxr/common/precision.hpp"
 
 namespace fxr::jsonr {
@@ -33,17 +34,28 @@ Ctx::Ctx(std::string source, KeyLines lines, std::vector<Override> overrides, st
 
 std::string Ctx::where(const std::string& path) const {
   for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it)
-    if (under(path, it->path)) return source_ + ", " + option_ + " " + it->text;
+    if (under(path, it->path)) return source_ + ", " + option_ + " " + printable(it->text, 200);
+  // An override below the key: for a key the file does not have (`--set nosuch.key=1` makes
+  // `nosuch`) it is the place, not the line of the nearest ancestor in the file; for one the file
+  // has (`framebuffer` with `--set framebuffer.width=...`) it is named beside the line.
+  std::string below;
+  for (auto it = overrides_.rbegin(); it != overrides_.rend() && below.empty(); ++it)
+    if (under(it->path, path)) below = option_ + " " + printable(it->text, 200);
+  if (!below.empty() && !lines_.contains(path)) return source_ + ", " + below;
   const int line = lines_.line_of(path);
-  return line > 0 ? source_ + ", line " + std::to_string(line) : source_;
+  std::string w = line > 0 ? source_ + ", line " + std::to_string(line) : source_;
+  return below.empty() ? w : w + ", " + below;
 }
 
 void Ctx::fail(const std::string& path, const std::string& msg) const {
-  throw ConfigError(path, msg + " (" + where(path) + ")");
+  // Keys and string values of the input are in the message: keep it one line whatever they hold.
+  throw ConfigError(printable(path, 512), printable(msg + " (" + where(path) + ")", 4096));
 }
 
 std::string show(const json& j) {
-  std::string d = j.dump();
+  // A string an override made from a non-JSON value may hold any bytes: replace what is not
+  // UTF-8 (dump() would throw) and escape the control characters (dump() does).
+  std::string d = j.dump(-1, ' ', false, json::error_handler_t::replace);
   if (d.size() > 48) d = d.substr(0, 45) + "...";
   return d + " (" + j.type_name() + ")";
 }
@@ -70,7 +82,7 @@ void Obj::finish(const std::string& what) const {
     known += (known.empty() ? "" : ", ") + k;
   for (const auto& [k, v] : j_.items()) {
     if (std::find(known_.begin(), known_.end(), k) == known_.end())
-      c_.fail(at(k), "unknown key '" + k + "'; the keys of " + what + " are: " + known);
+      c_.fail(at(k), "unknown key '" + printable(k) + "'; the keys of " + what + " are: " + known);
   }
 }
 
@@ -146,29 +158,76 @@ json parse_json(const std::string& text, const std::string& source) {
   }
 }
 
+void throw_json_error(const std::string& source, const json::exception& e) {
+  std::string msg = e.what();
+  if (const auto sp = msg.find("] "); sp != std::string::npos) msg = msg.substr(sp + 2);
+  throw ConfigError("", source + ": " + printable(msg, 400));
+}
+
+namespace {
+
+// The deepest nesting of [ and { in a JSON text, outside its strings.
+std::size_t nesting_depth(const std::string& text) {
+  std::size_t depth = 0, deepest = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char ch = text[i];
+    if (in_string) {
+      if (ch == '\\')
+        ++i;
+      else if (ch == '"')
+        in_string = false;
+    } else if (ch == '"') {
+      in_string = true;
+    } else if (ch == '[' || ch == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if ((ch == ']' || ch == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+}  // namespace
+
+json parse_override_value(const std::string& text, const std::string& key,
+                          const std::string& where) {
+  if (nesting_depth(text) > kMaxOverrideDepth) {
+    throw ConfigError(printable(key, 512), printable(where, 200) +
+                                               ": the value nests deeper than " +
+                                               std::to_string(kMaxOverrideDepth) + " levels");
+  }
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error&) {
+    return text;  // not JSON: the text itself, a string
+  } catch (const json::exception& e) {
+    // E.g. "number overflow parsing '1e999'" (out_of_range.406): JSON, but no value the
+    // configuration could hold.
+    std::string msg = e.what();
+    if (const auto sp = msg.find("] "); sp != std::string::npos) msg = msg.substr(sp + 2);
+    throw ConfigError(printable(key, 512), printable(where, 200) + ": " + printable(msg, 200) +
+                                               " (beyond the range of a double)");
+  }
+}
+
 void apply_override(json& root, const std::string& spec, const std::string& option,
                     const std::string& example, std::vector<Override>& applied) {
   const auto eq = spec.find('=');
-  const std::string where = option + " " + spec;
+  const std::string where = option + " " + printable(spec, 200);
   if (eq == std::string::npos || eq == 0)
     throw ConfigError("", where + ": expected KEY=VALUE (e.g. " + example + ")");
   const std::string key = spec.substr(0, eq), text = spec.substr(eq + 1);
-  json value;
-  try {
-    value = json::parse(text);
-  } catch (const json::parse_error&) {
-    value = text;
-  }
   // Tokenize: names separated by '.', each followed by any number of [index].
   struct Step {
     bool is_index;
-    std::string name;
+    std::string name;  // the key, or the index's digits as given
     std::size_t index;
   };
   std::vector<Step> steps;
   std::size_t i = 0;
   auto bad = [&](const std::string& why) -> void {
-    throw ConfigError("", where + ": malformed key '" + key + "': " + why);
+    throw ConfigError("", where + ": malformed key '" + printable(key) + "': " + why);
   };
   while (i < key.size()) {
     std::size_t j = i;
@@ -182,7 +241,15 @@ void apply_override(json& root, const std::string& spec, const std::string& opti
       while (k < key.size() && std::isdigit(static_cast<unsigned char>(key[k])))
         ++k;
       if (k == i + 1 || k >= key.size() || key[k] != ']') bad("expected [index]");
-      steps.push_back({true, "", std::stoul(key.substr(i + 1, k - i - 1))});
+      // Digits only; an index past what size_t holds saturates (no array is that long).
+      std::size_t index = 0;
+      for (std::size_t d = i + 1; d < k; ++d) {
+        const std::size_t digit = std::size_t(key[d] - '0');
+        index = index > (std::numeric_limits<std::size_t>::max() - digit) / 10
+                    ? std::numeric_limits<std::size_t>::max()
+                    : index * 10 + digit;
+      }
+      steps.push_back({true, key.substr(i + 1, k - i - 1), index});
       i = k + 1;
     }
     if (i < key.size()) {
@@ -190,6 +257,7 @@ void apply_override(json& root, const std::string& spec, const std::string& opti
       ++i;
     }
   }
+  const json value = parse_override_value(text, key, where);
   json* node = &root;
   std::string path;
   for (std::size_t s = 0; s < steps.size(); ++s) {
@@ -204,9 +272,8 @@ void apply_override(json& root, const std::string& spec, const std::string& opti
         throw ConfigError(path,
                           where + ": '" + path + "' is " + node->type_name() + ", not an array");
       if (st.index >= node->size()) {
-        throw ConfigError(path, where + ": index " + std::to_string(st.index) +
-                                    " is out of range ('" + path + "' has " +
-                                    std::to_string(node->size()) + " elements)");
+        throw ConfigError(path, where + ": index " + st.name + " is out of range ('" + path +
+                                    "' has " + std::to_string(node->size()) + " elements)");
       }
       path = index_path(path, st.index);
       node = &(*node)[st.index];

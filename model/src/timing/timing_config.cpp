@@ -5,9 +5,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
+#include "fxr/common/input_file.hpp"
 #include "fxr/common/precision.hpp"
 #include "fxr/json/reader.hpp"
 #include "fxr/timing/timing.hpp"
@@ -137,6 +136,9 @@ TimingConfig build(const json& root, const Ctx& c) {
 
 TimingConfig load_text(const std::string& text, const std::string& source,
                        const std::vector<std::string>& overrides) {
+  if (const std::size_t line = nul_line(text))
+    throw ConfigError("", source + ", line " + std::to_string(line) +
+                              ": a NUL byte; a timing configuration is JSON text");
   json root = jsonr::parse_json(text, source);
   KeyLines lines = KeyLines::scan(text, source);
   std::vector<Override> applied;
@@ -150,20 +152,18 @@ TimingConfig load_text(const std::string& text, const std::string& source,
 
 TimingConfig parse_timing_config(const std::string& json_text, const std::string& source,
                                  const std::vector<std::string>& overrides) {
-  return load_text(json_text, source, overrides);
+  return jsonr::guard_json_input(source, [&] { return load_text(json_text, source, overrides); });
 }
 
 TimingConfig load_timing_config(const std::string& path,
                                 const std::vector<std::string>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError("", "cannot read timing configuration '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return load_text(ss.str(), path, overrides);
+  return jsonr::guard_json_input(
+      path, [&] { return load_text(read_input_file(path, kTimingFile), path, overrides); });
 }
 
 TimingConfig timing_config_from_overrides(const std::vector<std::string>& overrides) {
-  return load_text("{}", "the default timing configuration", overrides);
+  const std::string source = "the default timing configuration";
+  return jsonr::guard_json_input(source, [&] { return load_text("{}", source, overrides); });
 }
 
 ordered_json timing_config_to_json(const TimingConfig& c) {

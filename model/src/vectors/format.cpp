@@ -3,11 +3,14 @@
 // scene loader's own parser.
 #include "fxr/vectors/format.hpp"
 
-#include <fstream>
+#include <filesystem>
+#include <limits>
 #include <sstream>
 
+#include "fxr/common/input_file.hpp"
 #include "fxr/common/version.hpp"
 #include "fxr/io/atomic_file.hpp"
+#include "fxr/json/reader.hpp"
 #include "fxr/pipeline/stats_json.hpp"
 #include "fxr/scene/scene.hpp"
 
@@ -290,7 +293,7 @@ PrecisionConfig precision_from_sets(const std::vector<std::string>& sets) {
   json p = precision_to_json(PrecisionConfig{});
   for (const std::string& spec : sets) {
     const auto eq = spec.find('=');
-    const std::string where = "--set " + spec;
+    const std::string where = "--set " + printable(spec, 200);
     static const std::string kPrefix = "precision.";
     if (eq == std::string::npos || spec.compare(0, kPrefix.size(), kPrefix) != 0 ||
         eq <= kPrefix.size())
@@ -299,27 +302,27 @@ PrecisionConfig precision_from_sets(const std::vector<std::string>& sets) {
                                 "precision.subpixel_bits=4)");
     std::string key = spec.substr(kPrefix.size(), eq - kPrefix.size());
     const std::string text = spec.substr(eq + 1);
-    json value;
-    try {
-      value = json::parse(text);
-    } catch (const json::parse_error&) {
-      value = text;  // a bare word: a string (e.g. depth_format=d16)
-    }
+    // JSON, or a bare word taken as a string (e.g. depth_format=d16); "1e999" is refused.
+    const json value = jsonr::parse_override_value(text, "precision." + key, where);
     // KEY or KEY[i] (one element of an array such as tile_levels).
     const auto br = key.find('[');
     if (br == std::string::npos) {
       if (!p.contains(key))
-        throw ConfigError("precision." + key, where + ": unknown precision key '" + key + "'");
+        throw ConfigError("precision." + key,
+                          where + ": unknown precision key '" + printable(key) + "'");
       p[key] = value;
     } else {
       const std::string name = key.substr(0, br);
+      // [digits]: an index too long for size_t saturates (no array is that long).
       std::size_t idx = 0;
-      try {
-        if (key.back() != ']') throw std::invalid_argument("no ]");
-        idx = std::stoul(key.substr(br + 1, key.size() - br - 2));
-      } catch (const std::exception&) {
+      const std::string digits = key.substr(br + 1, key.size() - br - 2);
+      if (key.back() != ']' || digits.empty() ||
+          digits.find_first_not_of("0123456789") != std::string::npos)
         throw ConfigError("precision." + key, where + ": malformed index in '" + key + "'");
-      }
+      for (const char d : digits)
+        idx = idx > (std::numeric_limits<std::size_t>::max() - std::size_t(d - '0')) / 10
+                  ? std::numeric_limits<std::size_t>::max()
+                  : idx * 10 + std::size_t(d - '0');
       if (!p.contains(name) || !p[name].is_array())
         throw ConfigError("precision." + name, where + ": '" + name + "' is not an array key");
       if (idx >= p[name].size())
@@ -338,17 +341,42 @@ PrecisionConfig precision_from_sets(const std::vector<std::string>& sets) {
   }
 }
 
+namespace {
+
+VectorFile read_vector_file_guarded(const std::string& hex_path);
+
+}  // namespace
+
 VectorFile read_vector_file(const std::string& hex_path) {
+  // What a library throws on a hostile file is bad input too: nlohmann's exceptions name the
+  // sidecar (the JSON), the others (std::bad_alloc, ...) the file.
+  const std::string side = sidecar_path(hex_path);
+  return guard_input(hex_path, [&] {
+    try {
+      return read_vector_file_guarded(hex_path);
+    } catch (const json::exception& e) {
+      std::string msg = e.what();
+      if (const auto sp = msg.find("] "); sp != std::string::npos) msg = msg.substr(sp + 2);
+      throw VectorFileError(side, 0, printable(msg, 200));
+    }
+  });
+}
+
+namespace {
+
+VectorFile read_vector_file_guarded(const std::string& hex_path) {
   VectorFile f;
   f.path = hex_path;
   const std::string side = sidecar_path(hex_path);
   {
-    std::ifstream in(side, std::ios::binary);
-    if (!in) throw VectorFileError(side, 0, "cannot read the sidecar (expected beside the .hex)");
-    std::ostringstream ss;
-    ss << in.rdbuf();
+    std::error_code ec;
+    if (!std::filesystem::exists(side, ec))
+      throw VectorFileError(side, 0, "cannot read the sidecar (expected beside the .hex)");
+    const std::string text = read_input_file(side, kVectorSidecar);
+    if (const std::size_t line = nul_line(text))
+      throw VectorFileError(side, int(line), "a NUL byte; the sidecar is JSON text");
     try {
-      f.sidecar = ordered_json::parse(ss.str());
+      f.sidecar = ordered_json::parse(text);
     } catch (const json::parse_error& e) {
       throw VectorFileError(side, 0, std::string("not valid JSON: ") + e.what());
     }
@@ -382,6 +410,10 @@ VectorFile read_vector_file(const std::string& hex_path) {
   if (!need("count").is_number_unsigned())
     throw VectorFileError(side, 0, "count: expected a non-negative integer");
   const std::uint64_t count = s["count"].get<std::uint64_t>();
+  if (count > kMaxVectorCount)
+    throw VectorFileError(side, 0,
+                          "count: " + std::to_string(count) + " is more than the limit of " +
+                              std::to_string(kMaxVectorCount) + " vectors a file");
   try {
     if (!need("precision").is_object()) throw ConfigError("precision", "expected an object");
     f.precision = precision_from_scene_text(s["precision"], side);
@@ -392,13 +424,20 @@ VectorFile read_vector_file(const std::string& hex_path) {
       s["generator"]["seed"].is_number_unsigned())
     f.seed = s["generator"]["seed"].get<std::uint64_t>();
 
-  std::ifstream in(hex_path, std::ios::binary);
-  if (!in) throw VectorFileError(hex_path, 0, "cannot read");
+  std::error_code ec;
+  if (!std::filesystem::exists(hex_path, ec)) throw VectorFileError(hex_path, 0, "cannot read");
+  const std::string text = read_input_file(hex_path, kVectorFile);
+  if (const std::size_t line = nul_line(text))
+    throw VectorFileError(hex_path, int(line), "a NUL byte; a vector file is text");
+  std::istringstream in(text);
   std::string line;
   int lineno = 0;
   while (std::getline(in, line)) {
     ++lineno;
     if (in.eof()) throw VectorFileError(hex_path, lineno, "the last line has no newline");
+    if (f.vectors.size() == count)
+      throw VectorFileError(hex_path, lineno,
+                            "more vectors than the sidecar's count, " + std::to_string(count));
     try {
       f.vectors.push_back(unpack(f.layout, line));
     } catch (const std::invalid_argument& e) {
@@ -411,5 +450,7 @@ VectorFile read_vector_file(const std::string& hex_path) {
                               " vectors, but the sidecar's count is " + std::to_string(count));
   return f;
 }
+
+}  // namespace
 
 }  // namespace fxr::vectors

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fxr/common/input_file.hpp"
 #include "fxr/json/key_lines.hpp"
 
 namespace fxr::jsonr {
@@ -82,6 +83,28 @@ std::string string(const Ctx& c, const json& j, const std::string& path);
 
 // nlohmann's parse, with a syntax error placed at "SOURCE, line L, column C".
 json parse_json(const std::string& text, const std::string& source);
+
+// The VALUE of KEY=VALUE: JSON, or the text as a string when it is not JSON. ConfigError (naming
+// `key` and `where`, the override as given) for JSON no configuration can hold: a number beyond
+// the double range ("1e999"), nesting deeper than kMaxOverrideDepth.
+inline constexpr std::size_t kMaxOverrideDepth = 256;
+json parse_override_value(const std::string& text, const std::string& key,
+                          const std::string& where);
+
+// guard_input (fxr/common/input_file.hpp) for the reading of a JSON input: nlohmann's own
+// exceptions, too, become a ConfigError naming `source` ("[json.exception...]" left out).
+[[noreturn]] void throw_json_error(const std::string& source, const json::exception& e);
+
+template <class F>
+auto guard_json_input(const std::string& source, F&& load) -> decltype(load()) {
+  return guard_input(source, [&]() -> decltype(load()) {
+    try {
+      return load();
+    } catch (const json::exception& e) {
+      throw_json_error(source, e);
+    }
+  });
+}
 
 // KEY=VALUE: KEY a dotted path with optional [i] indices; VALUE JSON, or a string if it is not.
 // Blocks the text leaves out are created; indices must exist. `option` and `example` are for

@@ -82,6 +82,10 @@ fxp::u128 to_bits(const Field& f, Value v);
 Value from_bits(const Field& f, fxp::u128 bits);
 
 // Malformed vector file or sidecar: the message names the file and, where known, the line.
+// The most vectors a file may hold: what `fxraster vectors --count` accepts and what a sidecar's
+// count may say (docs/cli.md, "Input limits and option ranges").
+inline constexpr std::uint64_t kMaxVectorCount = 10'000'000;
+
 class VectorFileError : public std::runtime_error {
  public:
   VectorFileError(const std::string& file, int line, const std::string& msg);
