@@ -4,7 +4,9 @@
 // ortho, each with its own keys), and the viewport and scissor rectangles, which must lie inside
 // the framebuffer. The framebuffer block itself is read at the top level (scene_loader.cpp): its
 // bound comes from the precision block.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "loader_sections.hpp"
@@ -19,12 +21,42 @@ void parse_camera(const Ctx& c, const json& j, Camera& cam) {
   o.finish("the camera");
 }
 
+namespace {
+
+// |v| without overflow or underflow in the squares (glm::length of [1e200, 0, 0] is inf): scaled
+// by the largest component. 0 for the zero vector; inf when a component is.
+double length_scaled(const glm::dvec3& v) {
+  const double m = std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
+  if (!(m > 0) || !std::isfinite(m)) return m;
+  return m * glm::length(v / m);
+}
+
+// A vector the view matrix normalizes (glm::normalize, matrices.cpp) must have a squared length
+// that is a normal double: refuse the zero vector as `zero`, and the lengths whose square
+// overflows or underflows with what they are (before, both read "must differ").
+void check_normalizable(const Ctx& c, const glm::dvec3& v, const std::string& key,
+                        const std::string& zero, const std::string& far, const std::string& near) {
+  const double len = length_scaled(v);
+  if (!std::isfinite(len)) c.fail(key, far + ": its length overflows a double");
+  if (!(len > 0)) c.fail(key, zero);
+  const double sq = glm::dot(v, v);
+  if (!std::isfinite(sq))
+    c.fail(key, far + ": the length " + fmt_num(len) +
+                    " overflows a double when squared (at most about 1e154)");
+  if (!(sq >= std::numeric_limits<double>::min()))
+    c.fail(key, near + ": the length " + fmt_num(len) +
+                    " underflows a double when squared (at least about 1e-154)");
+}
+
+}  // namespace
+
 void check_camera(const Ctx& c, const Camera& cam) {
   const glm::dvec3 d = cam.eye - cam.target;
-  const double len = glm::length(d);
-  if (!(len > 0) || !std::isfinite(len)) c.fail("camera.target", "must differ from camera.eye");
-  const double up = glm::length(cam.up);
-  if (!(up > 0) || !std::isfinite(up)) c.fail("camera.up", "must not be the zero vector");
+  check_normalizable(c, d, "camera.target", "must differ from camera.eye",
+                     "is too far from camera.eye", "is too close to camera.eye");
+  check_normalizable(c, cam.up, "camera.up", "must not be the zero vector", "is too long",
+                     "is too short");
+  const double len = glm::length(d), up = glm::length(cam.up);
   if (!(glm::length(glm::cross(cam.up / up, d / len)) > 1e-9))
     c.fail("camera.up", "is parallel to the view direction (eye - target)");
 }

@@ -4,13 +4,18 @@
 // part of the format: `vertex_colors` in a scene lists one colour per vertex in this order
 // (docs/scene-format.md, "Meshes").
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <numbers>
+#include <string_view>
 #include <utility>
+#include <vector>
 
 #include <tiny_obj_loader.h>
 
+#include "fxr/common/input_file.hpp"
 #include "fxr/scene/scene.hpp"
 
 namespace fxr {
@@ -137,19 +142,257 @@ Mesh make_uv_sphere_seamed(int slices, int stacks) {
   return uv_sphere(slices, stacks, true);
 }
 
+namespace {
+
+// -- The OBJ check before tinyobjloader (fxr/scene/scene.hpp, load_obj) --
+
+// The lines of `text` as tinyobjloader splits them ('\n', "\r\n" or a lone '\r' ends one).
+template <class F>
+void for_each_obj_line(std::string_view text, F&& f) {
+  std::size_t line = 1, b = 0;
+  while (b < text.size()) {
+    std::size_t e = b;
+    while (e < text.size() && text[e] != '\n' && text[e] != '\r')
+      ++e;
+    f(line, text.substr(b, e - b));
+    if (e < text.size() && text[e] == '\r' && e + 1 < text.size() && text[e + 1] == '\n') ++e;
+    b = e + 1;
+    ++line;
+  }
+}
+
+bool obj_space(char c) {
+  return c == ' ' || c == '\t';
+}
+
+// 'TOKEN' for a message (appended, not "'" + string: GCC 12 warns -Wrestrict on that).
+std::string quoted(std::string_view t) {
+  std::string q(1, '\'');
+  q += printable(t, 40);
+  q += '\'';
+  return q;
+}
+
+// The keyword of a line as tinyobjloader recognises it ("v", "vn", "vt", "f", "l", "p"; "" for
+// every other line, which it ignores or reads without indices) and the tokens after it.
+std::string_view obj_keyword(std::string_view line, std::vector<std::string_view>& tokens) {
+  tokens.clear();
+  std::size_t i = 0;
+  while (i < line.size() && obj_space(line[i]))
+    ++i;
+  line = line.substr(i);
+  std::string_view kw;
+  for (std::string_view k : {"v", "vn", "vt", "f", "l", "p"}) {
+    if (line.size() > k.size() && line.compare(0, k.size(), k) == 0 && obj_space(line[k.size()])) {
+      kw = k;
+      break;
+    }
+  }
+  if (kw.empty()) return kw;
+  for (i = kw.size(); i < line.size();) {
+    while (i < line.size() && obj_space(line[i]))
+      ++i;
+    const std::size_t b = i;
+    while (i < line.size() && !obj_space(line[i]))
+      ++i;
+    if (i > b) tokens.push_back(line.substr(b, i - b));
+  }
+  return kw;
+}
+
+// A decimal as tinyobjloader parses one in full (sign, digits, fraction, exponent; no nan, inf,
+// hex or trailing characters), finite and inside the float range tinyobjloader stores it in.
+bool obj_number(std::string_view t, std::string& why) {
+  std::size_t i = 0;
+  auto digits = [&] {
+    const std::size_t b = i;
+    while (i < t.size() && t[i] >= '0' && t[i] <= '9')
+      ++i;
+    return i - b;
+  };
+  if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+  const std::size_t whole = digits();
+  std::size_t frac = 0;
+  if (i < t.size() && t[i] == '.') {
+    ++i;
+    frac = digits();
+  }
+  bool ok = whole + frac > 0;
+  if (ok && i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    ++i;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    ok = digits() > 0;
+  }
+  if (!ok || i != t.size()) {
+    why = quoted(t) + " is not a decimal number";
+    return false;
+  }
+  const double v = std::strtod(std::string(t).c_str(), nullptr);
+  if (!std::isfinite(v) || std::fabs(v) > double(std::numeric_limits<float>::max())) {
+    why = quoted(t) + " is outside the float range";
+    return false;
+  }
+  return true;
+}
+
+struct ObjCounts {
+  std::size_t v = 0, vt = 0, vn = 0;
+};
+
+// One index of a vertex reference: a non-zero integer, positive (1-based, against the file's
+// total `total`) or negative (relative to the `sofar` elements before the line).
+bool obj_index(std::string_view t, std::size_t total, std::size_t sofar, const char* what,
+               const char* plural, std::string& why) {
+  const bool neg = !t.empty() && t[0] == '-';
+  const std::string_view d = neg ? t.substr(1) : t;
+  std::size_t n = 0;
+  bool ok = !d.empty() && d.size() <= 10;
+  for (const char c : d)
+    ok = ok && c >= '0' && c <= '9';
+  if (!ok) {
+    why = quoted(t) + " is not a " + what + " index";
+    return false;
+  }
+  for (const char c : d)
+    n = n * 10 + std::size_t(c - '0');
+  if (n == 0) {
+    why = std::string(what) + " index 0: OBJ indices start at 1";
+    return false;
+  }
+  if (neg ? n > sofar : n > total) {
+    why = std::string(what) + " index " + std::string(t) + " is out of range (" +
+          std::to_string(neg ? sofar : total) + " " + plural + (neg ? " before this line)" : ")");
+    return false;
+  }
+  return true;
+}
+
+// v, v/vt, v//vn or v/vt/vn.
+bool obj_reference(std::string_view t, const ObjCounts& total, const ObjCounts& sofar,
+                   std::string& why) {
+  std::string_view part[3];
+  std::size_t n = 0, b = 0;
+  for (std::size_t i = 0; i <= t.size(); ++i) {
+    if (i == t.size() || t[i] == '/') {
+      if (n == 3) {
+        why = quoted(t) + " is not a vertex reference (v, v/vt, v//vn, v/vt/vn)";
+        return false;
+      }
+      part[n++] = t.substr(b, i - b);
+      b = i + 1;
+    }
+  }
+  if (n == 2 && part[1].empty()) {
+    why = quoted(t) + " is not a vertex reference (v, v/vt, v//vn, v/vt/vn)";
+    return false;
+  }
+  if (!obj_index(part[0], total.v, sofar.v, "vertex", "vertices", why)) return false;
+  if (n >= 2 && !(n == 3 && part[1].empty()) &&
+      !obj_index(part[1], total.vt, sofar.vt, "texture coordinate", "texture coordinates", why))
+    return false;
+  if (n == 3 && !obj_index(part[2], total.vn, sofar.vn, "normal", "normals", why)) return false;
+  return true;
+}
+
+void check_obj_text(std::string_view text, const std::string& where) {
+  if (const std::size_t line = nul_line(text))
+    throw ConfigError(
+        "", where + ", line " + std::to_string(line) + ": a NUL byte; an OBJ file is text");
+  auto fail = [&](std::size_t line, const std::string& why) {
+    throw ConfigError("", where + ", line " + std::to_string(line) + ": " + why);
+  };
+  std::vector<std::string_view> tok;
+  std::string why;
+  // Pass 1: the numbers of v, vn, vt and the counts (a positive index may name an element
+  // declared later in the file, as tinyobjloader resolves them at the end).
+  ObjCounts total;
+  for_each_obj_line(text, [&](std::size_t line, std::string_view l) {
+    const std::string_view kw = obj_keyword(l, tok);
+    std::size_t lo = 0, hi = 0, *count = nullptr;
+    if (kw == "v") {
+      lo = 3, hi = 7, count = &total.v;  // x y z [w] or x y z r g b [w]
+    } else if (kw == "vn") {
+      lo = 3, hi = 3, count = &total.vn;
+    } else if (kw == "vt") {
+      lo = 1, hi = 3, count = &total.vt;
+    } else {
+      return;
+    }
+    std::size_t n = 0;
+    for (const std::string_view t : tok) {
+      if (!t.empty() && t[0] == '#') break;  // a comment to the end of the line
+      if (!obj_number(t, why)) fail(line, std::string(kw) + ": " + why);
+      ++n;
+    }
+    if (n < lo || n > hi) {
+      fail(line,
+           std::string(kw) + " takes " +
+               (lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi)) +
+               " numbers, found " + std::to_string(n));
+    }
+    if (++*count > kMaxObjElements) {
+      fail(line, "more than " + std::to_string(kMaxObjElements) + " " + std::string(kw) +
+                     " lines (the limit of an OBJ file)");
+    }
+  });
+  // Pass 2: the references of f, l, p; the corner and triangle counts.
+  ObjCounts sofar;
+  std::size_t triangles = 0;
+  for_each_obj_line(text, [&](std::size_t line, std::string_view l) {
+    const std::string_view kw = obj_keyword(l, tok);
+    if (kw == "v") ++sofar.v;
+    if (kw == "vn") ++sofar.vn;
+    if (kw == "vt") ++sofar.vt;
+    if (kw != "f" && kw != "l" && kw != "p") return;
+    for (const std::string_view t : tok)
+      if (!obj_reference(t, total, sofar, why)) fail(line, std::string(kw) + ": " + why);
+    if (kw != "f") return;
+    if (tok.size() < 3)
+      fail(line, "a face needs at least 3 vertices, found " + std::to_string(tok.size()));
+    if (tok.size() > kMaxObjFaceCorners) {
+      fail(line, "a face of " + std::to_string(tok.size()) + " vertices; at most " +
+                     std::to_string(kMaxObjFaceCorners));
+    }
+    triangles += tok.size() - 2;
+    if (triangles > kMaxObjElements) {
+      fail(line, "more than " + std::to_string(kMaxObjElements) +
+                     " triangles (the limit of an OBJ file)");
+    }
+  });
+}
+
+Mesh mesh_from_obj(const tinyobj::ObjReader& reader, const std::string& where);
+
+}  // namespace
+
 Mesh load_obj(const std::string& path) {
   const std::string where = "OBJ file '" + path + "'";
   if (!std::filesystem::is_regular_file(path))
     throw ConfigError("", where + " does not exist or is not a regular file");
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = true;  // polygons become fans from their first vertex
-  config.vertex_color = false;
-  config.mtl_search_path = std::filesystem::path(path).parent_path().string();
-  tinyobj::ObjReader reader;
-  if (!reader.ParseFromFile(path, config)) {
-    throw ConfigError(
-        "", where + ": " + (reader.Error().empty() ? "cannot be parsed" : reader.Error()));
-  }
+  return parse_obj(guard_input(where, [&] { return read_input_file(path, kObjFile); }), path);
+}
+
+Mesh parse_obj(const std::string& text, const std::string& source) {
+  const std::string where = "OBJ file '" + source + "'";
+  return guard_input(where, [&] {
+    check_obj_text(text, where);
+    tinyobj::ObjReaderConfig config;
+    config.triangulate = true;  // triangles, quads split, polygons ear-clipped (tinyobjloader)
+    config.vertex_color = false;
+    tinyobj::ObjReader reader;
+    if (!reader.ParseFromString(text, "", config)) {
+      // Its message may be several lines: the first is the reason.
+      std::string e = reader.Error();
+      e = e.substr(0, e.find('\n'));
+      throw ConfigError("", where + ": " + (e.empty() ? "cannot be parsed" : printable(e, 200)));
+    }
+    return mesh_from_obj(reader, where);
+  });
+}
+
+namespace {
+
+Mesh mesh_from_obj(const tinyobj::ObjReader& reader, const std::string& where) {
   const tinyobj::attrib_t& a = reader.GetAttrib();
   const auto nv = a.vertices.size() / 3, nn = a.normals.size() / 3;
   // One mesh vertex per distinct (position, normal, texcoord) triple; normals (texture
@@ -178,11 +421,11 @@ Mesh load_obj(const std::string& path) {
         const auto& idx = ids[corner];
         if (idx.vertex_index < 0 || std::size_t(idx.vertex_index) >= nv)
           throw ConfigError("", where + ": face " + std::to_string(f + 1) + " of shape '" +
-                                    shape.name + "' refers to a missing vertex");
+                                    printable(shape.name) + "' refers to a missing vertex");
         const int ni = all_normals ? idx.normal_index : -1;
         if (ni >= 0 && std::size_t(ni) >= nn)
           throw ConfigError("", where + ": face " + std::to_string(f + 1) + " of shape '" +
-                                    shape.name + "' refers to a missing normal");
+                                    printable(shape.name) + "' refers to a missing normal");
         const int ti = all_uvs ? idx.texcoord_index : -1;
         const std::array<int, 3> key{idx.vertex_index, ni, ti};
         auto it = seen.find(key);
@@ -208,7 +451,15 @@ Mesh load_obj(const std::string& path) {
   for (const glm::dvec3& p : m.positions)
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       throw ConfigError("", where + " has a non-finite vertex position");
+  for (const glm::dvec3& n : m.normals)
+    if (!std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z))
+      throw ConfigError("", where + " has a non-finite normal");
+  for (const glm::dvec2& t : m.uvs)
+    if (!std::isfinite(t.x) || !std::isfinite(t.y))
+      throw ConfigError("", where + " has a non-finite texture coordinate");
   return m;
 }
+
+}  // namespace
 
 }  // namespace fxr

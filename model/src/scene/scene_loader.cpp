@@ -12,13 +12,14 @@
 // (the framebuffer against precision.max_viewport_bits, `light` or `lights`, `ambient` with
 // `lights`), and each larger section through its parser (loader_sections.hpp: load_precision.cpp,
 // load_camera.cpp, load_lights.cpp, load_materials.cpp with load_textures.cpp, load_objects.cpp).
+#include <cstdint>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "fxr/common/input_file.hpp"
+#include "fxr/common/limits.hpp"
 #include "fxr/json/reader.hpp"
 #include "fxr/scene/scene.hpp"
 #include "loader_sections.hpp"
@@ -30,6 +31,29 @@ namespace {
 using jsonr::KeyLines;
 using jsonr::Override;
 using jsonr::parse_json;
+
+// The buffers of buffer_bytes(), refused before anything is allocated when they exceed the
+// limit (fxr/common/limits.hpp), with the key to change.
+void check_buffers(const Ctx& c, const Scene& sc) {
+  const std::string excess = buffer_excess(buffer_bytes(sc));
+  if (excess.empty()) return;
+  std::size_t n = 0, at = 0;
+  for (std::size_t i = 0; i < sc.lights.size(); ++i) {
+    if (!sc.lights[i].casts_shadows) continue;
+    if (n++ == 0 || sc.lights[i].shadow.size > sc.lights[at].shadow.size) at = i;
+  }
+  const std::uint64_t fb =
+      std::uint64_t(sc.width) * std::uint64_t(sc.height) * kFramebufferBytesPerPixel;
+  const std::string what =
+      "a " + std::to_string(sc.width) + " x " + std::to_string(sc.height) + " framebuffer (" +
+      std::to_string(kFramebufferBytesPerPixel) + " bytes a pixel)" +
+      (n ? " with " + std::to_string(n) + " shadow map" + (n > 1 ? "s" : "") : std::string());
+  if (buffer_excess(fb).empty()) {
+    c.fail(index_path("lights", at) + ".shadow.size",
+           what + " " + excess + "; reduce the shadow maps' size or their number");
+  }
+  c.fail("framebuffer", what + " " + excess + "; reduce framebuffer.width or framebuffer.height");
+}
 
 Scene build(const json& root, const Ctx& c) {
   Scene sc;
@@ -132,6 +156,7 @@ Scene build(const json& root, const Ctx& c) {
     if (sc.light) c.fail("ambient", "goes with 'lights'; the single 'light' has its own ambient");
     sc.ambient = rgb(c, *v, "ambient");
   }
+  check_buffers(c, sc);
   if (const json* v = top.opt("materials")) {
     if (!v->is_object())
       c.fail("materials", "expected an object of named materials, got " + show(*v));
@@ -152,14 +177,31 @@ Scene build(const json& root, const Ctx& c) {
   }
   const json& objects = top.req("objects");
   if (!objects.is_array()) c.fail("objects", "expected an array of objects, got " + show(objects));
-  for (std::size_t i = 0; i < objects.size(); ++i)
+  std::uint64_t triangles = 0;
+  for (std::size_t i = 0; i < objects.size(); ++i) {
     sc.objects.push_back(parse_object(c, objects[i], i, sc.materials));
+    // Each mesh is bounded; their sum, with displacement's 4^level, is checked before the next
+    // one is built (fxr/common/limits.hpp).
+    const Object& ob = sc.objects.back();
+    const int level =
+        ob.material && ob.material->displacement_map ? ob.material->displacement_level : 0;
+    triangles += std::uint64_t(ob.mesh.triangles.size()) << (2 * level);
+    if (triangles > kMaxSceneTriangles) {
+      c.fail(index_path("objects", i),
+             "the scene's meshes reach " + std::to_string(triangles) + " triangles" +
+                 (level > 0 ? " (after displacement subdivision)" : "") +
+                 ", more than the limit of " + std::to_string(kMaxSceneTriangles));
+    }
+  }
   top.finish("a scene");
   return sc;
 }
 
 Scene load_text(const std::string& text, const std::string& source,
                 const std::vector<std::string>& overrides) {
+  if (const std::size_t line = nul_line(text))
+    throw ConfigError(
+        "", source + ", line " + std::to_string(line) + ": a NUL byte; a scene file is JSON text");
   json root = parse_json(text, source);
   KeyLines lines = KeyLines::scan(text, source);
   std::vector<Override> applied;
@@ -175,8 +217,19 @@ Scene load_text(const std::string& text, const std::string& source,
 }  // namespace
 }  // namespace scene_detail
 
+std::uint64_t buffer_bytes(const Scene& sc) {
+  std::uint64_t bytes =
+      std::uint64_t(sc.width) * std::uint64_t(sc.height) * kFramebufferBytesPerPixel;
+  for (const SceneLight& l : sc.lights) {
+    const auto size = std::uint64_t(l.shadow.size);
+    if (l.casts_shadows) bytes += size * size * kFramebufferBytesPerPixel;
+  }
+  return bytes;
+}
+
 Scene parse_scene(const std::string& json_text, const std::string& source_name) {
-  return scene_detail::load_text(json_text, source_name, {});
+  return jsonr::guard_json_input(
+      source_name, [&] { return scene_detail::load_text(json_text, source_name, {}); });
 }
 
 Scene load_scene(const std::string& path) {
@@ -184,11 +237,9 @@ Scene load_scene(const std::string& path) {
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError("", "cannot read scene file '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return scene_detail::load_text(ss.str(), path, overrides);
+  return jsonr::guard_json_input(path, [&] {
+    return scene_detail::load_text(read_input_file(path, kSceneFile), path, overrides);
+  });
 }
 
 }  // namespace fxr

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "fxr/common/limits.hpp"
 #include "fxr/common/precision.hpp"
 #include "fxr/depth/depth.hpp"
 
@@ -30,5 +31,10 @@ struct Framebuffer {
         coverage(std::size_t(w) * h, 0) {}
   std::size_t index(int x, int y) const { return std::size_t(y) * width + x; }
 };
+
+// The figure the configuration checks count a pixel with (fxr/common/limits.hpp).
+static_assert(sizeof(decltype(Framebuffer::color)::value_type) + sizeof(std::uint32_t) +
+                  sizeof(decltype(Framebuffer::coverage)::value_type) ==
+              kFramebufferBytesPerPixel);
 
 }  // namespace fxr

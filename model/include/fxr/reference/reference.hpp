@@ -30,6 +30,7 @@
 #include <glm/glm.hpp>
 
 #include "fxr/common/fields.hpp"
+#include "fxr/common/limits.hpp"
 #include "fxr/common/precision.hpp"
 #include "fxr/scene/scene.hpp"
 
@@ -79,6 +80,14 @@ struct ReferenceImage {
   ReferenceStats stats;
   std::size_t index(int x, int y) const { return std::size_t(y) * width + x; }
 };
+
+// The figure the configuration checks count a pixel with (fxr/common/limits.hpp).
+static_assert(sizeof(decltype(ReferenceImage::rgba)::value_type) +
+                  sizeof(decltype(ReferenceImage::depth)::value_type) +
+                  sizeof(decltype(ReferenceImage::eye_depth)::value_type) +
+                  sizeof(decltype(ReferenceImage::fragments)::value_type) +
+                  sizeof(decltype(ReferenceImage::written)::value_type) ==
+              kReferenceBytesPerPixel);
 
 // view_matrix(scene.camera) and projection_matrix(scene.projection, viewport aspect,
 // scene.clip_depth), as the vertex stage uses them.

@@ -176,6 +176,11 @@ struct Scene {
 Scene load_scene(const std::string& path);
 Scene parse_scene(const std::string& json_text, const std::string& source_name);
 
+// The bytes of the buffers a render of `s` allocates (fxr/common/limits.hpp): the framebuffer
+// and a shadow map for every shadow-casting light (without the reference image of
+// --compare-reference). The loader refuses a scene for which they exceed kMaxBufferBytes.
+std::uint64_t buffer_bytes(const Scene& s);
+
 // Apply `--set KEY=VALUE` overrides (KEY a JSON path such as precision.subpixel_bits) to the
 // scene's JSON before parsing; unknown keys are errors like in the file.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides);
@@ -188,9 +193,20 @@ Mesh make_uv_sphere(int slices, int stacks);  // radius 1; 2 + slices*(stacks-1)
 // With a texture seam: each ring gets a duplicate of its first vertex at u = 1 (2 +
 // (slices+1)*(stacks-1) vertices), so texture coordinates do not wrap across a triangle.
 Mesh make_uv_sphere_seamed(int slices, int stacks);
-Mesh make_grid(int nx, int ny);          // the square [-1,1]^2 in y = 0, facing +y (a floor), as
-                                         // nx*ny*2 triangles: nx cells along x, ny along z
-Mesh load_obj(const std::string& path);  // through tinyobjloader; throws ConfigError
+Mesh make_grid(int nx, int ny);  // the square [-1,1]^2 in y = 0, facing +y (a floor), as
+                                 // nx*ny*2 triangles: nx cells along x, ny along z
+// An OBJ file (at most kObjFile.limit bytes, fxr/common/input_file.hpp), checked line by line
+// before tinyobjloader reads it, since tinyobjloader takes what it cannot parse as 0 (`v nan 0 0`)
+// and wraps indices (`f 1 2 4294967299` is vertex 3): every number of a v, vn, vt line must be a
+// finite decimal in the float range, every index of an f, l, p line a non-zero integer naming an
+// existing element, a face 3 to kMaxObjFaceCorners corners; at most kMaxObjElements positions,
+// normals, texture coordinates and triangles; no NUL byte. Errors (ConfigError) name the file
+// and the line. Materials (mtllib, usemtl) are not read.
+inline constexpr std::size_t kMaxObjElements = std::size_t(1) << 24;
+inline constexpr std::size_t kMaxObjFaceCorners = 1024;
+Mesh load_obj(const std::string& path);
+// The same from the text of a file; `source` names it in the messages ("OBJ file 'SOURCE'").
+Mesh parse_obj(const std::string& text, const std::string& source);
 
 // The matrices of the vertex stage (double here; the vertex stage rounds them to FP32).
 glm::dmat4 view_matrix(const Camera& c);

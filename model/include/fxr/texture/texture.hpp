@@ -55,6 +55,9 @@ struct MipLevel {
 };
 
 inline constexpr int kMaxTextureSizeLog2 = 15;  // width, height <= 32768
+// Texels of one image file (level 0), checked from the file's header before its pixels are
+// read: 8192 x 8192, or any other shape of as many texels (docs/cli.md, "Input limits").
+inline constexpr std::uint64_t kMaxTextureTexels = std::uint64_t(1) << 26;
 inline constexpr int kMaxMipLevels = kMaxTextureSizeLog2 + 1;
 
 // An RGBA8 texture with all its mip levels in one contiguous block: level 0 first, then level 1,
