@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -44,6 +45,12 @@ E parse_enum(const std::string& flag, const std::string& value) {
   }
   return e;
 }
+
+// An integer option, strictly: decimal digits only (no sign, space, 0x, exponent or fraction:
+// CLI11 would take "-1" for an unsigned option as 2^64 - 1), within [lo, hi]. InputError naming
+// the option and the range otherwise (docs/cli.md, "Input limits and option ranges").
+std::uint64_t parse_uint(const std::string& option, const std::string& text, std::uint64_t lo,
+                         std::uint64_t hi);
 
 // {"fxraster": version, "command": ..., "input": ...}: the head of every stats/sidecar JSON.
 nlohmann::ordered_json run_header(const std::string& command, const std::string& input);

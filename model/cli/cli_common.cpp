@@ -1,10 +1,31 @@
+#include <cstdint>
 #include <cstdio>
 
 #include "cli.hpp"
+#include "fxr/common/input_file.hpp"
 #include "fxr/common/version.hpp"
 #include "fxr/pipeline/pipeline.hpp"
 
 namespace fxr::cli {
+
+std::uint64_t parse_uint(const std::string& option, const std::string& text, std::uint64_t lo,
+                         std::uint64_t hi) {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  auto bad = [&](const std::string& why) {
+    throw InputError(option + ": expected an integer in " + range + ", got '" +
+                     fxr::printable(text) + "'" + why);
+  };
+  if (text.empty()) bad("");
+  std::uint64_t v = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') bad(text[0] == '-' ? " (negative values are refused)" : "");
+    const auto d = std::uint64_t(c - '0');
+    if (v > (UINT64_MAX - d) / 10) bad(" (out of range)");
+    v = v * 10 + d;
+  }
+  if (v < lo || v > hi) bad(" (out of range)");
+  return v;
+}
 
 nlohmann::ordered_json run_header(const std::string& command, const std::string& input) {
   return {{"fxraster", fxr::version()}, {"command", command}, {"input", input}};

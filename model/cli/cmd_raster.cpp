@@ -1,11 +1,14 @@
 // fxraster raster TRIS.txt --size WxH [--window] [--subpixel-bits S] [--depth F]
 //                 [--tie-rule NAME] [--depth-func F] [--cull C] -o PREFIX
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
 #include "cli.hpp"
+#include "fxr/common/input_file.hpp"
+#include "fxr/common/limits.hpp"
 #include "fxr/io/image_io.hpp"
 #include "fxr/io/json_io.hpp"
 #include "fxr/io/outputs.hpp"
@@ -23,20 +26,29 @@ using nlohmann::ordered_json;
 struct RasterOptions {
   std::string input, size = "", prefix, depth = "d24", tie_rule = "top_left", depth_func = "less";
   std::string cull = "none";
-  int subpixel_bits = 8;
+  std::string subpixel_bits = "8";
   bool window = false;
 };
 
 int cmd_raster(const RasterOptions& o) {
-  int w = 0, h = 0;
-  char x = 0;
-  if (std::sscanf(o.size.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 1 || h < 1)
-    throw InputError("--size: expected WxH with positive integers, got '" + o.size + "'");
   fxr::RasterCoreConfig cfg;
+  // WxH: two decimal integers, each 1 .. 2^guard_band_bits (the largest viewport the guard band
+  // holds), and nothing else.
+  const int gb = cfg.precision.guard_band_bits;
+  const auto x = o.size.find('x');
+  if (x == std::string::npos || o.size.find('x', x + 1) != std::string::npos)
+    throw InputError("--size: expected WxH, e.g. 640x480, got '" + fxr::printable(o.size) + "'");
+  const std::uint64_t side_max = std::uint64_t(1) << gb;
+  const int w = int(parse_uint("--size (width)", o.size.substr(0, x), 1, side_max));
+  const int h = int(parse_uint("--size (height)", o.size.substr(x + 1), 1, side_max));
+  if (const std::string ex =
+          fxr::buffer_excess(std::uint64_t(w) * std::uint64_t(h) * fxr::kFramebufferBytesPerPixel);
+      !ex.empty())
+    throw InputError("--size: a " + o.size + " framebuffer " + ex);
   cfg.width = w;
   cfg.height = h;
   cfg.viewport = {0, 0, w, h};
-  cfg.precision.subpixel_bits = o.subpixel_bits;
+  cfg.precision.subpixel_bits = int(parse_uint("--subpixel-bits", o.subpixel_bits, 0, 16));
   cfg.precision.depth_format = parse_enum<fxr::DepthFormat>("--depth", o.depth);
   cfg.precision.tie_rule = parse_enum<fxr::TieRule>("--tie-rule", o.tie_rule);
   cfg.depth_func = parse_enum<fxr::DepthFunc>("--depth-func", o.depth_func);
@@ -82,9 +94,12 @@ Command add_raster(CLI::App& app) {
   CLI::App* raster =
       app.add_subcommand("raster", "rasterize a raw triangle list (bit-exact coverage and depth)");
   raster->add_option("triangles", ro->input, "triangle list (docs/outputs.md)")->required();
-  raster->add_option("--size", ro->size, "framebuffer WxH")->required();
+  raster->add_option("--size", ro->size, "framebuffer WxH, each 1..8192")
+      ->type_name("WxH")
+      ->required();
   raster->add_flag("--window", ro->window, "vertices in window coordinates: x y z (no w)");
-  raster->add_option("--subpixel-bits", ro->subpixel_bits, "subpixel bits S (0..16, default 8)");
+  raster->add_option("--subpixel-bits", ro->subpixel_bits, "subpixel bits S (0..16, default 8)")
+      ->type_name("INT");
   raster->add_option("--depth", ro->depth, "depth format d16|d24|d32f (default d24)");
   raster->add_option("--tie-rule", ro->tie_rule, "tie rule (default top_left)");
   raster->add_option("--depth-func", ro->depth_func, "depth function (default less)");

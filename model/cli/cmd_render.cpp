@@ -1,6 +1,7 @@
 // fxraster render SCENE.json [-o DIR] [--set KEY=VALUE ...] [--compare-reference]
 //                 [--timing] [--timing-config FILE.json] [--timing-set KEY=VALUE ...]
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "fxr/common/limits.hpp"
 #include "fxr/io/image_io.hpp"
 #include "fxr/io/json_io.hpp"
 #include "fxr/io/outputs.hpp"
@@ -58,6 +60,18 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
                const std::vector<std::string>& sets, bool compare_reference,
                const TimingRequest& timing) {
   const fxr::Scene scene = fxr::load_scene(scene_path, sets);
+  if (compare_reference) {  // the loader counted the render's buffers; the reference adds its own
+    const std::uint64_t ref =
+        std::uint64_t(scene.width) * std::uint64_t(scene.height) * fxr::kReferenceBytesPerPixel;
+    if (const std::string ex = fxr::buffer_excess(fxr::buffer_bytes(scene) + ref); !ex.empty()) {
+      throw InputError("--compare-reference: the render of " + scene_path + " with its " +
+                       std::to_string(scene.width) + " x " + std::to_string(scene.height) +
+                       " float64 reference (" + std::to_string(fxr::kReferenceBytesPerPixel) +
+                       " bytes a pixel) " + ex +
+                       "; reduce framebuffer.width or framebuffer.height, or leave the "
+                       "comparison out");
+    }
+  }
   // The timing model runs only when asked (docs/timing.md); its configuration is checked first.
   std::optional<fxr::timing::TimingConfig> tcfg;
   if (timing.on) {

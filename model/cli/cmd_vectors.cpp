@@ -4,6 +4,7 @@
 //
 // Golden vector files (vectors/README.md): FILE.hex and its sidecar FILE.hex.json, both written
 // atomically. Same unit, count, seed and precision give identical bytes.
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -19,8 +20,8 @@ namespace vec = fxr::vectors;
 
 struct VectorsOptions {
   std::string unit;
-  std::size_t count = 1000;
-  std::uint64_t seed = 1;
+  std::string count = "1000";  // parsed strictly (parse_uint): CLI11 wraps "-1"
+  std::string seed = "1";
   std::vector<std::string> sets;
   std::string out;
   std::string check;
@@ -84,10 +85,11 @@ int cmd_vectors(const VectorsOptions& o) {
     return 0;
   }
   if (o.out.empty()) throw InputError("-o FILE.hex is required");
-  if (o.count == 0) throw InputError("--count must be at least 1");
+  const auto count = std::size_t(parse_uint("--count", o.count, 1, vec::kMaxVectorCount));
+  const std::uint64_t seed = parse_uint("--seed", o.seed, 0, UINT64_MAX);
   std::size_t directed = 0;
-  const std::vector<vec::Values> v = unit->generate(o.seed, o.count, &directed);
-  vec::write_vector_file(o.out, unit->layout(), unit->sidecar(o.seed, o.count, directed), v);
+  const std::vector<vec::Values> v = unit->generate(seed, count, &directed);
+  vec::write_vector_file(o.out, unit->layout(), unit->sidecar(seed, count, directed), v);
   std::printf("%s: %zu %s vectors (%zu directed, %zu random), %d bits per vector; sidecar %s\n",
               o.out.c_str(), v.size(), o.unit.c_str(), directed, v.size() - directed,
               unit->layout().word_bits(), vec::sidecar_path(o.out).c_str());
@@ -104,9 +106,12 @@ Command add_vectors(CLI::App& app) {
   for (const std::string& n : vec::unit_names())
     units += (units.empty() ? "" : ", ") + n;
   c->add_option("--unit", o->unit, "unit: " + units);
-  c->add_option("--count", o->count, "number of vectors (directed cases first)")
+  c->add_option("--count", o->count, "number of vectors (directed cases first), 1..10000000")
+      ->type_name("INT")
       ->capture_default_str();
-  c->add_option("--seed", o->seed, "generator seed")->capture_default_str();
+  c->add_option("--seed", o->seed, "generator seed, 0..18446744073709551615")
+      ->type_name("UINT64")
+      ->capture_default_str();
   c->add_option("--set", o->sets, "override a precision key: precision.KEY=VALUE");
   c->add_option("-o,--output", o->out, "vector file FILE.hex (sidecar FILE.hex.json)");
   c->add_flag("--layout", o->layout, "print the unit's field layout and exit");

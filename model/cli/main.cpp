@@ -13,7 +13,17 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "fxr/common/input_file.hpp"
 #include "fxr/common/version.hpp"
+
+namespace {
+
+// One line, whatever the message holds (a key or a library's text with a newline in it).
+void report(const char* kind, const char* what, const char* tail = "") {
+  std::fprintf(stderr, "fxraster: %s: %s%s\n", kind, fxr::printable(what, 4096).c_str(), tail);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace fxr::cli;
@@ -28,24 +38,27 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // CLI11's own report is two lines (the reason, then "Run with --help ..."): one line here.
+    report("error", e.what(), " (--help lists the options)");
+    return 2;
   }
   try {
     for (const Command& c : commands)
       if (*c.app) return c.run();
   } catch (const fxr::ConfigError& e) {
-    std::fprintf(stderr, "fxraster: error: %s\n", e.what());
+    report("error", e.what());
     return 2;
   } catch (const InputError& e) {
-    std::fprintf(stderr, "fxraster: error: %s\n", e.what());
+    report("error", e.what());
     return 2;
   } catch (const fxr::InternalError& e) {
-    std::fprintf(stderr, "fxraster: internal error: %s (a bug in the model, not in the input)\n",
-                 e.what());
+    report("internal error", e.what(), " (a bug in the model, not in the input)");
     return fxr::kExitInternal;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "fxraster: error: %s\n", e.what());
+    // Not bad input: what reads an input turns a library's exceptions into a ConfigError
+    // (fxr::guard_input), so what arrives here is an output that failed, or a bug.
+    report("error", e.what());
     return 1;
   }
   return 0;
