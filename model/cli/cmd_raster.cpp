@@ -8,6 +8,7 @@
 #include "cli.hpp"
 #include "fxr/io/image_io.hpp"
 #include "fxr/io/json_io.hpp"
+#include "fxr/io/output_set.hpp"
 #include "fxr/io/outputs.hpp"
 #include "fxr/io/raw_io.hpp"
 #include "fxr/io/triangles.hpp"
@@ -47,6 +48,10 @@ int cmd_raster(const RasterOptions& o) {
                        std::to_string(cfg.precision.guard_band_bits) + " pixels)");
   }
   fxr::derive_budgets(cfg.precision);  // refuse a configuration with no fitting width
+  const fxr::OutputPaths paths = fxr::output_paths(o.prefix);
+  // The triangle list is never overwritten by an output (exit status 2, before anything runs).
+  fxr::refuse_overwriting_inputs(
+      {o.input}, {paths.color_png, paths.coverage_raw, paths.depth_raw, paths.stats_json});
 
   fxr::RenderResult r;
   if (o.window) {
@@ -57,17 +62,18 @@ int cmd_raster(const RasterOptions& o) {
     clip.guard_band_bits = cfg.precision.guard_band_bits;
     r = fxr::render_clip_triangles(fxr::load_clip_triangles(o.input), cfg, clip);
   }
-  if (fs::path(o.prefix).has_parent_path())
-    fs::create_directories(fs::path(o.prefix).parent_path());
-  const fxr::OutputPaths paths = fxr::output_paths(o.prefix);
-  fxr::write_color_png(paths.color_png, r.fb);
-  fxr::write_raw_dumps(o.prefix, r.fb);
   ordered_json stats = run_header("raster", o.input);
   stats["framebuffer"] = {{"width", w}, {"height", h}};
   stats["precision"] = fxr::precision_to_json(cfg.precision);
   stats["budgets"] = fxr::budgets_to_json(r.budgets);
   stats["stats"] = fxr::stats_to_json(r.stats);
-  fxr::write_json(paths.stats_json, stats);
+  // The four files are one transaction (fxr/io/output_set.hpp): all of them or none.
+  fxr::OutputSet out({o.input});
+  if (fs::path(o.prefix).has_parent_path()) out.make_directories(fs::path(o.prefix).parent_path());
+  fxr::write_color_png(out, paths.color_png, r.fb);
+  fxr::write_raw_dumps(out, o.prefix, r.fb);
+  fxr::write_json(out, paths.stats_json, stats);
+  out.commit();
   std::printf("fxraster raster %s: %dx%d, %s\n", o.input.c_str(), w, h, o.depth.c_str());
   print_summary(r.stats);
   std::printf("  wrote: %s %s %s %s\n", paths.color_png.c_str(), paths.coverage_raw.c_str(),

@@ -10,6 +10,7 @@
 #include "cli.hpp"
 #include "fxr/io/image_io.hpp"
 #include "fxr/io/json_io.hpp"
+#include "fxr/io/output_set.hpp"
 #include "fxr/io/outputs.hpp"
 #include "fxr/io/raw_io.hpp"
 #include "fxr/pipeline/pipeline.hpp"
@@ -26,26 +27,55 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
-void write_images(const std::string& prefix, const fxr::Framebuffer& fb, const fxr::Outputs& o,
-                  std::vector<std::string>& written) {
-  const fxr::OutputPaths p = fxr::output_paths(prefix);
-  if (o.color_png) {
-    fxr::write_color_png(p.color_png, fb);
-    written.push_back(p.color_png);
-  }
-  if (o.depth_png) {
-    fxr::write_depth_png(p.depth_png, fb);
-    written.push_back(p.depth_png);
-  }
-  if (o.depth_exr) {
-    fxr::write_depth_exr(p.depth_exr, fb);
-    written.push_back(p.depth_exr);
-  }
+// The files a render writes, in the order they are staged: what the scene's `outputs` block
+// asks for, the difference images with --compare-reference, stats.json last.
+std::vector<std::string> render_outputs(const fxr::OutputPaths& p, const fxr::Outputs& o,
+                                        bool compare) {
+  std::vector<std::string> v;
+  if (o.color_png) v.push_back(p.color_png);
+  if (o.depth_png) v.push_back(p.depth_png);
+  if (o.depth_exr) v.push_back(p.depth_exr);
   if (o.raw) {
-    fxr::write_raw_dumps(prefix, fb);
-    written.push_back(p.coverage_raw);
-    written.push_back(p.depth_raw);
+    v.push_back(p.coverage_raw);
+    v.push_back(p.depth_raw);
   }
+  if (compare) {
+    v.push_back(p.color_diff_png);
+    v.push_back(p.depth_error_png);
+  }
+  if (o.stats_json) v.push_back(p.stats_json);
+  return v;
+}
+
+void add_texture(std::vector<std::string>& v, const std::optional<fxr::TextureDesc>& t) {
+  if (t && t->source == fxr::TextureDesc::Source::File) v.push_back(t->file);
+}
+
+void add_material(std::vector<std::string>& v, const fxr::Material& m) {
+  add_texture(v, m.texture);
+  add_texture(v, m.bump_map);
+  add_texture(v, m.normal_map);
+  add_texture(v, m.displacement_map);
+  if (m.environment_map) {
+    const fxr::CubeDesc& c = *m.environment_map;
+    if (c.source == fxr::CubeDesc::Source::Faces) v.insert(v.end(), c.faces.begin(), c.faces.end());
+    if (c.source == fxr::CubeDesc::Source::Cross) v.push_back(c.cross);
+  }
+}
+
+// Every file a render reads: the scene, its OBJ meshes and image textures, the timing
+// configuration. None of them may be an output (docs/cli.md).
+std::vector<std::string> render_inputs(const fxr::Scene& scene, const std::string& scene_path,
+                                       const std::string& timing_file) {
+  std::vector<std::string> v = {scene_path};
+  if (!timing_file.empty()) v.push_back(timing_file);
+  for (const fxr::Material& m : scene.materials)
+    add_material(v, m);
+  for (const fxr::Object& o : scene.objects) {
+    if (!o.file.empty()) v.push_back(o.file);
+    if (o.material) add_material(v, *o.material);
+  }
+  return v;
 }
 
 struct TimingRequest {
@@ -58,6 +88,11 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
                const std::vector<std::string>& sets, bool compare_reference,
                const TimingRequest& timing) {
   const fxr::Scene scene = fxr::load_scene(scene_path, sets);
+  const std::string prefix = (fs::path(out_dir) / fs::path(scene_path).stem()).string();
+  const fxr::OutputPaths paths = fxr::output_paths(prefix);
+  const std::vector<std::string> inputs = render_inputs(scene, scene_path, timing.file);
+  // An output that is one of the inputs is refused before anything runs (exit status 2).
+  fxr::refuse_overwriting_inputs(inputs, render_outputs(paths, scene.outputs, compare_reference));
   // The timing model runs only when asked (docs/timing.md); its configuration is checked first.
   std::optional<fxr::timing::TimingConfig> tcfg;
   if (timing.on) {
@@ -75,7 +110,8 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
     trep = fxr::timing::run_timing(*tcfg, recorder.trace());
     timing_host_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  // Everything is computed before the first file is written: a failure leaves no outputs.
+  // Everything is computed before the first file is staged, and the files are one transaction
+  // (fxr/io/output_set.hpp): a failure leaves none of them.
   std::optional<fxr::ReferenceImage> ref;
   std::optional<fxr::CompareReport> rep;
   if (compare_reference) {
@@ -99,17 +135,19 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
   }
   if (trep) stats["timing"] = fxr::timing::timing_to_json(*trep, *tcfg);
 
-  fs::create_directories(out_dir);
-  const std::string prefix = (fs::path(out_dir) / fs::path(scene_path).stem()).string();
-  const fxr::OutputPaths paths = fxr::output_paths(prefix);
-  std::vector<std::string> written;
-  write_images(prefix, r.fb, scene.outputs, written);
+  fxr::OutputSet out(inputs);
+  out.make_directories(out_dir);
+  const fxr::Outputs& o = scene.outputs;
+  if (o.color_png) fxr::write_color_png(out, paths.color_png, r.fb);
+  if (o.depth_png) fxr::write_depth_png(out, paths.depth_png, r.fb);
+  if (o.depth_exr) fxr::write_depth_exr(out, paths.depth_exr, r.fb);
+  if (o.raw) fxr::write_raw_dumps(out, prefix, r.fb);
   if (ref) {
-    fxr::write_png(paths.color_diff_png, fxr::color_diff_image(r.fb, *ref));
-    fxr::write_png(paths.depth_error_png, fxr::depth_error_image(r.fb, *ref, er.prepared));
-    written.push_back(paths.color_diff_png);
-    written.push_back(paths.depth_error_png);
+    fxr::write_png(out, paths.color_diff_png, fxr::color_diff_image(r.fb, *ref));
+    fxr::write_png(out, paths.depth_error_png, fxr::depth_error_image(r.fb, *ref, er.prepared));
   }
+  if (o.stats_json) fxr::write_json(out, paths.stats_json, stats);
+  out.commit();
 
   std::printf("fxraster render %s: %dx%d, %s, %d subpixel bits\n", scene_path.c_str(), r.fb.width,
               r.fb.height, fxr::name(scene.precision.depth_format), scene.precision.subpixel_bits);
@@ -141,12 +179,8 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
     std::printf("\n  colour error: max %.3g, mean %.3g (8-bit units), PSNR %s\n", rep->color_max,
                 rep->color_mean, psnr.c_str());
   }
-  if (scene.outputs.stats_json) {
-    fxr::write_json(paths.stats_json, stats);
-    written.push_back(paths.stats_json);
-  }
   std::printf("  wrote:");
-  for (const std::string& w : written)
+  for (const std::string& w : out.destinations())
     std::printf(" %s", w.c_str());
   std::printf("\n");
   return 0;

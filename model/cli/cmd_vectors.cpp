@@ -2,8 +2,9 @@
 // fxraster vectors --unit NAME [--set ...] --layout     (print the field table)
 // fxraster vectors --check FILE.hex                     (re-evaluate a file through the model)
 //
-// Golden vector files (vectors/README.md): FILE.hex and its sidecar FILE.hex.json, both written
-// atomically. Same unit, count, seed and precision give identical bytes.
+// Golden vector files (vectors/README.md): FILE.hex and its sidecar FILE.hex.json, one
+// transaction (both or neither, fxr/io/output_set.hpp). Same unit, count, seed and precision give
+// identical bytes.
 #include <cstdio>
 #include <iostream>
 #include <string>

@@ -18,7 +18,10 @@ struct ZfightOptions {
 int cmd_zfight(const ZfightOptions& o) {
   const fxr::study::ZfightConfig cfg = fxr::study::zfight_config(o.quick);
   const fxr::study::ZfightResult r = fxr::study::run_zfight(cfg);
-  fxr::study::write_zfight_outputs(r, o.out, o.vectors);
+  // Every file of the study is one transaction (fxr/io/output_set.hpp): all of them or none.
+  fxr::OutputSet out;
+  fxr::study::write_zfight_outputs(out, r, o.out, o.vectors);
+  out.commit();
   for (const char* pair : {"tilted", "facing"}) {
     const fxr::study::Agreement a = fxr::study::agreement(r, pair);
     std::printf(

@@ -9,20 +9,18 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "fxr/io/atomic_file.hpp"
-
 namespace fxr {
 namespace {
 
-std::runtime_error image_error(const std::string& path, const std::string& why) {
-  return std::runtime_error("cannot write '" + path + "': " + why);
+OutputError image_error(const std::string& path, const std::string& why) {
+  return OutputError(path, why);
 }
 
-// Writes `pixels` (top row first, interleaved channels of type T) to `path` through a temporary.
+// Stages `pixels` (top row first, interleaved channels of type T) for `path` in `out`.
 template <class T>
-void write_image(const std::string& path, OIIO::ImageSpec spec, const std::vector<T>& pixels,
-                 OIIO::TypeDesc type) {
-  write_file_atomic_by_name(path, [&](const std::string& tmp) {
+void write_image(OutputSet& out_set, const std::string& path, OIIO::ImageSpec spec,
+                 const std::vector<T>& pixels, OIIO::TypeDesc type) {
+  out_set.stage_by_name(path, [&](const std::string& tmp) {
     auto out = OIIO::ImageOutput::create(tmp);
     if (!out) throw image_error(path, "no image writer: " + OIIO::geterror());
     if (!out->open(tmp, spec)) throw image_error(path, out->geterror());
@@ -40,6 +38,14 @@ std::size_t flipped(int w, int h, int x, int row) {
   return std::size_t(h - 1 - row) * w + x;
 }
 
+// One file as a transaction of its own.
+template <class F>
+void write_alone(const std::string& path, const F& stage) {
+  OutputSet out;
+  stage(out, path);
+  out.commit();
+}
+
 }  // namespace
 
 double stored_depth_to_window(DepthFormat format, std::uint32_t stored) {
@@ -48,7 +54,7 @@ double stored_depth_to_window(DepthFormat format, std::uint32_t stored) {
   return double(stored) / (std::ldexp(1.0, n) - 1);
 }
 
-void write_png(const std::string& path, const Image8& img) {
+void write_png(OutputSet& out, const std::string& path, const Image8& img) {
   if (img.width < 1 || img.height < 1 || img.rgba.size() != std::size_t(img.width) * img.height)
     throw image_error(path, "image is " + std::to_string(img.width) + "x" +
                                 std::to_string(img.height) + " with " +
@@ -64,14 +70,22 @@ void write_png(const std::string& path, const Image8& img) {
   // The RGBA values are straight (unassociated) colour, as PNG stores it: without this hint
   // OpenImageIO would treat them as premultiplied and divide by alpha on writing.
   spec.attribute("oiio:UnassociatedAlpha", 1);
-  write_image(path, spec, px, OIIO::TypeDesc::UINT8);
+  write_image(out, path, spec, px, OIIO::TypeDesc::UINT8);
+}
+
+void write_png(const std::string& path, const Image8& img) {
+  write_alone(path, [&](OutputSet& out, const std::string& p) { write_png(out, p, img); });
+}
+
+void write_color_png(OutputSet& out, const std::string& path, const Framebuffer& fb) {
+  write_png(out, path, Image8{fb.width, fb.height, fb.color});
 }
 
 void write_color_png(const std::string& path, const Framebuffer& fb) {
-  write_png(path, Image8{fb.width, fb.height, fb.color});
+  write_alone(path, [&](OutputSet& out, const std::string& p) { write_color_png(out, p, fb); });
 }
 
-void write_depth_png(const std::string& path, const Framebuffer& fb) {
+void write_depth_png(OutputSet& out, const std::string& path, const Framebuffer& fb) {
   const std::size_t n = std::size_t(fb.width) * fb.height;
   if (fb.width < 1 || fb.height < 1 || fb.depth.data().size() != n || fb.coverage.size() != n)
     throw image_error(path, "framebuffer buffers do not match its size");
@@ -97,10 +111,14 @@ void write_depth_png(const std::string& path, const Framebuffer& fb) {
     }
   }
   OIIO::ImageSpec spec(fb.width, fb.height, 1, OIIO::TypeDesc::UINT16);
-  write_image(path, spec, px, OIIO::TypeDesc::UINT16);
+  write_image(out, path, spec, px, OIIO::TypeDesc::UINT16);
 }
 
-void write_depth_exr(const std::string& path, const Framebuffer& fb) {
+void write_depth_png(const std::string& path, const Framebuffer& fb) {
+  write_alone(path, [&](OutputSet& out, const std::string& p) { write_depth_png(out, p, fb); });
+}
+
+void write_depth_exr(OutputSet& out, const std::string& path, const Framebuffer& fb) {
   const std::size_t n = std::size_t(fb.width) * fb.height;
   if (fb.width < 1 || fb.height < 1 || fb.depth.data().size() != n)
     throw image_error(path, "framebuffer buffers do not match its size");
@@ -118,7 +136,11 @@ void write_depth_exr(const std::string& path, const Framebuffer& fb) {
   // OpenImageIO stamps EXR files with the current time (capDate) unless DateTime is given; an
   // empty one keeps identical input giving identical bytes.
   spec.attribute("DateTime", "");
-  write_image(path, spec, px, OIIO::TypeDesc::FLOAT);
+  write_image(out, path, spec, px, OIIO::TypeDesc::FLOAT);
+}
+
+void write_depth_exr(const std::string& path, const Framebuffer& fb) {
+  write_alone(path, [&](OutputSet& out, const std::string& p) { write_depth_exr(out, p, fb); });
 }
 
 Image8 read_png(const std::string& path) {

@@ -4,26 +4,39 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "fxr/io/atomic_file.hpp"
-
 namespace fxr {
 namespace {
 
 template <class J>
-void write_any(const std::string& path, const J& j, int indent) {
+void write_any(OutputSet& out, const std::string& path, const J& j, int indent) {
   const std::string text = j.dump(indent, ' ', false, J::error_handler_t::replace) + "\n";
-  write_file_atomic(path,
-                    [&](std::ostream& os) { os.write(text.data(), std::streamsize(text.size())); });
+  out.stage(path, [&](std::ostream& os) { os.write(text.data(), std::streamsize(text.size())); });
+}
+
+template <class J>
+void write_alone(const std::string& path, const J& j, int indent) {
+  OutputSet out;
+  write_any(out, path, j, indent);
+  out.commit();
 }
 
 }  // namespace
 
 void write_json(const std::string& path, const nlohmann::ordered_json& j, int indent) {
-  write_any(path, j, indent);
+  write_alone(path, j, indent);
 }
 
 void write_json(const std::string& path, const nlohmann::json& j, int indent) {
-  write_any(path, j, indent);
+  write_alone(path, j, indent);
+}
+
+void write_json(OutputSet& out, const std::string& path, const nlohmann::ordered_json& j,
+                int indent) {
+  write_any(out, path, j, indent);
+}
+
+void write_json(OutputSet& out, const std::string& path, const nlohmann::json& j, int indent) {
+  write_any(out, path, j, indent);
 }
 
 nlohmann::ordered_json read_json(const std::string& path) {

@@ -71,6 +71,7 @@ Object parse_object(const Ctx& c, const json& j, std::size_t index,
       const std::filesystem::path full = f.is_absolute() ? f : c.base_dir() / f;
       try {
         ob.mesh = load_obj(full.string());
+        ob.file = full.string();
       } catch (const ConfigError& e) {
         c.fail(fp, e.what());
       }

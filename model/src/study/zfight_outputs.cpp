@@ -10,8 +10,8 @@
 #include <map>
 #include <sstream>
 
-#include "fxr/io/atomic_file.hpp"
 #include "fxr/io/image_io.hpp"
+#include "fxr/io/output_set.hpp"
 #include "fxr/study/zfight.hpp"
 #include "fxr/study/zfight_vectors.hpp"
 
@@ -24,8 +24,8 @@ std::string num(double v, const char* f = "%.6g") {
   return b;
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  write_file_atomic(path, [&](std::ostream& os) { os << text; });
+void write_text(OutputSet& out, const std::string& path, const std::string& text) {
+  out.stage(path, [&](std::ostream& os) { os << text; });
 }
 
 using RGB = std::array<float, 3>;
@@ -49,19 +49,19 @@ void text(OIIO::ImageBuf& img, int x, int y, const std::string& s, int size = 12
   OIIO::ImageBufAlgo::render_text(img, x, y, s, size, "DejaVuSans", v);
 }
 
-void save_png(const std::string& path, const OIIO::ImageBuf& img) {
-  write_file_atomic_by_name(path, [&](const std::string& tmp) {
-    OIIO::ImageBuf out;
-    out.copy(img, OIIO::TypeDesc::UINT8);
-    if (!out.write(tmp, OIIO::TypeDesc::UINT8, "png"))
-      throw std::runtime_error(path + ": " + out.geterror());
+void save_png(OutputSet& out, const std::string& path, const OIIO::ImageBuf& img) {
+  out.stage_by_name(path, [&](const std::string& tmp) {
+    OIIO::ImageBuf buf;
+    buf.copy(img, OIIO::TypeDesc::UINT8);
+    if (!buf.write(tmp, OIIO::TypeDesc::UINT8, "png")) throw OutputError(path, buf.geterror());
   });
 }
 
 // Heatmap of the fighting fraction: one block per pair kind (facing left, tilted right), rows
 // (ratio, z) from the top, columns d/z increasing to the right; grey: not rendered (the far
 // plane would cross f); a white tick marks the analytic resolution.
-void heatmap(const ZfightResult& r, const std::string& setup, const std::string& path) {
+void heatmap(OutputSet& out, const ZfightResult& r, const std::string& setup,
+             const std::string& path) {
   const int cw = 5, ch = 6, nd = int(r.d_rel.size()), gap = 16, left = 70, top = 24;
   std::vector<const ZfightRow*> rows[2];
   for (const ZfightRow& row : r.rows)
@@ -93,11 +93,11 @@ void heatmap(const ZfightResult& r, const std::string& setup, const std::string&
   }
   text(img, 4, H - 8,
        setup + ": fighting fraction (black 0, yellow/white 1); cyan tick: analytic resolution", 11);
-  save_png(path, img);
+  save_png(out, path, img);
 }
 
 // Fighting-pixel masks of the tilted pair at the middle distance, for d = analytic x 1/8 .. 2.
-void masks(const ZfightResult& r, const DepthSetup& s, const std::string& path) {
+void masks(OutputSet& out, const ZfightResult& r, const DepthSetup& s, const std::string& path) {
   const double ratios[] = {1e2, 1e4, 1e6};
   const double mult[] = {0.125, 0.25, 0.5, 1, 2};
   const int sz = r.cfg.size, sc = 2, pad = 6, left = 64;
@@ -129,12 +129,13 @@ void masks(const ZfightResult& r, const DepthSetup& s, const std::string& path) 
   text(img, 4, H - 4,
        s.name + ", tilted pair at z = sqrt(f n): yellow = far plane wins or ties; dz = analytic",
        11);
-  save_png(path, img);
+  save_png(out, path, img);
 }
 
 // Log-log plot of the resolution relative to z against z/n: analytic lines per ratio, measured
 // points (filled: tilted pair, hollow: facing pair).
-void plot(const ZfightResult& r, const std::string& setup, const std::string& path) {
+void plot(OutputSet& out, const ZfightResult& r, const std::string& setup,
+          const std::string& path) {
   const int W = 560, H = 420, L = 70, R = 20, T = 30, B = 50;
   const double x_lo = 0, x_hi = 6, y_lo = -9, y_hi = 0;  // log10 ranges
   OIIO::ImageBuf img(OIIO::ImageSpec(W, H, 3, OIIO::TypeDesc::FLOAT));
@@ -185,14 +186,14 @@ void plot(const ZfightResult& r, const std::string& setup, const std::string& pa
     }
     text(img, W - R - 80, T + 14 * ci, "f:n " + num(ratio, "%.0e"), 11, c);
   }
-  save_png(path, img);
+  save_png(out, path, img);
 }
 
 }  // namespace
 
-void write_zfight_outputs(const ZfightResult& r, const std::string& dir,
+void write_zfight_outputs(OutputSet& out, const ZfightResult& r, const std::string& dir,
                           const std::string& vectors_dir) {
-  std::filesystem::create_directories(dir);
+  out.make_directories(dir);
   // CSV: one row per configuration.
   std::ostringstream csv;
   csv << "setup,pair,ratio,n,f,z,z_over_n,d_min,d_min_over_z,analytic,analytic_format,"
@@ -206,7 +207,7 @@ void write_zfight_outputs(const ZfightResult& r, const std::string& dir,
         << ',' << row.renders << ',' << num(row.host_s * 1e3, "%.3f") << ','
         << num(row.renders ? row.host_s * 1e6 / row.renders : 0, "%.1f") << '\n';
   }
-  write_text(dir + "/zfight.csv", csv.str());
+  write_text(out, dir + "/zfight.csv", csv.str());
   // The full sweep: fighting fraction per d.
   std::ostringstream sw;
   // The sweep up to the first separation of the clean run (every larger d is clean too).
@@ -216,7 +217,7 @@ void write_zfight_outputs(const ZfightResult& r, const std::string& dir,
       if (row.fight[k] >= 0 && (row.d_min < 0 || r.d_rel[k] * row.z <= row.d_min * (1 + 1e-9)))
         sw << row.setup << ',' << row.pair << ',' << num(row.ratio) << ',' << num(row.z) << ','
            << num(r.d_rel[k]) << ',' << num(row.fight[k]) << '\n';
-  write_text(dir + "/zfight_sweep.csv", sw.str());
+  write_text(out, dir + "/zfight_sweep.csv", sw.str());
   std::ostringstream bc;
   bc << "setup,pair,ratio,z,fight_unbiased,constant,slope,eye_distance,eye_distance_over_z,host_"
         "ms\n";
@@ -225,7 +226,7 @@ void write_zfight_outputs(const ZfightResult& r, const std::string& dir,
        << num(b.fight_unbiased) << ',' << (b.constant < 0 ? "" : num(b.constant)) << ','
        << (b.slope < 0 ? "" : num(b.slope)) << ',' << num(b.eye_distance) << ','
        << num(b.eye_distance / b.z) << ',' << num(b.host_s * 1e3, "%.3f") << '\n';
-  write_text(dir + "/bias.csv", bc.str());
+  write_text(out, dir + "/bias.csv", bc.str());
 
   // Markdown tables.
   std::ostringstream md;
@@ -295,16 +296,16 @@ void write_zfight_outputs(const ZfightResult& r, const std::string& dir,
          << " | " << (b.pair == "facing" ? "" : (b.slope < 0 ? "—" : num(b.slope))) << " | "
          << num(b.eye_distance / b.z, "%.2e") << " |\n";
   }
-  write_text(dir + "/zfight.md", md.str());
+  write_text(out, dir + "/zfight.md", md.str());
 
   // Images.
   const std::string& img = dir;  // images beside the tables
   for (const DepthSetup& s : r.cfg.setups) {
-    heatmap(r, s.name, img + "/heat_" + s.name + ".png");
-    plot(r, s.name, img + "/plot_" + s.name + ".png");
-    if (!r.cfg.quick) masks(r, s, img + "/mask_" + s.name + ".png");
+    heatmap(out, r, s.name, img + "/heat_" + s.name + ".png");
+    plot(out, r, s.name, img + "/plot_" + s.name + ".png");
+    if (!r.cfg.quick) masks(out, r, s, img + "/mask_" + s.name + ".png");
   }
-  write_zfight_vectors(r, vectors_dir.empty() ? dir + "/vectors" : vectors_dir);
+  write_zfight_vectors(out, r, vectors_dir.empty() ? dir + "/vectors" : vectors_dir);
 }
 
 }  // namespace fxr::study

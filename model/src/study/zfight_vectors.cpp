@@ -9,7 +9,7 @@
 
 #include "fxr/common/version.hpp"
 #include "fxr/depth/depth.hpp"
-#include "fxr/io/atomic_file.hpp"
+#include "fxr/io/output_set.hpp"
 #include "fxr/pipeline/stats_json.hpp"
 
 namespace fxr::study {
@@ -62,8 +62,8 @@ int func_code(DepthFunc f) {
 
 }  // namespace
 
-void write_zfight_vectors(const ZfightResult& r, const std::string& dir) {
-  std::filesystem::create_directories(dir);
+void write_zfight_vectors(OutputSet& out, const ZfightResult& r, const std::string& dir) {
+  out.make_directories(dir);
   for (const DepthSetup& s : r.cfg.setups) {
     PrecisionConfig p;
     p.depth_format = s.format;
@@ -184,8 +184,8 @@ void write_zfight_vectors(const ZfightResult& r, const std::string& dir) {
                         " -o docs/images/zfight --vectors vectors/zfight"}};
     js["model_version"] = version();
     const std::string base = dir + "/zfight_" + s.name + ".hex";
-    write_file_atomic(base, [&](std::ostream& os) { os << hex.str(); });
-    write_file_atomic(base + ".json", [&](std::ostream& os) { os << js.dump(2) << '\n'; });
+    out.stage(base, [&](std::ostream& os) { os << hex.str(); });
+    out.stage(base + ".json", [&](std::ostream& os) { os << js.dump(2) << '\n'; });
   }
 }
 

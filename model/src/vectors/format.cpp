@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "fxr/common/version.hpp"
-#include "fxr/io/atomic_file.hpp"
+#include "fxr/io/output_set.hpp"
 #include "fxr/pipeline/stats_json.hpp"
 #include "fxr/scene/scene.hpp"
 
@@ -245,13 +245,20 @@ std::string hex_text(const Layout& l, const std::vector<Values>& vectors) {
   return s;
 }
 
-void write_vector_file(const std::string& hex_path, const Layout& l, const ordered_json& extra,
-                       const std::vector<Values>& vectors) {
+void write_vector_file(OutputSet& out, const std::string& hex_path, const Layout& l,
+                       const ordered_json& extra, const std::vector<Values>& vectors) {
   // Everything is formatted before either file is touched, so a bad value writes nothing.
   const std::string hex = hex_text(l, vectors);
   const std::string side = make_sidecar(l, extra, vectors.size()).dump(2) + "\n";
-  write_file_atomic(hex_path, [&](std::ostream& os) { os << hex; });
-  write_file_atomic(sidecar_path(hex_path), [&](std::ostream& os) { os << side; });
+  out.stage(hex_path, [&](std::ostream& os) { os << hex; });
+  out.stage(sidecar_path(hex_path), [&](std::ostream& os) { os << side; });
+}
+
+void write_vector_file(const std::string& hex_path, const Layout& l, const ordered_json& extra,
+                       const std::vector<Values>& vectors) {
+  OutputSet out;
+  write_vector_file(out, hex_path, l, extra, vectors);
+  out.commit();
 }
 
 namespace {

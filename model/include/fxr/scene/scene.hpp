@@ -120,6 +120,7 @@ struct Material {
 struct Object {
   std::string name;
   std::string type;  // mesh type as named in the JSON (plane, quad, cube, sphere, grid, obj)
+  std::string file;  // type obj: the resolved path of the OBJ file (an input of the run)
   Mesh mesh;
   glm::dmat4 model{1.0};
   glm::dvec4 color{1, 1, 1, 1};

@@ -16,6 +16,7 @@
 
 #include "fxr/common/precision.hpp"
 #include "fxr/depth/depth_bias.hpp"
+#include "fxr/io/output_set.hpp"
 #include "fxr/setup/setup.hpp"
 
 namespace fxr::study {
@@ -96,10 +97,11 @@ struct PairRender {
 PairRender render_pair(const DepthSetup& s, int size, double n, double f, double z, double d,
                        bool tilted);
 
-// Writes DIR/zfight.csv, zfight_sweep.csv, bias.csv, zfight.md, heat_*.png, plot_*.png and
-// (full study) mask_*.png, and the test vectors
-// (DIR/vectors/ when vectors_dir is empty). Atomic per file.
-void write_zfight_outputs(const ZfightResult& r, const std::string& dir,
+// Stages DIR/zfight.csv, zfight_sweep.csv, bias.csv, zfight.md, heat_*.png, plot_*.png and
+// (full study) mask_*.png, and the test vectors (DIR/vectors/ when vectors_dir is empty) in
+// `out`, creating the directories through it: nothing is in place before out.commit(), and
+// nothing is left if the set is not committed (fxr/io/output_set.hpp).
+void write_zfight_outputs(OutputSet& out, const ZfightResult& r, const std::string& dir,
                           const std::string& vectors_dir);
 
 // Agreement of measured with analytic resolution over the rows of one pair kind: the ratio

@@ -10,7 +10,8 @@
 
 namespace fxr::study {
 
-// One file pair per depth set-up: DIR/zfight_<setup>.hex and .hex.json.
-void write_zfight_vectors(const ZfightResult& r, const std::string& dir);
+// One file pair per depth set-up, DIR/zfight_<setup>.hex and .hex.json, staged in `out` (DIR
+// created through it).
+void write_zfight_vectors(OutputSet& out, const ZfightResult& r, const std::string& dir);
 
 }  // namespace fxr::study

@@ -17,6 +17,7 @@
 
 #include "fixedpoint/core.hpp"
 #include "fxr/common/precision.hpp"
+#include "fxr/io/output_set.hpp"
 
 namespace fxr::vectors {
 
@@ -112,10 +113,14 @@ std::string sidecar_path(const std::string& hex_path);
 // the unit's layout for that precision: units.hpp's load_vector_file() does.
 VectorFile read_vector_file(const std::string& hex_path);
 
-// Write FILE.hex and FILE.hex.json, each atomically (fxr/io/atomic_file.hpp). `sidecar` holds the
-// unit-specific members (parameters, precision, budgets, generator, model_version); format, unit,
-// count, widths and fields are filled from the layout. The .hex is renamed into place first.
+// Write FILE.hex and FILE.hex.json as one transaction (fxr/io/output_set.hpp): both files or
+// neither. `sidecar` holds the unit-specific members (parameters, precision, budgets, generator,
+// model_version); format, unit, count, widths and fields are filled from the layout. Everything
+// is formatted before either file is staged.
 void write_vector_file(const std::string& hex_path, const Layout& layout,
+                       const nlohmann::ordered_json& sidecar, const std::vector<Values>& vectors);
+// The same, staged in a run's OutputSet (renamed with the run's other outputs on its commit()).
+void write_vector_file(OutputSet& out, const std::string& hex_path, const Layout& layout,
                        const nlohmann::ordered_json& sidecar, const std::vector<Values>& vectors);
 
 // The sidecar that write_vector_file() writes, without writing it (for comparisons).
