@@ -23,11 +23,14 @@
 #include <cstdint>
 #include <cstdio>
 #include <deque>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <random>
 #include <string>
 #include <vector>
+
+#include "fxr/io/output_set.hpp"
 
 namespace fxr::rtl {
 
@@ -39,6 +42,10 @@ struct LockstepOptions {
   std::string fst_path;     // non-empty: on a mismatch, write an FST of the cycles around it
   int fst_window = 16;      // cycles before and after the first mismatch in the waveform
   bool fst_always = false;  // with fst_path: trace the whole run, mismatch or not
+  // With fst_path: the waveform is staged in this transaction, renamed into place by its
+  // commit() with the run's other outputs; null: written atomically on its own. Either way a
+  // waveform that cannot be written throws fxr::OutputError (fxr/io/output_set.hpp).
+  fxr::OutputSet* outputs = nullptr;
   std::uint64_t max_idle_cycles = 10000;  // no handshake for this long: reported as a hang
 };
 
@@ -55,7 +62,7 @@ struct LockstepResult {
   std::uint64_t max_accept_gap = 0;            // most cycles between two input handshakes
   bool hang = false;
   std::optional<Mismatch> first;
-  std::string trace_written;  // the FST file, when one was written
+  std::string trace_written;  // the FST file, when one was written (or staged)
   bool ok() const { return !hang && mismatches == 0 && received == sent; }
 };
 
@@ -167,26 +174,52 @@ LockstepResult run_once(const U& unit, const std::vector<typename U::In>& txns,
   return res;
 }
 
+// Writes opt.fst_path through a transaction (opt.outputs, or one of its own): run(tmp) writes
+// the waveform at the temporary name; an empty file afterwards means the FST writer failed.
+template <class F>
+void write_trace(const LockstepOptions& opt, const F& run) {
+  auto stage = [&](fxr::OutputSet& out) {
+    out.stage_by_name(opt.fst_path, [&](const std::string& tmp) {
+      run(tmp);
+      std::error_code ec;
+      const auto size = std::filesystem::file_size(tmp, ec);
+      if (ec || size == 0) throw fxr::OutputError(opt.fst_path, "the FST writer wrote nothing");
+    });
+  };
+  if (opt.outputs) {
+    stage(*opt.outputs);
+    return;
+  }
+  fxr::OutputSet out;
+  stage(out);
+  out.commit();
+}
+
 }  // namespace detail
 
-// Runs every transaction through the RTL and the block. On a mismatch with opt.fst_path set, the
-// same run (same seed) is repeated with the waveform on, keeping the cycles within
-// opt.fst_window of the first mismatch (or of the hang), written to a temporary name and renamed.
+// Runs every transaction through the RTL and the block. With opt.fst_path and opt.fst_always the
+// whole run is traced; otherwise, on a mismatch with opt.fst_path set, the same run (same seed)
+// is repeated with the waveform on, keeping the cycles within opt.fst_window of the first
+// mismatch (or of the hang). The waveform is written to a temporary name beside opt.fst_path and
+// renamed (detail::write_trace); a waveform that cannot be written throws fxr::OutputError.
 template <class U>
 LockstepResult run_lockstep(const U& unit, const std::vector<typename U::In>& txns,
                             const LockstepOptions& opt = {}) {
   if (opt.fst_always && !opt.fst_path.empty()) {
-    const std::string tmp = opt.fst_path + ".tmp";
-    LockstepResult res = detail::run_once(unit, txns, opt, 0, INT64_MAX, tmp);
-    if (std::rename(tmp.c_str(), opt.fst_path.c_str()) == 0) res.trace_written = opt.fst_path;
+    LockstepResult res;
+    detail::write_trace(opt, [&](const std::string& tmp) {
+      res = detail::run_once(unit, txns, opt, 0, INT64_MAX, tmp);
+    });
+    res.trace_written = opt.fst_path;
     return res;
   }
   LockstepResult res = detail::run_once(unit, txns, opt, 0, -1, "");
   if ((res.first || res.hang) && !opt.fst_path.empty()) {
     const std::int64_t at = res.first ? std::int64_t(res.first->cycle) : std::int64_t(res.cycles);
-    const std::string tmp = opt.fst_path + ".tmp";
-    detail::run_once(unit, txns, opt, at - opt.fst_window, at + opt.fst_window, tmp);
-    if (std::rename(tmp.c_str(), opt.fst_path.c_str()) == 0) res.trace_written = opt.fst_path;
+    detail::write_trace(opt, [&](const std::string& tmp) {
+      detail::run_once(unit, txns, opt, at - opt.fst_window, at + opt.fst_window, tmp);
+    });
+    res.trace_written = opt.fst_path;
   }
   return res;
 }

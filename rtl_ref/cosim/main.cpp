@@ -4,14 +4,18 @@
 //   fxraster-cosim --unit depth|coverage|tile|reciprocal FILE.hex [--trace out.fst] [--seed S]
 //                  [--gap PCT] [--stall PCT] [--bench SECONDS]
 //
-// Exit status: 0 every vector agrees (file, C++ block and RTL); 1 a mismatch; 2 bad input (the
-// message names the file, the key and the line).
+// Exit status: 0 every vector agrees (file, C++ block and RTL); 1 a mismatch, or a waveform that
+// cannot be written; 2 bad input (the message names the file, the key and the line, or the
+// option), e.g. --trace naming an input, or a numeric option outside its range (docs/rtl.md).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <system_error>
 
 #include "Vfxr_coverage.h"
 #include "Vfxr_coverage_s4.h"
@@ -22,6 +26,7 @@
 #include "Vfxr_recip_small.h"
 #include "Vfxr_tile.h"
 #include "file_units.hpp"
+#include "fxr/io/output_set.hpp"
 #include "lockstep.hpp"
 #include "units.hpp"
 
@@ -34,11 +39,56 @@ struct Options {
   std::string unit, file, trace;
   std::uint64_t seed = 1;
   int gap = 20, stall = 20;
-  double bench = 0;
+  double bench = 0;  // 0: no --bench
 };
 
 [[noreturn]] void bad(const std::string& msg) {
   throw VectorError(msg);
+}
+
+// The numeric options, parsed strictly (docs/rtl.md, "fxraster-cosim"): the whole text is one
+// decimal number (std::from_chars: no sign for the integers, no spaces, no hex, no "inf" or
+// "nan" as integers), within the option's range; anything else is bad input naming the option.
+constexpr double kMaxBenchSeconds = 600;
+
+std::uint64_t parse_integer(const std::string& opt, const std::string& text, std::uint64_t lo,
+                            std::uint64_t hi) {
+  std::uint64_t v = 0;
+  const char* end = text.data() + text.size();
+  const auto [p, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || ec == std::errc::invalid_argument || p != end)
+    bad(opt + ": '" + text + "' is not a non-negative decimal integer (range " +
+        std::to_string(lo) + " to " + std::to_string(hi) + ")");
+  if (ec == std::errc::result_out_of_range || v < lo || v > hi)
+    bad(opt + ": " + text + " is outside its range " + std::to_string(lo) + " to " +
+        std::to_string(hi));
+  return v;
+}
+
+double parse_seconds(const std::string& opt, const std::string& text) {
+  double v = 0;
+  const char* end = text.data() + text.size();
+  const auto [p, ec] = std::from_chars(text.data(), end, v);
+  const std::string range =
+      " (a finite number of seconds, 0 < SECONDS <= " + std::to_string(int(kMaxBenchSeconds)) + ")";
+  if (text.empty() || ec == std::errc::invalid_argument || p != end)
+    bad(opt + ": '" + text + "' is not a number" + range);
+  if (ec == std::errc::result_out_of_range || !std::isfinite(v) || v <= 0 || v > kMaxBenchSeconds)
+    bad(opt + ": " + text + " is outside its range" + range);
+  return v;
+}
+
+// The numeric options as given (parse_numbers converts those that were given).
+struct OptionText {
+  std::string seed, gap, stall, bench;
+  CLI::Option *seed_opt = nullptr, *gap_opt = nullptr, *stall_opt = nullptr, *bench_opt = nullptr;
+};
+
+void parse_numbers(const OptionText& t, Options& o) {
+  if (t.seed_opt->count()) o.seed = parse_integer("--seed", t.seed, 0, UINT64_MAX);
+  if (t.gap_opt->count()) o.gap = int(parse_integer("--gap", t.gap, 0, 99));
+  if (t.stall_opt->count()) o.stall = int(parse_integer("--stall", t.stall, 0, 99));
+  if (t.bench_opt->count()) o.bench = parse_seconds("--bench", t.bench);
 }
 
 // The sidecar's layout must be the RTL's, field by field.
@@ -115,7 +165,12 @@ int check(const U& unit, const Options& o, const std::string& variant,
   opt.stall_percent = o.stall;
   opt.fst_path = o.trace;
   opt.fst_always = !o.trace.empty();
+  // The waveform is the run's one output: staged beside its destination, renamed when complete,
+  // never over an input (fxr/io/output_set.hpp); one that cannot be written is exit status 1.
+  fxr::OutputSet outputs({o.file, o.file + ".json"});
+  if (!o.trace.empty()) opt.outputs = &outputs;
   const LockstepResult r = run_lockstep(unit, in, opt);
+  if (!o.trace.empty()) outputs.commit();
   std::printf("RTL vs C++ block (lockstep, seed %llu, gap %d%%, stall %d%%): %s\n",
               static_cast<unsigned long long>(o.seed), o.gap, o.stall, describe(r).c_str());
   std::printf("timing: measured latency %d..%d cycles, model's %d (fxr/timing/unit_timing.hpp)\n",
@@ -143,6 +198,14 @@ int check(const U& unit, const Options& o, const std::string& variant,
 }
 
 int run(const Options& o) {
+  if (!o.trace.empty()) {
+    // Refused before anything runs: an input (exit 2), a path no file can be renamed to (exit 1).
+    try {
+      fxr::OutputSet({o.file, o.file + ".json"}).check(o.trace);
+    } catch (const fxr::ConfigError& e) {
+      bad(std::string("--trace ") + e.what());
+    }
+  }
   const Vectors v = read_vectors(o.file);
   if (v.unit != o.unit)
     bad(o.file + ".json: unit: '" + v.unit + "', but --unit is '" + o.unit + "'");
@@ -231,25 +294,34 @@ int main(int argc, char** argv) {
       "Check a golden vector file against the Verilated RTL reference unit, in lockstep "
       "with the C++ block (docs/rtl.md)"};
   Options o;
+  OptionText t;
   app.add_option("--unit", o.unit, "coverage, tile, depth or reciprocal")->required();
   app.add_option("file", o.file, "vector file FILE.hex (with FILE.hex.json beside it)")->required();
-  app.add_option("--trace", o.trace, "write an FST waveform of the run (GTKWave)");
-  app.add_option("--seed", o.seed, "seed of the random input gaps and output stalls");
-  app.add_option("--gap", o.gap, "percent of cycles with in_valid held low")
-      ->check(CLI::Range(0, 99));
-  app.add_option("--stall", o.stall, "percent of cycles with out_ready low")
-      ->check(CLI::Range(0, 99));
-  app.add_option("--bench", o.bench,
-                 "also measure vectors/s through the C++ block, the RTL and the lockstep pair, "
-                 "SECONDS in all (best of ten interleaved rounds)");
+  app.add_option("--trace", o.trace,
+                 "write an FST waveform of the run (GTKWave); not an input, not a directory");
+  t.seed_opt = app.add_option(
+      "--seed", t.seed, "seed of the random input gaps and output stalls, 0 to 2^64-1 (default 1)");
+  t.gap_opt = app.add_option("--gap", t.gap,
+                             "percent of cycles with in_valid held low, 0 to 99 (default 20)");
+  t.stall_opt = app.add_option("--stall", t.stall,
+                               "percent of cycles with out_ready low, 0 to 99 (default 20)");
+  t.bench_opt =
+      app.add_option("--bench", t.bench,
+                     "also measure vectors/s through the C++ block, the RTL and the lockstep pair, "
+                     "SECONDS in all, 0 < SECONDS <= 600 (best of ten interleaved rounds)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::fprintf(stderr, "fxraster-cosim: error: %s\n", e.what());
+    return 2;
   }
   try {
+    parse_numbers(t, o);
     return run(o);
+  } catch (const fxr::OutputError& e) {  // the waveform could not be written
+    std::fprintf(stderr, "fxraster-cosim: error: %s\n", e.what());
+    return 1;
   } catch (const VectorError& e) {
     std::fprintf(stderr, "fxraster-cosim: error: %s\n", e.what());
     return 2;

@@ -4,7 +4,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "fxr/io/atomic_file.hpp"
+#include "fxr/io/output_set.hpp"
 
 namespace fxr::rtl {
 
@@ -171,8 +171,11 @@ void write_vectors(const std::string& hex_path, const std::string& unit,
     }
     text.push_back('\n');
   }
-  write_file_atomic(hex_path, [&](std::ostream& o) { o << text; });
-  write_file_atomic(hex_path + ".json", [&](std::ostream& o) { o << sc.dump(2) << "\n"; });
+  // Both files or neither (fxr/io/output_set.hpp).
+  OutputSet out;
+  out.stage(hex_path, [&](std::ostream& o) { o << text; });
+  out.stage(hex_path + ".json", [&](std::ostream& o) { o << sc.dump(2) << "\n"; });
+  out.commit();
 }
 
 }  // namespace fxr::rtl

@@ -48,7 +48,8 @@ struct Vectors {
 // msb/lsb), word width, count, and every line (digit count, hex digits, zero padding).
 Vectors read_vectors(const std::string& hex_path);
 
-// Writes a pair in the same format (atomically): `extra` is merged into the sidecar.
+// Writes a pair in the same format, as one transaction (both files or neither): `extra` is merged
+// into the sidecar.
 void write_vectors(const std::string& hex_path, const std::string& unit,
                    const std::vector<VField>& fields,
                    const std::vector<std::vector<fxp::i128>>& rows, const nlohmann::json& extra);
