@@ -9,7 +9,7 @@ endif()
 set(FXR_FUZZ_SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined
                  -fno-omit-frame-pointer -g)
 foreach(lib fxr_common fxr_json fxr_depth fxr_setup fxr_raster fxr_interp fxr_scene fxr_vertex
-            fxr_clip fxr_timing fxr_pipeline fxr_reference fxr_io)
+            fxr_clip fxr_timing fxr_pipeline fxr_reference fxr_io fxr_vectors)
   get_target_property(_type ${lib} TYPE)
   if(NOT _type STREQUAL "INTERFACE_LIBRARY")
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${FXR_FUZZ_SAN})
@@ -26,3 +26,4 @@ endfunction()
 fxr_fuzz(scene fxr_scene)
 fxr_fuzz(triangles fxr_io)
 fxr_fuzz(raster fxr_pipeline)
+fxr_fuzz(vectors fxr_vectors)

@@ -4,7 +4,8 @@
 # build-fuzz/artifacts/), or when the build fails.
 #
 #   scripts/fuzz.sh [SECONDS] [TARGET...]    SECONDS per target (default 20, or $FXR_FUZZ_SECONDS);
-#                                            TARGETs among scene, triangles, raster (default all)
+#                                            TARGETs among scene, triangles, raster, vectors
+#                                            (default all)
 #
 # The seed corpora in fuzz/corpus/<target>/ are read, never written: new inputs go to
 # build-fuzz/corpus/<target>/, which persists between runs. Needs clang++ and libFuzzer
@@ -14,7 +15,7 @@ cd "$(dirname "$0")/.."
 seconds="${1:-${FXR_FUZZ_SECONDS:-20}}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(scene triangles raster)
+[ ${#targets[@]} -gt 0 ] || targets=(scene triangles raster vectors)
 cxx="${FXR_FUZZ_CXX:-clang++}"
 command -v "$cxx" >/dev/null || { echo "fuzz.sh: $cxx not found (Debian: clang, libclang-rt-dev)" >&2; exit 2; }
 

@@ -103,14 +103,15 @@ void OutputSet::make_directories(const std::string& dir) {
       missing.push_back(p.string());
       if (!p.has_parent_path()) break;
     }
-    if (!fs::is_directory(dir, ec)) {
-      if (fs::exists(fs::symlink_status(dir, ec)))
+    if (!fs::is_directory(start, ec)) {
+      if (fs::exists(fs::symlink_status(start, ec)))
         throw OutputError(dir, "it exists and is not a directory");
-      fs::create_directories(dir, ec);
+      // Recorded first: a creation failing half-way is undone by abort() too.
+      for (auto it = missing.rbegin(); it != missing.rend(); ++it)
+        created_dirs_.push_back(*it);
+      fs::create_directories(start, ec);
       if (ec) throw OutputError(dir, ec.message());
     }
-    for (auto it = missing.rbegin(); it != missing.rend(); ++it)
-      created_dirs_.push_back(*it);
   } catch (...) {
     abort();
     throw;

@@ -356,7 +356,7 @@ VectorFile read_vector_file(const std::string& hex_path) {
     ss << in.rdbuf();
     try {
       f.sidecar = ordered_json::parse(ss.str());
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // a syntax error, or a number beyond double (1e999)
       throw VectorFileError(side, 0, std::string("not valid JSON: ") + e.what());
     }
   }
