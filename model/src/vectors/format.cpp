@@ -9,7 +9,7 @@
 
 #include "fxr/common/input_file.hpp"
 #include "fxr/common/version.hpp"
-#include "fxr/io/atomic_file.hpp"
+#include "fxr/io/output_set.hpp"
 #include "fxr/json/reader.hpp"
 #include "fxr/pipeline/stats_json.hpp"
 #include "fxr/scene/scene.hpp"
@@ -248,13 +248,20 @@ std::string hex_text(const Layout& l, const std::vector<Values>& vectors) {
   return s;
 }
 
-void write_vector_file(const std::string& hex_path, const Layout& l, const ordered_json& extra,
-                       const std::vector<Values>& vectors) {
+void write_vector_file(OutputSet& out, const std::string& hex_path, const Layout& l,
+                       const ordered_json& extra, const std::vector<Values>& vectors) {
   // Everything is formatted before either file is touched, so a bad value writes nothing.
   const std::string hex = hex_text(l, vectors);
   const std::string side = make_sidecar(l, extra, vectors.size()).dump(2) + "\n";
-  write_file_atomic(hex_path, [&](std::ostream& os) { os << hex; });
-  write_file_atomic(sidecar_path(hex_path), [&](std::ostream& os) { os << side; });
+  out.stage(hex_path, [&](std::ostream& os) { os << hex; });
+  out.stage(sidecar_path(hex_path), [&](std::ostream& os) { os << side; });
+}
+
+void write_vector_file(const std::string& hex_path, const Layout& l, const ordered_json& extra,
+                       const std::vector<Values>& vectors) {
+  OutputSet out;
+  write_vector_file(out, hex_path, l, extra, vectors);
+  out.commit();
 }
 
 namespace {
@@ -377,7 +384,7 @@ VectorFile read_vector_file_guarded(const std::string& hex_path) {
       throw VectorFileError(side, int(line), "a NUL byte; the sidecar is JSON text");
     try {
       f.sidecar = ordered_json::parse(text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // a syntax error, or a number beyond double (1e999)
       throw VectorFileError(side, 0, std::string("not valid JSON: ") + e.what());
     }
   }
