@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <random>
 
 #include "common/blocks.hpp"
@@ -328,6 +329,29 @@ TEST(Interp, ProductWidthAtItsLimit) {
   const PrecisionConfig d;
   EXPECT_EQ(make_interpolator(d).product_bits(),
             derive_budgets(d).edge_value_bits + d.inv_w_bits + d.recip_output_bits);
+}
+
+// pack_rgba8 is the fragment path's int64 form of converting c * 255 to Unorm8 (u8.0, round half
+// to even, saturating): equal for every s15.AF value from below 0 to above 1, at every AF.
+TEST(Interp, PackRgba8EqualsTheUnorm8Conversion) {
+  long checked = 0;
+  for (int af = 4; af <= 16; ++af) {
+    const std::int32_t one = std::int32_t(1) << af;
+    for (std::int32_t c = -one / 4 - 3; c <= one + one / 4 + 3; ++c) {
+      std::array<std::int32_t, kMaxAttributes> a{};
+      a[0] = c;
+      a[1] = std::numeric_limits<std::int32_t>::max() >> (16 - af);  // s15.AF extremes
+      a[2] = std::numeric_limits<std::int32_t>::min() >> (16 - af);
+      a[3] = one - c;
+      const auto px = pack_rgba8(a, af);
+      for (int k = 0; k < 4; ++k) {
+        const auto want = Unorm8::from_scaled(i128(a[std::size_t(k)]) * 255, af).raw();
+        ASSERT_EQ(px[std::size_t(k)], want) << "AF " << af << " c " << a[std::size_t(k)];
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100000);
 }
 
 TEST(Interp, AttributesRoundHalfEvenAndUnusedChannelsZero) {

@@ -137,8 +137,11 @@ void Interpolator::attributes(const SetupTriangle& tri, const std::array<std::in
 std::array<std::uint8_t, 4> pack_rgba8(const std::array<std::int32_t, kMaxAttributes>& attr,
                                        int attr_frac_bits) {
   std::array<std::uint8_t, 4> px{};
-  for (int c = 0; c < 4; ++c)
-    px[c] = std::uint8_t(Unorm8::from_scaled(i128(attr[c]) * 255, attr_frac_bits).raw());
+  const std::int64_t one = std::int64_t(1) << attr_frac_bits;
+  for (int c = 0; c < 4; ++c) {
+    const std::int64_t v = std::clamp<std::int64_t>(attr[c], 0, one);
+    px[c] = std::uint8_t(fxp::round_shift(i128(v) * 255, attr_frac_bits, fxp::Quant::RndConv));
+  }
   return px;
 }
 

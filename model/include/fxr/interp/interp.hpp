@@ -75,8 +75,9 @@ class Interpolator {
   Reciprocal recip_;
 };
 
-// RGBA8 from colour attributes 0..3 (s15.AF): round-half-even of clamp(c, 0, 1) * 255, i.e. the
-// exact product c * 255 (AF fraction bits) converted to Unorm8 (fxr/common/records.hpp).
+// RGBA8 from colour attributes 0..3 (s15.AF): round-half-even of clamp(c, 0, 1) * 255 — the
+// exact product c * 255 (AF fraction bits) converted to Unorm8 (fxr/common/records.hpp); the
+// fragment path's int64 form, checked against Unorm8::from_scaled by tests/interp.
 std::array<std::uint8_t, 4> pack_rgba8(const std::array<std::int32_t, kMaxAttributes>& attr,
                                        int attr_frac_bits);
 
