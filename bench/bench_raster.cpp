@@ -67,14 +67,15 @@ fxr::RasterCoreConfig config(int size) {
   return c;
 }
 
-// Times the draw calls only: the framebuffer is allocated and cleared outside the timed region
-// (allocating 12 MB of render targets per iteration would dominate the small scenes).
+// Times the draw calls only: one core, its framebuffer cleared (RasterCore::clear()) outside the
+// timed region before each iteration, as `fxraster raster --repeat` does.
 void run(benchmark::State& state, const std::vector<WindowTriangle>& tris,
          const fxr::RasterCoreConfig& cfg) {
   std::uint64_t frags = 0, triangles = 0;
+  fxr::RasterCore core(cfg);
   for (auto _ : state) {
     state.PauseTiming();
-    fxr::RasterCore core(cfg);
+    core.clear();
     state.ResumeTiming();
     for (const WindowTriangle& t : tris)
       core.draw(t);
@@ -84,6 +85,58 @@ void run(benchmark::State& state, const std::vector<WindowTriangle>& tris,
   }
   state.counters["covered_px/s"] = benchmark::Counter(double(frags), benchmark::Counter::kIsRate);
   state.counters["tris/s"] = benchmark::Counter(double(triangles), benchmark::Counter::kIsRate);
+}
+
+// The perspective-correct Gouraud mesh: a 64x64-cell grid over the whole viewport in clip space,
+// its inner vertices jittered by up to a quarter cell (an integer hash, so that
+// scripts/grid-mesh.py writes the very same FP32 triangle list for `fxraster raster`), w rising
+// from 1 at the left edge to 4 at the right, RGBA colour attributes varying smoothly across the
+// screen; clipped and mapped to window space once, outside the timed region (8192 triangles, none
+// clipped).
+double jitter(int i, int j, int k) {  // in [-0.25, 0.25)
+  std::uint32_t h =
+      std::uint32_t(i) * 73856093u ^ std::uint32_t(j) * 19349663u ^ std::uint32_t(k) * 83492791u;
+  h ^= h >> 16;
+  h *= 0x45d9f3bu;
+  h ^= h >> 16;
+  return (double(h & 0xFFFF) / 65536.0 - 0.5) * 0.5;
+}
+
+std::vector<WindowTriangle> gouraud_clip_mesh(int size, int cells) {
+  const int n = cells + 1;
+  std::vector<fxr::ClipVertex> grid(std::size_t(n * n));
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const bool inner = i > 0 && j > 0 && i < cells && j < cells;
+      const double u = (i + (inner ? jitter(i, j, 0) : 0.0)) / cells;
+      const double v = (j + (inner ? jitter(i, j, 1) : 0.0)) / cells;
+      const double w = 1.0 + 3.0 * u, x = 2.0 * u - 1.0, y = 2.0 * v - 1.0;
+      fxr::ClipVertex& cv = grid[std::size_t(j * n + i)];
+      cv.pos = {float(x * w), float(y * w), float((0.25 + 0.5 * v) * w), float(w)};
+      cv.attr = {float(u), float(v), float(1.0 - u * v), 1.0f};
+    }
+  }
+  auto at = [&](int i, int j) { return grid[std::size_t(j * n + i)]; };
+  std::vector<fxr::ClipTriangle> clip;
+  for (int j = 0; j < cells; ++j) {
+    for (int i = 0; i < cells; ++i) {
+      fxr::ClipTriangle a, b;
+      a.v = {at(i, j), at(i + 1, j), at(i + 1, j + 1)};
+      b.v = {at(i, j), at(i + 1, j + 1), at(i, j + 1)};
+      for (fxr::ClipTriangle* t : {&a, &b}) {
+        t->num_attributes = 4;
+        t->id = std::uint32_t(clip.size());
+        clip.push_back(*t);
+      }
+    }
+  }
+  fxr::ClipConfig cc;
+  cc.viewport = {0, 0, size, size};
+  fxr::ClipStats cs;
+  std::vector<WindowTriangle> out;
+  for (const fxr::ClipTriangle& t : clip)
+    fxr::clip_triangle(cc, t, out, cs);
+  return out;
 }
 
 void BM_GridMesh8192(benchmark::State& state) {
@@ -185,6 +238,13 @@ void BM_GridGouraudRecipIterations(benchmark::State& state) {
   run(state, tris, cfg);
 }
 BENCHMARK(BM_GridGouraudRecipIterations)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// The perspective-correct Gouraud mesh (RGBA, 1 Newton-Raphson step: the default precision).
+void BM_GouraudClipMesh8192(benchmark::State& state) {
+  static const auto tris = gouraud_clip_mesh(1024, 64);
+  run(state, tris, config(1024));
+}
+BENCHMARK(BM_GouraudClipMesh8192)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

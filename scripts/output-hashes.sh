@@ -2,8 +2,9 @@
 # SHA-256 of every file the model's reference workloads write, for "a refactor or a speed-up keeps
 # every output bit-identical": the effects gallery (scripts/gallery.sh's shots), the depth study
 # (`fxraster zfight --quick`, with its vectors), the golden vectors (scripts/gen-vectors.sh's
-# commands) and `fxraster raster` on a 3000-triangle random clip-space list and a 3000-triangle
-# window-space list (seeded, generated here).
+# commands) and `fxraster raster` on 3000-triangle random clip-space and window-space lists, flat
+# and with per-vertex colours (seeded, generated here), and on the benchmarks' two grid meshes
+# (scripts/grid-mesh.py).
 #
 #   scripts/output-hashes.sh [-b BUILD_DIR] > before.sha256      # record
 #   scripts/output-hashes.sh [-b BUILD_DIR] --check before.sha256  # compare; exit 1 on a change
@@ -63,7 +64,7 @@ mv "$tmp/gv/vectors" "$out/vectors"
 
 # Random triangle lists: clip space (some cross the near plane and the guard band) and window
 # space, 3000 each, fixed seeds.
-python3 - "$tmp/clip.txt" "$tmp/win.txt" <<'EOF'
+python3 - "$tmp/clip.txt" "$tmp/win.txt" "$tmp/clip-rgb.txt" "$tmp/win-rgb.txt" <<'EOF'
 import random, sys
 r = random.Random(20261218)
 with open(sys.argv[1], "w") as f:
@@ -83,11 +84,38 @@ with open(sys.argv[2], "w") as f:
             v += [cx + r.uniform(-s, s), cy + r.uniform(-s, s), r.random()]
         c = [r.random() for _ in range(3)]
         f.write(" ".join("%.9g" % x for x in v + c) + "\n")
+# Per-vertex colours: the same constructions, r g b after each vertex (w from 0.5 to 8 in clip
+# space, for perspective-correct interpolation).
+r = random.Random(99)
+with open(sys.argv[3], "w") as f:
+    for _ in range(3000):
+        v = []
+        for _ in range(3):
+            w = r.uniform(0.5, 8.0)
+            v += [r.uniform(-1.3, 1.3) * w, r.uniform(-1.3, 1.3) * w, r.uniform(-1.1, 1.0) * w, w]
+            v += [r.random() for _ in range(3)]
+        f.write(" ".join("%.9g" % x for x in v) + "\n")
+r = random.Random(17)
+with open(sys.argv[4], "w") as f:
+    for _ in range(3000):
+        cx, cy, s = r.uniform(0, 512), r.uniform(0, 384), r.choice([2, 8, 40, 200])
+        v = []
+        for _ in range(3):
+            v += [cx + r.uniform(-s, s), cy + r.uniform(-s, s), r.random()]
+            v += [r.random() for _ in range(3)]
+        f.write(" ".join("%.9g" % x for x in v) + "\n")
 EOF
+python3 "$root/scripts/grid-mesh.py" gouraud "$tmp/gouraud.txt"
+python3 "$root/scripts/grid-mesh.py" flat "$tmp/flat.txt"
 "$fx" raster "$tmp/clip.txt" --size 640x480 -o "$out/raster/clip" > /dev/null
 "$fx" raster "$tmp/win.txt" --window --size 512x384 --depth d32f -o "$out/raster/win" > /dev/null
 "$fx" raster "$tmp/win.txt" --window --size 512x384 --subpixel-bits 4 --depth d16 \
   --tie-rule all_inclusive --depth-func lequal -o "$out/raster/win-s4" > /dev/null
+"$fx" raster "$tmp/clip-rgb.txt" --size 640x480 -o "$out/raster/clip-rgb" > /dev/null
+"$fx" raster "$tmp/win-rgb.txt" --window --size 512x384 --subpixel-bits 4 -o "$out/raster/win-rgb" \
+  > /dev/null
+"$fx" raster "$tmp/gouraud.txt" --size 1024x1024 -o "$out/raster/gouraud" > /dev/null
+"$fx" raster "$tmp/flat.txt" --window --size 1024x1024 -o "$out/raster/flat" > /dev/null
 
 # Remove what is not an output of the model, then hash: in JSON, host times and rates, the version
 # (git revision) and the input path of the run header (a temporary); in CSV and Markdown tables,

@@ -58,6 +58,10 @@ nlohmann::ordered_json run_header(const std::string& command, const std::string&
 // The few lines every rendering command prints.
 void print_summary(const fxr::PipelineStats& s);
 
+// The process's peak resident set so far, in bytes (getrusage's ru_maxrss; 0 where unavailable):
+// stats.json host.peak_rss_bytes.
+std::uint64_t peak_rss_bytes();
+
 Command add_render(CLI::App& app);
 Command add_raster(CLI::App& app);
 Command add_info(CLI::App& app);

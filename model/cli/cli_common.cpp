@@ -1,3 +1,5 @@
+#include <sys/resource.h>
+
 #include <cstdint>
 #include <cstdio>
 
@@ -43,6 +45,12 @@ void print_summary(const fxr::PipelineStats& s) {
   const double back = s.host.setup + s.host.raster;
   std::printf("  host time: %.3f s total, back end %.3f s (%.3g covered px/s)\n", s.host.total,
               back, back > 0 ? double(s.raster.fragments) / back : 0.0);
+}
+
+std::uint64_t peak_rss_bytes() {
+  rusage u{};
+  if (getrusage(RUSAGE_SELF, &u) != 0 || u.ru_maxrss < 0) return 0;
+  return std::uint64_t(u.ru_maxrss) * 1024;  // Linux reports KiB
 }
 
 }  // namespace fxr::cli

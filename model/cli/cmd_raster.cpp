@@ -1,10 +1,11 @@
 // fxraster raster TRIS.txt --size WxH [--window] [--subpixel-bits S] [--depth F]
-//                 [--tie-rule NAME] [--depth-func F] [--cull C] -o PREFIX
+//                 [--tie-rule NAME] [--depth-func F] [--cull C] [--repeat N] -o PREFIX
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "cli.hpp"
 #include "fxr/common/input_file.hpp"
@@ -27,9 +28,32 @@ using nlohmann::ordered_json;
 struct RasterOptions {
   std::string input, size = "", prefix, depth = "d24", tie_rule = "top_left", depth_func = "less";
   std::string cull = "none";
-  std::string subpixel_bits = "8";
+  std::string subpixel_bits = "8", repeat = "1";
   bool window = false;
 };
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// stats.json host.repeat: the passes' back-end and whole-pass times, min and median, and the
+// covered pixels per second they give (the counts are those of every pass).
+ordered_json repeat_json(const std::vector<fxr::PassTime>& passes, std::uint64_t fragments) {
+  std::vector<double> back, total;
+  for (const fxr::PassTime& p : passes) {
+    back.push_back(p.back_end_s);
+    total.push_back(p.total_s);
+  }
+  auto rate = [&](double s) { return s > 0 ? double(fragments) / s : 0.0; };
+  const double bmin = *std::min_element(back.begin(), back.end()), bmed = median(back);
+  return {{"passes", passes.size()},
+          {"back_end_s", {{"min", bmin}, {"median", bmed}}},
+          {"pass_s",
+           {{"min", *std::min_element(total.begin(), total.end())}, {"median", median(total)}}},
+          {"covered_pixels_per_s", {{"best", rate(bmin)}, {"median", rate(bmed)}}}};
+}
 
 int cmd_raster(const RasterOptions& o) {
   fxr::RasterCoreConfig cfg;
@@ -59,6 +83,7 @@ int cmd_raster(const RasterOptions& o) {
       throw InputError("--size: " + o.size + " exceeds the guard band (2^" +
                        std::to_string(cfg.precision.guard_band_bits) + " pixels)");
   }
+  const int passes = int(parse_uint("--repeat", o.repeat, 1, 10000));
   fxr::derive_budgets(cfg.precision);  // refuse a configuration with no fitting width
   const fxr::OutputPaths paths = fxr::output_paths(o.prefix);
   // The triangle list is never overwritten by an output (exit status 2, before anything runs).
@@ -67,18 +92,20 @@ int cmd_raster(const RasterOptions& o) {
 
   fxr::RenderResult r;
   if (o.window) {
-    r = fxr::render_window_triangles(fxr::load_window_triangles(o.input), cfg);
+    r = fxr::render_window_triangles(fxr::load_window_triangles(o.input), cfg, nullptr, passes);
   } else {
     fxr::ClipConfig clip;
     clip.viewport = cfg.viewport;
     clip.guard_band_bits = cfg.precision.guard_band_bits;
-    r = fxr::render_clip_triangles(fxr::load_clip_triangles(o.input), cfg, clip);
+    r = fxr::render_clip_triangles(fxr::load_clip_triangles(o.input), cfg, clip, nullptr, passes);
   }
   ordered_json stats = run_header("raster", o.input);
   stats["framebuffer"] = {{"width", w}, {"height", h}};
   stats["precision"] = fxr::precision_to_json(cfg.precision);
   stats["budgets"] = fxr::budgets_to_json(r.budgets);
   stats["stats"] = fxr::stats_to_json(r.stats);
+  stats["stats"]["host"]["repeat"] = repeat_json(r.passes, r.stats.raster.fragments);
+  stats["stats"]["host"]["peak_rss_bytes"] = peak_rss_bytes();
   // The four files are one transaction (fxr/io/output_set.hpp): all of them or none.
   fxr::OutputSet out({o.input});
   if (fs::path(o.prefix).has_parent_path()) out.make_directories(fs::path(o.prefix).parent_path());
@@ -88,6 +115,14 @@ int cmd_raster(const RasterOptions& o) {
   out.commit();
   std::printf("fxraster raster %s: %dx%d, %s\n", o.input.c_str(), w, h, o.depth.c_str());
   print_summary(r.stats);
+  if (passes > 1) {
+    const ordered_json rep = repeat_json(r.passes, r.stats.raster.fragments);
+    std::printf("  %d passes: back end min %.4f s, median %.4f s (%.3g / %.3g covered px/s)\n",
+                passes, rep["back_end_s"]["min"].get<double>(),
+                rep["back_end_s"]["median"].get<double>(),
+                rep["covered_pixels_per_s"]["best"].get<double>(),
+                rep["covered_pixels_per_s"]["median"].get<double>());
+  }
   std::printf("  wrote: %s %s %s %s\n", paths.color_png.c_str(), paths.coverage_raw.c_str(),
               paths.depth_raw.c_str(), paths.stats_json.c_str());
   return 0;
@@ -110,6 +145,11 @@ Command add_raster(CLI::App& app) {
   raster->add_option("--tie-rule", ro->tie_rule, "tie rule (default top_left)");
   raster->add_option("--depth-func", ro->depth_func, "depth function (default less)");
   raster->add_option("--cull", ro->cull, "cull none|back|front (default none)");
+  raster
+      ->add_option("--repeat", ro->repeat,
+                   "draw the list N times into a cleared framebuffer (1..10000, default 1); "
+                   "outputs of the last, min/median host times in stats.json host.repeat")
+      ->type_name("N");
   raster->add_option("-o,--out", ro->prefix, "output prefix: PREFIX.png, .cov.raw, .depth.raw")
       ->required();
   return {raster, [ro] { return cmd_raster(*ro); }, ro};

@@ -148,6 +148,7 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
     stats["reference"]["counts"] = fxr::counters_to_json(ref->stats);  // the reference's own
   }
   if (trep) stats["timing"] = fxr::timing::timing_to_json(*trep, *tcfg);
+  stats["stats"]["host"]["peak_rss_bytes"] = peak_rss_bytes();
 
   fxr::OutputSet out(inputs);
   out.make_directories(out_dir);

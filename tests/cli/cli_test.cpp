@@ -116,6 +116,47 @@ TEST_F(Cli, RasterWritesBitExactCoverageAndDepth) {
   EXPECT_TRUE(fs::exists(path("t.png")));
 }
 
+// --repeat N draws the list N times into a cleared framebuffer: the outputs are those of one pass
+// (byte for byte), the counts those of one pass, and host.repeat reports the N passes.
+TEST_F(Cli, RasterRepeatWritesTheOutputsOfOnePass) {
+  write("tris.txt",
+        "0 0 0.5 1 0 0  8 0 0.5 0 1 0  8 8 0.5 0 0 1\n0 0 0.25  8 8 0.75  0 8 0.5  0 1 0\n");
+  ASSERT_EQ(run("raster " + path("tris.txt") + " --window --size 8x8 -o " + path("one")).status, 0);
+  const RunResult r =
+      run("raster " + path("tris.txt") + " --window --size 8x8 --repeat 3 -o " + path("three"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("3 passes: back end min"), std::string::npos) << r.output;
+  auto bytes = [&](const std::string& name) {
+    std::ifstream f(path(name), std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  for (const char* ext : {".png", ".cov.raw", ".depth.raw"})
+    EXPECT_EQ(bytes(std::string("one") + ext), bytes(std::string("three") + ext)) << ext;
+  const auto one = nlohmann::json::parse(bytes("one.stats.json"));
+  const auto three = nlohmann::json::parse(bytes("three.stats.json"));
+  EXPECT_EQ(one["stats"]["raster"], three["stats"]["raster"]);
+  EXPECT_EQ(one["stats"]["depth"], three["stats"]["depth"]);
+  EXPECT_EQ(one["stats"]["interp"], three["stats"]["interp"]);
+  EXPECT_EQ(one["stats"]["host"]["repeat"]["passes"], 1);
+  const auto& rep = three["stats"]["host"]["repeat"];
+  EXPECT_EQ(rep["passes"], 3);
+  EXPECT_LE(rep["back_end_s"]["min"].get<double>(), rep["back_end_s"]["median"].get<double>());
+  EXPECT_GT(three["stats"]["host"]["peak_rss_bytes"].get<double>(), 0);
+  EXPECT_EQ(
+      run("raster " + path("tris.txt") + " --window --size 8x8 --repeat 0 -o " + path("z")).status,
+      2);
+}
+
+// An 18-field line (per-vertex colours in window space) is read and its colours interpolated
+// (the values are checked in tests/pipeline, PerVertexColourListIsInterpolated).
+TEST_F(Cli, RasterPerVertexColours) {
+  write("tris.txt", "0 0 0.5 1 0 0  8 0 0.5 0 1 0  8 8 0.5 0 0 1\n");
+  const RunResult r = run("raster " + path("tris.txt") + " --window --size 8x8 -o " + path("t"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto st = nlohmann::json::parse(std::ifstream(path("t.stats.json")));
+  EXPECT_GT(st["stats"]["interp"]["fragments"].get<long long>(), 0);
+}
+
 TEST_F(Cli, InfoPrintsBudgets) {
   const RunResult r = run("info");
   EXPECT_EQ(r.status, 0) << r.output;

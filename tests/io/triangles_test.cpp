@@ -95,10 +95,49 @@ TEST(Triangles, WindowSpace) {
   EXPECT_EQ(t[0].flat_rgba, (std::array<std::uint8_t, 4>{0, 0, 255, 255}));
 }
 
+// Per-vertex colours: r g b after each vertex become colour attributes 0..3 (alpha 1), each the
+// nearest FP32 of the decimal; the flat and per-vertex layouts mix freely, line by line.
+TEST(Triangles, PerVertexColours) {
+  std::istringstream in(
+      "0 0 0 1  0.1 0.2 0.3   4 0 0 2  1 0 0.5   0 4 0 4  0 1 0.25\n"
+      "0 0 0 1  1 0 0 1  0 1 0 1  1 1 1\n");
+  const auto t = parse_clip_triangles(in, "c.txt");
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0].num_attributes, 4);
+  EXPECT_EQ(t[0].v[1].pos[3], 2.0f);
+  EXPECT_EQ(t[0].v[2].pos[0], 0.0f);
+  EXPECT_EQ(t[0].v[2].pos[1], 4.0f);
+  EXPECT_EQ(t[0].v[0].attr[0], 0.1f);
+  EXPECT_EQ(t[0].v[0].attr[1], 0.2f);
+  EXPECT_EQ(t[0].v[0].attr[2], 0.3f);
+  EXPECT_EQ(t[0].v[1].attr[2], 0.5f);
+  EXPECT_EQ(t[0].v[2].attr[2], 0.25f);
+  for (const auto& v : t[0].v)
+    EXPECT_EQ(v.attr[3], 1.0f);
+  EXPECT_EQ(t[1].num_attributes, 0);
+  EXPECT_EQ(t[1].flat_rgba, (std::array<std::uint8_t, 4>{255, 255, 255, 255}));
+
+  std::istringstream win("0.5 0.5 0 1 0 0   7.25 0.5 1 0 1 0   0.5 6 0.5 0 0 1\n");
+  const auto w = parse_window_triangles(win, "w.txt");
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].num_attributes, 4);
+  EXPECT_EQ(w[0].v[1].x, 7.25f);
+  EXPECT_EQ(w[0].v[1].z, 1.0f);
+  EXPECT_EQ(w[0].v[2].z, 0.5f);
+  EXPECT_EQ(w[0].v[0].attr[0], 1.0f);
+  EXPECT_EQ(w[0].v[1].attr[1], 1.0f);
+  EXPECT_EQ(w[0].v[2].attr[2], 1.0f);
+  EXPECT_EQ(w[0].v[2].attr[0], 0.0f);
+  for (const auto& v : w[0].v)
+    EXPECT_EQ(v.inv_w, 1.0f);
+}
+
 TEST(Triangles, ErrorsNameFileLineAndField) {
   const std::string ok = "0 0 0 1  1 0 0 1  0 1 0 1  1 1 1\n";
-  EXPECT_EQ(clip_error(ok + "\n0 0 0 1  1 0 0 1  0 1 0 1  1 1\n"),
-            "tris.txt:3: expected 15 fields (x0 y0 z0 w0 x1 y1 z1 w1 x2 y2 z2 w2 r g b), found 14");
+  EXPECT_EQ(
+      clip_error(ok + "\n0 0 0 1  1 0 0 1  0 1 0 1  1 1\n"),
+      "tris.txt:3: expected 15 fields (x0 y0 z0 w0 x1 y1 z1 w1 x2 y2 z2 w2 r g b) or 21 (x0 y0 z0 "
+      "w0 r0 g0 b0 x1 y1 z1 w1 r1 g1 b1 x2 y2 z2 w2 r2 g2 b2), found 14");
   EXPECT_EQ(clip_error(ok + "0 0 0 1  1 abc 0 1  0 1 0 1  1 1 1\n"),
             "tris.txt:2: field y1: 'abc' is not a number");
   EXPECT_EQ(clip_error("0 0 0 1  1 0 0 1  0 1 0 1  1 1.5 1\n"),
@@ -113,8 +152,17 @@ TEST(Triangles, ErrorsNameFileLineAndField) {
             "tris.txt:1: field w2: '1,' is not a number");
   EXPECT_EQ(clip_error("0 0 0 1  1 0 0 1  0 1 0 1  1 1 --1\n"),
             "tris.txt:1: field b: '--1' is not a number");
-  EXPECT_EQ(window_error("0 0 0  1 0 0  0 1 0  1 1 1 1\n"),
-            "win.txt:1: expected 12 fields (x0 y0 z0 x1 y1 z1 x2 y2 z2 r g b), found 13");
+  EXPECT_EQ(
+      window_error("0 0 0  1 0 0  0 1 0  1 1 1 1\n"),
+      "win.txt:1: expected 12 fields (x0 y0 z0 x1 y1 z1 x2 y2 z2 r g b) or 18 (x0 y0 z0 r0 g0 b0 "
+      "x1 y1 z1 r1 g1 b1 x2 y2 z2 r2 g2 b2), found 13");
+  // Per-vertex colours: the field named by vertex.
+  EXPECT_EQ(clip_error("0 0 0 1 0 0 0  1 0 0 1 0 2 0  0 1 0 1 0 0 0\n"),
+            "tris.txt:1: field g1: colour 2 is outside [0, 1]");
+  EXPECT_EQ(window_error("0 0 0 0 0 0  1 0 0 0 0 0  0 1 0 0 0 -0.5\n"),
+            "win.txt:1: field b2: colour -0.5 is outside [0, 1]");
+  EXPECT_EQ(window_error("0 0 0 0 0 0  1 0 2 0 0 0  0 1 0 0 0 0\n"),
+            "win.txt:1: field z1: window depth 2 is outside [0, 1]");
   EXPECT_EQ(window_error("0 0 0  1 0 1.25  0 1 0  1 1 1\n"),
             "win.txt:1: field z1: window depth 1.25 is outside [0, 1]");
   EXPECT_EQ(window_error("0 0 0  1 0 0  nan 1 0  1 1 1\n"),

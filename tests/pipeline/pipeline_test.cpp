@@ -5,8 +5,10 @@
 
 #include <cstdlib>
 #include <random>
+#include <sstream>
 
 #include "common/seed.hpp"
+#include "fxr/io/triangles.hpp"
 #include "fxr/pipeline/pipeline.hpp"
 #include "fxr/pipeline/stats_json.hpp"
 
@@ -44,6 +46,21 @@ WindowTriangle random_tri(std::mt19937& rng, float lo, float hi) {
     v[3 * i + 2] = float(z(rng)) / float(1 << 20);
   }
   return make_tri(v);
+}
+
+// A per-vertex colour line (fxr/io/triangles.hpp) through the raster core, by hand: the
+// triangle (0,0) red, (8,0) green, (8,8) blue covers the centre (1.5, 0.5) with barycentrics
+// (13/16, 1/8, 1/16) and (7.5, 6.5) with (1/16, 1/8, 13/16). Twice the area is a power of two
+// (64 px^2 in internal units), so the normalized sum is exactly 1, the reciprocal unit returns
+// exactly 1, and the barycentrics are exact in u1.16; the colours are round(l * 255):
+// 207.1875 -> 207, 31.875 -> 32, 15.9375 -> 16.
+TEST(Pipeline, PerVertexColourListIsInterpolated) {
+  std::istringstream in("0 0 0.5 1 0 0  8 0 0.5 0 1 0  8 8 0.5 0 0 1\n");
+  const RenderResult r = render_window_triangles(parse_window_triangles(in, "t.txt"), config(8, 8));
+  using C = std::array<std::uint8_t, 4>;
+  EXPECT_EQ(r.fb.color[r.fb.index(1, 0)], (C{207, 32, 16, 255}));
+  EXPECT_EQ(r.fb.color[r.fb.index(7, 6)], (C{16, 32, 207, 255}));
+  EXPECT_EQ(r.stats.interp.fragments, r.stats.rop.pixels_written);
 }
 
 TEST(Pipeline, SameInputGivesIdenticalBytes) {

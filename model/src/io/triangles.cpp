@@ -13,10 +13,18 @@
 namespace fxr {
 namespace {
 
+// The four line layouts: flat colour (one r g b after the vertices) or per-vertex colours (r g b
+// after each vertex's position).
 constexpr const char* kClipFields[15] = {"x0", "y0", "z0", "w0", "x1", "y1", "z1", "w1",
                                          "x2", "y2", "z2", "w2", "r",  "g",  "b"};
 constexpr const char* kWindowFields[12] = {"x0", "y0", "z0", "x1", "y1", "z1",
                                            "x2", "y2", "z2", "r",  "g",  "b"};
+constexpr const char* kClipColourFields[21] = {"x0", "y0", "z0", "w0", "r0", "g0", "b0",
+                                               "x1", "y1", "z1", "w1", "r1", "g1", "b1",
+                                               "x2", "y2", "z2", "w2", "r2", "g2", "b2"};
+constexpr const char* kWindowColourFields[18] = {"x0", "y0", "z0", "r0", "g0", "b0",
+                                                 "x1", "y1", "z1", "r1", "g1", "b1",
+                                                 "x2", "y2", "z2", "r2", "g2", "b2"};
 
 enum class Space { Clip, Window };
 
@@ -77,13 +85,29 @@ std::uint8_t color8(double c) {
   return static_cast<std::uint8_t>(fxp::round_shift(p, -d.exp, fxp::Quant::RndConv));
 }
 
+struct Layout {
+  std::size_t fields;
+  const char* const* names;
+  bool per_vertex_colour;
+};
+
+std::string field_list(const Layout& l) {
+  std::string out;
+  for (std::size_t i = 0; i < l.fields; ++i)
+    out += (i ? " " : "") + std::string(l.names[i]);
+  return out;
+}
+
 template <class Tri>
 std::vector<Tri> parse(std::istream& in, const std::string& source, Space space) {
-  const int per_vertex = space == Space::Clip ? 4 : 3;
-  const std::size_t nfields = std::size_t(3 * per_vertex + 3);
-  const char* const* names = space == Space::Clip ? kClipFields : kWindowFields;
+  const int pos_fields = space == Space::Clip ? 4 : 3;
+  const Layout flat =
+      space == Space::Clip ? Layout{15, kClipFields, false} : Layout{12, kWindowFields, false};
+  const Layout smooth = space == Space::Clip ? Layout{21, kClipColourFields, true}
+                                             : Layout{18, kWindowColourFields, true};
   std::vector<Tri> tris;
   std::string raw;
+  std::vector<double> v;
   for (int line = 1; std::getline(in, raw); ++line) {
     const LineContext ctx{source, line};
     // A NUL would cut the message that quotes the field, and no number holds one.
@@ -92,24 +116,28 @@ std::vector<Tri> parse(std::istream& in, const std::string& source, Space space)
                       "; a triangle list is text");
     const std::vector<std::string> tok = split_fields(raw);
     if (tok.empty()) continue;
-    if (tok.size() != nfields) {
-      std::string expect;
-      for (std::size_t i = 0; i < nfields; ++i) {
-        if (i) expect += ' ';
-        expect += names[i];
-      }
-      throw ctx.error("expected " + std::to_string(nfields) + " fields (" + expect + "), found " +
-                      std::to_string(tok.size()));
+    if (tok.size() != flat.fields && tok.size() != smooth.fields) {
+      throw ctx.error("expected " + std::to_string(flat.fields) + " fields (" + field_list(flat) +
+                      ") or " + std::to_string(smooth.fields) + " (" + field_list(smooth) +
+                      "), found " + std::to_string(tok.size()));
     }
-    std::vector<double> v(nfields);
-    for (std::size_t i = 0; i < nfields; ++i)
+    const Layout& l = tok.size() == flat.fields ? flat : smooth;
+    const char* const* names = l.names;
+    v.resize(l.fields);
+    for (std::size_t i = 0; i < l.fields; ++i)
       v[i] = parse_number(ctx, names[i], tok[i]);
+    auto colour = [&](std::size_t i) {
+      if (!(v[i] >= 0 && v[i] <= 1))
+        throw ctx.field_error(names[i], "colour " + tok[i] + " is outside [0, 1]");
+    };
+    // Per vertex: the position fields, then (per-vertex colours) r g b.
+    const int stride = pos_fields + (l.per_vertex_colour ? 3 : 0);
     Tri t;
     t.id = std::uint32_t(tris.size());
-    t.num_attributes = 0;
+    t.num_attributes = l.per_vertex_colour ? 4 : 0;
     for (int k = 0; k < 3; ++k) {
-      for (int c = 0; c < per_vertex; ++c) {
-        const std::size_t i = std::size_t(k * per_vertex + c);
+      for (int c = 0; c < pos_fields; ++c) {
+        const std::size_t i = std::size_t(k * stride + c);
         if (space == Space::Window && !std::isfinite(v[i]))
           throw ctx.field_error(names[i], "'" + tok[i] + "' is not finite (window space)");
         const float f = to_float(ctx, names[i], tok[i], v[i]);
@@ -122,14 +150,24 @@ std::vector<Tri> parse(std::istream& in, const std::string& source, Space space)
         }
       }
       if constexpr (std::is_same_v<Tri, WindowTriangle>) t.v[k].inv_w = 1;
+      if (l.per_vertex_colour) {
+        // Colour attributes 0..3 (RGBA): r g b rounded to the nearest FP32, alpha 1.
+        for (int c = 0; c < 3; ++c) {
+          const std::size_t i = std::size_t(k * stride + pos_fields + c);
+          colour(i);
+          t.v[k].attr[std::size_t(c)] = static_cast<float>(v[i]);
+        }
+        t.v[k].attr[3] = 1.0f;
+      }
     }
-    for (int c = 0; c < 3; ++c) {
-      const std::size_t i = nfields - 3 + c;
-      if (!(v[i] >= 0 && v[i] <= 1))
-        throw ctx.field_error(names[i], "colour " + tok[i] + " is outside [0, 1]");
-      t.flat_rgba[c] = color8(v[i]);
+    if (!l.per_vertex_colour) {
+      for (int c = 0; c < 3; ++c) {
+        const std::size_t i = l.fields - 3 + std::size_t(c);
+        colour(i);
+        t.flat_rgba[std::size_t(c)] = color8(v[i]);
+      }
+      t.flat_rgba[3] = 255;
     }
-    t.flat_rgba[3] = 255;
     tris.push_back(t);
   }
   if (in.bad()) throw ConfigError(source, "read error");

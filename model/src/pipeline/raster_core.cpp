@@ -42,11 +42,21 @@ RasterCore::RasterCore(const RasterCoreConfig& cfg)
           make_depth_config(cfg.precision, cfg.depth_func, cfg.depth_write, cfg.clear_depth)),
       bias_(make_depth_bias(cfg.depth_bias, cfg.precision, setup_cfg_.budgets)),
       interp_(make_interp_config(cfg.precision, setup_cfg_.budgets)),
-      fb_(cfg.width, cfg.height, depth_cfg_.format, cfg.clear_rgba,
-          depth_from_double(depth_cfg_.format, depth_cfg_.rounding, cfg.clear_depth)) {
+      clear_depth_(depth_from_double(depth_cfg_.format, depth_cfg_.rounding, cfg.clear_depth)),
+      fb_(cfg.width, cfg.height, depth_cfg_.format, cfg.clear_rgba, clear_depth_) {
+  reset_stats();
+}
+
+void RasterCore::reset_stats() {
+  stats_ = PipelineStats{};
   stats_.raster.levels.resize(raster_cfg_.tile_levels.size());
   for (std::size_t i = 0; i < raster_cfg_.tile_levels.size(); ++i)
     stats_.raster.levels[i].tile_size = raster_cfg_.tile_levels[i];
+}
+
+void RasterCore::clear() {
+  fb_.clear(cfg_.clear_rgba, clear_depth_);
+  reset_stats();
 }
 
 void RasterCore::record(timing::WorkRecorder* rec) {

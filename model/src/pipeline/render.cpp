@@ -130,24 +130,44 @@ RenderResult render_scene(const Scene& scene, const std::vector<FragmentShader*>
   return render(scene, &shaders, rec);
 }
 
+namespace {
+
+// `passes` passes of `draw_list` into one core, each after a clear; the last one is the result.
+template <class DrawList>
+RenderResult draw_passes(const RasterCoreConfig& cfg, timing::WorkRecorder* rec, int passes,
+                         DrawList&& draw_list) {
+  if (passes < 1) throw InternalError("render: the number of passes must be at least 1");
+  RasterCore core(cfg);
+  std::vector<PassTime> times;
+  Clock::time_point t0;
+  for (int pass = 0; pass < passes; ++pass) {
+    if (pass > 0) core.clear();
+    if (pass == passes - 1) core.record(rec);
+    t0 = Clock::now();
+    draw_list(core);
+    const HostTimes& h = core.stats().host;
+    times.push_back({h.setup + h.raster, seconds_since(t0)});
+  }
+  RenderResult r = finish(core, t0);
+  r.passes = std::move(times);
+  return r;
+}
+
+}  // namespace
+
 RenderResult render_clip_triangles(const std::vector<ClipTriangle>& tris,
                                    const RasterCoreConfig& cfg, const ClipConfig& clip,
-                                   timing::WorkRecorder* rec) {
-  const auto t0 = Clock::now();
-  RasterCore core(cfg);
-  core.record(rec);
-  clip_and_draw(tris, clip, core);
-  return finish(core, t0);
+                                   timing::WorkRecorder* rec, int passes) {
+  return draw_passes(cfg, rec, passes, [&](RasterCore& core) { clip_and_draw(tris, clip, core); });
 }
 
 RenderResult render_window_triangles(const std::vector<WindowTriangle>& tris,
-                                     const RasterCoreConfig& cfg, timing::WorkRecorder* rec) {
-  const auto t0 = Clock::now();
-  RasterCore core(cfg);
-  core.record(rec);
-  for (const WindowTriangle& w : tris)
-    core.draw(w);
-  return finish(core, t0);
+                                     const RasterCoreConfig& cfg, timing::WorkRecorder* rec,
+                                     int passes) {
+  return draw_passes(cfg, rec, passes, [&](RasterCore& core) {
+    for (const WindowTriangle& w : tris)
+      core.draw(w);
+  });
 }
 
 }  // namespace fxr

@@ -3,6 +3,7 @@
 // window coordinates; image writers flip to row 0 = top.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -30,6 +31,12 @@ struct Framebuffer {
         depth(w, h, clear_depth),
         coverage(std::size_t(w) * h, 0) {}
   std::size_t index(int x, int y) const { return std::size_t(y) * width + x; }
+  // Every pixel back to the clear values, coverage to 0 (the buffers keep their memory).
+  void clear(std::array<std::uint8_t, 4> clear_rgba, std::uint32_t clear_depth) {
+    std::fill(color.begin(), color.end(), clear_rgba);
+    std::fill(depth.data_ptr(), depth.data_ptr() + depth.data().size(), clear_depth);
+    std::fill(coverage.begin(), coverage.end(), 0u);
+  }
 };
 
 // The figure the configuration checks count a pixel with (fxr/common/limits.hpp).

@@ -105,6 +105,9 @@ class RasterCore {
   // fitting width or the viewport does not fit the framebuffer or the precision's max viewport.
   explicit RasterCore(const RasterCoreConfig& cfg);
   void draw(const WindowTriangle& tri);
+  // The framebuffer back to its clear values and every statistic to zero, as a newly built core
+  // (for drawing the same list again: `fxraster raster --repeat`, the benchmarks).
+  void clear();
   // The fragment program for the triangles drawn next (nullptr: the fixed colour path).
   void bind(FragmentShader* shader) { shader_ = shader; }
   // Record the work of what is drawn next into `rec` (nullptr: stop recording).
@@ -120,6 +123,7 @@ class RasterCore {
   const DepthBiasSetup& depth_bias() const { return bias_; }
 
  private:
+  void reset_stats();
   template <class ColourStage>
   void walk(const SetupTriangle& tri, const back_end::Targets& targets, ColourStage& colour);
 
@@ -129,6 +133,7 @@ class RasterCore {
   const DepthConfig depth_cfg_;
   const DepthBiasSetup bias_;
   const Interpolator interp_;
+  const std::uint32_t clear_depth_;  // the stored clear depth
   Framebuffer fb_;
   PipelineStats stats_;
   std::vector<Quad> quads_;   // scratch: one top-level tile's quads
