@@ -387,6 +387,78 @@ TEST(Interp, StatsAccumulate) {
 }
 
 // pack_rgba8 over every raw value in [-2^AF - 300, 2^AF + 300] for each AF, and the int32
+// The stepped forms of the fragment back end against the per-sample datapath they replace: for
+// every configuration of kCases, perspective and affine, random triangles of every size (so that
+// the perspective sum takes both the normalized 64-bit path, sum < 2^63, and the 128-bit one),
+// w ratios up to 1e6, and random quads over the bounding box grown by two pixels (helper pixels
+// outside the triangle, with negative edge values and, at extreme w ratios, a sum <= 0 that takes
+// the clamped fallback), quad_barycentrics() equals barycentrics() pixel by pixel, with the same
+// counts, and blend() equals attributes() channel by channel.
+TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
+  const std::uint64_t seed = test_seed("Interp.SteppedFormsEqualThePerSampleDatapath", 2026);
+  std::uint64_t narrow = 0, wide = 0, outside = 0;
+  for (const InterpCase& c : kCases) {
+    for (const InterpMode mode : {InterpMode::Perspective, InterpMode::Affine}) {
+      SCOPED_TRACE(std::string(c.name) + (mode == InterpMode::Affine ? " affine" : ""));
+      PrecisionConfig pc = c.precision();
+      pc.interpolation = mode;
+      const Interpolator ip = make_interpolator(pc);
+      Rng rng(seed);
+      InterpStats per_sample, stepped;
+      for (int n = 0; n < 600; ++n) {
+        TriInput in = random_input(rng, c);
+        in.num_attributes = int(uniform(rng, 1, kMaxAttributes));
+        for (int v = 0; v < 3; ++v)
+          for (int ch = 0; ch < in.num_attributes; ++ch)
+            in.attr[v][ch] = random_attr(rng);
+        if (n % 3 == 0) {  // a w ratio of about 1e6
+          const std::int64_t qmax = (std::int64_t(1) << c.QF) - 1;
+          for (int v = 0; v < 3; ++v)
+            in.q[v] = v == n % 2 ? std::max<std::int64_t>(1, qmax / 1000000) : qmax;
+        }
+        const auto t = build_triangle(in, c.S);
+        if (!t || t->bbox.empty()) continue;
+        const BaryPlanes planes = ip.planes(*t);
+        const AttrBlend ab = ip.attr_blend(*t);
+        for (int k = 0; k < 24; ++k) {
+          const int qx = int(uniform(rng, t->bbox.x0 - 2, t->bbox.x1 + 1)) & ~1;
+          const int qy = int(uniform(rng, t->bbox.y0 - 2, t->bbox.y1 + 1)) & ~1;
+          const unsigned mask = unsigned(uniform(rng, 1, 15));
+          std::array<std::array<std::int64_t, 3>, 4> got{};
+          ip.quad_barycentrics(*t, planes, qx, qy, mask, got, stepped);
+          for (int bit = 0; bit < 4; ++bit) {
+            if (!(mask & (1u << bit))) continue;
+            const int px = qx + (bit & 1), py = qy + (bit >> 1);
+            const auto e = edge_values(*t, px, py, c.S);
+            i128 sum = 0;
+            for (int i = 0; i < 3; ++i)
+              sum += e[i] * (mode == InterpMode::Affine ? i128(1) : i128(t->q[i]));
+            (sum <= 0 ? outside : sum < (i128(1) << 63) ? narrow : wide) += 1;
+            const auto want = ip.barycentrics(*t, px, py, per_sample);
+            ASSERT_EQ(got[bit], want) << "pixel (" << px << ", " << py << ")";
+            std::array<std::int32_t, kMaxAttributes> a{}, b{};
+            ip.attributes(*t, want, a);
+            ip.blend(ab, want, b);
+            ASSERT_EQ(a, b) << "pixel (" << px << ", " << py << ")";
+            std::array<std::int32_t, 4> b4{};
+            ip.blend<4>(ab, want, b4);
+            for (int ch = 0; ch < std::min(4, in.num_attributes); ++ch)
+              ASSERT_EQ(b4[ch], a[ch]) << "channel " << ch;
+          }
+        }
+      }
+      EXPECT_EQ(stepped.fragments, per_sample.fragments);
+      EXPECT_EQ(stepped.reciprocals, per_sample.reciprocals);
+      EXPECT_EQ(stepped.clamped_outside, per_sample.clamped_outside);
+    }
+  }
+  std::cout << "[interp] stepped vs per-sample: " << narrow << " samples with sum < 2^63, " << wide
+            << " wider, " << outside << " with sum <= 0\n";
+  EXPECT_GT(narrow, 10000u);
+  EXPECT_GT(wide, 10000u);
+  EXPECT_GT(outside, 100u);
+}
+
 // extremes, against the FPU: c / 2^AF * 255 is exact in float64 and nearbyint rounds half-even.
 TEST(PackRgba8, ExhaustiveAgainstExactOracle) {
   for (int AF = 4; AF <= 16; ++AF) {
@@ -407,6 +479,9 @@ TEST(PackRgba8, ExhaustiveAgainstExactOracle) {
       const auto px = pack_rgba8(a, AF);
       for (int c = 0; c < 4; ++c)
         ASSERT_EQ(px[c], oracle(raws[i + c])) << "AF " << AF << " raw " << raws[i + c];
+      // The four-channel form of the fixed colour path.
+      const std::array<std::int32_t, 4> c4{a[0], a[1], a[2], a[3]};
+      ASSERT_EQ(pack_rgba8(c4, AF), px) << "AF " << AF;
     }
   }
   // Hand-derived ties (AF = 16): 0.5 * 255 = 127.5 -> 128; 1/510 of full scale * 255 = 0.5 -> 0.

@@ -134,6 +134,46 @@ void Interpolator::attributes(const SetupTriangle& tri, const std::array<std::in
   }
 }
 
+BaryPlanes Interpolator::planes(const SetupTriangle& tri) const {
+  const bool affine = cfg_.precision.interpolation == InterpMode::Affine;
+  const int step = cfg_.precision.subpixel_bits + 1;  // one pixel is 2^(S+1) internal units
+  BaryPlanes p;
+  for (int i = 0; i < 3; ++i) {
+    const i128 q = affine ? i128(1) : i128(tri.q[std::size_t(i)]);
+    const EdgeEq& e = tri.edge[std::size_t(i)];
+    p.a[i] = i128(e.a) * q;
+    p.b[i] = i128(e.b) * q;
+    p.c[i] = i128(e.c) * q;
+    p.dx[i] = p.a[i] * (i128(1) << step);
+    p.dy[i] = p.b[i] * (i128(1) << step);
+  }
+  return p;
+}
+
+AttrBlend Interpolator::attr_blend(const SetupTriangle& tri) const {
+  const int BF = cfg_.precision.bary_frac_bits;
+  AttrBlend ab;
+  ab.count = std::clamp(tri.num_attributes, 0, kMaxAttributes);
+  for (int c = 0; c < ab.count; ++c) {
+    const std::int64_t a0 = tri.attr[0][c], a1 = tri.attr[1][c], a2 = tri.attr[2][c];
+    ab.base[c] = std::uint64_t(a0) << BF;  // a0 * 2^BF in two's complement
+    ab.d1[c] = std::uint64_t(a1 - a0);
+    ab.d2[c] = std::uint64_t(a2 - a0);
+  }
+  return ab;
+}
+
+void Interpolator::blend(const AttrBlend& ab, const std::array<std::int64_t, 3>& bary,
+                         std::array<std::int32_t, kMaxAttributes>& out) const {
+  const int BF = cfg_.precision.bary_frac_bits;
+  const std::uint64_t l1 = std::uint64_t(bary[1]), l2 = std::uint64_t(bary[2]);
+  out.fill(0);
+  for (int c = 0; c < ab.count; ++c) {
+    const std::int64_t acc = std::int64_t(ab.base[c] + l1 * ab.d1[c] + l2 * ab.d2[c]);
+    out[c] = std::int32_t(interp_detail::rne_i64(acc, BF));
+  }
+}
+
 std::array<std::uint8_t, 4> pack_rgba8(const std::array<std::int32_t, kMaxAttributes>& attr,
                                        int attr_frac_bits) {
   std::array<std::uint8_t, 4> px{};

@@ -87,7 +87,9 @@ class DepthStage {
   Targets t_;
 };
 
-// The fixed colour path. Returns the pixels whose attributes were interpolated.
+// The fixed colour path. Returns the pixels whose attributes were interpolated. The
+// barycentrics and the blend are the interpolators' stepped forms (BaryPlanes, AttrBlend: per
+// triangle once), bit-identical to the per-sample ones.
 class FixedColourStage {
  public:
   FixedColourStage(const SetupTriangle& tri, const Interpolator& interp, InterpStats& stats,
@@ -99,7 +101,12 @@ class FixedColourStage {
         interpolate_(tri.num_attributes > 0),
         colour_attrs_(tri.num_attributes >= 4),
         flat_(tri.flat_rgba),
-        t_(t) {}
+        t_(t) {
+    if (interpolate_) {
+      planes_ = interp.planes(tri);
+      blend_ = interp.attr_blend(tri);
+    }
+  }
 
   int run(const Quad& q, std::size_t base, std::uint8_t live) {
     if (!interpolate_) {
@@ -108,11 +115,16 @@ class FixedColourStage {
       written += unsigned(bits(live));
       return 0;
     }
+    interp_->quad_barycentrics(*tri_, planes_, q.x, q.y, live, bary_, *stats_);
     for (int bit = 0; bit < 4; ++bit) {
       if (!(live & (1u << bit))) continue;
-      const auto bary = interp_->barycentrics(*tri_, q.x + (bit & 1), q.y + (bit >> 1), *stats_);
-      interp_->attributes(*tri_, bary, attr_);
-      t_.color[base + t_.offset[bit]] = colour_attrs_ ? pack_rgba8(attr_, af_) : flat_;
+      std::array<std::uint8_t, 4> px = flat_;
+      if (colour_attrs_) {
+        std::array<std::int32_t, 4> c4;
+        interp_->blend<4>(blend_, bary_[std::size_t(bit)], c4);
+        px = pack_rgba8(c4, af_);
+      }
+      t_.color[base + t_.offset[bit]] = px;
     }
     const int n = bits(live);
     written += unsigned(n);
@@ -129,7 +141,9 @@ class FixedColourStage {
   bool interpolate_, colour_attrs_;
   std::array<std::uint8_t, 4> flat_;
   Targets t_;
-  std::array<std::int32_t, kMaxAttributes> attr_{};
+  BaryPlanes planes_;
+  AttrBlend blend_;
+  std::array<std::array<std::int64_t, 3>, 4> bary_{};
 };
 
 // A fragment program (early z: a program never changes depth, so the depth stage ran first).
@@ -143,15 +157,17 @@ class ProgramColourStage {
         stats_(&stats),
         shader_(&shader),
         all4_(shader.needs_quad()),
-        t_(t) {}
+        t_(t),
+        planes_(interp.planes(tri)),
+        blend_(interp.attr_blend(tri)) {}
 
   int run(const Quad& q, std::size_t base, std::uint8_t live) {
     if (!live) return 0;
-    for (int bit = 0; bit < 4; ++bit) {
-      if (!all4_ && !(live & (1u << bit))) continue;
-      const auto bary = interp_->barycentrics(*tri_, q.x + (bit & 1), q.y + (bit >> 1), *stats_);
-      interp_->attributes(*tri_, bary, attr_[std::size_t(bit)]);
-    }
+    const unsigned mask = all4_ ? 0xFu : live;
+    interp_->quad_barycentrics(*tri_, planes_, q.x, q.y, mask, bary_, *stats_);
+    for (int bit = 0; bit < 4; ++bit)
+      if (mask & (1u << bit))
+        interp_->blend(blend_, bary_[std::size_t(bit)], attr_[std::size_t(bit)]);
     shader_->shade_quad(attr_, live, out_);  // records its FragmentWork when recording
     for (int bit = 0; bit < 4; ++bit)
       if (live & (1u << bit)) t_.color[base + t_.offset[bit]] = out_[std::size_t(bit)];
@@ -168,6 +184,9 @@ class ProgramColourStage {
   FragmentShader* shader_;
   bool all4_;
   Targets t_;
+  BaryPlanes planes_;
+  AttrBlend blend_;
+  std::array<std::array<std::int64_t, 3>, 4> bary_{};
   QuadAttributes attr_{};
   QuadColors out_{};
 };

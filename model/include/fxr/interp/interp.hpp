@@ -9,6 +9,7 @@
 // bound are in docs/interp.md.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
@@ -51,6 +52,49 @@ constexpr std::span<const CounterField<InterpStats>> stat_fields(const InterpSta
 static_assert(table_complete(kInterpStatsFields),
               "InterpStats: a member is missing from its field table");
 
+// The perspective sums of one triangle as planes, for stepping them from pixel to pixel: at the
+// sample (xs, ys), n_i = E_i * q_i = (a_i q_i) xs + (b_i q_i) ys + c_i q_i, exactly (affine:
+// q_i = 1). Every term and sum fits 128 bits: |a_i xs|, |b_i ys|, |c_i| < 2^(edge_value_bits-1)
+// and q_i < 2^QF, so each product is below 2^(persp_sum_bits - 2) <= 2^124 (derive_budgets refuses
+// wider). The same exact integers as barycentrics() forms per sample, so the same results.
+struct BaryPlanes {
+  std::array<fxp::i128, 3> a{}, b{}, c{};  // q_i-weighted edge coefficients
+  std::array<fxp::i128, 3> dx{}, dy{};     // n_i's change over one pixel in x, in y
+};
+
+// The attribute blend sum_i(l_i * a_i) as a0 * 2^BF + l1 * (a1 - a0) + l2 * (a2 - a0) (the same
+// integer, since l0 = 2^BF - l1 - l2), per channel: |the sum| <= 2^BF * 2^31 <= 2^61 (BF <= 30),
+// formed in 64-bit two's complement, whose wrap-around leaves the exact result.
+struct AttrBlend {
+  int count = 0;
+  std::array<std::uint64_t, kMaxAttributes> base{}, d1{}, d2{};
+};
+
+namespace interp_detail {
+
+// Round half to even of v / 2^s for v >= 0, s in [1, 127]: floor((v + 2^(s-1) - 1 + lsb) / 2^s)
+// with lsb the kept part's lowest bit (a tie carries only onto an odd kept part); no overflow for
+// v < 2^127. fxp::round_shift(v, s, RndConv) for these arguments.
+inline fxp::u128 rne_u128(fxp::u128 v, int s) {
+  return (v + ((fxp::u128(1) << (s - 1)) - 1) + ((v >> s) & 1)) >> s;
+}
+// The same for a signed 64-bit v with |v| < 2^62, s in [1, 62] (the shift is the arithmetic floor).
+inline std::int64_t rne_i64(std::int64_t v, int s) {
+  return (v + ((std::int64_t(1) << (s - 1)) - 1) + ((v >> s) & 1)) >> s;
+}
+// v * r for 0 <= v < 2^127 and r < 2^64 whose product is below 2^127: two 64 x 64 products.
+inline fxp::u128 mul_u128_u64(fxp::u128 v, std::uint64_t r) {
+  const fxp::u128 lo = fxp::u128(std::uint64_t(v)) * r;
+  const std::uint64_t hi = std::uint64_t(v >> 64) * r;  // the product is below 2^127
+  return lo + (fxp::u128(hi) << 64);
+}
+inline int bit_length_u128(fxp::u128 v) {
+  const std::uint64_t hi = std::uint64_t(v >> 64), lo = std::uint64_t(v);
+  return hi ? 128 - __builtin_clzll(hi) : (lo ? 64 - __builtin_clzll(lo) : 0);
+}
+
+}  // namespace interp_detail
+
 class Interpolator {
  public:
   explicit Interpolator(const InterpConfig& cfg);
@@ -66,19 +110,161 @@ class Interpolator {
   // sum(l_i * a_i) / 2^BF; channels at or above tri.num_attributes are set to 0.
   void attributes(const SetupTriangle& tri, const std::array<std::int64_t, 3>& bary,
                   std::array<std::int32_t, kMaxAttributes>& out) const;
+
+  // The stepped form of the same datapath, for the fragment back end: a triangle's planes and
+  // attribute blend once, then the quads. quad_barycentrics() gives, for each pixel of the quad
+  // at (qx, qy) whose bit is set in `mask` (fxr/raster/raster.hpp order), exactly
+  // barycentrics(tri, px, py) with the same counts; blend() gives exactly attributes().
+  // tests/interp checks both against the per-sample forms over random triangles and
+  // configurations.
+  BaryPlanes planes(const SetupTriangle& tri) const;
+  AttrBlend attr_blend(const SetupTriangle& tri) const;
+  void quad_barycentrics(const SetupTriangle& tri, const BaryPlanes& p, int qx, int qy,
+                         unsigned mask, std::array<std::array<std::int64_t, 3>, 4>& out,
+                         InterpStats& stats) const;
+  // Channels 0..n-1 of the blend (n <= ab.count), s15.AF.
+  template <int N>
+  void blend(const AttrBlend& ab, const std::array<std::int64_t, 3>& bary,
+             std::array<std::int32_t, N>& out) const;
+  void blend(const AttrBlend& ab, const std::array<std::int64_t, 3>& bary,
+             std::array<std::int32_t, kMaxAttributes>& out) const;
+
   const Reciprocal& reciprocal() const { return recip_; }
   // Signed width of the widest product E_i * q_i * r (at most 128).
   int product_bits() const { return cfg_.product_bits; }
 
  private:
+  // The barycentrics of one sample from its perspective sums n_i (sum > 0); as
+  // barycentrics_from_edges() without the outside fallback.
+  std::array<std::int64_t, 3> from_sums(const std::array<fxp::i128, 3>& n, fxp::i128 sum,
+                                        InterpStats& stats) const;
+
   InterpConfig cfg_;
   Reciprocal recip_;
 };
+
+inline std::array<std::int64_t, 3> Interpolator::from_sums(const std::array<fxp::i128, 3>& n,
+                                                           fxp::i128 sum,
+                                                           InterpStats& stats) const {
+  using fxp::u128;
+  using namespace interp_detail;
+  const PrecisionConfig& p = cfg_.precision;
+  const int M = p.recip_input_bits, R = p.recip_output_bits, BF = p.bary_frac_bits;
+  const std::int64_t one = std::int64_t(1) << BF;
+  ++stats.fragments;
+  std::array<std::int64_t, 3> l{};
+  if (sum < (fxp::i128(1) << 63)) {
+    // The normalized 64-bit datapath (a leading-zero count and a shift, as a hardware
+    // normalizer): sum' = sum * 2^(62 - lead) in [2^62, 2^63), n_i' = n_i * 2^(62 - lead). Every
+    // rounding below is the one of the general path with both operands scaled by the same power
+    // of two, so its floor and its remainder against one half are the same: the same integers.
+    const std::uint64_t s64 = std::uint64_t(sum);
+    const int lead = 63 - __builtin_clzll(s64);
+    const int up = 62 - lead;
+    const std::uint64_t sn = s64 << up;
+    // m = RNE(sum / 2^(lead - M)) = RNE(sum' / 2^(62 - M)); no rounding where lead <= M.
+    const int ms = 62 - M;
+    std::uint64_t m = (sn + ((std::uint64_t(1) << (ms - 1)) - 1) + ((sn >> ms) & 1)) >> ms;
+    int renorm = 0;
+    if (m == (std::uint64_t(2) << M)) {  // rounded up to 2: renormalize
+      m >>= 1;
+      renorm = 1;
+    }
+    const std::uint64_t r = recip_(m);  // ~ 2^R / m, r in [2^(R-1), 2^R]
+    ++stats.reciprocals;
+    // lambda_i = RNE(n_i * r / 2^s), s = R + lead + renorm - BF, = RNE(n_i' * r / 2^s').
+    const int s2 = R + 62 - BF + renorm;  // >= 1 + 62 - 30 + 0 > 0
+    auto lambda = [&](fxp::i128 ni) -> std::int64_t {
+      if (ni <= 0) return 0;
+      // n_i >= 2^(lead + 1 + renorm) (> sum; helper pixels only): n_i * r / 2^s >=
+      // 2^(lead + 1 + renorm) * 2^(R-1) / 2^(R + lead + renorm - BF) = 2^BF: clamped to one.
+      if (ni >= (fxp::i128(1) << (lead + 1 + renorm))) return one;
+      const u128 v = u128(std::uint64_t(ni) << up) * r;  // n_i' < 2^(63 + renorm), r <= 2^40
+      if (s2 > 127) return 0;
+      const u128 q = rne_u128(v, s2);
+      return q >= u128(one) ? one : std::int64_t(q);
+    };
+    l[1] = lambda(n[1]);
+    l[2] = lambda(n[2]);
+  } else {
+    // sum = m * 2^lead with m in [1, 2) as u1.M, rounded half-to-even.
+    const u128 us = u128(sum);
+    int lead = bit_length_u128(us) - 1;
+    u128 t = rne_u128(us, lead - M);  // lead >= 63 > M
+    if (t == (u128(2) << M)) {        // rounded up to 2: renormalize
+      t >>= 1;
+      ++lead;
+    }
+    const std::uint64_t r = recip_(std::uint64_t(t));  // ~ 2^R / m, r <= 2^R
+    ++stats.reciprocals;
+    const int s = R + lead - BF;  // >= 1 + 63 - 30 > 0
+    auto lambda = [&](fxp::i128 ni) -> std::int64_t {
+      if (ni <= 0) return 0;
+      const u128 v = mul_u128_u64(u128(ni), r);  // < 2^(product_bits - 1) <= 2^127
+      if (s > 127) return 0;                     // v / 2^s < 1/2
+      const u128 q = rne_u128(v, s);
+      return q >= u128(one) ? one : std::int64_t(q);
+    };
+    l[1] = lambda(n[1]);
+    l[2] = lambda(n[2]);
+  }
+  if (l[1] + l[2] > one) l[2] = one - l[1];
+  l[0] = one - l[1] - l[2];
+  return l;
+}
+
+inline void Interpolator::quad_barycentrics(const SetupTriangle& tri, const BaryPlanes& p, int qx,
+                                            int qy, unsigned mask,
+                                            std::array<std::array<std::int64_t, 3>, 4>& out,
+                                            InterpStats& stats) const {
+  const int S = cfg_.precision.subpixel_bits;
+  const fxp::i128 xs = sample_coord(qx, S), ys = sample_coord(qy, S);
+  std::array<fxp::i128, 3> n0{};
+  for (int i = 0; i < 3; ++i)
+    n0[i] = p.a[i] * xs + p.b[i] * ys + p.c[i];
+  for (int bit = 0; bit < 4; ++bit) {
+    if (!(mask & (1u << bit))) continue;
+    std::array<fxp::i128, 3> n = n0;
+    if (bit & 1)
+      for (int i = 0; i < 3; ++i)
+        n[i] += p.dx[i];
+    if (bit & 2)
+      for (int i = 0; i < 3; ++i)
+        n[i] += p.dy[i];
+    const fxp::i128 sum = n[0] + n[1] + n[2];
+    // sum <= 0 only outside the triangle (helper pixels): the per-sample path and its fallback.
+    out[std::size_t(bit)] = sum > 0 ? from_sums(n, sum, stats)
+                                    : barycentrics(tri, qx + (bit & 1), qy + (bit >> 1), stats);
+  }
+}
+
+template <int N>
+inline void Interpolator::blend(const AttrBlend& ab, const std::array<std::int64_t, 3>& bary,
+                                std::array<std::int32_t, N>& out) const {
+  const int BF = cfg_.precision.bary_frac_bits;
+  const std::uint64_t l1 = std::uint64_t(bary[1]), l2 = std::uint64_t(bary[2]);
+  for (int c = 0; c < N; ++c) {
+    const std::int64_t acc = std::int64_t(ab.base[std::size_t(c)] + l1 * ab.d1[std::size_t(c)] +
+                                          l2 * ab.d2[std::size_t(c)]);
+    out[std::size_t(c)] = std::int32_t(interp_detail::rne_i64(acc, BF));
+  }
+}
 
 // RGBA8 from colour attributes 0..3 (s15.AF): round-half-even of clamp(c, 0, 1) * 255 — the
 // exact product c * 255 (AF fraction bits) converted to Unorm8 (fxr/common/records.hpp); the
 // fragment path's int64 form, checked against Unorm8::from_scaled by tests/interp.
 std::array<std::uint8_t, 4> pack_rgba8(const std::array<std::int32_t, kMaxAttributes>& attr,
                                        int attr_frac_bits);
+// The same from channels 0..3 alone (inline: the fixed colour path's per-pixel step).
+inline std::array<std::uint8_t, 4> pack_rgba8(const std::array<std::int32_t, 4>& c4,
+                                              int attr_frac_bits) {
+  std::array<std::uint8_t, 4> px{};
+  const std::int64_t one = std::int64_t(1) << attr_frac_bits;
+  for (int c = 0; c < 4; ++c) {
+    const std::int64_t v = std::clamp<std::int64_t>(c4[std::size_t(c)], 0, one);
+    px[std::size_t(c)] = std::uint8_t(interp_detail::rne_i64(v * 255, attr_frac_bits));
+  }
+  return px;
+}
 
 }  // namespace fxr

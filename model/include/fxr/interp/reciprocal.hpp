@@ -5,6 +5,7 @@
 // and is tested exhaustively over every input of small configurations (tests/interp).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -39,5 +40,41 @@ class Reciprocal {
   RecipConfig cfg_;
   std::vector<std::uint64_t> table_;
 };
+
+namespace recip_detail {
+
+// round_shift(v, s, RndConv) in 64 bits for s in [1, 62]: floor((v + 2^(s-1) - 1 + lsb) / 2^s),
+// lsb the kept part's lowest bit (a tie carries only onto an odd kept part), for either sign
+// (the shift is the arithmetic floor). false where v + 2^(s-1) overflows.
+inline bool rne_shift64(std::int64_t v, int s, std::int64_t& out) {
+  std::int64_t t = 0;
+  if (__builtin_add_overflow(v, (std::int64_t(1) << (s - 1)) - 1 + ((v >> s) & 1), &t))
+    return false;
+  out = t >> s;
+  return true;
+}
+
+}  // namespace recip_detail
+
+// Inline: the interpolators call it once per sample.
+inline std::uint64_t Reciprocal::operator()(std::uint64_t m_raw) const {
+  using recip_detail::rne_shift64;
+  const int M = cfg_.input_bits, T = cfg_.table_bits, R = cfg_.output_bits;
+  const int W = working_bits();
+  // The shifts M, W and W - R = kGuardBits all lie in [1, 42] (the constructor's ranges).
+  const std::int64_t m = std::int64_t(m_raw);
+  std::int64_t r = std::int64_t(table_[std::size_t((m_raw >> (M - T)) & ((1u << T) - 1))]);
+  const std::int64_t two = std::int64_t(2) << W;
+  bool ok = m >= 0;
+  for (int it = 0; ok && it < cfg_.iterations; ++it) {
+    std::int64_t mr = 0, p = 0, q = 0;
+    ok = !__builtin_mul_overflow(m, r, &mr) && rne_shift64(mr, M, p) &&
+         !__builtin_mul_overflow(r, two - p, &q) && rne_shift64(q, W, r);
+  }
+  std::int64_t out = 0;
+  if (ok && rne_shift64(r, W - R, out))
+    return std::uint64_t(std::clamp(out, std::int64_t(1) << (R - 1), std::int64_t(1) << R));
+  return wide(m_raw);  // some product or sum left 64 bits
+}
 
 }  // namespace fxr
