@@ -1,6 +1,6 @@
 // Tests of the double conversions: fxp::from_double (core.hpp), Fixed::from_double and
 // from_double(v, Format) against the exact oracle, with the double's exact binary value read
-// from its IEEE-754 bits (std::bit_cast, independent of core's frexp-based decompose); NaN and
+// from its IEEE-754 bits (std::bit_cast); core's decompose against frexp/ldexp; NaN and
 // infinities; and to_double against the hardware's correctly rounded integer-to-double
 // conversion and hand-derived subnormal and overflow cases.
 #include <gtest/gtest.h>
@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <random>
+#include <vector>
 
 #include "fixedpoint/fixed.hpp"
 #include "fixedpoint/oracle.hpp"
@@ -49,6 +51,42 @@ std::optional<i128> oracle_from_double(double v, int frac, Quant q) {
     if (bits - shift > 127) return std::nullopt;
   }
   return oracle::round_pow2(b.mant, shift, q);
+}
+
+// decompose() reads the fields with integer operations; frexp/ldexp (the C library's exact
+// decomposition) is its oracle: the same mantissa and exponent, normalized to [2^52, 2^53), for
+// zeros, subnormals (every leading-bit position), normals, the extremes and random bit patterns.
+TEST(Decompose, EqualsFrexp) {
+  auto frexp_form = [](double v) -> fxp::ExactDouble {
+    if (v == 0.0) return {};
+    int e = 0;
+    const double f = std::frexp(v, &e);
+    return {static_cast<std::int64_t>(std::ldexp(f, 53)), e - 53};
+  };
+  std::vector<double> vs{0.0,
+                         -0.0,
+                         1.0,
+                         -1.0,
+                         0.5,
+                         3.0,
+                         std::numeric_limits<double>::max(),
+                         -std::numeric_limits<double>::max(),
+                         std::numeric_limits<double>::min(),
+                         std::numeric_limits<double>::denorm_min(),
+                         -std::numeric_limits<double>::denorm_min()};
+  for (int b = 0; b < 52; ++b)
+    vs.push_back(std::bit_cast<double>(std::uint64_t(1) << b));  // subnormal, leading bit b
+  std::mt19937_64 rng(5);
+  for (int i = 0; i < 200000; ++i) {
+    const double v = std::bit_cast<double>(rng());
+    if (std::isfinite(v)) vs.push_back(v);
+    vs.push_back(std::bit_cast<double>(rng() & ~(std::uint64_t(0x7ff) << 52)));  // subnormal
+  }
+  for (const double v : vs) {
+    const fxp::ExactDouble a = fxp::decompose(v), b = frexp_form(v);
+    ASSERT_EQ(a.mant, b.mant) << v;
+    ASSERT_EQ(a.exp, b.exp) << v;
+  }
 }
 
 std::optional<i128> try_from_double(double v, int frac, Quant q) {

@@ -15,6 +15,7 @@
 // Modes"); docs/fixedpoint.md has the table. No float arithmetic: doubles are decomposed exactly.
 #pragma once
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -423,11 +424,22 @@ inline std::string Format::str() const {
   throw_overflow(raw, frac, width, frac, is_signed, what);
 }
 
+// From the IEEE-754 binary64 fields, integer operations only: |mant| in [2^52, 2^53) (frexp's
+// normalization, f * 2^53; subnormals are normalized the same way), 0 for +-0.
 inline ExactDouble decompose(double v) {
-  if (v == 0.0) return {};
-  int e = 0;
-  const double f = std::frexp(v, &e);  // v = f * 2^e, 0.5 <= |f| < 1, exact
-  return {static_cast<std::int64_t>(std::ldexp(f, 53)), e - 53};  // exact: 53-bit integer
+  const auto bits = std::bit_cast<std::uint64_t>(v);
+  const int biased = int((bits >> 52) & 0x7ff);
+  std::uint64_t m = bits & ((std::uint64_t(1) << 52) - 1);
+  int exp = biased - 1075;
+  if (biased == 0) {
+    if (m == 0) return {};
+    const int shift = __builtin_clzll(m) - 11;  // the leading one to bit 52
+    m <<= shift;
+    exp = -1074 - shift;
+  } else {
+    m |= std::uint64_t(1) << 52;
+  }
+  return {(bits >> 63) ? -static_cast<std::int64_t>(m) : static_cast<std::int64_t>(m), exp};
 }
 
 namespace detail {

@@ -87,26 +87,33 @@ class DepthStage {
   Targets t_;
 };
 
+// A triangle's interpolation set-up, formed once per triangle by draw() and read by the colour
+// stages through a pointer (run_quads copies the stages per batch of quads; this stays put).
+struct InterpSetup {
+  BaryPlanes planes;
+  AttrBlend blend;
+};
+inline InterpSetup interp_setup(const Interpolator& interp, const SetupTriangle& tri) {
+  return {interp.planes(tri), interp.attr_blend(tri)};
+}
+
 // The fixed colour path. Returns the pixels whose attributes were interpolated. The
 // barycentrics and the blend are the interpolators' stepped forms (BaryPlanes, AttrBlend: per
 // triangle once), bit-identical to the per-sample ones.
 class FixedColourStage {
  public:
-  FixedColourStage(const SetupTriangle& tri, const Interpolator& interp, InterpStats& stats,
-                   int attr_frac_bits, const Targets& t)
+  // `setup`: the triangle's, when it has attribute channels (else null: never read).
+  FixedColourStage(const SetupTriangle& tri, const Interpolator& interp, const InterpSetup* setup,
+                   InterpStats& stats, int attr_frac_bits, const Targets& t)
       : tri_(&tri),
         interp_(&interp),
+        setup_(setup),
         stats_(&stats),
         af_(attr_frac_bits),
         interpolate_(tri.num_attributes > 0),
         colour_attrs_(tri.num_attributes >= 4),
         flat_(tri.flat_rgba),
-        t_(t) {
-    if (interpolate_) {
-      planes_ = interp.planes(tri);
-      blend_ = interp.attr_blend(tri);
-    }
-  }
+        t_(t) {}
 
   int run(const Quad& q, std::size_t base, std::uint8_t live) {
     if (!interpolate_) {
@@ -115,13 +122,14 @@ class FixedColourStage {
       written += unsigned(bits(live));
       return 0;
     }
-    interp_->quad_barycentrics(*tri_, planes_, q.x, q.y, live, bary_, *stats_);
+    std::array<std::array<std::int64_t, 3>, 4> bary;
+    interp_->quad_barycentrics(*tri_, setup_->planes, q.x, q.y, live, bary, *stats_);
     for (int bit = 0; bit < 4; ++bit) {
       if (!(live & (1u << bit))) continue;
       std::array<std::uint8_t, 4> px = flat_;
       if (colour_attrs_) {
         std::array<std::int32_t, 4> c4;
-        interp_->blend<4>(blend_, bary_[std::size_t(bit)], c4);
+        interp_->blend<4>(setup_->blend, bary[std::size_t(bit)], c4);
         px = pack_rgba8(c4, af_);
       }
       t_.color[base + t_.offset[bit]] = px;
@@ -136,38 +144,36 @@ class FixedColourStage {
  private:
   const SetupTriangle* tri_;
   const Interpolator* interp_;
+  const InterpSetup* setup_;
   InterpStats* stats_;
   int af_;
   bool interpolate_, colour_attrs_;
   std::array<std::uint8_t, 4> flat_;
   Targets t_;
-  BaryPlanes planes_;
-  AttrBlend blend_;
-  std::array<std::array<std::int64_t, 3>, 4> bary_{};
 };
 
 // A fragment program (early z: a program never changes depth, so the depth stage ran first).
 // Returns the pixels whose attributes were interpolated.
 class ProgramColourStage {
  public:
-  ProgramColourStage(const SetupTriangle& tri, const Interpolator& interp, InterpStats& stats,
-                     FragmentShader& shader, const Targets& t)
+  ProgramColourStage(const SetupTriangle& tri, const Interpolator& interp, const InterpSetup& setup,
+                     InterpStats& stats, FragmentShader& shader, const Targets& t)
       : tri_(&tri),
         interp_(&interp),
+        setup_(&setup),
         stats_(&stats),
         shader_(&shader),
         all4_(shader.needs_quad()),
-        t_(t),
-        planes_(interp.planes(tri)),
-        blend_(interp.attr_blend(tri)) {}
+        t_(t) {}
 
   int run(const Quad& q, std::size_t base, std::uint8_t live) {
     if (!live) return 0;
     const unsigned mask = all4_ ? 0xFu : live;
-    interp_->quad_barycentrics(*tri_, planes_, q.x, q.y, mask, bary_, *stats_);
+    std::array<std::array<std::int64_t, 3>, 4> bary;
+    interp_->quad_barycentrics(*tri_, setup_->planes, q.x, q.y, mask, bary, *stats_);
     for (int bit = 0; bit < 4; ++bit)
       if (mask & (1u << bit))
-        interp_->blend(blend_, bary_[std::size_t(bit)], attr_[std::size_t(bit)]);
+        interp_->blend(setup_->blend, bary[std::size_t(bit)], attr_[std::size_t(bit)]);
     shader_->shade_quad(attr_, live, out_);  // records its FragmentWork when recording
     for (int bit = 0; bit < 4; ++bit)
       if (live & (1u << bit)) t_.color[base + t_.offset[bit]] = out_[std::size_t(bit)];
@@ -180,13 +186,11 @@ class ProgramColourStage {
  private:
   const SetupTriangle* tri_;
   const Interpolator* interp_;
+  const InterpSetup* setup_;
   InterpStats* stats_;
   FragmentShader* shader_;
   bool all4_;
   Targets t_;
-  BaryPlanes planes_;
-  AttrBlend blend_;
-  std::array<std::array<std::int64_t, 3>, 4> bary_{};
   QuadAttributes attr_{};
   QuadColors out_{};
 };

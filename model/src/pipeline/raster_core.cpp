@@ -7,6 +7,7 @@
 #include "fxr/pipeline/raster_core.hpp"
 
 #include <chrono>
+#include <optional>
 
 #include "fragment_back_end.hpp"
 #include "work_trace.hpp"
@@ -108,12 +109,14 @@ void RasterCore::draw(const WindowTriangle& tri) {
   depth_eval_ = depth_quad_setup(st->depth, st->bbox, cfg_.precision.subpixel_bits);
   if (rec_) rec_->walk_begin();
   const back_end::Targets targets(fb_);
+  std::optional<back_end::InterpSetup> is;  // only for a triangle that interpolates
+  if (st->num_attributes > 0 || shader_) is = back_end::interp_setup(interp_, *st);
   if (shader_) {
-    back_end::ProgramColourStage colour(*st, interp_, stats_.interp, *shader_, targets);
+    back_end::ProgramColourStage colour(*st, interp_, *is, stats_.interp, *shader_, targets);
     walk(*st, targets, colour);
   } else {
-    back_end::FixedColourStage colour(*st, interp_, stats_.interp, cfg_.precision.attr_frac_bits,
-                                      targets);
+    back_end::FixedColourStage colour(*st, interp_, is ? &*is : nullptr, stats_.interp,
+                                      cfg_.precision.attr_frac_bits, targets);
     walk(*st, targets, colour);
   }
   // Host time is reported for setup and for raster + fragments together.

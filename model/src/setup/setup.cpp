@@ -31,7 +31,8 @@ namespace {
 // range too. Exponent inspection is exact; no float arithmetic.
 bool snap_checked(float v, int S, fxp::Quant rounding, std::int64_t limit, std::int64_t& out) {
   if (!std::isfinite(v)) return false;
-  if (v != 0.0f && std::ilogb(v) + S > 60) return false;
+  // floor(log2 |v|) = exp + 52 for the decomposition's mantissa in [2^52, 2^53).
+  if (v != 0.0f && fxp::decompose(v).exp + 52 + S > 60) return false;
   const i128 x = 2 * fxp::from_double(v, S, rounding);
   if (x > limit || x < -limit) return false;
   out = static_cast<std::int64_t>(x);
@@ -85,8 +86,7 @@ std::array<std::int64_t, 3> inverse_w_fixed(const std::array<float, 3>& inv_w, i
   }
   const float m = std::max({inv_w[0], inv_w[1], inv_w[2]});
   if (!(m > 0.0f)) return q;
-  int e = 0;
-  std::frexp(m, &e);  // m in [2^(e-1), 2^e), exact
+  const int e = fxp::decompose(m).exp + 53;  // m in [2^(e-1), 2^e), exact
   for (int i = 0; i < 3; ++i) {
     const i128 r = fxp::from_double(inv_w[i], QF - e, fxp::Quant::RndConv);
     q[i] = static_cast<std::int64_t>(std::clamp<i128>(r, 1, qmax));
