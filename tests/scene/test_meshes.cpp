@@ -126,7 +126,7 @@ TEST(Meshes, UvSphereCountsClosedOutward) {
 
 TEST(Meshes, ObjWithNormalsAndAQuad) {
   TempDir d;
-  const std::string path = d.write("square.obj", R"(# a quad (triangulated as a fan) and a triangle
+  const std::string path = d.write("square.obj", R"(# a quad (split in two) and a triangle
 v 0 0 0
 v 1 0 0
 v 1 1 0
