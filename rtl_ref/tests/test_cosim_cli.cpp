@@ -15,37 +15,15 @@
 #include <string>
 #include <vector>
 
+#include "common/run_cli.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Proc {
-  int status = -1;
-  std::string out;
-};
-
-Proc run(const std::string& cmd) {
-  Proc r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p))
-    r.out += buf;
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-int lines_naming(const std::string& out, const std::string& what) {
-  int n = 0;
-  std::size_t at = 0;
-  while (at < out.size()) {
-    const std::size_t end = std::min(out.find('\n', at), out.size());
-    if (out.substr(at, end - at).find(what) != std::string::npos) ++n;
-    at = end + 1;
-  }
-  return n;
-}
+using fxr::test::lines_naming;
+using Proc = fxr::test::RunResult;
+using fxr::test::run_command;
 
 const std::string kCosim = std::string(FXR_BINARY_DIR) + "/model/fxraster-cosim";
 
@@ -67,22 +45,10 @@ class CosimCli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string slurp(const std::string& name) const {
-    std::ifstream in(dir_ / name, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  }
-  std::vector<std::string> entries() const {
-    std::vector<std::string> v;
-    for (const auto& e : fs::recursive_directory_iterator(dir_)) {
-      std::string n = fs::relative(e.path(), dir_).string();
-      if (e.is_directory()) n += "/";
-      v.push_back(n);
-    }
-    std::sort(v.begin(), v.end());
-    return v;
-  }
+  std::string slurp(const std::string& name) const { return fxr::test::file_bytes(dir_ / name); }
+  std::vector<std::string> entries() const { return fxr::test::dir_entries(dir_); }
   Proc cosim(const std::string& args) const {
-    return run(kCosim + " --unit reciprocal " + path("v.hex") + " " + args);
+    return run_command(kCosim + " --unit reciprocal " + path("v.hex") + " " + args);
   }
   void expect_inputs_untouched() const {
     EXPECT_EQ(slurp("v.hex"), hex_);
@@ -107,10 +73,10 @@ TEST_F(CosimCli, TraceOverAnInputIsRefused) {
   for (const Case& c : cases) {
     SCOPED_TRACE(c.trace);
     const Proc r = cosim("--trace " + c.trace);
-    EXPECT_EQ(r.status, 2) << r.out;
-    EXPECT_EQ(lines_naming(r.out, "--trace " + c.trace), 1) << r.out;
-    EXPECT_NE(r.out.find("the input '" + c.input + "'"), std::string::npos) << r.out;
-    EXPECT_EQ(r.out.find("PASS"), std::string::npos) << r.out;  // refused before running
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_EQ(lines_naming(r.output, "--trace " + c.trace), 1) << r.output;
+    EXPECT_NE(r.output.find("the input '" + c.input + "'"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("PASS"), std::string::npos) << r.output;  // refused before running
     EXPECT_EQ(entries(), before);
     expect_inputs_untouched();
   }
@@ -131,10 +97,10 @@ TEST_F(CosimCli, TraceThatCannotBeWrittenIsAnErrorLeavingNothing) {
   for (const Case& c : cases) {
     SCOPED_TRACE(c.trace);
     const Proc r = cosim("--trace " + c.trace);
-    EXPECT_EQ(r.status, 1) << r.out;
-    EXPECT_EQ(lines_naming(r.out, "cannot write '" + c.trace + "'"), 1) << r.out;
-    EXPECT_NE(r.out.find(c.reason), std::string::npos) << r.out;
-    EXPECT_EQ(entries(), before) << r.out;  // no waveform, no temporary, no .hier file
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_EQ(lines_naming(r.output, "cannot write '" + c.trace + "'"), 1) << r.output;
+    EXPECT_NE(r.output.find(c.reason), std::string::npos) << r.output;
+    EXPECT_EQ(entries(), before) << r.output;  // no waveform, no temporary, no .hier file
     expect_inputs_untouched();
   }
 }
@@ -142,8 +108,8 @@ TEST_F(CosimCli, TraceThatCannotBeWrittenIsAnErrorLeavingNothing) {
 TEST_F(CosimCli, TraceReplacesAnEarlierWaveformAndLeavesNoTemporary) {
   std::ofstream(path("w.fst")) << "an earlier waveform\n";
   const Proc r = cosim("--trace " + path("w.fst"));
-  ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_NE(r.out.find("waveform: " + path("w.fst")), std::string::npos) << r.out;
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("waveform: " + path("w.fst")), std::string::npos) << r.output;
   EXPECT_EQ(entries(), (std::vector<std::string>{"v.hex", "v.hex.json", "w.fst"}));
   EXPECT_GT(fs::file_size(path("w.fst")), 100u);
   EXPECT_NE(slurp("w.fst"), "an earlier waveform\n");
@@ -168,16 +134,16 @@ TEST_F(CosimCli, NumericOptionsOutsideTheirRangeAreRefusedNamingTheOption) {
   for (const Case& c : cases) {
     SCOPED_TRACE(std::string(c.option) + " " + c.value);
     const Proc r = cosim(std::string(c.option) + " " + c.value);
-    EXPECT_EQ(r.status, 2) << r.out;
-    EXPECT_EQ(lines_naming(r.out, c.option), 1) << r.out;
-    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;  // one line only
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_EQ(lines_naming(r.output, c.option), 1) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;  // one line only
   }
   // The ends of the ranges are accepted.
   for (const char* ok :
        {"--seed 0 --gap 0 --stall 0", "--seed 18446744073709551615 --gap 99", "--bench 0.03"}) {
     SCOPED_TRACE(ok);
     const Proc r = cosim(ok);
-    EXPECT_EQ(r.status, 0) << r.out;
+    EXPECT_EQ(r.status, 0) << r.output;
   }
 }
 

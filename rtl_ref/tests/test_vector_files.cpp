@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/run_cli.hpp"
 #include "common/seed.hpp"
 #include "file_units.hpp"
 #include "units.hpp"
@@ -18,21 +19,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Proc {
-  int status = -1;
-  std::string out;
-};
-
+using Proc = fxr::test::RunResult;
 Proc run(const std::string& cmd) {
-  Proc r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p))
-    r.out += buf;
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return fxr::test::run_command(cmd);
 }
 
 const std::string kCosim = std::string(FXR_BINARY_DIR) + "/model/fxraster-cosim";
@@ -123,9 +112,9 @@ TEST_F(VectorFiles, SystemVerilogTestbenchPasses) {
   for (const char* unit : {"coverage", "tile", "depth", "reciprocal"}) {
     const Proc r =
         run(kTb + " +unit=" + unit + " +vectors=" + path(std::string(unit) + ".hex") + " +seed=7");
-    EXPECT_EQ(r.status, 0) << r.out;
-    EXPECT_NE(r.out.find(std::string("PASS ") + unit + ": 3000 vectors"), std::string::npos)
-        << r.out;
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find(std::string("PASS ") + unit + ": 3000 vectors"), std::string::npos)
+        << r.output;
   }
 }
 
@@ -139,17 +128,17 @@ TEST_F(VectorFiles, SystemVerilogTestbenchCatchesAWrongVector) {
   out[117].r ^= 4;
   write_vectors(path("bad.hex"), "reciprocal", v.fields, recip_rows(in, out), v.sidecar);
   const Proc r = run(kTb + " +unit=reciprocal +vectors=" + path("bad.hex"));
-  EXPECT_NE(r.status, 0) << r.out;
-  EXPECT_NE(r.out.find("reciprocal vector 117"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("FAIL"), std::string::npos) << r.out;
+  EXPECT_NE(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("reciprocal vector 117"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("FAIL"), std::string::npos) << r.output;
 }
 
 TEST_F(VectorFiles, CosimCommandPassesFailsAndRejects) {
   write_default_files(*this, test::test_seed(14), 1000, "");
   for (const char* unit : {"coverage", "tile", "depth", "reciprocal"}) {
     const Proc r = run(kCosim + " --unit " + unit + " " + path(std::string(unit) + ".hex"));
-    EXPECT_EQ(r.status, 0) << r.out;
-    EXPECT_NE(r.out.find("mismatches 0"), std::string::npos) << r.out;
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("mismatches 0"), std::string::npos) << r.output;
   }
   // A wrong expected output: exit 1, the vector named.
   Vectors v = read_vectors(path("coverage.hex"));
@@ -159,8 +148,8 @@ TEST_F(VectorFiles, CosimCommandPassesFailsAndRejects) {
   out[42].mask ^= 8;
   write_vectors(path("bad.hex"), "coverage", v.fields, coverage_rows(in, out), v.sidecar);
   Proc r = run(kCosim + " --unit coverage " + path("bad.hex"));
-  EXPECT_EQ(r.status, 1) << r.out;
-  EXPECT_NE(r.out.find("first mismatch at vector 42 (line 43)"), std::string::npos) << r.out;
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("first mismatch at vector 42 (line 43)"), std::string::npos) << r.output;
   // A malformed line: exit 2, file and line named.
   {
     std::ifstream f(path("depth.hex"));
@@ -172,14 +161,14 @@ TEST_F(VectorFiles, CosimCommandPassesFailsAndRejects) {
     std::ofstream(path("depth.hex")) << text;
   }
   r = run(kCosim + " --unit depth " + path("depth.hex"));
-  EXPECT_EQ(r.status, 2) << r.out;
-  EXPECT_NE(r.out.find(path("depth.hex") + ":3: column 6"), std::string::npos) << r.out;
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(path("depth.hex") + ":3: column 6"), std::string::npos) << r.output;
   // A unit that does not match the sidecar: exit 2.
   r = run(kCosim + " --unit depth " + path("reciprocal.hex"));
-  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_EQ(r.status, 2) << r.output;
   // --trace writes a waveform.
   r = run(kCosim + " --unit reciprocal " + path("reciprocal.hex") + " --trace " + path("run.fst"));
-  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(path("run.fst")));
 }
 
@@ -194,11 +183,11 @@ TEST(GoldenVectors, AgreeWithTheRtl) {
       if (e.path().extension() != ".hex") continue;
       const std::string f = e.path().string();
       const Proc r = run(kCosim + " --unit " + unit + " " + f);
-      if (r.status == 2 && r.out.find("has no verilated") != std::string::npos) {
+      if (r.status == 2 && r.output.find("has no verilated") != std::string::npos) {
         std::printf("[golden] %s: no verilated unit for its configuration, skipped\n", f.c_str());
         continue;
       }
-      EXPECT_EQ(r.status, 0) << r.out;
+      EXPECT_EQ(r.status, 0) << r.output;
       ++checked;
       const Vectors v = read_vectors(f);
       const bool tb_layout =
@@ -210,8 +199,8 @@ TEST(GoldenVectors, AgreeWithTheRtl) {
            v.precision("recip_table_bits") == 8 && v.precision("recip_iterations") == 1);
       if (tb_layout && v.precision("subpixel_bits") == 8) {
         const Proc t = run(kTb + " +unit=" + unit + " +vectors=" + f);
-        EXPECT_EQ(t.status, 0) << t.out;
-        std::printf("[golden] %s", t.out.c_str());
+        EXPECT_EQ(t.status, 0) << t.output;
+        std::printf("[golden] %s", t.output.c_str());
       }
     }
   }
@@ -235,12 +224,13 @@ TEST(GoldenVectors, TileDefault) {
   EXPECT_GT(count[1], 0);
   EXPECT_GT(count[2], 0);
   const Proc r = run(kCosim + " --unit tile " + f + " --seed 3");
-  EXPECT_EQ(r.status, 0) << r.out;
-  EXPECT_NE(r.out.find("C++ block vs file: 0 of 600 vectors mismatch"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("sent 600, received 600, mismatches 0"), std::string::npos) << r.out;
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("C++ block vs file: 0 of 600 vectors mismatch"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("sent 600, received 600, mismatches 0"), std::string::npos) << r.output;
   const Proc t = run(kTb + " +unit=tile +vectors=" + f + " +seed=3");
-  EXPECT_EQ(t.status, 0) << t.out;
-  EXPECT_NE(t.out.find("PASS tile: 600 vectors"), std::string::npos) << t.out;
+  EXPECT_EQ(t.status, 0) << t.output;
+  EXPECT_NE(t.output.find("PASS tile: 600 vectors"), std::string::npos) << t.output;
 }
 
 }  // namespace

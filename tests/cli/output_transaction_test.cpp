@@ -29,32 +29,8 @@ class OutputTransaction : public fxr::test::TempDirTest {
 
  protected:
   OutputTransaction() : TempDirTest("fxr_outtx_") {}
-  // Every entry under the test directory, relative, sorted; directories end in '/'.
-  std::vector<std::string> entries() const {
-    std::vector<std::string> v;
-    for (const auto& e : fs::recursive_directory_iterator(dir_)) {
-      std::string n = fs::relative(e.path(), dir_).string();
-      if (e.is_directory()) n += "/";
-      v.push_back(n);
-    }
-    std::sort(v.begin(), v.end());
-    return v;
-  }
-  std::string slurp(const std::string& name) const {
-    std::ifstream in(dir_ / name, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  }
-  // The lines of the output that name `what`.
-  static int lines_naming(const std::string& output, const std::string& what) {
-    int n = 0;
-    std::size_t at = 0;
-    while (at < output.size()) {
-      const std::size_t end = std::min(output.find('\n', at), output.size());
-      if (output.substr(at, end - at).find(what) != std::string::npos) ++n;
-      at = end + 1;
-    }
-    return n;
-  }
+  std::vector<std::string> entries() const { return fxr::test::dir_entries(dir_); }
+  std::string slurp(const std::string& name) const { return fxr::test::file_bytes(dir_ / name); }
 };
 
 constexpr const char* kScene = R"({"framebuffer": {"width": 32, "height": 24},
@@ -101,7 +77,7 @@ TEST_F(OutputTransaction, LastOutputImpossibleLeavesNoFileOfTheRun) {
     const std::vector<std::string> before = entries();
     const RunResult r = fxr::test::run_fxraster(expand(c.args, dir_.string()));
     EXPECT_EQ(r.status, 1) << r.output;
-    EXPECT_EQ(lines_naming(r.output, path(c.blocked)), 1) << r.output;
+    EXPECT_EQ(fxr::test::lines_naming(r.output, path(c.blocked)), 1) << r.output;
     EXPECT_NE(r.output.find("cannot write '" + path(c.blocked) + "'"), std::string::npos)
         << r.output;
     EXPECT_EQ(entries(), before) << r.output;  // nothing added: no output, no temporary

@@ -21,6 +21,8 @@
 #include "fxr/io/atomic_file.hpp"
 #include "fxr/io/output_set.hpp"
 
+#include "common/run_cli.hpp"
+
 namespace fxr {
 namespace {
 
@@ -41,21 +43,8 @@ class OutputSetTest : public ::testing::Test {
   void put(const std::string& name, const std::string& text) const {
     std::ofstream(dir_ / name, std::ios::binary) << text;
   }
-  std::string slurp(const std::string& name) const {
-    std::ifstream in(dir_ / name, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  }
-  // Every entry under the directory (recursively), relative, sorted; directories end in '/'.
-  std::vector<std::string> entries() const {
-    std::vector<std::string> v;
-    for (const auto& e : fs::recursive_directory_iterator(dir_)) {
-      std::string n = fs::relative(e.path(), dir_).string();
-      if (e.is_directory()) n += "/";
-      v.push_back(n);
-    }
-    std::sort(v.begin(), v.end());
-    return v;
-  }
+  std::string slurp(const std::string& name) const { return fxr::test::file_bytes(dir_ / name); }
+  std::vector<std::string> entries() const { return fxr::test::dir_entries(dir_); }
   std::vector<std::string> hidden() const {
     std::vector<std::string> v;
     for (const std::string& e : entries())
