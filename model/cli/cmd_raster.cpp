@@ -104,7 +104,8 @@ int cmd_raster(const RasterOptions& o) {
   stats["precision"] = fxr::precision_to_json(cfg.precision);
   stats["budgets"] = fxr::budgets_to_json(r.budgets);
   stats["stats"] = fxr::stats_to_json(r.stats);
-  stats["stats"]["host"]["repeat"] = repeat_json(r.passes, r.stats.raster.fragments);
+  const ordered_json rep = repeat_json(r.passes, r.stats.raster.fragments);
+  stats["stats"]["host"]["repeat"] = rep;
   stats["stats"]["host"]["peak_rss_bytes"] = peak_rss_bytes();
   // The four files are one transaction (fxr/io/output_set.hpp): all of them or none.
   fxr::OutputSet out({o.input});
@@ -116,7 +117,6 @@ int cmd_raster(const RasterOptions& o) {
   std::printf("fxraster raster %s: %dx%d, %s\n", o.input.c_str(), w, h, o.depth.c_str());
   print_summary(r.stats);
   if (passes > 1) {
-    const ordered_json rep = repeat_json(r.passes, r.stats.raster.fragments);
     std::printf("  %d passes: back end min %.4f s, median %.4f s (%.3g / %.3g covered px/s)\n",
                 passes, rep["back_end_s"]["min"].get<double>(),
                 rep["back_end_s"]["median"].get<double>(),
