@@ -397,6 +397,10 @@ TEST(Interp, StatsAccumulate) {
 TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
   const std::uint64_t seed = test_seed("Interp.SteppedFormsEqualThePerSampleDatapath", 2026);
   std::uint64_t narrow = 0, wide = 0, outside = 0;
+  // Quads through BaryPlanes' 64-bit form and through its 128-bit one; the largest |n_i| the
+  // 64-bit form met (its bound is 2^61).
+  std::uint64_t form64 = 0, form128 = 0;
+  i128 max_n64 = 0;
   for (const InterpCase& c : kCases) {
     for (const InterpMode mode : {InterpMode::Perspective, InterpMode::Affine}) {
       SCOPED_TRACE(std::string(c.name) + (mode == InterpMode::Affine ? " affine" : ""));
@@ -426,13 +430,19 @@ TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
           const unsigned mask = unsigned(uniform(rng, 1, 15));
           std::array<std::array<std::int64_t, 3>, 4> got{};
           ip.quad_barycentrics(*t, planes, qx, qy, mask, got, stepped);
+          const bool form_64 = planes.narrow && qx >= planes.x0 && qx + 1 <= planes.x1 &&
+                               qy >= planes.y0 && qy + 1 <= planes.y1;
+          ++(form_64 ? form64 : form128);
           for (int bit = 0; bit < 4; ++bit) {
             if (!(mask & (1u << bit))) continue;
             const int px = qx + (bit & 1), py = qy + (bit >> 1);
             const auto e = edge_values(*t, px, py, c.S);
             i128 sum = 0;
-            for (int i = 0; i < 3; ++i)
-              sum += e[i] * (mode == InterpMode::Affine ? i128(1) : i128(t->q[i]));
+            for (int i = 0; i < 3; ++i) {
+              const i128 n = e[i] * (mode == InterpMode::Affine ? i128(1) : i128(t->q[i]));
+              sum += n;
+              if (form_64) max_n64 = std::max(max_n64, n < 0 ? -n : n);
+            }
             (sum <= 0 ? outside : sum < (i128(1) << 63) ? narrow : wide) += 1;
             const auto want = ip.barycentrics(*t, px, py, per_sample);
             ASSERT_EQ(got[bit], want) << "pixel (" << px << ", " << py << ")";
@@ -454,9 +464,16 @@ TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
   }
   std::cout << "[interp] stepped vs per-sample: " << narrow << " samples with sum < 2^63, " << wide
             << " wider, " << outside << " with sum <= 0\n";
+  std::cout << "[interp] quads through the 64-bit plane form " << form64 << ", the 128-bit one "
+            << form128 << "; largest |n_i| in the 64-bit form 2^"
+            << fxp::bit_length(fxp::u128(max_n64)) - 1 << "\n";
   EXPECT_GT(narrow, 10000u);
   EXPECT_GT(wide, 10000u);
   EXPECT_GT(outside, 100u);
+  EXPECT_GT(form64, 10000u);
+  EXPECT_GT(form128, 10000u);
+  EXPECT_GE(max_n64, i128(1) << 59);  // the 64-bit form used close to its bound
+  EXPECT_LE(max_n64, i128(1) << 61);
 }
 
 // extremes, against the FPU: c / 2^AF * 255 is exact in float64 and nearbyint rounds half-even.

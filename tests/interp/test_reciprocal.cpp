@@ -137,6 +137,76 @@ TEST(Reciprocal, SixtyFourBitPathEqualsTheWideOne) {
   }
 }
 
+// The bound behind proven64(): every iterate r in [0, 2^W + 1], 2 - m r never negative, so that
+// m * r < 2^(M+W+2) and r * (2 - m r) < 2^(2W+2). Checked on the iteration re-done in 128 bits
+// (the intermediates the 64-bit path forms unchecked) over every input of small configurations
+// and random inputs of the widest proven ones (M = 30, R = 28: M + W + 2 = 2W + 2 = 62, the
+// limit), with the worst seeds (T = 1) among them; one bit more in M or R leaves the proven path.
+TEST(Reciprocal, ProvenSixtyFourBitBound) {
+  struct Peaks {
+    i128 r = 0, mr = 0, q = 0, r_min = 0, two_minus_p_min = 0;
+  };
+  auto run = [](const Reciprocal& rc, std::uint64_t m_raw, Peaks& pk) {
+    const RecipConfig& c = rc.config();
+    const int M = c.input_bits, T = c.table_bits, W = rc.working_bits();
+    const i128 m = i128(m_raw), two = i128(2) << W;
+    i128 r = rc.table()[std::size_t((m_raw >> (M - T)) & ((std::uint64_t(1) << T) - 1))];
+    auto rne = [](i128 v, int sh) {
+      return (v + ((i128(1) << (sh - 1)) - 1) + ((v >> sh) & 1)) >> sh;
+    };
+    for (int it = 0; it < c.iterations; ++it) {
+      const i128 mr = m * r, p = rne(mr, M), q = r * (two - p);
+      pk.mr = std::max(pk.mr, mr);
+      pk.q = std::max(pk.q, q);
+      pk.two_minus_p_min = std::min(pk.two_minus_p_min, two - p);
+      r = rne(q, W);
+      pk.r = std::max(pk.r, r);
+      pk.r_min = std::min(pk.r_min, r);
+    }
+  };
+  auto check = [](const Reciprocal& rc, const Peaks& pk) {
+    const RecipConfig& c = rc.config();
+    const int M = c.input_bits, W = rc.working_bits();
+    EXPECT_LE(pk.r, (i128(1) << W) + 1) << "M " << M << " T " << c.table_bits;
+    EXPECT_GE(pk.r_min, 0);
+    EXPECT_GE(pk.two_minus_p_min, 0);
+    EXPECT_LT(pk.mr, i128(1) << (M + W + 2));
+    EXPECT_LT(pk.q, i128(1) << (2 * W + 2));
+  };
+  for (int M : {8, 12})
+    for (int R : {4, M, 2 * M})
+      for (int T = 1; T <= M; T += 3)
+        for (int k = 1; k <= 4; ++k) {
+          const Reciprocal rc({M, T, k, R});
+          ASSERT_TRUE(rc.proven64());
+          Peaks pk{0, 0, 0, i128(1) << 100, i128(1) << 100};
+          for (std::uint64_t m = std::uint64_t(1) << M; m < (std::uint64_t(2) << M); ++m) {
+            run(rc, m, pk);
+            ASSERT_EQ(rc(m), rc.wide(m)) << "M " << M << " T " << T << " k " << k << " m " << m;
+          }
+          check(rc, pk);
+        }
+  std::mt19937_64 rng(2027);
+  for (int T : {1, 2, 8, 16}) {
+    const Reciprocal rc({30, T, 4, 28});
+    ASSERT_TRUE(rc.proven64());
+    Peaks pk{0, 0, 0, i128(1) << 100, i128(1) << 100};
+    const std::uint64_t one = std::uint64_t(1) << 30;
+    for (int n = 0; n < 50000; ++n) {
+      // Both ends of each seed interval (where the seed's error peaks), then random inputs.
+      const std::uint64_t idx = rng() % (std::uint64_t(1) << T), w = one >> T;
+      const std::uint64_t m = n % 3 == 0   ? one + idx * w
+                              : n % 3 == 1 ? one + (idx + 1) * w - 1
+                                           : one + rng() % one;
+      run(rc, m, pk);
+      ASSERT_EQ(rc(m), rc.wide(m)) << "T " << T << " m " << m;
+    }
+    check(rc, pk);
+  }
+  EXPECT_FALSE(Reciprocal({31, 8, 1, 28}).proven64());  // M + W + 2 = 63
+  EXPECT_FALSE(Reciprocal({30, 8, 1, 29}).proven64());  // 2W + 2 = 64
+}
+
 TEST(Reciprocal, EndpointsAndRange) {
   const Reciprocal rc({24, 8, 2, 24});
   EXPECT_EQ(rc(std::uint64_t(1) << 24), std::uint64_t(1) << 24);        // 1/1 = 1

@@ -147,6 +147,34 @@ BaryPlanes Interpolator::planes(const SetupTriangle& tri) const {
     p.dx[i] = p.a[i] * (i128(1) << step);
     p.dy[i] = p.b[i] * (i128(1) << step);
   }
+  // The narrow form over the bounding box widened to whole quads (a quad's first pixel is even).
+  const Rect& bb = tri.bbox;
+  if (bb.empty()) return p;
+  const int x0 = bb.x0 & ~1, y0 = bb.y0 & ~1, x1 = (bb.x1 - 1) | 1, y1 = (bb.y1 - 1) | 1;
+  const int S = cfg_.precision.subpixel_bits;
+  const i128 limit = i128(1) << 61;
+  auto value = [&](int i, int px, int py) {
+    return p.a[i] * sample_coord(px, S) + p.b[i] * sample_coord(py, S) + p.c[i];
+  };
+  bool fits = true;
+  for (int i = 0; i < 3; ++i)
+    for (const int px : {x0, x1})
+      for (const int py : {y0, y1}) {
+        const i128 v = value(i, px, py);
+        fits = fits && v <= limit && v >= -limit;
+      }
+  if (!fits) return p;
+  p.narrow = true;
+  p.x0 = x0;
+  p.y0 = y0;
+  p.x1 = x1;
+  p.y1 = y1;
+  for (int i = 0; i < 3; ++i) {
+    // |dx_i| = |n_i(x0 + 1, y0) - n_i(x0, y0)| <= 2^62 (x1 > x0: the range is whole quads).
+    p.n_org[i] = std::int64_t(value(i, x0, y0));
+    p.dx64[i] = std::int64_t(p.dx[i]);
+    p.dy64[i] = std::int64_t(p.dy[i]);
+  }
   return p;
 }
 

@@ -34,6 +34,7 @@ Reciprocal::Reciprocal(const RecipConfig& cfg) : cfg_(cfg) {
   check("recip_iterations", cfg.iterations, 0, 4);
   check("recip_output_bits", cfg.output_bits, 1, 40);
   const int T = cfg.table_bits, W = working_bits();
+  proven64_ = cfg.input_bits + W + 2 <= 62 && 2 * W + 2 <= 62;
   // Entry i: 1 / midpoint of [1 + i/2^T, 1 + (i+1)/2^T) = 2^(T+1) / (2^(T+1) + 2i + 1), the
   // constant with the smallest worst relative error over the interval, rounded to W bits.
   table_.resize(std::size_t(1) << T);

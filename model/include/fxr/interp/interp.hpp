@@ -60,6 +60,14 @@ static_assert(table_complete(kInterpStatsFields),
 struct BaryPlanes {
   std::array<fxp::i128, 3> a{}, b{}, c{};  // q_i-weighted edge coefficients
   std::array<fxp::i128, 3> dx{}, dy{};     // n_i's change over one pixel in x, in y
+  // The narrow form: where |n_i| <= 2^61 at the four corners of the pixel range [x0, x1] x
+  // [y0, y1] (the bounding box widened to whole quads), it holds at every pixel of the range (n_i
+  // is linear), and n_i = n_org_i + dx_i (px - x0) + dy_i (py - y0) is formed in 64 bits: each
+  // partial sum is a difference of two such values, below 2^62, and sum(n_i) below 2^63. The
+  // same integers, so the same results.
+  bool narrow = false;
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+  std::array<std::int64_t, 3> n_org{}, dx64{}, dy64{};
 };
 
 // The attribute blend sum_i(l_i * a_i) as a0 * 2^BF + l1 * (a1 - a0) + l2 * (a2 - a0) (the same
@@ -77,6 +85,14 @@ namespace interp_detail {
 // v < 2^127. fxp::round_shift(v, s, RndConv) for these arguments.
 inline fxp::u128 rne_u128(fxp::u128 v, int s) {
   return (v + ((fxp::u128(1) << (s - 1)) - 1) + ((v >> s) & 1)) >> s;
+}
+// The same for s in [64, 127], from 64-bit shifts of the high word (the kept part's lowest bit is
+// bit s - 64 of the high word; the sum v + 2^(s-1) - 1 + lsb is formed in 128 bits).
+inline std::uint64_t rne_u128_high(fxp::u128 v, int s) {
+  const int sh = s - 64;
+  const std::uint64_t lsb = (std::uint64_t(v >> 64) >> sh) & 1;
+  const fxp::u128 t = v + ((fxp::u128(1) << (s - 1)) - 1) + lsb;
+  return std::uint64_t(t >> 64) >> sh;
 }
 // The same for a signed 64-bit v with |v| < 2^62, s in [1, 62] (the shift is the arithmetic floor).
 inline std::int64_t rne_i64(std::int64_t v, int s) {
@@ -136,15 +152,16 @@ class Interpolator {
  private:
   // The barycentrics of one sample from its perspective sums n_i (sum > 0); as
   // barycentrics_from_edges() without the outside fallback.
-  std::array<std::int64_t, 3> from_sums(const std::array<fxp::i128, 3>& n, fxp::i128 sum,
-                                        InterpStats& stats) const;
+  // T: fxp::i128, or std::int64_t for the narrow form (every n_i and the sum provably fit).
+  template <class T>
+  std::array<std::int64_t, 3> from_sums(T n1, T n2, T sum, InterpStats& stats) const;
 
   InterpConfig cfg_;
   Reciprocal recip_;
 };
 
-inline std::array<std::int64_t, 3> Interpolator::from_sums(const std::array<fxp::i128, 3>& n,
-                                                           fxp::i128 sum,
+template <class T>
+inline std::array<std::int64_t, 3> Interpolator::from_sums(T n1, T n2, T sum,
                                                            InterpStats& stats) const {
   using fxp::u128;
   using namespace interp_detail;
@@ -153,7 +170,9 @@ inline std::array<std::int64_t, 3> Interpolator::from_sums(const std::array<fxp:
   const std::int64_t one = std::int64_t(1) << BF;
   ++stats.fragments;
   std::array<std::int64_t, 3> l{};
-  if (sum < (fxp::i128(1) << 63)) {
+  bool sum64 = true;  // an int64 sum always fits; a 128-bit one where below 2^63
+  if constexpr (sizeof(T) > 8) sum64 = sum < (T(1) << 63);
+  if (sum64) {
     // The normalized 64-bit datapath (a leading-zero count and a shift, as a hardware
     // normalizer): sum' = sum * 2^(62 - lead) in [2^62, 2^63), n_i' = n_i * 2^(62 - lead). Every
     // rounding below is the one of the general path with both operands scaled by the same power
@@ -174,18 +193,24 @@ inline std::array<std::int64_t, 3> Interpolator::from_sums(const std::array<fxp:
     ++stats.reciprocals;
     // lambda_i = RNE(n_i * r / 2^s), s = R + lead + renorm - BF, = RNE(n_i' * r / 2^s').
     const int s2 = R + 62 - BF + renorm;  // >= 1 + 62 - 30 + 0 > 0
-    auto lambda = [&](fxp::i128 ni) -> std::int64_t {
+    auto lambda = [&](T ni) -> std::int64_t {
       if (ni <= 0) return 0;
       // n_i >= 2^(lead + 1 + renorm) (> sum; helper pixels only): n_i * r / 2^s >=
-      // 2^(lead + 1 + renorm) * 2^(R-1) / 2^(R + lead + renorm - BF) = 2^BF: clamped to one.
-      if (ni >= (fxp::i128(1) << (lead + 1 + renorm))) return one;
+      // 2^(lead + 1 + renorm) * 2^(R-1) / 2^(R + lead + renorm - BF) = 2^BF: clamped to one. (A
+      // threshold beyond T's range is one no n_i reaches.)
+      const int t = lead + 1 + renorm;
+      if (t < int(sizeof(T) * 8) - 1 && ni >= (T(1) << t)) return one;
       const u128 v = u128(std::uint64_t(ni) << up) * r;  // n_i' < 2^(63 + renorm), r <= 2^40
       if (s2 > 127) return 0;
+      if (s2 >= 64) {  // the usual case (R + 62 - BF >= 64 for R + 2 >= BF)
+        const std::uint64_t q = rne_u128_high(v, s2);
+        return q >= std::uint64_t(one) ? one : std::int64_t(q);
+      }
       const u128 q = rne_u128(v, s2);
       return q >= u128(one) ? one : std::int64_t(q);
     };
-    l[1] = lambda(n[1]);
-    l[2] = lambda(n[2]);
+    l[1] = lambda(n1);
+    l[2] = lambda(n2);
   } else {
     // sum = m * 2^lead with m in [1, 2) as u1.M, rounded half-to-even.
     const u128 us = u128(sum);
@@ -198,15 +223,15 @@ inline std::array<std::int64_t, 3> Interpolator::from_sums(const std::array<fxp:
     const std::uint64_t r = recip_(std::uint64_t(t));  // ~ 2^R / m, r <= 2^R
     ++stats.reciprocals;
     const int s = R + lead - BF;  // >= 1 + 63 - 30 > 0
-    auto lambda = [&](fxp::i128 ni) -> std::int64_t {
+    auto lambda = [&](T ni) -> std::int64_t {
       if (ni <= 0) return 0;
       const u128 v = mul_u128_u64(u128(ni), r);  // < 2^(product_bits - 1) <= 2^127
       if (s > 127) return 0;                     // v / 2^s < 1/2
       const u128 q = rne_u128(v, s);
       return q >= u128(one) ? one : std::int64_t(q);
     };
-    l[1] = lambda(n[1]);
-    l[2] = lambda(n[2]);
+    l[1] = lambda(n1);
+    l[2] = lambda(n2);
   }
   if (l[1] + l[2] > one) l[2] = one - l[1];
   l[0] = one - l[1] - l[2];
@@ -217,6 +242,21 @@ inline void Interpolator::quad_barycentrics(const SetupTriangle& tri, const Bary
                                             int qy, unsigned mask,
                                             std::array<std::array<std::int64_t, 3>, 4>& out,
                                             InterpStats& stats) const {
+  if (p.narrow && qx >= p.x0 && qx + 1 <= p.x1 && qy >= p.y0 && qy + 1 <= p.y1) {
+    std::array<std::int64_t, 3> n0{};
+    for (int i = 0; i < 3; ++i)
+      n0[i] = p.n_org[i] + p.dx64[i] * (qx - p.x0) + p.dy64[i] * (qy - p.y0);
+    for (int bit = 0; bit < 4; ++bit) {
+      if (!(mask & (1u << bit))) continue;
+      std::array<std::int64_t, 3> n = n0;
+      for (int i = 0; i < 3; ++i)
+        n[i] += (bit & 1 ? p.dx64[i] : 0) + (bit & 2 ? p.dy64[i] : 0);
+      const std::int64_t sum = n[0] + n[1] + n[2];
+      out[std::size_t(bit)] = sum > 0 ? from_sums(n[1], n[2], sum, stats)
+                                      : barycentrics(tri, qx + (bit & 1), qy + (bit >> 1), stats);
+    }
+    return;
+  }
   const int S = cfg_.precision.subpixel_bits;
   const fxp::i128 xs = sample_coord(qx, S), ys = sample_coord(qy, S);
   std::array<fxp::i128, 3> n0{};
@@ -233,7 +273,7 @@ inline void Interpolator::quad_barycentrics(const SetupTriangle& tri, const Bary
         n[i] += p.dy[i];
     const fxp::i128 sum = n[0] + n[1] + n[2];
     // sum <= 0 only outside the triangle (helper pixels): the per-sample path and its fallback.
-    out[std::size_t(bit)] = sum > 0 ? from_sums(n, sum, stats)
+    out[std::size_t(bit)] = sum > 0 ? from_sums(n[1], n[2], sum, stats)
                                     : barycentrics(tri, qx + (bit & 1), qy + (bit >> 1), stats);
   }
 }

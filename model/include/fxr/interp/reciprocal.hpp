@@ -33,12 +33,18 @@ class Reciprocal {
   std::uint64_t operator()(std::uint64_t m_raw) const;
   // The same result through the 128-bit datapath always (for the test that the two agree).
   std::uint64_t wide(std::uint64_t m_raw) const;
+  // True where M + W + 2 <= 62 and 2W + 2 <= 62: every product and rounding sum then provably
+  // fits 64 bits and operator() skips its overflow checks. The bound (docs/interp.md, "The
+  // reciprocal's 64-bit datapath"): every iterate r lies in [0, 2^W + 1] and m * r / 2^M stays
+  // below 2 * 2^W, so m * r < 2^(M+W+2) and r * (2 - m r) < 2^(2W+2).
+  bool proven64() const { return proven64_; }
   // Seed table: entry i ~ 1/(1 + (2i + 1) / 2^(T+1)) with W fraction bits (ties to even).
   const std::vector<std::uint64_t>& table() const { return table_; }
 
  private:
   RecipConfig cfg_;
   std::vector<std::uint64_t> table_;
+  bool proven64_ = false;
 };
 
 namespace recip_detail {
@@ -65,6 +71,15 @@ inline std::uint64_t Reciprocal::operator()(std::uint64_t m_raw) const {
   const std::int64_t m = std::int64_t(m_raw);
   std::int64_t r = std::int64_t(table_[std::size_t((m_raw >> (M - T)) & ((1u << T) - 1))]);
   const std::int64_t two = std::int64_t(2) << W;
+  if (proven64_) {  // the same roundings without the checks (every sum below 2^62)
+    auto rne = [](std::int64_t v, int sh) {
+      return (v + ((std::int64_t(1) << (sh - 1)) - 1) + ((v >> sh) & 1)) >> sh;
+    };
+    for (int it = 0; it < cfg_.iterations; ++it)
+      r = rne(r * (two - rne(m * r, M)), W);
+    return std::uint64_t(
+        std::clamp(rne(r, W - R), std::int64_t(1) << (R - 1), std::int64_t(1) << R));
+  }
   bool ok = m >= 0;
   for (int it = 0; ok && it < cfg_.iterations; ++it) {
     std::int64_t mr = 0, p = 0, q = 0;
