@@ -77,8 +77,9 @@ void run(benchmark::State& state, const std::vector<WindowTriangle>& tris,
     state.PauseTiming();
     core.clear();
     state.ResumeTiming();
+    auto lap = fxr::RasterCore::HostClock::now();  // the lap form, as `fxraster raster`
     for (const WindowTriangle& t : tris)
-      core.draw(t);
+      lap = core.draw(t, lap);
     benchmark::DoNotOptimize(core.framebuffer().color.data());
     frags += core.stats().raster.fragments;
     triangles += tris.size();

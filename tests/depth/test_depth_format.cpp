@@ -146,6 +146,9 @@ TEST(DepthTest, AllEightFunctions) {
         const int rel = a < b ? 0 : (a == b ? 1 : 2);
         EXPECT_EQ(depth_test(funcs[fi], a, b), ((fi >> rel) & 1) != 0)
             << name(funcs[fi]) << " " << a << " vs " << b;
+        // The branch-free form of the fragment back end against the same oracle.
+        EXPECT_EQ(depth_test_table(depth_test_mask(funcs[fi]), a, b), ((fi >> rel) & 1) != 0)
+            << name(funcs[fi]) << " " << a << " vs " << b;
       }
     }
   }

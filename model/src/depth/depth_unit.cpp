@@ -64,11 +64,6 @@ std::uint64_t f64_bits_of_ratio(std::uint64_t num, std::uint64_t den) {
 
 }  // namespace
 
-std::uint32_t depth_max_value(DepthFormat f) {
-  if (f == DepthFormat::D32F) return 0x3f800000u;  // 1.0f
-  return (std::uint32_t(1) << unorm_bits(f)) - 1;
-}
-
 std::uint32_t f32_bits_round(i128 v, int frac) {
   if (v <= 0) return 0;
   const int len = fxp::bit_length(static_cast<u128>(v));

@@ -60,21 +60,33 @@ struct Targets {
 class DepthStage {
  public:
   DepthStage(const DepthConfig& cfg, const DepthQuadEval& eval, const Targets& t)
-      : cfg_(cfg), eval_(eval), t_(t) {}
+      : cfg_(cfg), eval_(eval), t_(t), test_(depth_test_mask(cfg.func)), write_(cfg.write) {}
 
   std::uint8_t run(const Quad& q, std::size_t base) {
     std::array<std::uint32_t, 4> z{};
     depth_quad(cfg_, eval_, q.x, q.y, z);
     unsigned live = 0;
-    for (int bit = 0; bit < 4; ++bit) {
-      if (!(q.mask & (1u << bit))) continue;
-      const std::size_t idx = base + t_.offset[bit];
-      ++t_.coverage[idx];
-      if (!depth_test(cfg_.func, z[std::size_t(bit)], t_.depth[idx])) continue;
-      live |= 1u << bit;
-      if (cfg_.write) t_.depth[idx] = z[std::size_t(bit)];
+    if (q.mask == 0xF) {  // a full quad (every accepted tile's): no per-sample branch
+      for (int bit = 0; bit < 4; ++bit) {
+        const std::size_t idx = base + t_.offset[bit];
+        ++t_.coverage[idx];
+        const std::uint32_t stored = t_.depth[idx];
+        const bool pass = depth_test_table(test_, z[std::size_t(bit)], stored);
+        live |= unsigned(pass) << bit;
+        if (write_) t_.depth[idx] = pass ? z[std::size_t(bit)] : stored;
+      }
+      tested += 4;
+    } else {  // a partial quad: its uncovered pixels may lie outside the framebuffer
+      for (int bit = 0; bit < 4; ++bit) {
+        if (!(q.mask & (1u << bit))) continue;
+        const std::size_t idx = base + t_.offset[bit];
+        ++t_.coverage[idx];
+        if (!depth_test_table(test_, z[std::size_t(bit)], t_.depth[idx])) continue;
+        live |= 1u << bit;
+        if (write_) t_.depth[idx] = z[std::size_t(bit)];
+      }
+      tested += unsigned(bits(q.mask));
     }
-    tested += unsigned(bits(q.mask));
     passed += unsigned(bits(live));
     return std::uint8_t(live);
   }
@@ -85,6 +97,8 @@ class DepthStage {
   DepthConfig cfg_;
   DepthQuadEval eval_;
   Targets t_;
+  unsigned test_;  // depth_test_mask(cfg.func)
+  bool write_;
 };
 
 // A triangle's interpolation set-up, formed once per triangle by draw() and read by the colour
@@ -117,8 +131,13 @@ class FixedColourStage {
 
   int run(const Quad& q, std::size_t base, std::uint8_t live) {
     if (!interpolate_) {
-      for (int bit = 0; bit < 4; ++bit)
-        if (live & (1u << bit)) t_.color[base + t_.offset[bit]] = flat_;
+      if (live == 0xF) {
+        for (int bit = 0; bit < 4; ++bit)
+          t_.color[base + t_.offset[bit]] = flat_;
+      } else {
+        for (int bit = 0; bit < 4; ++bit)
+          if (live & (1u << bit)) t_.color[base + t_.offset[bit]] = flat_;
+      }
       written += unsigned(bits(live));
       return 0;
     }

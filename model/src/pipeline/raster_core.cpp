@@ -15,7 +15,7 @@
 namespace fxr {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Clock = RasterCore::HostClock;
 
 // The framebuffer must fit the precision's max viewport and hold the viewport.
 const RasterCoreConfig& checked(const RasterCoreConfig& c) {
@@ -98,13 +98,13 @@ void RasterCore::walk(const SetupTriangle& tri, const back_end::Targets& targets
   stats_.rop.pixels_written += colour.written;
 }
 
-void RasterCore::draw(const WindowTriangle& tri) {
-  const auto t0 = Clock::now();
+RasterCore::HostClock::time_point RasterCore::draw(const WindowTriangle& tri,
+                                                   HostClock::time_point start) {
   SetupResult st = setup_triangle(setup_cfg_, tri, stats_.setup);
   const auto t1 = Clock::now();
-  stats_.host.setup += std::chrono::duration<double>(t1 - t0).count();
+  stats_.host.setup += std::chrono::duration<double>(t1 - start).count();
   if (rec_) rec_->setup(st.outcome, tri.num_attributes);
-  if (!st) return;
+  if (!st) return t1;
   apply_depth_bias(bias_, st->depth);  // polygon offset (no-op when off)
   depth_eval_ = depth_quad_setup(st->depth, st->bbox, cfg_.precision.subpixel_bits);
   if (rec_) rec_->walk_begin();
@@ -120,7 +120,9 @@ void RasterCore::draw(const WindowTriangle& tri) {
     walk(*st, targets, colour);
   }
   // Host time is reported for setup and for raster + fragments together.
-  stats_.host.raster += std::chrono::duration<double>(Clock::now() - t1).count();
+  const auto t2 = Clock::now();
+  stats_.host.raster += std::chrono::duration<double>(t2 - t1).count();
+  return t2;
 }
 
 }  // namespace fxr

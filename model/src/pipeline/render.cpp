@@ -9,7 +9,7 @@
 namespace fxr {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Clock = RasterCore::HostClock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -48,6 +48,9 @@ void clip_and_draw(const std::vector<ClipTriangle>& tris, const ClipConfig& clip
   std::vector<WindowTriangle> win;
   std::size_t obj = 0;
   if (programs && !programs->shaders.empty()) core.bind(programs->shaders[0]);
+  // One clock reading per step, shared by the step that ends and the one that begins (the lap
+  // form of RasterCore::draw): the clip time of a triangle runs from the end of the last draw.
+  auto lap = Clock::now();
   for (const ClipTriangle& t : tris) {
     if (programs) {
       const std::size_t before = obj;
@@ -56,12 +59,13 @@ void clip_and_draw(const std::vector<ClipTriangle>& tris, const ClipConfig& clip
       if (obj != before) core.bind(programs->shaders[obj]);
     }
     win.clear();
-    const auto t0 = Clock::now();
     const ClipOutcome outcome = clip_triangle(clip, t, win, core.stats().clip);
-    core.stats().host.clip += seconds_since(t0);
+    const auto clipped = Clock::now();
+    core.stats().host.clip += std::chrono::duration<double>(clipped - lap).count();
+    lap = clipped;
     if (rec) rec->clip(outcome, int(win.size()));
     for (const WindowTriangle& w : win)
-      core.draw(w);
+      lap = core.draw(w, lap);
   }
 }
 
@@ -165,8 +169,9 @@ RenderResult render_window_triangles(const std::vector<WindowTriangle>& tris,
                                      const RasterCoreConfig& cfg, timing::WorkRecorder* rec,
                                      int passes) {
   return draw_passes(cfg, rec, passes, [&](RasterCore& core) {
+    auto lap = Clock::now();
     for (const WindowTriangle& w : tris)
-      core.draw(w);
+      lap = core.draw(w, lap);
   });
 }
 

@@ -68,7 +68,10 @@ static_assert(table_complete(kDepthStatsFields),
               "DepthStats: a member is missing from its field table");
 
 // The largest stored value of an UNORM format (2^n - 1); for D32F the bits of 1.0f.
-std::uint32_t depth_max_value(DepthFormat f);
+inline std::uint32_t depth_max_value(DepthFormat f) {
+  if (f == DepthFormat::D32F) return 0x3f800000u;  // 1.0f
+  return f == DepthFormat::D16 ? 0xFFFFu : 0xFFFFFFu;
+}
 // Stored value of a window depth d in [0, 1] (clamped; NaN gives 0), e.g. for the clear value:
 // UNORM: round(d * (2^n - 1)) by `rounding`, from d's exact binary value; D32F: the bits of the
 // float nearest to d (ties to even). Integer arithmetic only.
@@ -210,6 +213,19 @@ inline bool depth_test(DepthFunc func, std::uint32_t incoming, std::uint32_t sto
       return true;
   }
   return false;
+}
+
+// The same test as a 3-bit truth table over (incoming < stored, ==, >), for a branch-free test
+// per sample: depth_test(f, a, b) == depth_test_table(depth_test_mask(f), a, b) for every f, a, b
+// (tests/depth checks it).
+inline unsigned depth_test_mask(DepthFunc func) {
+  unsigned m = 0;
+  for (unsigned c = 0; c < 3; ++c)  // c: 0 less, 1 equal, 2 greater
+    m |= unsigned(depth_test(func, c == 2 ? 2u : 1u, c == 0 ? 2u : 1u)) << c;
+  return m;
+}
+inline bool depth_test_table(unsigned mask, std::uint32_t incoming, std::uint32_t stored) {
+  return (mask >> (unsigned(incoming >= stored) + unsigned(incoming > stored))) & 1u;
 }
 
 class DepthBuffer {

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -104,7 +105,12 @@ class RasterCore {
   // make_depth_config, make_interp_config). Throws ConfigError when the precision block has no
   // fitting width or the viewport does not fit the framebuffer or the precision's max viewport.
   explicit RasterCore(const RasterCoreConfig& cfg);
-  void draw(const WindowTriangle& tri);
+  using HostClock = std::chrono::steady_clock;
+  // Draws one triangle. The lap form: `start` is when its setup began (the end of the caller's
+  // previous step, so that consecutive steps share one clock reading); returns when its walk
+  // ended. Host times only: the model's results never depend on them.
+  HostClock::time_point draw(const WindowTriangle& tri, HostClock::time_point start);
+  void draw(const WindowTriangle& tri) { draw(tri, HostClock::now()); }
   // The framebuffer back to its clear values and every statistic to zero, as a newly built core
   // (for drawing the same list again: `fxraster raster --repeat`, the benchmarks).
   void clear();
