@@ -206,6 +206,10 @@ std::vector<ClipTriangle> run_vertex_stage(const Scene& scene, VertexStats& stat
     light.ambient = float(scene.light->ambient);
   }
   std::vector<ClipTriangle> out;
+  std::size_t total = 0;  // one clip triangle per mesh triangle: allocated once
+  for (const Object& o : scene.objects)
+    total += o.mesh.triangles.size();
+  out.reserve(total);
   std::uint32_t next_id = 0;
   std::vector<glm::vec4> clip, lit;
   for (std::size_t oi = 0; oi < scene.objects.size(); ++oi) {
