@@ -43,6 +43,7 @@ if(TARGET test_shade)
   add_dependencies(test_shade fxraster)  # test_cli_effects runs the built command
 endif()
 fxr_test(zfight fxr_model)
+fxr_test(study fxr_model)
 fxr_test(timing fxr_model nlohmann_json::nlohmann_json)
 if(TARGET test_timing)
   add_dependencies(test_timing fxraster)  # cli_timing_test runs the built command
