@@ -44,6 +44,10 @@ if(TARGET test_shade)
 endif()
 fxr_test(zfight fxr_model)
 fxr_test(study fxr_model)
+fxr_test(sweep fxr_model)
+if(TARGET test_sweep)
+  add_dependencies(test_sweep fxraster)  # cli_sweep_test runs the built command
+endif()
 fxr_test(timing fxr_model nlohmann_json::nlohmann_json)
 if(TARGET test_timing)
   add_dependencies(test_timing fxraster)  # cli_timing_test runs the built command

@@ -67,5 +67,7 @@ Command add_raster(CLI::App& app);
 Command add_info(CLI::App& app);
 Command add_zfight(CLI::App& app);  // cmd_zfight.cpp: the depth-precision study
 Command add_vectors(CLI::App& app);
+Command add_sweep(CLI::App& app);        // cmd_sweep.cpp: the accuracy / cost sweep
+Command add_sweep_merge(CLI::App& app);  // cmd_sweep.cpp: its shards combined
 
 }  // namespace fxr::cli

@@ -5,6 +5,8 @@
 //   fxraster info [SCENE.json] [--set KEY=VALUE ...] [--timing ...] | info --fields
 //   fxraster zfight [--quick] [-o DIR] [--vectors DIR]
 //   fxraster vectors --unit U --count N --seed S [--set precision.K=V] -o FILE.hex | --check FILE
+//   fxraster sweep SPEC.json -o DIR [--dry-run] [--jobs N] [--shard K/N]
+//   fxraster sweep-merge -o OUT DIR...
 //
 // Exit status (docs/cli.md): 0 success, 2 bad input (one line naming the file / key / line),
 // 1 other failure (an output could not be written), 70 an internal error (a broken invariant of
@@ -32,7 +34,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   const std::vector<Command> commands = {
-      add_render(app), add_raster(app), add_info(app), add_zfight(app), add_vectors(app),
+      add_render(app),  add_raster(app), add_info(app),        add_zfight(app),
+      add_vectors(app), add_sweep(app),  add_sweep_merge(app),
   };
 
   try {

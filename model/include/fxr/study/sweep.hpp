@@ -1,0 +1,131 @@
+// fxr/study/sweep.hpp — the accuracy / cycles / host-time / datapath-cost sweep behind
+// `fxraster sweep` (docs/sweep.md): a spec names scenes, axes (scene keys such as precision.*,
+// timing keys) and a design (grid, random, Latin hypercube); every point is rendered on every
+// scene and measured against the float64 reference, the baseline point, the timing model and the
+// datapath cost proxy (fxr/study/datapath_cost.hpp).
+//
+// The pieces are separable so that a run can be split across processes and machines: the spec and
+// its points are pure functions of the spec file; one point's result is a record (PointRecord)
+// written to its own file; the CSVs are assembled from the records alone, in point order, so the
+// same records give the same bytes however they were produced (one process, --jobs N, shards
+// merged).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fxr/common/precision.hpp"
+
+namespace fxr::study {
+
+// One axis: a key and its values. A key starting with "timing." is a timing-model key (given to
+// it without the prefix, as --timing-set), any other a scene key (as --set).
+struct SweepAxis {
+  std::string key;
+  bool timing = false;
+  std::string target;  // the key without the "timing." prefix
+  std::vector<nlohmann::json> values;
+  std::vector<std::string> where;  // per value: "SPEC, line N" (for messages)
+};
+
+enum class SweepDesign { Grid, Random, Lhs, OneAtATime };
+const char* name(SweepDesign d);
+
+struct SweepSpec {
+  std::string source;                    // the spec file (or the name given to parse_sweep_spec)
+  std::vector<std::string> scenes;       // as written
+  std::vector<std::string> scene_paths;  // resolved against the spec file's directory
+  std::vector<std::string> scene_where;  // "SPEC, line N" of each (for messages)
+  std::vector<SweepAxis> axes;
+  SweepDesign design = SweepDesign::Grid;
+  int samples = 0;  // random / lhs: points besides the baseline
+  std::uint64_t seed = 1;
+  bool reference = true;                // compare against the float64 reference
+  bool timing = true;                   // run the timing model
+  std::vector<std::string> objectives;  // pareto.csv: sweep.csv columns, each minimized
+  nlohmann::ordered_json canonical;     // the spec normalized: what the hash covers
+  std::uint64_t hash = 0;               // FNV-1a 64 of canonical.dump()
+};
+
+// Throws ConfigError naming the file, key path and line (as the scene loader does).
+SweepSpec load_sweep_spec(const std::string& path);
+SweepSpec parse_sweep_spec(const std::string& text, const std::string& source);
+// The spec again from its canonical form (sweep.json's "spec"; no file is read, scene paths are
+// not resolved): for merging records.
+SweepSpec sweep_spec_from_canonical(const nlohmann::ordered_json& canonical,
+                                    const std::string& source);
+
+// Every axis value alone, on every scene (or the timing model): a value the model refuses by
+// itself is an error of the spec (ConfigError naming the spec's key path and line, and the
+// model's message); combinations the model refuses are recorded as invalid points instead.
+void check_sweep_values(const SweepSpec& spec);
+
+struct SweepPoint {
+  int index = 0;  // 0: the baseline (every axis at the scene's or timing model's own value)
+  std::vector<std::optional<nlohmann::json>> values;  // per axis; nullopt: not overridden
+  std::uint64_t hash = 0;  // FNV-1a 64 of the overrides' text ("" for the baseline)
+  std::vector<std::string> scene_overrides, timing_overrides;  // KEY=VALUE
+  std::string label() const;  // "baseline" or the overrides, space-separated
+};
+
+// The baseline, then the design's points: the full grid in axis order (the last axis fastest),
+// `samples` random / Latin-hypercube points drawn from the seed, or one axis at a time (each
+// value of each axis with every other axis at the baseline) (docs/sweep.md).
+std::vector<SweepPoint> sweep_points(const SweepSpec& spec);
+
+// A point's result on every scene of the spec: sweep.csv's and host.csv's cells, in the order
+// of sweep_columns() / host_columns().
+struct SceneResult {
+  std::vector<std::string> cells;
+  std::vector<std::string> host;
+};
+struct PointRecord {
+  std::uint64_t spec_hash = 0;
+  int point = 0;
+  std::uint64_t point_hash = 0;
+  std::vector<SceneResult> scenes;
+};
+nlohmann::ordered_json record_to_json(const PointRecord& r);
+// Throws ConfigError naming `source` for a record that is not one.
+PointRecord record_from_json(const nlohmann::json& j, const std::string& source);
+// "points/p000012-0123456789abcdef.json": where a point's record lives inside the sweep directory.
+std::string record_name(const SweepPoint& p);
+
+std::vector<std::string> sweep_columns(const SweepSpec& spec);
+std::vector<std::string> host_columns(const SweepSpec& spec);
+
+// The baseline's images on one scene, for the pixels a point changes: colours as RGBA8, depths
+// as stored (compared as stored values in the same format, as depth values across formats).
+struct SweepBaseline {
+  int width = 0, height = 0;
+  DepthFormat depth_format = DepthFormat::D24;
+  std::vector<std::uint32_t> color, depth;
+};
+
+// Renders `point` on scene `scene` and measures it. A configuration the model refuses
+// (ConfigError: a precision out of range, a width no datapath has) gives a row whose status is
+// "invalid: MESSAGE" and whose metrics are empty; anything else propagates. `base` (the baseline's
+// images; null for the baseline itself) gives the changed-pixel counts; `keep`, when not null,
+// receives this render's images (the baseline's, for the points after it).
+SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int scene,
+                            const SweepBaseline* base, SweepBaseline* keep);
+
+// The files assembled from every point's record (records[i] for point i): sweep.csv, host.csv
+// and pareto.csv (per scene, the rows no other row of the scene dominates on the objectives).
+std::string sweep_csv(const SweepSpec& spec, const std::vector<PointRecord>& records);
+std::string host_csv(const SweepSpec& spec, const std::vector<PointRecord>& records);
+std::string pareto_csv(const SweepSpec& spec, const std::vector<PointRecord>& records);
+
+// The indices of the non-dominated vectors (every objective minimized): v is dominated when
+// some w is <= in every objective and < in one. Equal vectors do not dominate each other.
+std::vector<std::size_t> pareto_front(const std::vector<std::vector<double>>& objectives);
+
+// FNV-1a, 64 bits (the hashes of specs and points), and its 16-digit hex form.
+std::uint64_t fnv1a64(const std::string& text);
+std::string hex64(std::uint64_t v);
+
+}  // namespace fxr::study

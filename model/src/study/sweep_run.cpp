@@ -1,0 +1,371 @@
+// One sweep point on one scene, its record, and the CSVs assembled from the records
+// (fxr/study/sweep.hpp, docs/sweep.md).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <sstream>
+
+#include "fxr/common/errors.hpp"
+#include "fxr/common/input_file.hpp"
+#include "fxr/depth/depth.hpp"
+#include "fxr/reference/compare.hpp"
+#include "fxr/reference/reference.hpp"
+#include "fxr/scene/scene.hpp"
+#include "fxr/shade/render.hpp"
+#include "fxr/study/datapath_cost.hpp"
+#include "fxr/study/sweep.hpp"
+#include "fxr/timing/timing.hpp"
+
+namespace fxr::study {
+
+using nlohmann::json;
+using nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// The metric columns after the point's identity and status, in sweep.csv's order.
+std::vector<std::string> metric_columns(const SweepSpec& s) {
+  std::vector<std::string> v = {"fragments", "pixels_written"};
+  if (s.reference) {
+    for (const char* c : {"coverage_mismatch", "fragment_count_mismatch", "depth_unit", "depth_p50",
+                          "depth_p99", "depth_max", "depth_mean", "eye_max", "eye_rel_max",
+                          "color_max", "color_mean", "psnr_db", "color_pixels_off"})
+      v.push_back(c);
+  }
+  v.push_back("changed_color_px");
+  v.push_back("changed_depth_px");
+  if (s.timing) {
+    v.push_back("cycles");
+    v.push_back("frame_time_us");
+    v.push_back("bottleneck");
+  }
+  for (const char* c : {"edge_value_bits", "persp_sum_bits", "depth_eval_bits"})
+    v.push_back(c);
+  for (const auto& [name, value] : datapath_cost_columns(DatapathCost{}))
+    v.push_back(name);
+  return v;
+}
+
+// Doubles as the shortest text that reads back as the same double ("%.17g" is exact but long;
+// the shortest round-trip form is the same bytes for the same value everywhere).
+std::string num(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[40];
+  for (int prec = 1; prec <= 17; ++prec) {
+    std::snprintf(buf, sizeof buf, "%.*g", prec, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+std::string num(std::uint64_t v) {
+  return std::to_string(v);
+}
+
+std::string axis_cell(const std::optional<json>& v) {
+  if (!v) return "";  // the baseline: the scene's own value
+  return v->is_string() ? v->get<std::string>() : v->dump();
+}
+
+// RFC 4180: a cell with a comma, a quote or a line break is quoted, its quotes doubled.
+std::string csv_cell(const std::string& c) {
+  if (c.find_first_of(",\"\r\n") == std::string::npos) return c;
+  std::string q = "\"";
+  for (const char ch : c) {
+    if (ch == '"') q += '"';
+    q += ch;
+  }
+  return q + "\"";
+}
+
+std::string csv_line(const std::vector<std::string>& cells) {
+  std::string line;
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    line.append(i ? "," : "").append(csv_cell(cells[i]));
+  return line.append("\n");
+}
+
+double seconds(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::vector<std::string> identity(const SweepSpec& spec, const SweepPoint& p, int scene) {
+  std::vector<std::string> c = {std::to_string(p.index), hex64(p.hash),
+                                spec.scenes[std::size_t(scene)]};
+  for (const auto& v : p.values)
+    c.push_back(axis_cell(v));
+  return c;
+}
+
+}  // namespace
+
+std::vector<std::string> sweep_columns(const SweepSpec& spec) {
+  std::vector<std::string> v = {"point", "point_hash", "scene"};
+  for (const SweepAxis& a : spec.axes)
+    v.push_back(a.key);
+  v.push_back("status");
+  for (const std::string& m : metric_columns(spec))
+    v.push_back(m);
+  return v;
+}
+
+std::vector<std::string> host_columns(const SweepSpec& spec) {
+  std::vector<std::string> v = {"point", "point_hash", "scene"};
+  for (const SweepAxis& a : spec.axes)
+    v.push_back(a.key);
+  v.push_back("status");
+  for (const char* c : {"host_render_s", "host_back_end_s", "host_timing_s", "host_reference_s"})
+    v.push_back(c);
+  return v;
+}
+
+SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int scene,
+                            const SweepBaseline* base, SweepBaseline* keep) {
+  SceneResult out;
+  out.cells = identity(spec, point, scene);
+  out.host = out.cells;
+  const std::size_t n_metrics = metric_columns(spec).size();
+  std::optional<Scene> sc;
+  std::optional<timing::TimingConfig> tcfg;
+  try {
+    sc = load_scene(spec.scene_paths[std::size_t(scene)], point.scene_overrides);
+    if (spec.timing) tcfg = timing::timing_config_from_overrides(point.timing_overrides);
+    (void)derive_budgets(sc->precision);
+  } catch (const ConfigError& e) {
+    // A combination the model refuses (each value alone was checked when the sweep started).
+    const std::string status = "invalid: " + printable(e.what(), 300);
+    out.cells.push_back(status);
+    out.cells.resize(out.cells.size() + n_metrics);
+    out.host.push_back(status);
+    out.host.resize(out.host.size() + 4);
+    return out;
+  }
+
+  timing::WorkRecorder recorder;
+  const auto t0 = Clock::now();
+  const EffectsResult er = render_effects(*sc, tcfg ? &recorder : nullptr);
+  const double render_s = seconds(t0);
+  const RenderResult& r = er.main;
+  double timing_s = 0, reference_s = 0;
+  std::optional<timing::TimingReport> trep;
+  if (tcfg) {
+    const auto t1 = Clock::now();
+    trep = timing::run_timing(*tcfg, recorder.trace());
+    timing_s = seconds(t1);
+  }
+  std::optional<CompareReport> rep;
+  if (spec.reference) {
+    const auto t2 = Clock::now();
+    const ReferenceImage ref = render_reference(er.prepared);
+    rep = compare(r.fb, ref, er.prepared);
+    reference_s = seconds(t2);
+  }
+
+  std::vector<std::string>& c = out.cells;
+  c.push_back("ok");
+  c.push_back(num(r.stats.raster.fragments));
+  c.push_back(num(r.stats.rop.pixels_written));
+  if (rep) {
+    c.push_back(num(rep->coverage_mismatch));
+    c.push_back(num(rep->fragment_count_mismatch));
+    c.push_back(rep->depth_unit);
+    for (const double v : {rep->depth_p50, rep->depth_p99, rep->depth_max, rep->depth_mean})
+      c.push_back(num(v));
+    c.push_back(rep->eye_available ? num(rep->eye_max) : "");
+    c.push_back(rep->eye_available ? num(rep->eye_rel_max) : "");
+    c.push_back(num(rep->color_max));
+    c.push_back(num(rep->color_mean));
+    c.push_back(rep->psnr_db ? num(*rep->psnr_db) : "inf");
+    c.push_back(num(rep->color_pixels_off));
+  }
+  // Pixels that differ from the baseline's render of the scene (0 for the baseline itself; every
+  // pixel when the framebuffer size differs).
+  std::uint64_t changed_color = 0, changed_depth = 0;
+  const std::vector<std::uint32_t>& depth = r.fb.depth.data();
+  if (base) {
+    const std::size_t n = r.fb.color.size();
+    if (base->width != r.fb.width || base->height != r.fb.height) {
+      changed_color = changed_depth = n;
+    } else {
+      const bool same_format = base->depth_format == r.fb.depth_format;
+      for (std::size_t i = 0; i < n; ++i) {
+        std::uint32_t rgba = 0;
+        std::memcpy(&rgba, r.fb.color[i].data(), 4);
+        changed_color += rgba != base->color[i];
+        changed_depth += same_format ? depth[i] != base->depth[i]
+                                     : depth_to_double(r.fb.depth_format, depth[i]) !=
+                                           depth_to_double(base->depth_format, base->depth[i]);
+      }
+    }
+  }
+  c.push_back(num(changed_color));
+  c.push_back(num(changed_depth));
+  if (trep) {
+    c.push_back(num(trep->cycles));
+    c.push_back(num(trep->frame_time_us()));
+    c.push_back(trep->bottleneck >= 0 ? trep->stages[std::size_t(trep->bottleneck)].name : "");
+  }
+  c.push_back(std::to_string(r.budgets.edge_value_bits));
+  c.push_back(std::to_string(r.budgets.persp_sum_bits));
+  c.push_back(std::to_string(r.budgets.depth_eval_bits));
+  for (const auto& [name, value] : datapath_cost_columns(datapath_cost(sc->precision, r.budgets)))
+    c.push_back(num(value));
+  if (c.size() != out.host.size() + 1 + n_metrics)
+    throw InternalError("sweep: a row's cells do not match its columns");
+
+  out.host.push_back("ok");
+  const HostTimes& h = r.stats.host;
+  out.host.push_back(num(render_s));
+  out.host.push_back(num(h.setup + h.raster));
+  out.host.push_back(num(timing_s));
+  out.host.push_back(num(reference_s));
+
+  if (keep) {
+    keep->width = r.fb.width;
+    keep->height = r.fb.height;
+    keep->depth_format = r.fb.depth_format;
+    keep->color.resize(r.fb.color.size());
+    for (std::size_t i = 0; i < r.fb.color.size(); ++i)
+      std::memcpy(&keep->color[i], r.fb.color[i].data(), 4);
+    keep->depth = depth;
+  }
+  return out;
+}
+
+ordered_json record_to_json(const PointRecord& r) {
+  ordered_json scenes = ordered_json::array();
+  for (const SceneResult& s : r.scenes)
+    scenes.push_back({{"cells", s.cells}, {"host", s.host}});
+  return {{"spec_hash", hex64(r.spec_hash)},
+          {"point", r.point},
+          {"point_hash", hex64(r.point_hash)},
+          {"scenes", scenes}};
+}
+
+PointRecord record_from_json(const json& j, const std::string& source) {
+  auto bad = [&](const std::string& why) -> PointRecord {
+    throw ConfigError("", source + ": not a sweep point record (" + why + ")");
+  };
+  if (!j.is_object()) return bad("not an object");
+  PointRecord r;
+  auto hex = [&](const char* key, std::uint64_t& out) {
+    const auto it = j.find(key);
+    if (it == j.end() || !it->is_string() || it->get<std::string>().size() != 16) {
+      bad(std::string("no ") + key);
+      return;
+    }
+    out = std::stoull(it->get<std::string>(), nullptr, 16);
+  };
+  hex("spec_hash", r.spec_hash);
+  hex("point_hash", r.point_hash);
+  const auto p = j.find("point");
+  if (p == j.end() || !p->is_number_integer()) return bad("no point");
+  r.point = p->get<int>();
+  const auto sc = j.find("scenes");
+  if (sc == j.end() || !sc->is_array()) return bad("no scenes");
+  for (const json& s : *sc) {
+    SceneResult res;
+    if (!s.is_object() || !s.contains("cells") || !s.contains("host")) return bad("a scene entry");
+    for (const char* key : {"cells", "host"}) {
+      const json& a = s[key];
+      if (!a.is_array()) return bad(std::string("a scene's ") + key);
+      for (const json& v : a) {
+        if (!v.is_string()) return bad(std::string("a scene's ") + key);
+        (std::strcmp(key, "cells") == 0 ? res.cells : res.host).push_back(v.get<std::string>());
+      }
+    }
+    r.scenes.push_back(std::move(res));
+  }
+  return r;
+}
+
+namespace {
+
+template <class Cells>
+std::string assemble(const std::vector<std::string>& header, const std::vector<PointRecord>& recs,
+                     Cells cells) {
+  std::string text = csv_line(header);
+  for (const PointRecord& r : recs)
+    for (const SceneResult& s : r.scenes) {
+      const std::vector<std::string>& c = cells(s);
+      if (c.size() != header.size())
+        throw InternalError("sweep: a record's row does not match the columns");
+      text += csv_line(c);
+    }
+  return text;
+}
+
+}  // namespace
+
+std::string sweep_csv(const SweepSpec& spec, const std::vector<PointRecord>& records) {
+  return assemble(sweep_columns(spec), records,
+                  [](const SceneResult& s) -> const std::vector<std::string>& { return s.cells; });
+}
+
+std::string host_csv(const SweepSpec& spec, const std::vector<PointRecord>& records) {
+  return assemble(host_columns(spec), records,
+                  [](const SceneResult& s) -> const std::vector<std::string>& { return s.host; });
+}
+
+std::vector<std::size_t> pareto_front(const std::vector<std::vector<double>>& objectives) {
+  std::vector<std::size_t> front;
+  for (std::size_t i = 0; i < objectives.size(); ++i) {
+    bool dominated = false;
+    for (std::size_t j = 0; j < objectives.size() && !dominated; ++j) {
+      if (i == j) continue;
+      bool le = true, lt = false;
+      for (std::size_t k = 0; k < objectives[i].size(); ++k) {
+        le = le && objectives[j][k] <= objectives[i][k];
+        lt = lt || objectives[j][k] < objectives[i][k];
+      }
+      dominated = le && lt;
+    }
+    if (!dominated) front.push_back(i);
+  }
+  return front;
+}
+
+std::string pareto_csv(const SweepSpec& spec, const std::vector<PointRecord>& records) {
+  const std::vector<std::string> cols = sweep_columns(spec);
+  std::vector<std::size_t> obj_col;
+  for (const std::string& o : spec.objectives)
+    obj_col.push_back(std::size_t(std::find(cols.begin(), cols.end(), o) - cols.begin()));
+  const std::size_t status_col = 3 + spec.axes.size();
+  std::vector<std::string> header = {"scene", "point", "point_hash"};
+  for (const SweepAxis& a : spec.axes)
+    header.push_back(a.key);
+  for (const std::string& o : spec.objectives)
+    header.push_back(o);
+  std::string text = csv_line(header);
+  for (std::size_t sc = 0; sc < spec.scenes.size(); ++sc) {
+    std::vector<const SceneResult*> rows;
+    std::vector<std::vector<double>> obj;
+    for (const PointRecord& r : records) {
+      if (sc >= r.scenes.size()) continue;
+      const SceneResult& s = r.scenes[sc];
+      if (s.cells[status_col] != "ok") continue;
+      std::vector<double> v;
+      for (const std::size_t c : obj_col)  // an empty cell (no eye depth): not comparable, +inf
+        v.push_back(s.cells[c].empty() ? std::numeric_limits<double>::infinity()
+                                       : std::strtod(s.cells[c].c_str(), nullptr));
+      rows.push_back(&s);
+      obj.push_back(std::move(v));
+    }
+    for (const std::size_t i : pareto_front(obj)) {
+      const std::vector<std::string>& c = rows[i]->cells;
+      std::vector<std::string> line = {c[2], c[0], c[1]};
+      for (std::size_t k = 0; k < spec.axes.size(); ++k)
+        line.push_back(c[3 + k]);
+      for (const std::size_t oc : obj_col)
+        line.push_back(c[oc]);
+      text += csv_line(line);
+    }
+  }
+  return text;
+}
+
+}  // namespace fxr::study

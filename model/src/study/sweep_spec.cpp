@@ -1,0 +1,393 @@
+// The sweep spec (fxr/study/sweep.hpp, docs/sweep.md): the strict reader of SPEC.json, its
+// canonical form and hash, and the design's points.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+#include <set>
+
+#include "fxr/common/errors.hpp"
+#include "fxr/common/input_file.hpp"
+#include "fxr/json/reader.hpp"
+#include "fxr/scene/scene.hpp"
+#include "fxr/study/sweep.hpp"
+#include "fxr/timing/timing.hpp"
+
+namespace fxr::study {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+namespace {
+
+inline constexpr InputKind kSweepSpecFile{"a sweep spec", 16 * kMiB};
+inline constexpr int kMaxPoints = 1000000;  // grid size or samples, besides the baseline
+inline constexpr int kMaxValues = 10000;    // values of one axis
+
+// The metric columns an objective may name (sweep_columns() has them when the spec measures
+// them: reference metrics need "reference", cycles need "timing").
+const std::vector<std::string>& reference_metrics() {
+  static const std::vector<std::string> v = {"coverage_mismatch", "fragment_count_mismatch",
+                                             "depth_p50",         "depth_p99",
+                                             "depth_max",         "depth_mean",
+                                             "eye_max",           "color_max",
+                                             "color_mean",        "color_pixels_off"};
+  return v;
+}
+
+// splitmix64: the designs' random numbers (a fixed, documented generator, so a seed gives the
+// same points everywhere).
+struct SplitMix {
+  std::uint64_t s;
+  std::uint64_t next() {
+    std::uint64_t z = (s += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  }
+  // Uniform in [0, n) by rejection (no modulo bias).
+  std::uint64_t below(std::uint64_t n) {
+    const std::uint64_t limit = ~std::uint64_t(0) - (~std::uint64_t(0) % n);
+    std::uint64_t v = next();
+    while (v >= limit)
+      v = next();
+    return v % n;
+  }
+};
+
+SweepSpec build(const json& root, const jsonr::Ctx& c, const std::string& source,
+                const fs::path& base) {
+  SweepSpec s;
+  s.source = source;
+  jsonr::Obj top(c, root, "");
+  ordered_json canon;
+
+  const json& scenes = top.req("scenes");
+  if (!scenes.is_array() || scenes.empty())
+    c.fail("scenes", "expected a non-empty array of scene file names, got " + jsonr::show(scenes));
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    const std::string p = jsonr::index_path("scenes", i);
+    const std::string name = jsonr::string(c, scenes[i], p);
+    if (name.empty()) c.fail(p, "an empty file name");
+    if (std::find(s.scenes.begin(), s.scenes.end(), name) != s.scenes.end())
+      c.fail(p, "scene '" + printable(name) + "' is listed twice");
+    s.scenes.push_back(name);
+    s.scene_paths.push_back(base.empty() ? name : (base / name).lexically_normal().string());
+    s.scene_where.push_back(c.where(p));
+  }
+  canon["scenes"] = s.scenes;
+
+  const json& axes = top.req("axes");
+  if (!axes.is_object())
+    c.fail("axes", "expected an object KEY: [VALUES], got " + jsonr::show(axes));
+  ordered_json canon_axes = ordered_json::object();
+  for (const auto& [key, values] : axes.items()) {  // nlohmann's order: the keys sorted
+    const std::string p = jsonr::child_path("axes", key);
+    SweepAxis a;
+    a.key = key;
+    a.timing = key.rfind("timing.", 0) == 0;
+    a.target = a.timing ? key.substr(7) : key;
+    if (a.target.empty() || key.find('=') != std::string::npos)
+      c.fail(p, "not a key path (precision.subpixel_bits, timing.interp.reciprocal_units, ...)");
+    if (!values.is_array() || values.empty() || values.size() > std::size_t(kMaxValues))
+      c.fail(p, "expected an array of 1 to " + std::to_string(kMaxValues) + " values, got " +
+                    jsonr::show(values));
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const json& v = values[i];
+      if (v.is_null() || v.is_object())
+        c.fail(jsonr::index_path(p, i),
+               "a value must be a number, a string, a boolean or an "
+               "array, got " +
+                   jsonr::show(v));
+      if (!seen.insert(v.dump()).second)
+        c.fail(jsonr::index_path(p, i), "the value " + jsonr::show(v) + " is listed twice");
+      a.values.push_back(v);
+      a.where.push_back(c.where(jsonr::index_path(p, i)));
+    }
+    canon_axes[key] = ordered_json::parse(values.dump());
+    s.axes.push_back(std::move(a));
+  }
+  canon["axes"] = canon_axes;
+
+  ordered_json canon_design = {{"type", "grid"}};
+  if (const json* d = top.opt("design")) {
+    if (d->is_string()) {
+      const std::string t = d->get<std::string>();
+      if (t == "one-at-a-time") {
+        s.design = SweepDesign::OneAtATime;
+        canon_design = {{"type", t}};
+      } else if (t != "grid") {
+        c.fail("design", "\"" + printable(t) +
+                             "\": a string design is \"grid\" or \"one-at-a-time\"; random and "
+                             "Latin-hypercube designs are objects {\"type\": \"random\" | \"lhs\", "
+                             "\"points\": N, \"seed\": S}");
+      }
+    } else {
+      jsonr::Obj o(c, *d, "design");
+      const std::string type = jsonr::string(c, o.req("type"), o.at("type"));
+      if (type == "grid") {
+        s.design = SweepDesign::Grid;
+      } else if (type == "one-at-a-time") {
+        s.design = SweepDesign::OneAtATime;
+        canon_design = {{"type", type}};
+      } else if (type == "random" || type == "lhs") {
+        s.design = type == "random" ? SweepDesign::Random : SweepDesign::Lhs;
+        s.samples = jsonr::integer(c, o.req("points"), o.at("points"), 1, kMaxPoints);
+        if (const json* seed = o.opt("seed")) {
+          if (!seed->is_number_unsigned())
+            c.fail(o.at("seed"), "expected a non-negative integer, got " + jsonr::show(*seed));
+          s.seed = seed->get<std::uint64_t>();
+        }
+        canon_design = {{"type", type}, {"points", s.samples}, {"seed", s.seed}};
+      } else {
+        c.fail(o.at("type"),
+               "unknown design '" + printable(type) + "' (grid, one-at-a-time, random, lhs)");
+      }
+      o.finish("the design");
+    }
+  }
+  if (s.design == SweepDesign::Grid) {
+    double n = 1;
+    for (const SweepAxis& a : s.axes)
+      n *= double(a.values.size());
+    if (n > kMaxPoints)
+      c.fail("axes", "the full grid has " + jsonr::fmt_num(n) + " points, more than " +
+                         std::to_string(kMaxPoints) +
+                         "; use a random or lhs design (\"design\": {\"type\": \"lhs\", "
+                         "\"points\": N})");
+  }
+  canon["design"] = canon_design;
+
+  if (const json* r = top.opt("reference")) s.reference = jsonr::boolean(c, *r, "reference");
+  if (const json* t = top.opt("timing")) s.timing = jsonr::boolean(c, *t, "timing");
+  canon["reference"] = s.reference;
+  canon["timing"] = s.timing;
+
+  // Objectives: numeric columns of sweep.csv, each minimized.
+  std::vector<std::string> allowed = {"cost_total_fa", "changed_color_px", "changed_depth_px"};
+  if (s.reference)
+    allowed.insert(allowed.end(), reference_metrics().begin(), reference_metrics().end());
+  if (s.timing) allowed.push_back("cycles");
+  if (const json* ob = top.opt("objectives")) {
+    if (!ob->is_array() || ob->empty())
+      c.fail("objectives", "expected a non-empty array of column names, got " + jsonr::show(*ob));
+    for (std::size_t i = 0; i < ob->size(); ++i) {
+      const std::string p = jsonr::index_path("objectives", i);
+      const std::string name = jsonr::string(c, (*ob)[i], p);
+      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+        std::string list;
+        for (const std::string& a : allowed)
+          list += (list.empty() ? "" : ", ") + a;
+        c.fail(p, "'" + printable(name) + "' is not a metric this sweep measures (" + list + ")");
+      }
+      if (std::find(s.objectives.begin(), s.objectives.end(), name) != s.objectives.end())
+        c.fail(p, "'" + name + "' is listed twice");
+      s.objectives.push_back(name);
+    }
+  } else {
+    if (s.reference) s.objectives.push_back("color_mean");
+    if (s.timing) s.objectives.push_back("cycles");
+    s.objectives.push_back("cost_total_fa");
+  }
+  canon["objectives"] = s.objectives;
+  top.finish("a sweep spec");
+
+  s.canonical = canon;
+  s.hash = fnv1a64(canon.dump());
+  return s;
+}
+
+SweepSpec parse_text(const std::string& text, const std::string& source, const fs::path& base) {
+  if (const std::size_t line = nul_line(text))
+    throw ConfigError(
+        "", source + ", line " + std::to_string(line) + ": a NUL byte; a sweep spec is JSON text");
+  const json root = jsonr::parse_json(text, source);
+  const jsonr::Ctx ctx(source, jsonr::KeyLines::scan(text, source), {}, "", base);
+  return build(root, ctx, source, base);
+}
+
+}  // namespace
+
+const char* name(SweepDesign d) {
+  switch (d) {
+    case SweepDesign::Grid:
+      return "grid";
+    case SweepDesign::Random:
+      return "random";
+    case SweepDesign::Lhs:
+      return "lhs";
+    case SweepDesign::OneAtATime:
+      return "one-at-a-time";
+  }
+  return "?";
+}
+
+std::uint64_t fnv1a64(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const char ch : text) {
+    h ^= std::uint8_t(ch);
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+std::string hex64(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+SweepSpec load_sweep_spec(const std::string& path) {
+  return jsonr::guard_json_input(path, [&] {
+    return parse_text(read_input_file(path, kSweepSpecFile), path, fs::path(path).parent_path());
+  });
+}
+
+SweepSpec parse_sweep_spec(const std::string& text, const std::string& source) {
+  return jsonr::guard_json_input(
+      source, [&] { return parse_text(text, source, fs::path(source).parent_path()); });
+}
+
+SweepSpec sweep_spec_from_canonical(const ordered_json& canonical, const std::string& source) {
+  const std::string text = canonical.dump(2);
+  return jsonr::guard_json_input(source, [&] { return parse_text(text, source, fs::path()); });
+}
+
+void check_sweep_values(const SweepSpec& spec) {
+  // The scenes as written first: an unreadable or invalid scene is not a value's fault.
+  for (std::size_t s = 0; s < spec.scene_paths.size(); ++s) {
+    try {
+      (void)load_scene(spec.scene_paths[s]);
+    } catch (const ConfigError& e) {
+      throw ConfigError(jsonr::index_path("scenes", s),
+                        printable(std::string(e.what()) + " (" + spec.scene_where[s] + ")", 4096));
+    }
+  }
+  for (const SweepAxis& a : spec.axes) {
+    for (std::size_t i = 0; i < a.values.size(); ++i) {
+      const std::vector<std::string> kv = {a.target + "=" + a.values[i].dump()};
+      const std::string path = jsonr::index_path(jsonr::child_path("axes", a.key), i);
+      auto fail = [&](const std::string& what, const ConfigError& e) {
+        throw ConfigError(printable(path, 512),
+                          printable("the value " + jsonr::show(a.values[i]) + " " + what + ": " +
+                                        e.what() + " (" + a.where[i] + ")",
+                                    4096));
+      };
+      if (a.timing) {
+        try {
+          (void)timing::timing_config_from_overrides(kv);
+        } catch (const ConfigError& e) {
+          fail("is refused by the timing model", e);
+        }
+        continue;
+      }
+      for (std::size_t s = 0; s < spec.scene_paths.size(); ++s) {
+        try {
+          const Scene sc = load_scene(spec.scene_paths[s], kv);
+          (void)derive_budgets(sc.precision);
+        } catch (const ConfigError& e) {
+          fail("is refused on scene " + printable(spec.scenes[s]), e);
+        }
+      }
+    }
+  }
+}
+
+std::string SweepPoint::label() const {
+  std::string s;
+  auto add = [&](const char* prefix, const std::string& o) {
+    if (!s.empty()) s.append(" ");
+    s.append(prefix).append(o);
+  };
+  for (const std::string& o : scene_overrides)
+    add("", o);
+  for (const std::string& o : timing_overrides)
+    add("timing.", o);
+  return s.empty() ? "baseline" : s;
+}
+
+std::vector<SweepPoint> sweep_points(const SweepSpec& spec) {
+  const std::size_t n_axes = spec.axes.size();
+  // Per point, per axis: the value index (kNone: the axis is not overridden).
+  constexpr std::size_t kNone = ~std::size_t(0);
+  std::vector<std::vector<std::size_t>> picks;
+  if (spec.design == SweepDesign::OneAtATime) {
+    for (std::size_t k = 0; k < n_axes; ++k)
+      for (std::size_t v = 0; v < spec.axes[k].values.size(); ++v) {
+        std::vector<std::size_t> pick(n_axes, kNone);
+        pick[k] = v;
+        picks.push_back(pick);
+      }
+  } else if (spec.design == SweepDesign::Grid) {
+    std::size_t total = 1;
+    for (const SweepAxis& a : spec.axes)
+      total *= a.values.size();
+    for (std::size_t i = 0; i < total; ++i) {
+      std::vector<std::size_t> pick(n_axes);
+      std::size_t rest = i;
+      for (std::size_t k = n_axes; k-- > 0;) {  // the last axis varies fastest
+        pick[k] = rest % spec.axes[k].values.size();
+        rest /= spec.axes[k].values.size();
+      }
+      picks.push_back(pick);
+    }
+  } else {
+    SplitMix rng{spec.seed};
+    const std::size_t n = std::size_t(spec.samples);
+    picks.assign(n, std::vector<std::size_t>(n_axes));
+    for (std::size_t k = 0; k < n_axes; ++k) {
+      const std::size_t m = spec.axes[k].values.size();
+      if (spec.design == SweepDesign::Random) {
+        for (std::size_t i = 0; i < n; ++i)
+          picks[i][k] = std::size_t(rng.below(m));
+      } else {
+        // Latin hypercube over the value indices: point i falls in stratum perm[i] of n equal
+        // strata of [0, m), and takes the value whose index is that stratum's start, floor(j m / n)
+        // (each value is used n/m times, give or take one, when n >= m).
+        std::vector<std::size_t> perm(n);
+        std::iota(perm.begin(), perm.end(), std::size_t(0));
+        for (std::size_t i = n; i > 1; --i)  // Fisher-Yates
+          std::swap(perm[i - 1], perm[std::size_t(rng.below(i))]);
+        for (std::size_t i = 0; i < n; ++i)
+          picks[i][k] = perm[i] * m / n;
+      }
+    }
+  }
+  std::vector<SweepPoint> pts;
+  pts.reserve(picks.size() + 1);
+  SweepPoint base;
+  base.index = 0;
+  base.values.assign(n_axes, std::nullopt);
+  base.hash = fnv1a64("");
+  pts.push_back(base);
+  for (std::size_t i = 0; i < picks.size(); ++i) {
+    SweepPoint p;
+    p.index = int(i + 1);
+    std::string text;
+    for (std::size_t k = 0; k < n_axes; ++k) {
+      const SweepAxis& a = spec.axes[k];
+      if (picks[i][k] == kNone) {
+        p.values.emplace_back(std::nullopt);
+        continue;
+      }
+      const json& v = a.values[picks[i][k]];
+      p.values.emplace_back(v);
+      const std::string kv = a.target + "=" + v.dump();
+      (a.timing ? p.timing_overrides : p.scene_overrides).push_back(kv);
+      text += a.key + "=" + v.dump() + "\n";
+    }
+    p.hash = fnv1a64(text);
+    pts.push_back(std::move(p));
+  }
+  return pts;
+}
+
+std::string record_name(const SweepPoint& p) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "points/p%06d-%s.json", p.index, hex64(p.hash).c_str());
+  return buf;
+}
+
+}  // namespace fxr::study

@@ -1,0 +1,254 @@
+// `fxraster sweep` and `sweep-merge` as a user runs them (docs/sweep.md): the tables of a grid
+// sweep, the same CSV bytes for --jobs 1 and 2, for shards merged and for a run killed halfway
+// and resumed; the refusals (a changed spec, shards that overlap, miss points or come from
+// another spec); a combination the model refuses as an invalid row; --dry-run writes nothing.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/run_cli.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using fxr::test::file_bytes;
+using fxr::test::run_command;
+using fxr::test::run_fxraster;
+
+// Two small scenes: a flat quad (16 x 16) and a lit Gouraud sphere (48 x 48).
+constexpr const char* kQuad = R"({
+  "camera": {"eye": [0, 0, 1], "target": [0, 0, 0], "up": [0, 1, 0]},
+  "projection": {"type": "ortho", "left": -8, "right": 8, "bottom": -8, "top": 8,
+                 "near": 0.5, "far": 2},
+  "framebuffer": {"width": 16, "height": 16},
+  "precision": {"tile_levels": [8, 4]},
+  "outputs": {"depth_exr": false},
+  "objects": [{"type": "quad", "transform": {"scale": 4}, "shading": "flat"}]
+}
+)";
+constexpr const char* kSphere = R"({
+  "camera": {"eye": [0, 0, 3], "target": [0, 0, 0]},
+  "projection": {"type": "perspective", "fovy_deg": 45, "near": 0.5, "far": 10},
+  "framebuffer": {"width": 48, "height": 48},
+  "outputs": {"depth_png": false, "depth_exr": false},
+  "lights": [{"type": "directional", "direction": [-0.3, 0.5, 1], "color": [1, 1, 1]}],
+  "objects": [{"type": "sphere", "slices": 12, "stacks": 8, "color": [0.8, 0.5, 0.2],
+               "shading": "gouraud"}]
+}
+)";
+
+class CliSweep : public fxr::test::TempDirTest {
+ protected:
+  CliSweep() : TempDirTest("fxr_cli_sweep_") {}
+  void SetUp() override {
+    TempDirTest::SetUp();
+    write("quad.json", kQuad);
+    write("sphere.json", kSphere);
+  }
+  std::string spec(const std::string& name, const std::string& axes,
+                   const std::string& extra = "") {
+    return write(
+        name, "{\"scenes\": [\"quad.json\", \"sphere.json\"],\n\"axes\": " + axes + extra + "}\n");
+  }
+  std::string sweep(const std::string& spec_path, const std::string& out,
+                    const std::string& args = "") {
+    const auto r = run_fxraster("sweep " + spec_path + " -o " + path(out) + " " + args);
+    EXPECT_EQ(r.status, 0) << r.output;
+    return r.output;
+  }
+  std::string csv(const std::string& out) const { return file_bytes(dir_ / out / "sweep.csv"); }
+  static int lines(const std::string& text) {
+    return int(std::count(text.begin(), text.end(), '\n'));
+  }
+};
+
+constexpr const char* kGrid =
+    R"({"precision.subpixel_bits": [2, 8], "precision.depth_format": ["d16", "d24"],
+        "timing.interp.reciprocal_units": [1, 4]})";
+
+TEST_F(CliSweep, GridSweepWritesItsTables) {
+  const std::string s = spec("grid.json", kGrid);
+  const std::string out = sweep(s, "out");
+  EXPECT_NE(out.find("9 points x 2 scenes (0 rows invalid)"), std::string::npos) << out;
+  const std::string c = csv("out");
+  EXPECT_EQ(lines(c), 1 + 9 * 2);
+  EXPECT_EQ(c.rfind("point,point_hash,scene,precision.depth_format,precision.subpixel_bits,"
+                    "timing.interp.reciprocal_units,status,fragments,pixels_written,"
+                    "coverage_mismatch,",
+                    0),
+            0u);
+  // The baseline (point 0, no override) changes no pixel of itself.
+  EXPECT_NE(c.find("\n0,cbf29ce484222325,quad.json,,,,ok,"), std::string::npos) << c;
+  const nlohmann::json j = nlohmann::json::parse(file_bytes(dir_ / "out" / "sweep.json"));
+  EXPECT_EQ(j["points"], 9);
+  EXPECT_EQ(j["spec_hash"].get<std::string>().size(), 16u);
+  EXPECT_EQ(fxr::test::dir_entries(dir_ / "out" / "points").size(), 9u);
+  EXPECT_GE(lines(file_bytes(dir_ / "out" / "pareto.csv")), 3);  // a header, a row per scene
+  EXPECT_EQ(lines(file_bytes(dir_ / "out" / "host.csv")), 1 + 9 * 2);
+  // Columns by name: changed_depth_px of the d16 points of the quad is its covered area.
+  std::istringstream in(c);
+  std::string header, row;
+  std::getline(in, header);
+  std::vector<std::string> names;
+  for (std::stringstream h(header); std::getline(h, row, ',');)
+    names.push_back(row);
+  const auto col = [&](const std::string& n) {
+    return std::size_t(std::find(names.begin(), names.end(), n) - names.begin());
+  };
+  int d16_rows = 0;
+  while (std::getline(in, row)) {
+    std::vector<std::string> cells;
+    for (std::stringstream r(row); std::getline(r, header, ',');)
+      cells.push_back(header);
+    if (cells[col("point")] == "0") {
+      EXPECT_EQ(cells[col("changed_color_px")], "0");
+      EXPECT_EQ(cells[col("changed_depth_px")], "0");
+    }
+    if (cells[col("precision.depth_format")] == "d16") {
+      // The quad lies at depth 1/3 (ortho, z = 0 between near 0.5 and far 2), which D16 and D24
+      // both store exactly (21845 / 65535, 5592405 / 16777215): no change. The sphere's depths
+      // are re-quantized: some change, only covered pixels can.
+      const long changed = std::stol(cells[col("changed_depth_px")]);
+      if (cells[col("scene")] == "quad.json") {
+        EXPECT_EQ(changed, 0) << row;
+      } else {
+        EXPECT_GT(changed, 0) << row;
+        EXPECT_LE(changed, std::stol(cells[col("pixels_written")])) << row;
+      }
+      ++d16_rows;
+    }
+    EXPECT_EQ(cells[col("status")], "ok");
+  }
+  EXPECT_EQ(d16_rows, 8);
+}
+
+TEST_F(CliSweep, JobsShardsAndResumeGiveTheSameBytes) {
+  const std::string s = spec("grid.json", kGrid);
+  sweep(s, "one");
+  sweep(s, "two", "--jobs 2");
+  EXPECT_EQ(csv("two"), csv("one"));
+  EXPECT_EQ(file_bytes(dir_ / "two" / "pareto.csv"), file_bytes(dir_ / "one" / "pareto.csv"));
+  for (int k = 0; k < 3; ++k) {
+    const std::string o =
+        sweep(s, "shard" + std::to_string(k), "--shard " + std::to_string(k) + "/3");
+    EXPECT_NE(o.find("shard " + std::to_string(k) + "/3"), std::string::npos) << o;
+    EXPECT_FALSE(fs::exists(dir_ / ("shard" + std::to_string(k)) / "sweep.csv"));
+  }
+  auto merge = [&](const std::string& dirs) {
+    std::string cmd = "sweep-merge -o " + path("merged"), d;
+    for (std::stringstream ss(dirs); ss >> d;)
+      cmd.append(" ").append(path(d));
+    return run_fxraster(cmd);
+  };
+  const auto m = merge("shard0 shard1 shard2");
+  ASSERT_EQ(m.status, 0) << m.output;
+  EXPECT_EQ(csv("merged"), csv("one"));
+  EXPECT_EQ(file_bytes(dir_ / "merged" / "pareto.csv"), file_bytes(dir_ / "one" / "pareto.csv"));
+  EXPECT_EQ(file_bytes(dir_ / "merged" / "host.csv").size() > 0, true);
+  fs::remove_all(dir_ / "merged");
+  // Refusals: a missing shard, an overlap, another spec.
+  const auto missing = merge("shard0 shard2");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.output.find("points have no record"), std::string::npos) << missing.output;
+  const auto overlap = merge("shard0 shard1 shard2 one");
+  EXPECT_EQ(overlap.status, 2);
+  EXPECT_NE(overlap.output.find("is in both"), std::string::npos) << overlap.output;
+  sweep(spec("other.json", R"({"precision.subpixel_bits": [2, 4]})"), "other");
+  const auto foreign = merge("shard0 other");
+  EXPECT_EQ(foreign.status, 2);
+  EXPECT_NE(foreign.output.find("another spec"), std::string::npos) << foreign.output;
+  EXPECT_FALSE(fs::exists(dir_ / "merged"));
+
+  // Resume: a rerun into a finished directory renders nothing and rewrites the same bytes.
+  const std::string again = sweep(s, "one");
+  EXPECT_NE(again.find("9 resumed"), std::string::npos) << again;
+  EXPECT_EQ(csv("one"), csv("two"));
+  // A changed spec is refused, naming the directory.
+  const auto changed =
+      run_fxraster("sweep " + spec("grid2.json", R"({"precision.subpixel_bits": [2, 8]})") +
+                   " -o " + path("one"));
+  EXPECT_EQ(changed.status, 2);
+  EXPECT_NE(changed.output.find("holds the sweep of another spec"), std::string::npos)
+      << changed.output;
+}
+
+TEST_F(CliSweep, KilledHalfwayAndResumed) {
+  // 1 + 48 points: long enough to be killed while it runs.
+  std::string bits = "[";
+  for (int b = 0; b <= 15; ++b)
+    bits += (b ? ", " : "") + std::to_string(b);
+  bits += "]";
+  const std::string s =
+      spec("long.json", "{\"precision.subpixel_bits\": " + bits +
+                            ", \"precision.depth_format\": [\"d16\", \"d24\", \"d32f\"]}");
+  sweep(s, "whole");
+  const std::string cmd = std::string(FXR_BINARY_DIR) + "/model/fxraster sweep " + s + " -o " +
+                          path("killed") + " >/dev/null 2>&1 & echo $!";
+  const auto started = run_command(cmd);
+  const int pid = std::stoi(started.output);
+  const fs::path points = dir_ / "killed" / "points";
+  std::size_t done = 0;
+  for (int i = 0; i < 6000 && done < 4; ++i) {  // up to 60 s
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::error_code ec;
+    done = 0;
+    if (fs::exists(points, ec))
+      for (const auto& e : fs::directory_iterator(points, ec))
+        done += e.path().filename().string()[0] == 'p';
+  }
+  run_command("kill -9 " + std::to_string(pid));
+  run_command("while kill -0 " + std::to_string(pid) + " 2>/dev/null; do sleep 0.01; done");
+  EXPECT_GE(done, 4u);
+  EXPECT_FALSE(fs::exists(dir_ / "killed" / "sweep.csv")) << "the run ended before the kill";
+  const std::string resumed = sweep(s, "killed");
+  EXPECT_EQ(resumed.find(" 0 resumed"), std::string::npos) << resumed;
+  EXPECT_EQ(csv("killed"), csv("whole"));
+}
+
+TEST_F(CliSweep, RefusedCombinationIsAnInvalidRow) {
+  // Each value alone is valid (v <= g holds with the other at its default); g = 12 with v = 13
+  // is not.
+  const std::string s =
+      spec("combo.json",
+           R"({"precision.guard_band_bits": [12, 13], "precision.max_viewport_bits": [12, 13]})");
+  const std::string out = sweep(s, "out");
+  EXPECT_NE(out.find("(2 rows invalid)"), std::string::npos) << out;
+  const std::string c = csv("out");
+  EXPECT_NE(c.find(",12,13,\"invalid: precision.max_viewport_bits"), std::string::npos) << c;
+  // A value the model refuses alone is an error of the spec: its key path and line.
+  const auto bad =
+      run_fxraster("sweep " + spec("bad.json", "{\"precision.subpixel_bits\": [2,\n 17]}") +
+                   " -o " + path("bad"));
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("axes.precision.subpixel_bits[1]"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("bad.json, line 3"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
+TEST_F(CliSweep, DryRunPrintsThePointsAndWritesNothing) {
+  const std::string s =
+      spec("grid.json", kGrid, R"(, "design": {"type": "lhs", "points": 5, "seed": 3})");
+  const auto r = run_fxraster("sweep " + s + " -o " + path("out") + " --dry-run --jobs 2");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("6 points (lhs design, seed 3) x 2 scenes, 3 axes"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("baseline"), std::string::npos);
+  EXPECT_NE(r.output.find("estimate: 6 of 6 points to run"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  for (const char* bad : {"--jobs 0", "--jobs x", "--shard 3/3", "--shard 1", "--shard 0/0"}) {
+    const auto e = run_fxraster("sweep " + s + " -o " + path("out") + " " + bad);
+    EXPECT_EQ(e.status, 2) << bad << ": " << e.output;
+    EXPECT_EQ(fxr::test::lines_naming(e.output, "fxraster: error"), 1) << e.output;
+  }
+}
+
+}  // namespace
