@@ -149,6 +149,33 @@ TEST(SweepPoints, OneAtATime) {
       parse(R"({"scenes": ["a.json"], "axes": {"p.a": [1]}, "design": "one-at-a-time"})").hash);
 }
 
+TEST(SweepPoints, ListedConfigurations) {
+  const SweepSpec s = parse(R"({"scenes": ["a.json"], "design": {"type": "list", "points": [
+      {"precision.subpixel_bits": 4, "precision.recip_output_bits": 16},
+      {"precision.subpixel_bits": 12},
+      {"timing.interp.reciprocal_units": 2, "precision.subpixel_bits": 4}]}})");
+  ASSERT_EQ(s.axes.size(), 3u);  // the keys the points name, sorted, with the values they use
+  EXPECT_EQ(s.axes[0].key, "precision.recip_output_bits");
+  EXPECT_EQ(s.axes[1].key, "precision.subpixel_bits");
+  EXPECT_EQ(s.axes[1].values.size(), 2u);
+  const std::vector<SweepPoint> p = sweep_points(s);
+  ASSERT_EQ(p.size(), 4u);
+  EXPECT_EQ(p[1].label(), "precision.recip_output_bits=16 precision.subpixel_bits=4");
+  EXPECT_EQ(p[2].label(), "precision.subpixel_bits=12");
+  EXPECT_EQ(p[3].label(), "precision.subpixel_bits=4 timing.interp.reciprocal_units=2");
+  for (
+      const char* bad :
+      {R"({"scenes": ["a.json"], "axes": {"p.a": [1]}, "design": {"type": "list", "points": [{"p.b": 1}]}})",
+       R"({"scenes": ["a.json"], "design": {"type": "list", "points": []}})",
+       R"({"scenes": ["a.json"], "design": {"type": "list", "points": [{}]}})",
+       R"({"scenes": ["a.json"], "design": {"type": "list", "points": [{"p.a": 1}, {"p.a": 1}]}})",
+       R"({"scenes": ["a.json"], "design": {"type": "list", "points": [{"p.a": null}]}})"}) {
+    EXPECT_NE(error_of(bad).find("spec.json"), std::string::npos) << bad << " -> " << error_of(bad);
+  }
+  // No axis at all: the baseline alone.
+  EXPECT_EQ(sweep_points(parse(R"({"scenes": ["a.json"]})")).size(), 1u);
+}
+
 TEST(SweepPoints, RandomAndLatinHypercubeDesigns) {
   auto design = [](const char* type, int n, int seed) {
     return parse(std::string(R"({"scenes": ["a.json"], "axes": {"p.a": [0, 1, 2],

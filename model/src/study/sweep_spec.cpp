@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <numeric>
 #include <set>
 
@@ -78,29 +79,35 @@ SweepSpec build(const json& root, const jsonr::Ctx& c, const std::string& source
   }
   canon["scenes"] = s.scenes;
 
-  const json& axes = top.req("axes");
+  static const json kNoAxes = json::object();
+  const json* axes_p = top.opt("axes");
+  const json& axes = axes_p ? *axes_p : kNoAxes;
   if (!axes.is_object())
     c.fail("axes", "expected an object KEY: [VALUES], got " + jsonr::show(axes));
   ordered_json canon_axes = ordered_json::object();
-  for (const auto& [key, values] : axes.items()) {  // nlohmann's order: the keys sorted
-    const std::string p = jsonr::child_path("axes", key);
+  auto axis_named = [&](const std::string& key, const std::string& p) {
     SweepAxis a;
     a.key = key;
     a.timing = key.rfind("timing.", 0) == 0;
     a.target = a.timing ? key.substr(7) : key;
     if (a.target.empty() || key.find('=') != std::string::npos)
       c.fail(p, "not a key path (precision.subpixel_bits, timing.interp.reciprocal_units, ...)");
+    return a;
+  };
+  auto check_value = [&](const json& v, const std::string& p) {
+    if (v.is_null() || v.is_object())
+      c.fail(p, "a value must be a number, a string, a boolean or an array, got " + jsonr::show(v));
+  };
+  for (const auto& [key, values] : axes.items()) {  // nlohmann's order: the keys sorted
+    const std::string p = jsonr::child_path("axes", key);
+    SweepAxis a = axis_named(key, p);
     if (!values.is_array() || values.empty() || values.size() > std::size_t(kMaxValues))
       c.fail(p, "expected an array of 1 to " + std::to_string(kMaxValues) + " values, got " +
                     jsonr::show(values));
     std::set<std::string> seen;
     for (std::size_t i = 0; i < values.size(); ++i) {
       const json& v = values[i];
-      if (v.is_null() || v.is_object())
-        c.fail(jsonr::index_path(p, i),
-               "a value must be a number, a string, a boolean or an "
-               "array, got " +
-                   jsonr::show(v));
+      check_value(v, jsonr::index_path(p, i));
       if (!seen.insert(v.dump()).second)
         c.fail(jsonr::index_path(p, i), "the value " + jsonr::show(v) + " is listed twice");
       a.values.push_back(v);
@@ -109,8 +116,6 @@ SweepSpec build(const json& root, const jsonr::Ctx& c, const std::string& source
     canon_axes[key] = ordered_json::parse(values.dump());
     s.axes.push_back(std::move(a));
   }
-  canon["axes"] = canon_axes;
-
   ordered_json canon_design = {{"type", "grid"}};
   if (const json* d = top.opt("design")) {
     if (d->is_string()) {
@@ -129,6 +134,57 @@ SweepSpec build(const json& root, const jsonr::Ctx& c, const std::string& source
       const std::string type = jsonr::string(c, o.req("type"), o.at("type"));
       if (type == "grid") {
         s.design = SweepDesign::Grid;
+      } else if (type == "list") {
+        // Named configurations: each point an object KEY: VALUE (the other keys at the
+        // baseline); the axes are the keys the points name, each with the values they use.
+        s.design = SweepDesign::List;
+        if (!s.axes.empty())
+          c.fail("axes", "a list design names its keys in its points; leave \"axes\" out");
+        const json& pts = o.req("points");
+        const std::string pp = o.at("points");
+        if (!pts.is_array() || pts.empty() || pts.size() > std::size_t(kMaxPoints))
+          c.fail(pp, "expected an array of 1 to " + std::to_string(kMaxPoints) +
+                         " objects KEY: VALUE, got " + jsonr::show(pts));
+        std::map<std::string, SweepAxis> by_key;
+        std::vector<std::map<std::string, std::size_t>> chosen;
+        std::set<std::string> seen_points;
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+          const std::string pi = jsonr::index_path(pp, i);
+          if (!pts[i].is_object() || pts[i].empty())
+            c.fail(pi, "expected a non-empty object KEY: VALUE, got " + jsonr::show(pts[i]));
+          if (!seen_points.insert(pts[i].dump()).second)
+            c.fail(pi, "the same point is listed twice");
+          std::map<std::string, std::size_t> pick;
+          for (const auto& [key, v] : pts[i].items()) {
+            const std::string pk = jsonr::child_path(pi, key);
+            auto it = by_key.find(key);
+            if (it == by_key.end()) it = by_key.emplace(key, axis_named(key, pk)).first;
+            check_value(v, pk);
+            SweepAxis& a = it->second;
+            std::size_t idx = 0;
+            while (idx < a.values.size() && a.values[idx] != v)
+              ++idx;
+            if (idx == a.values.size()) {
+              a.values.push_back(v);
+              a.where.push_back(c.where(pk));
+            }
+            pick[key] = idx;
+          }
+          chosen.push_back(std::move(pick));
+        }
+        for (auto& [key, a] : by_key) {  // sorted, as axes are
+          canon_axes[key] = ordered_json::parse(json(a.values).dump());
+          s.axes.push_back(std::move(a));
+        }
+        for (const auto& pick : chosen) {
+          std::vector<std::size_t> row;
+          for (const SweepAxis& a : s.axes) {
+            const auto it = pick.find(a.key);
+            row.push_back(it == pick.end() ? kNotSet : it->second);
+          }
+          s.listed.push_back(std::move(row));
+        }
+        canon_design = {{"type", type}, {"points", ordered_json::parse(pts.dump())}};
       } else if (type == "one-at-a-time") {
         s.design = SweepDesign::OneAtATime;
         canon_design = {{"type", type}};
@@ -143,7 +199,7 @@ SweepSpec build(const json& root, const jsonr::Ctx& c, const std::string& source
         canon_design = {{"type", type}, {"points", s.samples}, {"seed", s.seed}};
       } else {
         c.fail(o.at("type"),
-               "unknown design '" + printable(type) + "' (grid, one-at-a-time, random, lhs)");
+               "unknown design '" + printable(type) + "' (grid, one-at-a-time, list, random, lhs)");
       }
       o.finish("the design");
     }
@@ -158,6 +214,7 @@ SweepSpec build(const json& root, const jsonr::Ctx& c, const std::string& source
                          "; use a random or lhs design (\"design\": {\"type\": \"lhs\", "
                          "\"points\": N})");
   }
+  canon["axes"] = canon_axes;
   canon["design"] = canon_design;
 
   if (const json* r = top.opt("reference")) s.reference = jsonr::boolean(c, *r, "reference");
@@ -220,6 +277,8 @@ const char* name(SweepDesign d) {
       return "lhs";
     case SweepDesign::OneAtATime:
       return "one-at-a-time";
+    case SweepDesign::List:
+      return "list";
   }
   return "?";
 }
@@ -311,9 +370,11 @@ std::string SweepPoint::label() const {
 std::vector<SweepPoint> sweep_points(const SweepSpec& spec) {
   const std::size_t n_axes = spec.axes.size();
   // Per point, per axis: the value index (kNone: the axis is not overridden).
-  constexpr std::size_t kNone = ~std::size_t(0);
+  constexpr std::size_t kNone = kNotSet;
   std::vector<std::vector<std::size_t>> picks;
-  if (spec.design == SweepDesign::OneAtATime) {
+  if (spec.design == SweepDesign::List) {
+    picks = spec.listed;
+  } else if (spec.design == SweepDesign::OneAtATime) {
     for (std::size_t k = 0; k < n_axes; ++k)
       for (std::size_t v = 0; v < spec.axes[k].values.size(); ++v) {
         std::vector<std::size_t> pick(n_axes, kNone);
@@ -321,7 +382,7 @@ std::vector<SweepPoint> sweep_points(const SweepSpec& spec) {
         picks.push_back(pick);
       }
   } else if (spec.design == SweepDesign::Grid) {
-    std::size_t total = 1;
+    std::size_t total = n_axes ? 1 : 0;  // no axis: the baseline alone
     for (const SweepAxis& a : spec.axes)
       total *= a.values.size();
     for (std::size_t i = 0; i < total; ++i) {

@@ -32,7 +32,9 @@ struct SweepAxis {
   std::vector<std::string> where;  // per value: "SPEC, line N" (for messages)
 };
 
-enum class SweepDesign { Grid, Random, Lhs, OneAtATime };
+enum class SweepDesign { Grid, Random, Lhs, OneAtATime, List };
+// A value index meaning "this axis is not overridden at this point".
+inline constexpr std::size_t kNotSet = ~std::size_t(0);
 const char* name(SweepDesign d);
 
 struct SweepSpec {
@@ -42,7 +44,8 @@ struct SweepSpec {
   std::vector<std::string> scene_where;  // "SPEC, line N" of each (for messages)
   std::vector<SweepAxis> axes;
   SweepDesign design = SweepDesign::Grid;
-  int samples = 0;  // random / lhs: points besides the baseline
+  int samples = 0;                               // random / lhs: points besides the baseline
+  std::vector<std::vector<std::size_t>> listed;  // list: per point, per axis, a value index
   std::uint64_t seed = 1;
   bool reference = true;                // compare against the float64 reference
   bool timing = true;                   // run the timing model
@@ -73,8 +76,8 @@ struct SweepPoint {
 };
 
 // The baseline, then the design's points: the full grid in axis order (the last axis fastest),
-// `samples` random / Latin-hypercube points drawn from the seed, or one axis at a time (each
-// value of each axis with every other axis at the baseline) (docs/sweep.md).
+// `samples` random / Latin-hypercube points drawn from the seed, one axis at a time (each value
+// of each axis with every other axis at the baseline), or the listed points (docs/sweep.md).
 std::vector<SweepPoint> sweep_points(const SweepSpec& spec);
 
 // A point's result on every scene of the spec: sweep.csv's and host.csv's cells, in the order
