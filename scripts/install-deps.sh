@@ -8,7 +8,9 @@ pkgs=(build-essential cmake git pkg-config libglm-dev libopenimageio-dev openima
       libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
       libtinyobjloader-dev verilator zlib1g-dev
       clang libclang-rt-dev clang-format  # clang, libclang-rt-dev: libFuzzer; clang-format: CI
-      python3)  # scripts/output-hashes.sh (the bit-identity check of a refactor)
+      python3  # scripts/output-hashes.sh (the bit-identity check of a refactor)
+      python3-matplotlib  # scripts/sweep-plots.py (docs/sweep.md)
+      parallel slurm-wlm munge procps)  # scripts/sweep-parallel.sh, sweep-slurm.sh, their tests
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -251,4 +251,55 @@ TEST_F(CliSweep, DryRunPrintsThePointsAndWritesNothing) {
   }
 }
 
+// The shard scripts (scripts/sweep-parallel.sh, scripts/sweep-slurm.sh) against the unsharded run.
+class CliSweepScripts : public CliSweep {
+ protected:
+  std::string script(const std::string& name) const {
+    return std::string(FXR_SOURCE_DIR) + "/scripts/" + name;
+  }
+  std::string env() const { return "FXRASTER=" + std::string(FXR_BINARY_DIR) + "/model/fxraster "; }
+};
+
+TEST_F(CliSweepScripts, GnuParallelShardsMergeToTheSameBytes) {
+  if (run_command("command -v parallel").status != 0)
+    GTEST_SKIP() << "GNU parallel is not installed (scripts/install-deps.sh installs it)";
+  const std::string s = spec("grid.json", kGrid);
+  sweep(s, "one");
+  const auto r = run_command(env() + script("sweep-parallel.sh") + " " + s + " 2 " + path("par"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(csv("par"), csv("one"));
+  EXPECT_EQ(file_bytes(dir_ / "par" / "pareto.csv"), file_bytes(dir_ / "one" / "pareto.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "par.shards" / "0" / "sweep.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "par.shards" / "1" / "sweep.json"));
+}
+
+// A real one-node Slurm cluster (scripts/slurm-single-node.sh), started and stopped here: the
+// sweep as a job array of two shards and a dependent merge job.
+TEST_F(CliSweepScripts, SlurmJobArrayMergesToTheSameBytes) {
+  const std::string cluster = path("cluster");
+  const auto up = run_command(script("slurm-single-node.sh") + " start " + cluster);
+  if (up.status != 0) {
+    run_command(script("slurm-single-node.sh") + " stop " + cluster);
+    // 3: no root or no slurm-wlm / munge; otherwise the daemons did not come up here (a chroot
+    // without /sys, say). Either way this machine cannot run the cluster: reported, not failed.
+    GTEST_SKIP() << "no single-node Slurm cluster on this machine (status " << up.status
+                 << "): " << up.output
+                 << fxr::test::file_bytes(fs::path(cluster) / "log" / "slurmd.log").substr(0, 2000);
+  }
+  struct Stop {
+    std::string cmd;
+    ~Stop() { run_command(cmd); }
+  } stop{script("slurm-single-node.sh") + " stop " + cluster};
+  const std::string s = spec("grid.json", kGrid);
+  sweep(s, "one");
+  const auto r = run_command("SLURM_CONF=" + cluster + "/slurm.conf " + env() + "timeout 300 " +
+                             script("sweep-slurm.sh") + " " + s + " 2 " + path("sl") + " --wait");
+  ASSERT_EQ(r.status, 0) << r.output << file_bytes(dir_ / "sl.shards" / "slurm-merge.out")
+                         << file_bytes(dir_ / "sl.shards" / "slurm-0.out");
+  EXPECT_NE(r.output.find("array job"), std::string::npos) << r.output;
+  EXPECT_EQ(csv("sl"), csv("one"));
+  EXPECT_EQ(file_bytes(dir_ / "sl" / "pareto.csv"), file_bytes(dir_ / "one" / "pareto.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "sl.shards" / "slurm-1.out"));
+}
+
 }  // namespace

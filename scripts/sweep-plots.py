@@ -1,0 +1,156 @@
+#!/usr/bin/env python3
+"""Plots of an `fxraster sweep` from its sweep.csv alone (docs/sweep.md, "Plots").
+
+    python3 scripts/sweep-plots.py DIR_OR_SWEEP_CSV [-o OUT_DIR] [--metric COLUMN]
+
+Writes, into OUT_DIR (default: the CSV's directory):
+  error_vs_cycles.png  the metric against the timing model's cycles, one panel per scene, the
+                       points no other beats on both (the 2-D Pareto front) joined and marked;
+  error_vs_cost.png    the same against the datapath cost proxy (cost_total_fa);
+  knobs.png            one panel per axis: the metric against the axis's value at the points
+                       that set that axis alone (the others at the baseline), one line per scene,
+                       the baseline dashed.
+Rows whose status is not "ok" are left out. Needs python3-matplotlib (scripts/install-deps.sh).
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+        header = list(rows[0].keys()) if rows else []
+    if not rows or header[:3] != ["point", "point_hash", "scene"] or "status" not in header:
+        sys.exit(f"sweep-plots: {path}: not an fxraster sweep.csv")
+    axes = header[3:header.index("status")]
+    return rows, axes
+
+
+def num(v):
+    try:
+        return float(v)
+    except ValueError:
+        return math.nan
+
+
+def short(scene):
+    return os.path.splitext(os.path.basename(scene))[0]
+
+
+def front_2d(points):
+    """Indices of the points (x, y) that no other is <= on both and < on one."""
+    out = []
+    for i, (x, y) in enumerate(points):
+        if not any((u <= x and v <= y and (u < x or v < y)) for j, (u, v) in enumerate(points) if j != i):
+            out.append(i)
+    return sorted(out, key=lambda i: points[i])
+
+
+def grid(n):
+    cols = min(n, 4)
+    return (n + cols - 1) // cols, cols
+
+
+def scatter(rows, scenes, metric, xcol, xlabel, path):
+    r, c = grid(len(scenes))
+    fig, axs = plt.subplots(r, c, figsize=(4.2 * c, 3.4 * r), squeeze=False)
+    for k, scene in enumerate(scenes):
+        ax = axs[k // c][k % c]
+        pts = [(num(x[xcol]), num(x[metric]), x["point"]) for x in rows if x["scene"] == scene]
+        pts = [p for p in pts if not (math.isnan(p[0]) or math.isnan(p[1]))]
+        ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=14, color="0.6", label="points")
+        f = front_2d([(p[0], p[1]) for p in pts])
+        ax.plot([pts[i][0] for i in f], [pts[i][1] for i in f], "o-", color="tab:red", ms=5,
+                label="Pareto front")
+        base = [p for p in pts if p[2] == "0"]
+        if base:
+            ax.scatter([base[0][0]], [base[0][1]], marker="*", s=120, color="tab:blue",
+                       label="baseline", zorder=3)
+        ax.set_title(short(scene))
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(metric)
+        ax.grid(True, alpha=0.3)
+    for k in range(len(scenes), r * c):
+        axs[k // c][k % c].axis("off")
+    axs[0][0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def knobs(rows, axes, scenes, metric, path):
+    r, c = grid(len(axes))
+    fig, axs = plt.subplots(r, c, figsize=(4.2 * c, 3.4 * r), squeeze=False)
+    for k, axis in enumerate(axes):
+        ax = axs[k // c][k % c]
+        others = [a for a in axes if a != axis]
+        alone = [x for x in rows if x[axis] != "" and all(x[o] == "" for o in others)]
+        values = []
+        for x in alone:
+            if x[axis] not in values:
+                values.append(x[axis])
+        numeric = all(not math.isnan(num(v)) for v in values)
+        if numeric:
+            values.sort(key=num)
+        pos = {v: (num(v) if numeric else i) for i, v in enumerate(values)}
+        for scene in scenes:
+            pts = sorted((pos[x[axis]], num(x[metric])) for x in alone if x["scene"] == scene)
+            line, = ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", ms=4, label=short(scene))
+            base = [num(x[metric]) for x in rows if x["point"] == "0" and x["scene"] == scene]
+            if base and not math.isnan(base[0]):
+                ax.axhline(base[0], color=line.get_color(), ls="--", lw=0.8)
+        if not numeric:
+            ax.set_xticks(list(range(len(values))))
+            ax.set_xticklabels(values, rotation=20, fontsize=8)
+        ax.set_xlabel(axis)
+        ax.set_ylabel(metric)
+        ax.grid(True, alpha=0.3)
+    for k in range(len(axes), r * c):
+        axs[k // c][k % c].axis("off")
+    if axes:
+        axs[0][0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("input", help="a sweep directory or its sweep.csv")
+    ap.add_argument("-o", "--out", help="output directory (default: the CSV's directory)")
+    ap.add_argument("--metric", default="color_mean", help="the error column (default color_mean)")
+    a = ap.parse_args()
+    path = os.path.join(a.input, "sweep.csv") if os.path.isdir(a.input) else a.input
+    rows, axes = read(path)
+    if a.metric not in rows[0]:
+        sys.exit(f"sweep-plots: {path} has no column '{a.metric}'")
+    ok = [x for x in rows if x["status"] == "ok"]
+    scenes = []
+    for x in ok:
+        if x["scene"] not in scenes:
+            scenes.append(x["scene"])
+    out = a.out or os.path.dirname(os.path.abspath(path))
+    os.makedirs(out, exist_ok=True)
+    written = []
+    if "cycles" in rows[0]:
+        scatter(ok, scenes, a.metric, "cycles", "cycles (timing model)",
+                os.path.join(out, "error_vs_cycles.png"))
+        written.append("error_vs_cycles.png")
+    scatter(ok, scenes, a.metric, "cost_total_fa", "datapath cost (full-adder equivalents)",
+            os.path.join(out, "error_vs_cost.png"))
+    written.append("error_vs_cost.png")
+    knobs(ok, axes, scenes, a.metric, os.path.join(out, "knobs.png"))
+    written.append("knobs.png")
+    print(f"sweep-plots: {len(ok)} rows of {path}; wrote {out}/: {' '.join(written)}")
+
+
+if __name__ == "__main__":
+    main()
