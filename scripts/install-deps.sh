@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Install fxraster's build dependencies from Debian packages. Idempotent: packages already
 # installed are skipped, and nothing is done when all are present.
+#
+#   scripts/install-deps.sh [--cluster]
 set -euo pipefail
 # openimageio-tools: Debian's OpenImageIO CMake config imports its command-line tools as targets
 # and fails the configure step when /usr/bin/iconvert and the others are missing.
@@ -10,7 +12,18 @@ pkgs=(build-essential cmake git pkg-config libglm-dev libopenimageio-dev openima
       clang libclang-rt-dev clang-format  # clang, libclang-rt-dev: libFuzzer; clang-format: CI
       python3  # scripts/output-hashes.sh (the bit-identity check of a refactor)
       python3-matplotlib  # scripts/sweep-plots.py (docs/sweep.md)
-      parallel slurm-wlm munge procps)  # scripts/sweep-parallel.sh, sweep-slurm.sh, their tests
+      parallel procps)  # scripts/sweep-parallel.sh and its test; ps for slurm-single-node.sh
+# --cluster: also Slurm and munge, for scripts/sweep-slurm.sh and the test that starts a one-node
+# cluster (tests/sweep; skipped without them). Kept apart: munge's post-install script runs a
+# shell as the munge user, which the fresh-root check's chroot refuses ("su: failed to execute
+# /bin/sh: Permission denied"), so the README's first command would fail there; .ci/run installs
+# them on the host, where the test then runs.
+if [ "${1:-}" = "--cluster" ]; then
+  pkgs+=(slurm-wlm munge)
+elif [ $# -gt 0 ]; then
+  echo "usage: $0 [--cluster]" >&2
+  exit 2
+fi
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
