@@ -14,12 +14,14 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "fxr/common/precision.hpp"
 
 namespace fxr {
 struct PipelineStats;
-}
+struct PassTime;
+}  // namespace fxr
 
 namespace fxr::cli {
 
@@ -57,6 +59,13 @@ nlohmann::ordered_json run_header(const std::string& command, const std::string&
 
 // The few lines every rendering command prints.
 void print_summary(const fxr::PipelineStats& s);
+
+// stats.json host.repeat of `raster --repeat` / `render --repeat`: the passes' back-end and
+// whole-pass times, min and median, and the covered pixels per second they give (`fragments`:
+// one pass's, the same in every pass); print_repeat() prints it as one line.
+nlohmann::ordered_json repeat_json(const std::vector<fxr::PassTime>& passes,
+                                   std::uint64_t fragments);
+void print_repeat(const nlohmann::ordered_json& rep);
 
 // The process's peak resident set so far, in bytes (getrusage's ru_maxrss; 0 where unavailable):
 // stats.json host.peak_rss_bytes.

@@ -1,5 +1,6 @@
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 
@@ -27,6 +28,41 @@ std::uint64_t parse_uint(const std::string& option, const std::string& text, std
   }
   if (v < lo || v > hi) bad(" (out of range)");
   return v;
+}
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+nlohmann::ordered_json repeat_json(const std::vector<fxr::PassTime>& passes,
+                                   std::uint64_t fragments) {
+  std::vector<double> back, total;
+  for (const fxr::PassTime& p : passes) {
+    back.push_back(p.back_end_s);
+    total.push_back(p.total_s);
+  }
+  auto rate = [&](double s) { return s > 0 ? double(fragments) / s : 0.0; };
+  const double bmin = *std::min_element(back.begin(), back.end()), bmed = median(back);
+  return nlohmann::ordered_json{
+      {"passes", passes.size()},
+      {"back_end_s", {{"min", bmin}, {"median", bmed}}},
+      {"pass_s",
+       {{"min", *std::min_element(total.begin(), total.end())}, {"median", median(total)}}},
+      {"covered_pixels_per_s", {{"best", rate(bmin)}, {"median", rate(bmed)}}}};
+}
+
+void print_repeat(const nlohmann::ordered_json& rep) {
+  std::printf("  %d passes: back end min %.4f s, median %.4f s (%.3g / %.3g covered px/s)\n",
+              rep["passes"].get<int>(), rep["back_end_s"]["min"].get<double>(),
+              rep["back_end_s"]["median"].get<double>(),
+              rep["covered_pixels_per_s"]["best"].get<double>(),
+              rep["covered_pixels_per_s"]["median"].get<double>());
 }
 
 nlohmann::ordered_json run_header(const std::string& command, const std::string& input) {

@@ -32,29 +32,6 @@ struct RasterOptions {
   bool window = false;
 };
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-// stats.json host.repeat: the passes' back-end and whole-pass times, min and median, and the
-// covered pixels per second they give (the counts are those of every pass).
-ordered_json repeat_json(const std::vector<fxr::PassTime>& passes, std::uint64_t fragments) {
-  std::vector<double> back, total;
-  for (const fxr::PassTime& p : passes) {
-    back.push_back(p.back_end_s);
-    total.push_back(p.total_s);
-  }
-  auto rate = [&](double s) { return s > 0 ? double(fragments) / s : 0.0; };
-  const double bmin = *std::min_element(back.begin(), back.end()), bmed = median(back);
-  return {{"passes", passes.size()},
-          {"back_end_s", {{"min", bmin}, {"median", bmed}}},
-          {"pass_s",
-           {{"min", *std::min_element(total.begin(), total.end())}, {"median", median(total)}}},
-          {"covered_pixels_per_s", {{"best", rate(bmin)}, {"median", rate(bmed)}}}};
-}
-
 int cmd_raster(const RasterOptions& o) {
   fxr::RasterCoreConfig cfg;
   // WxH: two decimal integers, each 1 .. 2^guard_band_bits (the largest viewport the guard band
@@ -116,13 +93,7 @@ int cmd_raster(const RasterOptions& o) {
   out.commit();
   std::printf("fxraster raster %s: %dx%d, %s\n", o.input.c_str(), w, h, o.depth.c_str());
   print_summary(r.stats);
-  if (passes > 1) {
-    std::printf("  %d passes: back end min %.4f s, median %.4f s (%.3g / %.3g covered px/s)\n",
-                passes, rep["back_end_s"]["min"].get<double>(),
-                rep["back_end_s"]["median"].get<double>(),
-                rep["covered_pixels_per_s"]["best"].get<double>(),
-                rep["covered_pixels_per_s"]["median"].get<double>());
-  }
+  if (passes > 1) print_repeat(rep);
   std::printf("  wrote: %s %s %s %s\n", paths.color_png.c_str(), paths.coverage_raw.c_str(),
               paths.depth_raw.c_str(), paths.stats_json.c_str());
   return 0;

@@ -1,5 +1,5 @@
 // fxraster render SCENE.json [-o DIR] [--set KEY=VALUE ...] [--compare-reference]
-//                 [--timing] [--timing-config FILE.json] [--timing-set KEY=VALUE ...]
+//                 [--timing] [--timing-config FILE.json] [--timing-set KEY=VALUE ...] [--repeat N]
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -88,7 +88,7 @@ struct TimingRequest {
 
 int cmd_render(const std::string& scene_path, const std::string& out_dir,
                const std::vector<std::string>& sets, bool compare_reference,
-               const TimingRequest& timing) {
+               const TimingRequest& timing, int passes) {
   const fxr::Scene scene = fxr::load_scene(scene_path, sets);
   if (compare_reference) {  // the loader counted the render's buffers; the reference adds its own
     const std::uint64_t ref =
@@ -114,8 +114,19 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
                                : fxr::timing::load_timing_config(timing.file, timing.sets);
   }
   fxr::timing::WorkRecorder recorder;
-  // The pipeline composed from what the scene's objects use (docs/effects.md).
-  const fxr::EffectsResult er = fxr::render_effects(scene, tcfg ? &recorder : nullptr);
+  // The pipeline composed from what the scene's objects use (docs/effects.md); with --repeat N,
+  // N whole renders, the outputs (and the timing trace) those of the last, which every pass
+  // equals (tests/cli).
+  std::optional<fxr::EffectsResult> last;
+  std::vector<fxr::PassTime> times;
+  for (int pass = 0; pass < passes; ++pass) {
+    const auto t0 = std::chrono::steady_clock::now();
+    last.emplace(fxr::render_effects(scene, tcfg && pass == passes - 1 ? &recorder : nullptr));
+    const fxr::HostTimes& h = last->main.stats.host;
+    times.push_back({h.setup + h.raster,
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
+  }
+  const fxr::EffectsResult& er = *last;
   const fxr::RenderResult& r = er.main;
   std::optional<fxr::timing::TimingReport> trep;
   double timing_host_s = 0;
@@ -148,6 +159,11 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
     stats["reference"]["counts"] = fxr::counters_to_json(ref->stats);  // the reference's own
   }
   if (trep) stats["timing"] = fxr::timing::timing_to_json(*trep, *tcfg);
+  std::optional<ordered_json> repeat;
+  if (passes > 1) {
+    repeat = repeat_json(times, r.stats.raster.fragments);
+    stats["stats"]["host"]["repeat"] = *repeat;
+  }
   stats["stats"]["host"]["peak_rss_bytes"] = peak_rss_bytes();
 
   fxr::OutputSet out(inputs);
@@ -167,6 +183,7 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
   std::printf("fxraster render %s: %dx%d, %s, %d subpixel bits\n", scene_path.c_str(), r.fb.width,
               r.fb.height, fxr::name(scene.precision.depth_format), scene.precision.subpixel_bits);
   print_summary(r.stats);
+  if (repeat) print_repeat(*repeat);
   if (trep) {
     std::printf("%s", fxr::timing::timing_summary(*trep).c_str());
     std::printf("  timing model: %.3f s host\n", timing_host_s);
@@ -206,6 +223,7 @@ struct RenderOptions {
   std::vector<std::string> sets;
   bool compare = false;
   TimingRequest timing;
+  std::string repeat = "1";
 };
 
 }  // namespace
@@ -224,10 +242,14 @@ Command add_render(CLI::App& app) {
                      "timing configuration FILE.json (implies --timing)");
   render->add_option("--timing-set", o->timing.sets,
                      "override a timing key, e.g. interp.reciprocal_units=4 (implies --timing)");
+  render->add_option("--repeat", o->repeat,
+                     "render N times (1..10000), write the outputs of the last, min/median host "
+                     "times in stats.json host.repeat");
   return {render,
           [o] {
             o->timing.on = o->timing.on || !o->timing.file.empty() || !o->timing.sets.empty();
-            return cmd_render(o->scene_path, o->out_dir, o->sets, o->compare, o->timing);
+            const int passes = int(parse_uint("--repeat", o->repeat, 1, 10000));
+            return cmd_render(o->scene_path, o->out_dir, o->sets, o->compare, o->timing, passes);
           },
           o};
 }

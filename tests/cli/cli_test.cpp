@@ -147,6 +147,30 @@ TEST_F(Cli, RasterRepeatWritesTheOutputsOfOnePass) {
       2);
 }
 
+// render --repeat N: N whole renders of a textured scene with its timing trace; the files are
+// the same bytes as one render's, the counters and the timing report the same, host.repeat added.
+TEST_F(Cli, RenderRepeatWritesTheOutputsOfOneRender) {
+  const std::string scene = std::string(FXR_SOURCE_DIR) + "/scenes/fx-mipmap.json";
+  ASSERT_EQ(run("render " + scene + " --timing -o " + path("one")).status, 0);
+  const RunResult r = run("render " + scene + " --timing --repeat 3 -o " + path("three"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("3 passes: back end min"), std::string::npos) << r.output;
+  auto bytes = [&](const std::string& name) {
+    std::ifstream f(path(name), std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  for (const char* f : {"fx-mipmap.png", "fx-mipmap.depth.png"})
+    EXPECT_EQ(bytes(std::string("one/") + f), bytes(std::string("three/") + f)) << f;
+  const auto one = nlohmann::json::parse(bytes("one/fx-mipmap.stats.json"));
+  const auto three = nlohmann::json::parse(bytes("three/fx-mipmap.stats.json"));
+  for (const char* k : {"raster", "depth", "interp", "rop"})
+    EXPECT_EQ(one["stats"][k], three["stats"][k]) << k;
+  EXPECT_EQ(one["timing"], three["timing"]);
+  EXPECT_FALSE(one["stats"]["host"].contains("repeat"));  // one render: as before
+  EXPECT_EQ(three["stats"]["host"]["repeat"]["passes"], 3);
+  EXPECT_EQ(run("render " + scene + " --repeat 0 -o " + path("z")).status, 2);
+}
+
 // An 18-field line (per-vertex colours in window space) is read and its colours interpolated
 // (the values are checked in tests/pipeline, PerVertexColourListIsInterpolated).
 TEST_F(Cli, RasterPerVertexColours) {
