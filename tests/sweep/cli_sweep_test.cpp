@@ -224,6 +224,13 @@ TEST_F(CliSweep, RefusedCombinationIsAnInvalidRow) {
   EXPECT_NE(out.find("(2 rows invalid)"), std::string::npos) << out;
   const std::string c = csv("out");
   EXPECT_NE(c.find(",12,13,\"invalid: precision.max_viewport_bits"), std::string::npos) << c;
+  // A refusal that comes only from a block the render builds (the interpolators' 128-bit product:
+  // guard band 16 makes the edge values 51 bits, and 51 + QF 40 + R 40 > 128) is a row as well.
+  const std::string w = spec("wide.json", R"({"precision.recip_output_bits": [24, 40],
+      "precision.inv_w_bits": [30, 40], "precision.guard_band_bits": [13, 16]})");
+  const std::string wout = sweep(w, "wide");
+  EXPECT_NE(wout.find("9 points x 2 scenes (2 rows invalid)"), std::string::npos) << wout;
+  EXPECT_EQ(fxr::test::lines_naming(csv("wide"), "the barycentric product E*q*r needs"), 2);
   // A value the model refuses alone is an error of the spec: its key path and line.
   const auto bad =
       run_fxraster("sweep " + spec("bad.json", "{\"precision.subpixel_bits\": [2,\n 17]}") +

@@ -129,6 +129,14 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
   out.cells = identity(spec, point, scene);
   out.host = out.cells;
   const std::size_t n_metrics = metric_columns(spec).size();
+  auto invalid = [&](const ConfigError& e) {
+    const std::string status = "invalid: " + printable(e.what(), 300);
+    out.cells.push_back(status);
+    out.cells.resize(out.cells.size() + n_metrics);
+    out.host.push_back(status);
+    out.host.resize(out.host.size() + 4);
+    return out;
+  };
   std::optional<Scene> sc;
   std::optional<timing::TimingConfig> tcfg;
   try {
@@ -137,33 +145,38 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
     (void)derive_budgets(sc->precision);
   } catch (const ConfigError& e) {
     // A combination the model refuses (each value alone was checked when the sweep started).
-    const std::string status = "invalid: " + printable(e.what(), 300);
-    out.cells.push_back(status);
-    out.cells.resize(out.cells.size() + n_metrics);
-    out.host.push_back(status);
-    out.host.resize(out.host.size() + 4);
-    return out;
+    return invalid(e);
   }
 
   timing::WorkRecorder recorder;
-  const auto t0 = Clock::now();
-  const EffectsResult er = render_effects(*sc, tcfg ? &recorder : nullptr);
-  const double render_s = seconds(t0);
-  const RenderResult& r = er.main;
-  double timing_s = 0, reference_s = 0;
+  std::optional<EffectsResult> er;
+  double render_s = 0, timing_s = 0, reference_s = 0;
   std::optional<timing::TimingReport> trep;
-  if (tcfg) {
-    const auto t1 = Clock::now();
-    trep = timing::run_timing(*tcfg, recorder.trace());
-    timing_s = seconds(t1);
-  }
   std::optional<CompareReport> rep;
-  if (spec.reference) {
-    const auto t2 = Clock::now();
-    const ReferenceImage ref = render_reference(er.prepared);
-    rep = compare(r.fb, ref, er.prepared);
-    reference_s = seconds(t2);
+  try {
+    const auto t0 = Clock::now();
+    er.emplace(render_effects(*sc, tcfg ? &recorder : nullptr));
+    render_s = seconds(t0);
+    if (tcfg) {
+      const auto t1 = Clock::now();
+      trep = timing::run_timing(*tcfg, recorder.trace());
+      timing_s = seconds(t1);
+    }
+    if (spec.reference) {
+      const auto t2 = Clock::now();
+      const ReferenceImage ref = render_reference(er->prepared);
+      rep = compare(er->main.fb, ref, er->prepared);
+      reference_s = seconds(t2);
+    }
+  } catch (const ConfigError& e) {
+    // Some refusals come only from the blocks a render builds (the interpolators' 128-bit
+    // product, a shadow map's size against max_viewport_bits). The baseline rendered (it runs
+    // first), so its scene, meshes and textures are fine: at any other point such an error is
+    // the configuration's. At the baseline it is the scene's, and the sweep stops.
+    if (point.index == 0) throw;
+    return invalid(e);
   }
+  const RenderResult& r = er->main;
 
   std::vector<std::string>& c = out.cells;
   c.push_back("ok");
