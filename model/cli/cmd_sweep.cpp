@@ -25,6 +25,7 @@
 #include "fxr/common/input_file.hpp"
 #include "fxr/io/json_io.hpp"
 #include "fxr/io/output_set.hpp"
+#include "fxr/json/reader.hpp"
 #include "fxr/study/sweep.hpp"
 
 namespace fxr::cli {
@@ -54,14 +55,11 @@ std::string path_in(const std::string& dir, const std::string& name) {
   return (fs::path(dir) / name).string();
 }
 
+// The bounded reader and the strict JSON parse of every configuration file (a syntax error
+// placed at its line and column).
 json read_json_input(const std::string& path, const fxr::InputKind& kind) {
-  return fxr::guard_input(path, [&] {
-    try {
-      return json::parse(fxr::read_input_file(path, kind));
-    } catch (const json::exception& e) {
-      throw fxr::ConfigError("", path + ": not JSON (" + fxr::printable(e.what(), 200) + ")");
-    }
-  });
+  return fxr::jsonr::guard_json_input(
+      path, [&] { return fxr::jsonr::parse_json(fxr::read_input_file(path, kind), path); });
 }
 
 // The record of `p` in `dir`, if there is one. A record of another spec or point is refused.

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "common/run_cli.hpp"
+#include "common/tiny_scene.hpp"
 
 namespace {
 
@@ -24,17 +25,8 @@ using fxr::test::file_bytes;
 using fxr::test::run_command;
 using fxr::test::run_fxraster;
 
-// Two small scenes: a flat quad (16 x 16) and a lit Gouraud sphere (48 x 48).
-constexpr const char* kQuad = R"({
-  "camera": {"eye": [0, 0, 1], "target": [0, 0, 0], "up": [0, 1, 0]},
-  "projection": {"type": "ortho", "left": -8, "right": 8, "bottom": -8, "top": 8,
-                 "near": 0.5, "far": 2},
-  "framebuffer": {"width": 16, "height": 16},
-  "precision": {"tile_levels": [8, 4]},
-  "outputs": {"depth_exr": false},
-  "objects": [{"type": "quad", "transform": {"scale": 4}, "shading": "flat"}]
-}
-)";
+// Two small scenes: the tiny flat quad (16 x 16, tests/common/tiny_scene.hpp) and a lit Gouraud
+// sphere (48 x 48).
 constexpr const char* kSphere = R"({
   "camera": {"eye": [0, 0, 3], "target": [0, 0, 0]},
   "projection": {"type": "perspective", "fovy_deg": 45, "near": 0.5, "far": 10},
@@ -51,7 +43,7 @@ class CliSweep : public fxr::test::TempDirTest {
   CliSweep() : TempDirTest("fxr_cli_sweep_") {}
   void SetUp() override {
     TempDirTest::SetUp();
-    write("quad.json", kQuad);
+    write("quad.json", fxr::test::tiny_scene("flat"));
     write("sphere.json", kSphere);
   }
   std::string spec(const std::string& name, const std::string& axes,

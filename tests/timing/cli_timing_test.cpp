@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/run_cli.hpp"
+#include "common/tiny_scene.hpp"
 
 namespace fs = std::filesystem;
 
@@ -22,17 +23,7 @@ class CliTiming : public fxr::test::TempDirTest {
   CliTiming() : TempDirTest("fxr_cli_timing_") {}
   void SetUp() override {
     TempDirTest::SetUp();
-    // The tiny scene of trace_test.cpp: 20 quads, 64 fragments.
-    write("tiny.json", R"({
-  "camera": {"eye": [0, 0, 1], "target": [0, 0, 0], "up": [0, 1, 0]},
-  "projection": {"type": "ortho", "left": -8, "right": 8, "bottom": -8, "top": 8,
-                 "near": 0.5, "far": 2},
-  "framebuffer": {"width": 16, "height": 16},
-  "precision": {"tile_levels": [8, 4]},
-  "outputs": {"depth_exr": false},
-  "objects": [{"type": "quad", "transform": {"scale": 4}, "shading": "flat"}]
-}
-)");
+    write("tiny.json", fxr::test::tiny_scene("flat"));  // 20 quads, 64 fragments
   }
   nlohmann::json stats() const {
     std::ifstream in(path("out/tiny.stats.json"));

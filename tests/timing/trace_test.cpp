@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/tiny_scene.hpp"
 #include "fxr/pipeline/stats_json.hpp"
 #include "fxr/scene/scene.hpp"
 #include "fxr/shade/render.hpp"
@@ -15,6 +16,8 @@
 
 namespace fxr {
 namespace {
+
+using fxr::test::tiny_scene;
 
 using timing::PassTrace;
 using timing::TimingConfig;
@@ -31,21 +34,6 @@ Scene scene_file(const std::string& name, const std::vector<std::string>& sets =
 nlohmann::ordered_json without_host(nlohmann::ordered_json j) {
   j.erase("host");
   return j;
-}
-
-// A 16 x 16 framebuffer, one world unit per pixel (ortho -8..8), a quad scaled by 4: window
-// [4, 12)^2, 8 x 8 = 64 pixels, pixel edges on the quad's edges. Two triangles split along
-// y = x (mesh order: (v00, v10, v11) below the diagonal, then (v00, v11, v01)).
-std::string tiny_scene(const std::string& shading, const std::string& material = "") {
-  return R"({
-  "camera": {"eye": [0, 0, 1], "target": [0, 0, 0], "up": [0, 1, 0]},
-  "projection": {"type": "ortho", "left": -8, "right": 8, "bottom": -8, "top": 8,
-                 "near": 0.5, "far": 2},
-  "framebuffer": {"width": 16, "height": 16},
-  "precision": {"tile_levels": [8, 4]},
-  "objects": [{"type": "quad", "transform": {"scale": 4}, "color": [1, 0.5, 0.25],
-               "shading": ")" +
-         shading + "\"" + (material.empty() ? "" : ", \"material\": " + material) + "}]\n}\n";
 }
 
 TEST(WorkTrace, RecorderLeavesEveryOutputUntouched) {

@@ -369,15 +369,14 @@ std::string SweepPoint::label() const {
 
 std::vector<SweepPoint> sweep_points(const SweepSpec& spec) {
   const std::size_t n_axes = spec.axes.size();
-  // Per point, per axis: the value index (kNone: the axis is not overridden).
-  constexpr std::size_t kNone = kNotSet;
+  // Per point, per axis: the value index (kNotSet: the axis is not overridden).
   std::vector<std::vector<std::size_t>> picks;
   if (spec.design == SweepDesign::List) {
     picks = spec.listed;
   } else if (spec.design == SweepDesign::OneAtATime) {
     for (std::size_t k = 0; k < n_axes; ++k)
       for (std::size_t v = 0; v < spec.axes[k].values.size(); ++v) {
-        std::vector<std::size_t> pick(n_axes, kNone);
+        std::vector<std::size_t> pick(n_axes, kNotSet);
         pick[k] = v;
         picks.push_back(pick);
       }
@@ -429,7 +428,7 @@ std::vector<SweepPoint> sweep_points(const SweepSpec& spec) {
     std::string text;
     for (std::size_t k = 0; k < n_axes; ++k) {
       const SweepAxis& a = spec.axes[k];
-      if (picks[i][k] == kNone) {
+      if (picks[i][k] == kNotSet) {
         p.values.emplace_back(std::nullopt);
         continue;
       }
