@@ -14,6 +14,10 @@ option(FXR_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(FXR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 add_compile_options(-Wall -Wextra)
+# sqrt and friends as instructions rather than library calls that may set errno: the results are
+# the same IEEE values (nothing here reads errno after a math function), and the FP32 fragment
+# programs call sqrt per fragment.
+add_compile_options(-fno-math-errno)
 if(FXR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)

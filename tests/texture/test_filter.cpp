@@ -123,40 +123,44 @@ TEST(TextureWrap, RepeatFourTimes) {
 }
 
 // Negative and large coordinates for every wrap mode, nearest filtering, against the geometric
-// definition of each mode written out here.
+// definition of each mode written out here; a power-of-two width (the residue is a mask) and
+// one that is not (a division).
 TEST(TextureWrap, NegativeAndLargeCoordinates) {
   std::mt19937_64 rng(test::test_seed(45));
-  const Texture tex = random_texture(rng, 4, 2, false);
-  SamplerConfig cfg;
-  cfg.mag = Filter::Nearest;
-  const int cf = cfg.precision.coord_frac_bits;
-  for (Wrap w : {Wrap::Repeat, Wrap::ClampToEdge, Wrap::MirroredRepeat}) {
-    cfg.wrap_s = cfg.wrap_t = w;
-    for (int i = -40; i <= 40; ++i) {  // texel index i along s: centre (i + 1/2) / 4
-      const std::int32_t s = std::int32_t(((2 * std::int64_t(i) + 1) << cf) / 8);
-      int want;
-      if (w == Wrap::Repeat)
-        want = ((i % 4) + 4) % 4;
-      else if (w == Wrap::ClampToEdge)
-        want = std::clamp(i, 0, 3);
-      else {  // tiles ... [3 2 1 0][0 1 2 3][3 2 1 0][0 1 2 3] ... with tile 0 at i = 0..3
-        const int tile = i >= 0 ? i / 4 : -((-i + 3) / 4);
-        const int r = i - 4 * tile;
-        want = (tile % 2 == 0) ? r : 3 - r;
+  for (const int W : {4, 5}) {
+    const Texture tex = random_texture(rng, W, 2, false);
+    SamplerConfig cfg;
+    cfg.mag = Filter::Nearest;
+    const int cf = cfg.precision.coord_frac_bits;
+    for (Wrap w : {Wrap::Repeat, Wrap::ClampToEdge, Wrap::MirroredRepeat}) {
+      cfg.wrap_s = cfg.wrap_t = w;
+      for (int i = -40; i <= 40; ++i) {  // texel index i along s: centre (i + 1/2) / W
+        const std::int32_t s = std::int32_t(((2 * std::int64_t(i) + 1) << cf) / (2 * W));
+        int want;
+        if (w == Wrap::Repeat)
+          want = ((i % W) + W) % W;
+        else if (w == Wrap::ClampToEdge)
+          want = std::clamp(i, 0, W - 1);
+        else {  // tiles ... [3 2 1 0][0 1 2 3][3 2 1 0][0 1 2 3] ... with tile 0 at i = 0..W-1
+          const int tile = i >= 0 ? i / W : -((-i + W - 1) / W);
+          const int r = i - W * tile;
+          want = (tile % 2 == 0) ? r : W - 1 - r;
+        }
+        TextureStats st;
+        EXPECT_EQ(sample_lod(tex, cfg, s, 1 << (cf - 2), kLodMinusInfinity, st),
+                  tex.texel(0, want, 0))
+            << name(w) << " W=" << W << " i=" << i;
       }
+      if (W != 4) continue;
+      // The extremes of int32: s = ±2^15 repeats lands on texel 0 (repeat, mirror: even tile).
       TextureStats st;
-      EXPECT_EQ(sample_lod(tex, cfg, s, 1 << (cf - 2), kLodMinusInfinity, st),
-                tex.texel(0, want, 0))
-          << name(w) << " i=" << i;
+      const std::int32_t big = std::int32_t(32767) << cf, neg = INT32_MIN;  // -32768 repeats
+      const Texel a = sample_lod(tex, cfg, big, 0, kLodMinusInfinity, st);
+      const Texel b = sample_lod(tex, cfg, neg, 0, kLodMinusInfinity, st);
+      const int want_big = w == Wrap::ClampToEdge ? 3 : (w == Wrap::Repeat ? 0 : 3);
+      EXPECT_EQ(a, tex.texel(0, want_big, 0)) << name(w);
+      EXPECT_EQ(b, tex.texel(0, 0, 0)) << name(w);
     }
-    // The extremes of int32: s = ±2^15 repeats lands on texel 0 (repeat, mirror: even tile).
-    TextureStats st;
-    const std::int32_t big = std::int32_t(32767) << cf, neg = INT32_MIN;  // -32768 repeats
-    const Texel a = sample_lod(tex, cfg, big, 0, kLodMinusInfinity, st);
-    const Texel b = sample_lod(tex, cfg, neg, 0, kLodMinusInfinity, st);
-    const int want_big = w == Wrap::ClampToEdge ? 3 : (w == Wrap::Repeat ? 0 : 3);
-    EXPECT_EQ(a, tex.texel(0, want_big, 0)) << name(w);
-    EXPECT_EQ(b, tex.texel(0, 0, 0)) << name(w);
   }
 }
 

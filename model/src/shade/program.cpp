@@ -21,12 +21,10 @@ namespace {
 std::uint8_t unorm8(float c) {
   if (!(c > 0)) return 0;
   if (c >= 1) return 255;
-  const float x = c * 255.0f;
-  const float fl = std::floor(x);
-  const float rem = x - fl;
-  float r = fl;
-  if (rem > 0.5f || (rem == 0.5f && std::fmod(fl, 2.0f) != 0)) r = fl + 1;
-  return std::uint8_t(r);
+  const float x = c * 255.0f;  // in (0, 255]: its integer part is exact in an int
+  const int fl = int(x);       // = floor(x), x > 0
+  const float rem = x - float(fl);
+  return std::uint8_t(rem > 0.5f || (rem == 0.5f && (fl & 1)) ? fl + 1 : fl);
 }
 
 glm::vec4 texel_f(const Texel& t) {

@@ -26,19 +26,24 @@ std::int64_t rnd_shift(std::int64_t x, int n) {
   return n == 0 ? x : (x + (std::int64_t(1) << (n - 1))) >> n;
 }
 
+// i mod n in [0, n), n > 0: a mask where n is a power of two (every mipmapped level, and most
+// textures), which in two's complement is the same residue as the division's.
+std::int64_t floor_mod(std::int64_t i, std::int64_t n) {
+  if ((n & (n - 1)) == 0) return i & (n - 1);
+  const std::int64_t m = i % n;
+  return m < 0 ? m + n : m;
+}
+
 // Vulkan §"Wrapping Operation" on an integer texel coordinate.
 int wrap_coord(Wrap w, std::int64_t i, int size) {
   switch (w) {
-    case Wrap::Repeat: {
-      std::int64_t m = i % size;
-      return int(m < 0 ? m + size : m);
-    }
+    case Wrap::Repeat:
+      return int(floor_mod(i, size));
     case Wrap::ClampToEdge:
       return int(std::clamp<std::int64_t>(i, 0, size - 1));
     case Wrap::MirroredRepeat: {
       const std::int64_t two = 2 * std::int64_t(size);
-      std::int64_t m = i % two;
-      if (m < 0) m += two;
+      const std::int64_t m = floor_mod(i, two);
       const std::int64_t a = m - size;
       const std::int64_t mirror = a >= 0 ? a : -(1 + a);
       return int(size - 1 - mirror);
