@@ -1,5 +1,6 @@
 // fxraster raster TRIS.txt --size WxH [--window] [--subpixel-bits S] [--depth F]
-//                 [--tie-rule NAME] [--depth-func F] [--cull C] [--repeat N] -o PREFIX
+//                 [--tie-rule NAME] [--depth-func F] [--cull C] [--repeat N]
+//                 [--vertex-arithmetic fp32|fp64] -o PREFIX
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -27,7 +28,7 @@ using nlohmann::ordered_json;
 
 struct RasterOptions {
   std::string input, size = "", prefix, depth = "d24", tie_rule = "top_left", depth_func = "less";
-  std::string cull = "none";
+  std::string cull = "none", vertex_arithmetic = "fp32";
   std::string subpixel_bits = "8", repeat = "1";
   bool window = false;
 };
@@ -55,6 +56,9 @@ int cmd_raster(const RasterOptions& o) {
   cfg.precision.tie_rule = parse_enum<fxr::TieRule>("--tie-rule", o.tie_rule);
   cfg.depth_func = parse_enum<fxr::DepthFunc>("--depth-func", o.depth_func);
   cfg.cull = parse_enum<fxr::CullMode>("--cull", o.cull);
+  cfg.precision.vertex_arithmetic =
+      parse_enum<fxr::VertexArithmetic>("--vertex-arithmetic", o.vertex_arithmetic);
+  const bool fp64 = cfg.precision.vertex_arithmetic == fxr::VertexArithmetic::FP64;
   while ((1 << cfg.precision.max_viewport_bits) < std::max(w, h)) {
     if (++cfg.precision.max_viewport_bits > cfg.precision.guard_band_bits)
       throw InputError("--size: " + o.size + " exceeds the guard band (2^" +
@@ -69,12 +73,18 @@ int cmd_raster(const RasterOptions& o) {
 
   fxr::RenderResult r;
   if (o.window) {
-    r = fxr::render_window_triangles(fxr::load_window_triangles(o.input), cfg, nullptr, passes);
+    r = fp64 ? fxr::render_window_triangles(fxr::load_window_triangles64(o.input), cfg, nullptr,
+                                            passes)
+             : fxr::render_window_triangles(fxr::load_window_triangles(o.input), cfg, nullptr,
+                                            passes);
   } else {
     fxr::ClipConfig clip;
     clip.viewport = cfg.viewport;
     clip.guard_band_bits = cfg.precision.guard_band_bits;
-    r = fxr::render_clip_triangles(fxr::load_clip_triangles(o.input), cfg, clip, nullptr, passes);
+    r = fp64 ? fxr::render_clip_triangles(fxr::load_clip_triangles64(o.input), cfg, clip, nullptr,
+                                          passes)
+             : fxr::render_clip_triangles(fxr::load_clip_triangles(o.input), cfg, clip, nullptr,
+                                          passes);
   }
   ordered_json stats = run_header("raster", o.input);
   stats["framebuffer"] = {{"width", w}, {"height", h}};
@@ -116,6 +126,8 @@ Command add_raster(CLI::App& app) {
   raster->add_option("--tie-rule", ro->tie_rule, "tie rule (default top_left)");
   raster->add_option("--depth-func", ro->depth_func, "depth function (default less)");
   raster->add_option("--cull", ro->cull, "cull none|back|front (default none)");
+  raster->add_option("--vertex-arithmetic", ro->vertex_arithmetic,
+                     "front end positions fp32|fp64 (default fp32; docs/vertex-clip.md)");
   raster
       ->add_option("--repeat", ro->repeat,
                    "draw the list N times into a cleared framebuffer (1..10000, default 1); "

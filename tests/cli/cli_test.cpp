@@ -116,6 +116,30 @@ TEST_F(Cli, RasterWritesBitExactCoverageAndDepth) {
   EXPECT_TRUE(fs::exists(path("t.png")));
 }
 
+// --vertex-arithmetic picks the front end (FrontEnd64.* test its arithmetic): stats.json records
+// it, a clip-space list whose numbers are exact in FP32 and whose divide is exact (w = 1) gives
+// the same files either way, and an unknown name is refused naming the option.
+TEST_F(Cli, RasterVertexArithmeticOption) {
+  write("tris.txt", "-1 -1 0 1  1 -1 0 1  1 1 0 1  1 0 0\n");
+  ASSERT_EQ(run("raster " + path("tris.txt") + " --size 8x8 -o " + path("a")).status, 0);
+  const RunResult r =
+      run("raster " + path("tris.txt") + " --size 8x8 --vertex-arithmetic fp64 -o " + path("b"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto bytes = [&](const std::string& name) {
+    std::ifstream f(path(name), std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  for (const char* ext : {".png", ".cov.raw", ".depth.raw"})
+    EXPECT_EQ(bytes(std::string("a") + ext), bytes(std::string("b") + ext)) << ext;
+  EXPECT_EQ(nlohmann::json::parse(bytes("a.stats.json"))["precision"]["vertex_arithmetic"], "fp32");
+  EXPECT_EQ(nlohmann::json::parse(bytes("b.stats.json"))["precision"]["vertex_arithmetic"], "fp64");
+  const RunResult bad =
+      run("raster " + path("tris.txt") + " --size 8x8 --vertex-arithmetic fp16 -o " + path("c"));
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("--vertex-arithmetic"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(path("c.png")));
+}
+
 // --repeat N draws the list N times into a cleared framebuffer: the outputs are those of one pass
 // (byte for byte), the counts those of one pass, and host.repeat reports the N passes.
 TEST_F(Cli, RasterRepeatWritesTheOutputsOfOnePass) {

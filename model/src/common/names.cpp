@@ -42,6 +42,8 @@ constexpr Table<DepthBiasR, 4> kBiasR{{{DepthBiasR::Exact, "exact"},
                                        {DepthBiasR::Lsb, "lsb"}}};
 constexpr Table<DepthBiasSlope, 2> kBiasSlope{
     {{DepthBiasSlope::Max, "max"}, {DepthBiasSlope::Sqrt, "sqrt"}}};
+constexpr Table<VertexArithmetic, 2> kVertexArithmetic{
+    {{VertexArithmetic::FP32, "fp32"}, {VertexArithmetic::FP64, "fp64"}}};
 
 }  // namespace
 
@@ -142,6 +144,17 @@ bool parse(const std::string& s, DepthBiasSlope& out) {
 template <>
 std::string names_of<DepthBiasSlope>() {
   return join(kBiasSlope);
+}
+
+const char* name(VertexArithmetic e) {
+  return lookup(kVertexArithmetic, e);
+}
+bool parse(const std::string& s, VertexArithmetic& out) {
+  return lookup(kVertexArithmetic, s, out);
+}
+template <>
+std::string names_of<VertexArithmetic>() {
+  return join(kVertexArithmetic);
 }
 
 }  // namespace fxr

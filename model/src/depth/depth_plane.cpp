@@ -13,7 +13,7 @@ namespace fxr {
 
 using fxp::i128;
 
-std::int64_t quantize_vertex_depth(float z, int vertex_frac_bits) {
+std::int64_t quantize_vertex_depth(double z, int vertex_frac_bits) {
   double d = z;
   if (!(d > 0.0)) d = 0.0;  // also maps NaN to 0; clip rejects non-finite vertices before
   if (d > 1.0) d = 1.0;

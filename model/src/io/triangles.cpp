@@ -98,6 +98,20 @@ std::string field_list(const Layout& l) {
   return out;
 }
 
+// A list's record: clip or window space, and the front end's arithmetic.
+template <class Tri>
+struct ListOf;
+template <class R>
+struct ListOf<ClipTriangleT<R>> {
+  static constexpr bool clip = true;
+  using Real = R;
+};
+template <class R>
+struct ListOf<WindowTriangleT<R>> {
+  static constexpr bool clip = false;
+  using Real = R;
+};
+
 template <class Tri>
 std::vector<Tri> parse(std::istream& in, const std::string& source, Space space) {
   const int pos_fields = space == Space::Clip ? 4 : 3;
@@ -140,16 +154,20 @@ std::vector<Tri> parse(std::istream& in, const std::string& source, Space space)
         const std::size_t i = std::size_t(k * stride + c);
         if (space == Space::Window && !std::isfinite(v[i]))
           throw ctx.field_error(names[i], "'" + tok[i] + "' is not finite (window space)");
+        // The value as FP32 (checked to be one), or its double for the FP64 front end (the same
+        // lists are accepted by both).
         const float f = to_float(ctx, names[i], tok[i], v[i]);
-        if constexpr (std::is_same_v<Tri, ClipTriangle>) {
-          t.v[k].pos[c] = f;
+        using Real = typename ListOf<Tri>::Real;
+        const Real value = std::is_same_v<Real, float> ? Real(f) : Real(v[i]);
+        if constexpr (ListOf<Tri>::clip) {
+          t.v[k].pos[c] = value;
         } else {
           if (c == 2 && !(v[i] >= 0 && v[i] <= 1))
             throw ctx.field_error(names[i], "window depth " + tok[i] + " is outside [0, 1]");
-          (c == 0 ? t.v[k].x : c == 1 ? t.v[k].y : t.v[k].z) = f;
+          (c == 0 ? t.v[k].x : c == 1 ? t.v[k].y : t.v[k].z) = value;
         }
       }
-      if constexpr (std::is_same_v<Tri, WindowTriangle>) t.v[k].inv_w = 1;
+      if constexpr (!ListOf<Tri>::clip) t.v[k].inv_w = 1;
       if (l.per_vertex_colour) {
         // Colour attributes 0..3 (RGBA): r g b rounded to the nearest FP32, alpha 1.
         for (int c = 0; c < 3; ++c) {
@@ -199,6 +217,16 @@ std::vector<ClipTriangle> load_clip_triangles(const std::string& path) {
 std::vector<WindowTriangle> load_window_triangles(const std::string& path) {
   std::istringstream in = open(path);
   return guard_input(path, [&] { return parse_window_triangles(in, path); });
+}
+
+std::vector<ClipTriangle64> load_clip_triangles64(const std::string& path) {
+  std::istringstream in = open(path);
+  return guard_input(path, [&] { return parse<ClipTriangle64>(in, path, Space::Clip); });
+}
+
+std::vector<WindowTriangle64> load_window_triangles64(const std::string& path) {
+  std::istringstream in = open(path);
+  return guard_input(path, [&] { return parse<WindowTriangle64>(in, path, Space::Window); });
 }
 
 }  // namespace fxr

@@ -100,6 +100,16 @@ void RasterCore::walk(const SetupTriangle& tri, const back_end::Targets& targets
 
 RasterCore::HostClock::time_point RasterCore::draw(const WindowTriangle& tri,
                                                    HostClock::time_point start) {
+  return draw_t(tri, start);
+}
+
+RasterCore::HostClock::time_point RasterCore::draw(const WindowTriangle64& tri,
+                                                   HostClock::time_point start) {
+  return draw_t(tri, start);
+}
+
+template <class Tri>
+RasterCore::HostClock::time_point RasterCore::draw_t(const Tri& tri, HostClock::time_point start) {
   SetupResult st = setup_triangle(setup_cfg_, tri, stats_.setup);
   const auto t1 = Clock::now();
   stats_.host.setup += std::chrono::duration<double>(t1 - start).count();

@@ -2,7 +2,9 @@
 // clipping and the raster core; raw clip-space or window-space triangle lists into the same core.
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <stdexcept>
+#include <type_traits>
 
 #include "fxr/pipeline/pipeline.hpp"
 
@@ -42,16 +44,18 @@ struct ObjectPrograms {
 };
 
 // Clip each clip-space triangle and draw what it becomes, binding the program of its object.
-void clip_and_draw(const std::vector<ClipTriangle>& tris, const ClipConfig& clip, RasterCore& core,
-                   const ObjectPrograms* programs = nullptr) {
+// Real: the front end's arithmetic (float, or double for precision.vertex_arithmetic = fp64).
+template <class Real>
+void clip_and_draw(const std::vector<ClipTriangleT<Real>>& tris, const ClipConfig& clip,
+                   RasterCore& core, const ObjectPrograms* programs = nullptr) {
   timing::WorkRecorder* const rec = core.recorder();
-  std::vector<WindowTriangle> win;
+  std::vector<WindowTriangleT<Real>> win;
   std::size_t obj = 0;
   if (programs && !programs->shaders.empty()) core.bind(programs->shaders[0]);
   // One clock reading per step, shared by the step that ends and the one that begins (the lap
   // form of RasterCore::draw): the clip time of a triangle runs from the end of the last draw.
   auto lap = Clock::now();
-  for (const ClipTriangle& t : tris) {
+  for (const ClipTriangleT<Real>& t : tris) {
     if (programs) {
       const std::size_t before = obj;
       while (obj + 1 < programs->first_id.size() && t.id >= programs->first_id[obj + 1])
@@ -64,9 +68,24 @@ void clip_and_draw(const std::vector<ClipTriangle>& tris, const ClipConfig& clip
     core.stats().host.clip += std::chrono::duration<double>(clipped - lap).count();
     lap = clipped;
     if (rec) rec->clip(outcome, int(win.size()));
-    for (const WindowTriangle& w : win)
+    for (const WindowTriangleT<Real>& w : win)
       lap = core.draw(w, lap);
   }
+}
+
+// The scene's triangles from the vertex stage of the front end's arithmetic, clipped and drawn.
+template <class Real>
+void front_end_and_draw(const Scene& scene, RasterCore& core, timing::WorkRecorder* rec,
+                        const ObjectPrograms* programs) {
+  const auto tv = Clock::now();
+  std::vector<ClipTriangleT<Real>> tris;
+  if constexpr (std::is_same_v<Real, float>)
+    tris = run_vertex_stage(scene, core.stats().vertex);
+  else
+    tris = run_vertex_stage64(scene, core.stats().vertex);
+  core.stats().host.vertex = seconds_since(tv);
+  if (rec) record_front_end(*rec, scene, core.stats().vertex);
+  clip_and_draw(tris, clip_config_for(scene), core, programs);
 }
 
 // A scene through the front end into a raster core; `shaders` null: the fixed colour path.
@@ -75,21 +94,20 @@ RenderResult render(const Scene& scene, const std::vector<FragmentShader*>* shad
   const auto t0 = Clock::now();
   RasterCore core(raster_config_for(scene));
   core.record(rec);
-  const auto tv = Clock::now();
-  const std::vector<ClipTriangle> tris = run_vertex_stage(scene, core.stats().vertex);
-  core.stats().host.vertex = seconds_since(tv);
-  if (rec) record_front_end(*rec, scene, core.stats().vertex);
+  std::optional<ObjectPrograms> programs;
   if (shaders) {
-    ObjectPrograms programs{*shaders, {}};
+    programs.emplace(ObjectPrograms{*shaders, {}});
     std::uint32_t id = 0;
     for (const Object& o : scene.objects) {
-      programs.first_id.push_back(id);
+      programs->first_id.push_back(id);
       id += std::uint32_t(o.mesh.triangles.size());
     }
-    clip_and_draw(tris, clip_config_for(scene), core, &programs);
-  } else {
-    clip_and_draw(tris, clip_config_for(scene), core);
   }
+  const ObjectPrograms* const p = programs ? &*programs : nullptr;
+  if (scene.precision.vertex_arithmetic == VertexArithmetic::FP64)
+    front_end_and_draw<double>(scene, core, rec, p);
+  else
+    front_end_and_draw<float>(scene, core, rec, p);
   return finish(core, t0);
 }
 
@@ -165,14 +183,36 @@ RenderResult render_clip_triangles(const std::vector<ClipTriangle>& tris,
   return draw_passes(cfg, rec, passes, [&](RasterCore& core) { clip_and_draw(tris, clip, core); });
 }
 
+RenderResult render_clip_triangles(const std::vector<ClipTriangle64>& tris,
+                                   const RasterCoreConfig& cfg, const ClipConfig& clip,
+                                   timing::WorkRecorder* rec, int passes) {
+  return draw_passes(cfg, rec, passes, [&](RasterCore& core) { clip_and_draw(tris, clip, core); });
+}
+
+namespace {
+
+template <class Tri>
+RenderResult draw_window_list(const std::vector<Tri>& tris, const RasterCoreConfig& cfg,
+                              timing::WorkRecorder* rec, int passes) {
+  return draw_passes(cfg, rec, passes, [&](RasterCore& core) {
+    auto lap = Clock::now();
+    for (const Tri& w : tris)
+      lap = core.draw(w, lap);
+  });
+}
+
+}  // namespace
+
 RenderResult render_window_triangles(const std::vector<WindowTriangle>& tris,
                                      const RasterCoreConfig& cfg, timing::WorkRecorder* rec,
                                      int passes) {
-  return draw_passes(cfg, rec, passes, [&](RasterCore& core) {
-    auto lap = Clock::now();
-    for (const WindowTriangle& w : tris)
-      lap = core.draw(w, lap);
-  });
+  return draw_window_list(tris, cfg, rec, passes);
+}
+
+RenderResult render_window_triangles(const std::vector<WindowTriangle64>& tris,
+                                     const RasterCoreConfig& cfg, timing::WorkRecorder* rec,
+                                     int passes) {
+  return draw_window_list(tris, cfg, rec, passes);
 }
 
 }  // namespace fxr

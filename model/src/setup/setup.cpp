@@ -29,10 +29,11 @@ namespace {
 // Snap v and check it against the guard band: |X| <= limit. A non-finite value, or one whose
 // binary exponent already puts it far outside (so that from_double cannot overflow), is out of
 // range too. Exponent inspection is exact; no float arithmetic.
-bool snap_checked(float v, int S, fxp::Quant rounding, std::int64_t limit, std::int64_t& out) {
+// (An FP32 coordinate arrives as the double of the same value.)
+bool snap_checked(double v, int S, fxp::Quant rounding, std::int64_t limit, std::int64_t& out) {
   if (!std::isfinite(v)) return false;
   // floor(log2 |v|) = exp + 52 for the decomposition's mantissa in [2^52, 2^53).
-  if (v != 0.0f && fxp::decompose(v).exp + 52 + S > 60) return false;
+  if (v != 0.0 && fxp::decompose(v).exp + 52 + S > 60) return false;
   const i128 x = 2 * fxp::from_double(v, S, rounding);
   if (x > limit || x < -limit) return false;
   out = static_cast<std::int64_t>(x);
@@ -77,15 +78,16 @@ std::int32_t attribute_fixed(float v, int AF) {
 // Block-normalized 1/w: the largest of the three scaled into [2^(QF-1), 2^QF), the others by the
 // same power of two; each clamped to [1, 2^QF - 1] so that no vertex weight is 0 and the u0.QF
 // width holds. Non-positive or non-finite 1/w (clip prevents them) fall back to equal weights.
-std::array<std::int64_t, 3> inverse_w_fixed(const std::array<float, 3>& inv_w, int QF) {
+// (FP32 values arrive as the doubles of the same values.)
+std::array<std::int64_t, 3> inverse_w_fixed(const std::array<double, 3>& inv_w, int QF) {
   const std::int64_t half = std::int64_t(1) << (QF - 1);
   const std::int64_t qmax = (std::int64_t(1) << QF) - 1;
   std::array<std::int64_t, 3> q{half, half, half};
-  for (float w : inv_w) {
+  for (double w : inv_w) {
     if (!std::isfinite(w)) return q;
   }
-  const float m = std::max({inv_w[0], inv_w[1], inv_w[2]});
-  if (!(m > 0.0f)) return q;
+  const double m = std::max({inv_w[0], inv_w[1], inv_w[2]});
+  if (!(m > 0.0)) return q;
   const int e = fxp::decompose(m).exp + 53;  // m in [2^(e-1), 2^e), exact
   for (int i = 0; i < 3; ++i) {
     const i128 r = fxp::from_double(inv_w[i], QF - e, fxp::Quant::RndConv);
@@ -130,7 +132,11 @@ const char* name(SetupOutcome o) {
   return "?";
 }
 
-SetupResult setup_triangle(const SetupConfig& cfg, const WindowTriangle& in, SetupStats& stats) {
+namespace {
+
+template <class Real>
+SetupResult setup_triangle_t(const SetupConfig& cfg, const WindowTriangleT<Real>& in,
+                             SetupStats& stats) {
   const PrecisionConfig& p = cfg.precision;
   const int S = p.subpixel_bits;
   ++stats.triangles_in;
@@ -221,12 +227,23 @@ SetupResult setup_triangle(const SetupConfig& cfg, const WindowTriangle& in, Set
   if (p.interpolation == InterpMode::Affine) {
     t.q.fill(std::int64_t(1) << (p.inv_w_bits - 1));
   } else {
-    t.q = inverse_w_fixed({in.v[order[0]].inv_w, in.v[order[1]].inv_w, in.v[order[2]].inv_w},
-                          p.inv_w_bits);
+    t.q = inverse_w_fixed(
+        {double(in.v[order[0]].inv_w), double(in.v[order[1]].inv_w), double(in.v[order[2]].inv_w)},
+        p.inv_w_bits);
   }
 
   ++stats.triangles_out;
   return r;
+}
+
+}  // namespace
+
+SetupResult setup_triangle(const SetupConfig& cfg, const WindowTriangle& in, SetupStats& stats) {
+  return setup_triangle_t(cfg, in, stats);
+}
+
+SetupResult setup_triangle(const SetupConfig& cfg, const WindowTriangle64& in, SetupStats& stats) {
+  return setup_triangle_t(cfg, in, stats);
 }
 
 }  // namespace fxr

@@ -178,10 +178,19 @@ ShadowMap ShadowMap::render(const Scene& scene, const ShadowLight& light, const 
     ob.material.reset();
   }
 
+  // The map's pass through the scene's front end (FP32, or FP64 by precision.vertex_arithmetic);
+  // the lookups below are the fragment program's FP32 arithmetic in both.
   VertexStats vs;
-  const std::vector<ClipTriangle> tris = run_vertex_stage(ls, vs);
-  if (rec) record_front_end(*rec, ls, vs);
-  RenderResult r = render_clip_triangles(tris, raster_config_for(ls), clip_config_for(ls), rec);
+  RenderResult r;
+  if (ls.precision.vertex_arithmetic == VertexArithmetic::FP64) {
+    const std::vector<ClipTriangle64> tris = run_vertex_stage64(ls, vs);
+    if (rec) record_front_end(*rec, ls, vs);
+    r = render_clip_triangles(tris, raster_config_for(ls), clip_config_for(ls), rec);
+  } else {
+    const std::vector<ClipTriangle> tris = run_vertex_stage(ls, vs);
+    if (rec) record_front_end(*rec, ls, vs);
+    r = render_clip_triangles(tris, raster_config_for(ls), clip_config_for(ls), rec);
+  }
   m.pass1_ = r.stats;
   m.pass1_.vertex = vs;
   m.depth_ = std::move(r.fb.depth);

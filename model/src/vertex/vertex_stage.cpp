@@ -91,10 +91,11 @@ void check_indices(const Mesh& m, const std::string& where) {
 }
 
 // The effects path of one object (see the file comment).
+template <class Real>
 void effects_object(const Scene& scene, const Object& ob, const ObjectEffects& fx,
-                    const glm::mat4& /*mvp*/, const glm::mat3& nmat,
-                    const std::vector<glm::vec4>& clip, std::uint32_t& next_id,
-                    std::vector<ClipTriangle>& out, VertexStats& stats) {
+                    const glm::mat3& nmat, const std::vector<glm::vec<4, Real>>& clip,
+                    std::uint32_t& next_id, std::vector<ClipTriangleT<Real>>& out,
+                    VertexStats& stats) {
   const Mesh& m = ob.mesh;
   const std::size_t nv = m.positions.size();
   check_indices(m, "objects (" + ob.name + ")");
@@ -131,7 +132,7 @@ void effects_object(const Scene& scene, const Object& ob, const ObjectEffects& f
     }
   }
   for (const auto& t : m.triangles) {
-    ClipTriangle ct;
+    ClipTriangleT<Real> ct;
     ct.id = next_id++;
     ct.num_attributes = L.count;
     for (int c = 0; c < 3; ++c)
@@ -193,9 +194,15 @@ void effects_object(const Scene& scene, const Object& ob, const ObjectEffects& f
   stats.lighting += ls;
 }
 
-}  // namespace
-
-std::vector<ClipTriangle> run_vertex_stage(const Scene& scene, VertexStats& stats) {
+// The stage with the front end's position arithmetic Real (float, or double for
+// precision.vertex_arithmetic = fp64: P * V * M is then not rounded to float, nor are the object
+// positions, and the clip-space position is a double product). Everything else (lighting,
+// attributes) is FP32 in both.
+template <class Real>
+std::vector<ClipTriangleT<Real>> run_vertex_stage_t(const Scene& scene, VertexStats& stats) {
+  using Vec3 = glm::vec<3, Real>;
+  using Vec4 = glm::vec<4, Real>;
+  using Mat4 = glm::mat<4, 4, Real>;
   const double aspect = double(scene.viewport.width()) / double(scene.viewport.height());
   const glm::dmat4 pv =
       projection_matrix(scene.projection, aspect, scene.clip_depth) * view_matrix(scene.camera);
@@ -205,13 +212,14 @@ std::vector<ClipTriangle> run_vertex_stage(const Scene& scene, VertexStats& stat
     light.color = glm::vec3(scene.light->color);
     light.ambient = float(scene.light->ambient);
   }
-  std::vector<ClipTriangle> out;
+  std::vector<ClipTriangleT<Real>> out;
   std::size_t total = 0;  // one clip triangle per mesh triangle: allocated once
   for (const Object& o : scene.objects)
     total += o.mesh.triangles.size();
   out.reserve(total);
   std::uint32_t next_id = 0;
-  std::vector<glm::vec4> clip, lit;
+  std::vector<Vec4> clip;
+  std::vector<glm::vec4> lit;
   for (std::size_t oi = 0; oi < scene.objects.size(); ++oi) {
     const Object& ob = scene.objects[oi];
     const Mesh& m = ob.mesh;
@@ -224,7 +232,7 @@ std::vector<ClipTriangle> run_vertex_stage(const Scene& scene, VertexStats& stat
       throw ConfigError(where, "mesh has " + std::to_string(m.colors.size()) + " colours for " +
                                    std::to_string(nv) + " vertices");
 
-    const glm::mat4 mvp(pv * ob.model);
+    const Mat4 mvp(pv * ob.model);
     const glm::mat3 nmat(glm::transpose(glm::inverse(glm::dmat3(ob.model))));
     const glm::vec4 object_color(ob.color);
     auto k_of = [&](std::uint32_t v) {
@@ -233,12 +241,12 @@ std::vector<ClipTriangle> run_vertex_stage(const Scene& scene, VertexStats& stat
 
     clip.resize(nv);
     for (std::size_t v = 0; v < nv; ++v)
-      clip[v] = mvp * glm::vec4(glm::vec3(m.positions[v]), 1.0f);
+      clip[v] = mvp * Vec4(Vec3(m.positions[v]), Real(1));
     stats.vertices += nv;
 
     const ObjectEffects fx = object_effects(scene, ob);
     if (fx.fragment_program() || (fx.lit && !fx.legacy)) {
-      effects_object(scene, ob, fx, mvp, nmat, clip, next_id, out, stats);
+      effects_object(scene, ob, fx, nmat, clip, next_id, out, stats);
       continue;
     }
     const bool gouraud = ob.shading == Shading::Gouraud;
@@ -254,7 +262,7 @@ std::vector<ClipTriangle> run_vertex_stage(const Scene& scene, VertexStats& stat
         if (idx >= nv)
           throw ConfigError(where, "triangle index " + std::to_string(idx) + " out of range (" +
                                        std::to_string(nv) + " vertices)");
-      ClipTriangle ct;
+      ClipTriangleT<Real> ct;
       ct.id = next_id++;
       for (int c = 0; c < 3; ++c)
         for (int i = 0; i < 4; ++i)
@@ -285,6 +293,16 @@ std::vector<ClipTriangle> run_vertex_stage(const Scene& scene, VertexStats& stat
     stats.triangles += m.triangles.size();
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<ClipTriangle> run_vertex_stage(const Scene& scene, VertexStats& stats) {
+  return run_vertex_stage_t<float>(scene, stats);
+}
+
+std::vector<ClipTriangle64> run_vertex_stage64(const Scene& scene, VertexStats& stats) {
+  return run_vertex_stage_t<double>(scene, stats);
 }
 
 }  // namespace fxr

@@ -58,11 +58,15 @@ enum class ClipOutcome : std::uint8_t { Accepted, Clipped, Culled, Rejected };
 const char* name(ClipOutcome);
 
 // Clip one triangle and transform the result to window coordinates; appends to `out`
-// (a clipped polygon becomes a fan from its first vertex, in order).
+// (a clipped polygon becomes a fan from its first vertex, in order). The FP32 front end, and the
+// same operations in double for precision.vertex_arithmetic = fp64 (docs/vertex-clip.md).
 ClipOutcome clip_triangle(const ClipConfig& cfg, const ClipTriangle& tri,
                           std::vector<WindowTriangle>& out, ClipStats& stats);
+ClipOutcome clip_triangle(const ClipConfig& cfg, const ClipTriangle64& tri,
+                          std::vector<WindowTriangle64>& out, ClipStats& stats);
 
 // Perspective divide and viewport transform of one vertex (no clipping).
 WindowVertex to_window(const ClipConfig& cfg, const ClipVertex& v, int num_attributes);
+WindowVertex64 to_window(const ClipConfig& cfg, const ClipVertex64& v, int num_attributes);
 
 }  // namespace fxr

@@ -70,6 +70,10 @@ enum class ClipDepth : std::uint8_t {
 enum class DepthBiasR : std::uint8_t { Exact, Double, Vendor, Lsb };
 // m, the polygon's maximum depth slope: max(|dz/dx|, |dz/dy|) or sqrt(dz/dx^2 + dz/dy^2).
 enum class DepthBiasSlope : std::uint8_t { Max, Sqrt };
+// The front end's position arithmetic (vertex transform, clipping, perspective divide, viewport):
+// FP32 as a shader core computes it, or FP64 for a precision study that separates the front
+// end's rounding from the raster's quantization (docs/vertex-clip.md, "The FP64 front end").
+enum class VertexArithmetic : std::uint8_t { FP32, FP64 };
 
 const char* name(TieRule);
 const char* name(CullMode);
@@ -80,6 +84,7 @@ const char* name(ViewportConvention);
 const char* name(ClipDepth);
 const char* name(DepthBiasR);
 const char* name(DepthBiasSlope);
+const char* name(VertexArithmetic);
 bool parse(const std::string&, TieRule&);
 bool parse(const std::string&, CullMode&);
 bool parse(const std::string&, DepthFormat&);
@@ -89,6 +94,7 @@ bool parse(const std::string&, ViewportConvention&);
 bool parse(const std::string&, ClipDepth&);
 bool parse(const std::string&, DepthBiasR&);
 bool parse(const std::string&, DepthBiasSlope&);
+bool parse(const std::string&, VertexArithmetic&);
 // The names parse() accepts for an enum, joined with ", " (for error messages and --help).
 template <class E>
 std::string names_of();
@@ -101,6 +107,9 @@ inline constexpr int kMaxTileLevels = 10;  // log2(kMaxTileSize / kMinTileSize) 
 static_assert((kMaxTileSize >> (kMaxTileLevels - 1)) == kMinTileSize);
 
 struct PrecisionConfig {
+  // -- front end (vertex, clip, viewport) --
+  VertexArithmetic vertex_arithmetic = VertexArithmetic::FP32;
+
   // -- setup / snapping --
   int subpixel_bits = 8;  // S, 0..16
   fxp::Quant snap_rounding = fxp::Quant::RndConv;
@@ -168,6 +177,9 @@ void visit_texture_keys(T& t, V&& v) {
 // "texture", the TexturePrecision group (whose keys visit_texture_keys() lists).
 template <class P, class V>  // P = PrecisionConfig or const PrecisionConfig
 void visit_precision_keys(P& p, V&& v) {
+  v(PrecisionKey{"vertex_arithmetic", "",
+                 "front end positions (transform, clip, divide, viewport): fp32 or fp64"},
+    p.vertex_arithmetic);
   v(PrecisionKey{"subpixel_bits", "bits", "S: vertices snap to a 2^-S pixel grid", 0, 16},
     p.subpixel_bits);
   v(PrecisionKey{"snap_rounding", "", "rounding of the snap to the subpixel grid"},

@@ -19,36 +19,53 @@ using Unorm8 = fxp::Fixed<8, 0, false, fxp::Quant::RndConv, fxp::Overflow::Sat>;
 // Attribute channels carried per vertex (colour RGBA is channels 0..3 when present).
 inline constexpr int kMaxAttributes = 16;
 
-// Post-vertex-shader vertex in homogeneous clip space (FP32, as a shader core produces it).
-struct ClipVertex {
-  std::array<float, 4> pos{};  // x, y, z, w
+// Post-vertex-shader vertex in homogeneous clip space (FP32, as a shader core produces it). The
+// position's arithmetic type is the front end's (precision.vertex_arithmetic, docs/vertex-clip.md):
+// float, or double for the exact-as-double front end of a precision study (ClipVertex64); the
+// attributes are FP32 in both.
+template <class Real>
+struct ClipVertexT {
+  std::array<Real, 4> pos{};  // x, y, z, w
   std::array<float, kMaxAttributes> attr{};
 };
 
-struct ClipTriangle {
-  std::array<ClipVertex, 3> v{};
+template <class Real>
+struct ClipTriangleT {
+  std::array<ClipVertexT<Real>, 3> v{};
   int num_attributes = 0;
   std::uint32_t id = 0;  // primitive id, in submission order
   // Flat colour (RGBA8) used when the triangle carries no colour attributes.
   std::array<std::uint8_t, 4> flat_rgba{255, 255, 255, 255};
 };
 
-// Vertex after perspective divide and viewport transform (FP32): window coordinates in pixels
-// (GL convention: origin bottom-left, pixel centres at half-integers), window depth in the depth
-// range, 1/w of the clip-space vertex for perspective-correct interpolation.
-struct WindowVertex {
-  float x = 0, y = 0, z = 0;
-  float inv_w = 1;
+// Vertex after perspective divide and viewport transform (FP32, or FP64 as above): window
+// coordinates in pixels (GL convention: origin bottom-left, pixel centres at half-integers),
+// window depth in the depth range, 1/w of the clip-space vertex for perspective-correct
+// interpolation.
+template <class Real>
+struct WindowVertexT {
+  Real x = 0, y = 0, z = 0;
+  Real inv_w = 1;
   std::array<float, kMaxAttributes> attr{};
 };
 
-struct WindowTriangle {
-  std::array<WindowVertex, 3> v{};
+template <class Real>
+struct WindowTriangleT {
+  std::array<WindowVertexT<Real>, 3> v{};
   int num_attributes = 0;
   std::uint32_t id = 0;
   // Flat colour (RGBA8) used when the triangle carries no colour attributes.
   std::array<std::uint8_t, 4> flat_rgba{255, 255, 255, 255};
 };
+
+using ClipVertex = ClipVertexT<float>;
+using ClipTriangle = ClipTriangleT<float>;
+using WindowVertex = WindowVertexT<float>;
+using WindowTriangle = WindowTriangleT<float>;
+using ClipVertex64 = ClipVertexT<double>;
+using ClipTriangle64 = ClipTriangleT<double>;
+using WindowVertex64 = WindowVertexT<double>;
+using WindowTriangle64 = WindowTriangleT<double>;
 
 // Axis-aligned pixel rectangle [x0, x1) x [y0, y1) in window pixels.
 struct Rect {

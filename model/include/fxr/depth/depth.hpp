@@ -189,7 +189,7 @@ DepthPlane make_depth_plane(const Budgets& budgets, const PrecisionConfig& p,
                             const std::array<std::int64_t, 3>& zv, std::int64_t area2);
 
 // Vertex depth quantization: clamp to [0, 1], then u0.ZF with round-to-nearest-even.
-std::int64_t quantize_vertex_depth(float z, int vertex_frac_bits);
+std::int64_t quantize_vertex_depth(double z, int vertex_frac_bits);  // an FP32 z exactly
 
 // Does `incoming` pass against `stored` under func? (Both in the same stored encoding; D32F
 // values are compared as floats, which for non-negative floats equals unsigned bit order.)

@@ -35,5 +35,9 @@ std::vector<WindowTriangle> parse_window_triangles(std::istream& in, const std::
 // Open and parse a file; ConfigError naming the file when it cannot be read.
 std::vector<ClipTriangle> load_clip_triangles(const std::string& path);
 std::vector<WindowTriangle> load_window_triangles(const std::string& path);
+// The same lists for the FP64 front end (precision.vertex_arithmetic = fp64): each number is kept
+// as the double it reads as (and must still be a finite FP32 value, as above).
+std::vector<ClipTriangle64> load_clip_triangles64(const std::string& path);
+std::vector<WindowTriangle64> load_window_triangles64(const std::string& path);
 
 }  // namespace fxr

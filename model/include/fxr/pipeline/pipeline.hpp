@@ -50,9 +50,16 @@ RenderResult render_scene(const Scene& scene, const std::vector<FragmentShader*>
 RenderResult render_clip_triangles(const std::vector<ClipTriangle>& tris,
                                    const RasterCoreConfig& cfg, const ClipConfig& clip,
                                    timing::WorkRecorder* rec = nullptr, int passes = 1);
+// The same through the FP64 front end (precision.vertex_arithmetic = fp64).
+RenderResult render_clip_triangles(const std::vector<ClipTriangle64>& tris,
+                                   const RasterCoreConfig& cfg, const ClipConfig& clip,
+                                   timing::WorkRecorder* rec = nullptr, int passes = 1);
 // Window-space triangles straight into the raster core (no clipping: window coordinates must
 // lie inside the guard band; those outside are dropped and counted by setup). `passes` as above.
 RenderResult render_window_triangles(const std::vector<WindowTriangle>& tris,
+                                     const RasterCoreConfig& cfg,
+                                     timing::WorkRecorder* rec = nullptr, int passes = 1);
+RenderResult render_window_triangles(const std::vector<WindowTriangle64>& tris,
                                      const RasterCoreConfig& cfg,
                                      timing::WorkRecorder* rec = nullptr, int passes = 1);
 

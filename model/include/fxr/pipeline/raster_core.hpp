@@ -111,6 +111,9 @@ class RasterCore {
   // ended. Host times only: the model's results never depend on them.
   HostClock::time_point draw(const WindowTriangle& tri, HostClock::time_point start);
   void draw(const WindowTriangle& tri) { draw(tri, HostClock::now()); }
+  // The same from the FP64 front end (precision.vertex_arithmetic = fp64).
+  HostClock::time_point draw(const WindowTriangle64& tri, HostClock::time_point start);
+  void draw(const WindowTriangle64& tri) { draw(tri, HostClock::now()); }
   // The framebuffer back to its clear values and every statistic to zero, as a newly built core
   // (for drawing the same list again: `fxraster raster --repeat`, the benchmarks).
   void clear();
@@ -130,6 +133,8 @@ class RasterCore {
 
  private:
   void reset_stats();
+  template <class Tri>
+  HostClock::time_point draw_t(const Tri& tri, HostClock::time_point start);
   template <class ColourStage>
   void walk(const SetupTriangle& tri, const back_end::Targets& targets, ColourStage& colour);
 

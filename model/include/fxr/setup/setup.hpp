@@ -115,6 +115,9 @@ struct SetupResult {
 };
 
 SetupResult setup_triangle(const SetupConfig& cfg, const WindowTriangle& tri, SetupStats& stats);
+// The same from an FP64 front end's window triangle (precision.vertex_arithmetic = fp64): the
+// coordinates are snapped from their double values, exactly as FP32 ones are.
+SetupResult setup_triangle(const SetupConfig& cfg, const WindowTriangle64& tri, SetupStats& stats);
 
 // Snap one window coordinate (pixels, FP32) to internal units: 2 * round(v * 2^S) with the given
 // rounding. Throws fxp::OverflowError beyond 62 bits, std::domain_error for NaN/Inf.

@@ -41,5 +41,9 @@ static_assert(table_complete(kVertexStatsFields, sizeof(LightingStats)),
 // equation or a fragment program carry the attributes of attribute_layout()
 // (fxr/scene/effects.hpp, docs/effects.md). Throws ConfigError for a malformed mesh.
 std::vector<ClipTriangle> run_vertex_stage(const Scene& scene, VertexStats& stats);
+// The same with the positions in double (precision.vertex_arithmetic = fp64): P * V * M and the
+// object positions are not rounded to float, the clip-space position is a double product; the
+// lighting and the attributes are the FP32 stage's.
+std::vector<ClipTriangle64> run_vertex_stage64(const Scene& scene, VertexStats& stats);
 
 }  // namespace fxr
