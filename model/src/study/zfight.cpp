@@ -17,33 +17,38 @@ using Clock = std::chrono::steady_clock;
 constexpr double kSlope = 0.05;  // tan of the half field of view (both axes)
 constexpr std::array<std::uint8_t, 4> kNear{255, 0, 0, 255}, kFar{0, 255, 0, 255};
 
-RasterCoreConfig core_config(const DepthSetup& s, int size) {
+RasterCoreConfig core_config(const PrecisionConfig& p, bool reversed, int size) {
   RasterCoreConfig c;
   c.width = c.height = size;
   c.viewport = Rect{0, 0, size, size};
-  c.precision.depth_format = s.format;
-  c.precision.depth_vertex_frac_bits = s.vertex_frac_bits;
-  c.precision.guard_band_bits = s.guard_band_bits;
-  c.precision.max_viewport_bits = std::min(12, s.guard_band_bits);
-  c.depth_func = s.reversed ? DepthFunc::Greater : DepthFunc::Less;
-  c.clear_depth = s.reversed ? 0.0 : 1.0;
+  c.precision = p;
+  c.depth_func = reversed ? DepthFunc::Greater : DepthFunc::Less;
+  c.clear_depth = reversed ? 0.0 : 1.0;
+  return c;
+}
+
+RasterCoreConfig core_config(const DepthSetup& s, int size) {
+  return core_config(pair_precision(s), s.reversed, size);
+}
+
+ClipConfig clip_config(const PrecisionConfig& p, int size) {
+  ClipConfig c;
+  c.viewport = Rect{0, 0, size, size};
+  c.clip_depth = ClipDepth::ZeroToOne;
+  c.guard_band_bits = p.guard_band_bits;
   return c;
 }
 
 ClipConfig clip_config(const DepthSetup& s, int size) {
-  ClipConfig c;
-  c.viewport = Rect{0, 0, size, size};
-  c.clip_depth = ClipDepth::ZeroToOne;
-  c.guard_band_bits = s.guard_band_bits;
-  return c;
+  return clip_config(pair_precision(s), size);
 }
 
 // Clip-space vertex (FP32, correctly rounded from double) of the eye-space point (X, Y) at
 // distance dist in front of the eye: Vulkan-style projection with depth [0, 1] (reversed: near
 // at 1, far at 0).
-ClipVertex clip_vertex(const DepthSetup& s, double n, double f, double X, double Y, double dist) {
+ClipVertex clip_vertex(bool reversed, double n, double f, double X, double Y, double dist) {
   ClipVertex v;
-  const double zc = s.reversed ? n * (f - dist) / (f - n) : f * (dist - n) / (f - n);
+  const double zc = reversed ? n * (f - dist) / (f - n) : f * (dist - n) / (f - n);
   v.pos = {float(X / kSlope), float(Y / kSlope), float(zc), float(dist)};
   return v;
 }
@@ -51,8 +56,8 @@ ClipVertex clip_vertex(const DepthSetup& s, double n, double f, double X, double
 // A plane at distance zq on the view axis, facing the eye or tilted 45 degrees about x
 // (distance zq + Y), as a quad of two triangles; `extent` is the half size relative to the
 // screen edge at that distance; `alt` picks the other diagonal (another tessellation).
-void plane_quad(const DepthSetup& s, double n, double f, double zq, bool tilted, double extent,
-                bool alt, std::uint32_t id, const std::array<std::uint8_t, 4>& rgba,
+void plane_quad(bool reversed, double n, double f, double zq, bool tilted, double extent, bool alt,
+                std::uint32_t id, const std::array<std::uint8_t, 4>& rgba,
                 std::vector<ClipTriangle>& out) {
   std::array<ClipVertex, 4> c;
   const double a = extent * kSlope * zq;
@@ -60,7 +65,7 @@ void plane_quad(const DepthSetup& s, double n, double f, double zq, bool tilted,
   for (int i = 0; i < 4; ++i) {
     const double Y = ys[i] * a;
     const double dist = tilted ? zq + Y : zq;
-    c[i] = clip_vertex(s, n, f, xs[i] * extent * kSlope * dist, Y, dist);
+    c[i] = clip_vertex(reversed, n, f, xs[i] * extent * kSlope * dist, Y, dist);
   }
   const int t[2][3] = {{0, 1, 2}, {0, 2, 3}}, ta[2][3] = {{0, 1, 3}, {1, 2, 3}};
   for (int k = 0; k < 2; ++k) {
@@ -109,8 +114,8 @@ double decal_fight(const DepthSetup& s, int size, double n, double f, double z, 
   const RasterCoreConfig base = core_config(s, size);
   const ClipConfig cc = clip_config(s, size);
   std::vector<ClipTriangle> surf, decal;
-  plane_quad(s, n, f, z, tilted, 2.0, false, 0, kFar, surf);
-  plane_quad(s, n, f, z, tilted, 0.8, true, 2, kNear, decal);
+  plane_quad(s.reversed, n, f, z, tilted, 2.0, false, 0, kFar, surf);
+  plane_quad(s.reversed, n, f, z, tilted, 0.8, true, 2, kNear, decal);
   RasterCore a(base);
   draw_all(a, cc, surf, nullptr);
   RasterCoreConfig bc = base;
@@ -176,13 +181,27 @@ double analytic_resolution(const DepthSetup& s, double n, double f, double z, bo
   return step / dwdz;
 }
 
+PrecisionConfig pair_precision(const DepthSetup& s) {
+  PrecisionConfig p;
+  p.depth_format = s.format;
+  p.depth_vertex_frac_bits = s.vertex_frac_bits;
+  p.guard_band_bits = s.guard_band_bits;
+  p.max_viewport_bits = std::min(12, s.guard_band_bits);
+  return p;
+}
+
 PairRender render_pair(const DepthSetup& s, int size, double n, double f, double z, double d,
                        bool tilted) {
-  const RasterCoreConfig rc = core_config(s, size);
-  const ClipConfig cc = clip_config(s, size);
+  return render_pair(pair_precision(s), s.reversed, size, n, f, z, d, tilted);
+}
+
+PairRender render_pair(const PrecisionConfig& p, bool reversed, int size, double n, double f,
+                       double z, double d, bool tilted, PairImage* image) {
+  const RasterCoreConfig rc = core_config(p, reversed, size);
+  const ClipConfig cc = clip_config(p, size);
   std::vector<ClipTriangle> near_t, far_t;
-  plane_quad(s, n, f, z, tilted, 2.0, false, 0, kNear, near_t);
-  plane_quad(s, n, f, z + d, tilted, 2.0, false, 2, kFar, far_t);
+  plane_quad(reversed, n, f, z, tilted, 2.0, false, 0, kNear, near_t);
+  plane_quad(reversed, n, f, z + d, tilted, 2.0, false, 2, kFar, far_t);
   PairRender out;
   RasterCore a(rc), b(rc);
   draw_all(a, cc, near_t, &out.tris);
@@ -199,6 +218,10 @@ PairRender render_pair(const DepthSetup& s, int size, double n, double f, double
     count += out.fight[i];
   }
   out.fraction = double(count) / double(out.fight.size());
+  if (image) {
+    image->fb = fa;
+    image->stats = a.stats();
+  }
   return out;
 }
 

@@ -17,6 +17,7 @@
 #include "fxr/common/precision.hpp"
 #include "fxr/depth/depth_bias.hpp"
 #include "fxr/io/output_set.hpp"
+#include "fxr/pipeline/raster_core.hpp"
 #include "fxr/setup/setup.hpp"
 
 namespace fxr::study {
@@ -96,6 +97,19 @@ struct PairRender {
 };
 PairRender render_pair(const DepthSetup& s, int size, double n, double f, double z, double d,
                        bool tilted);
+// The precision a set-up stands for: the defaults with its depth format, vertex depth fraction
+// bits (ZF) and guard band, and max_viewport_bits = min(12, guard band). render_pair(s, ...) is
+// render_pair(pair_precision(s), s.reversed, ...).
+PrecisionConfig pair_precision(const DepthSetup& s);
+// The same under any precision (the sweep's z-fight inputs, docs/sweep.md): `reversed` is the
+// reversed projection (near -> 1, clear 0, depth func greater). `image`, when not null, receives
+// the framebuffer and statistics of the first drawing order (the near plane, then the far one).
+struct PairImage {
+  Framebuffer fb;
+  PipelineStats stats;
+};
+PairRender render_pair(const PrecisionConfig& p, bool reversed, int size, double n, double f,
+                       double z, double d, bool tilted, PairImage* image = nullptr);
 
 // Stages DIR/zfight.csv, zfight_sweep.csv, bias.csv, zfight.md, heat_*.png, plot_*.png and
 // (full study) mask_*.png, and the test vectors (DIR/vectors/ when vectors_dir is empty) in
