@@ -232,6 +232,12 @@ Scene parse_scene(const std::string& json_text, const std::string& source_name) 
       source_name, [&] { return scene_detail::load_text(json_text, source_name, {}); });
 }
 
+Scene parse_scene(const std::string& json_text, const std::string& source_name,
+                  const std::vector<std::string>& overrides) {
+  return jsonr::guard_json_input(
+      source_name, [&] { return scene_detail::load_text(json_text, source_name, overrides); });
+}
+
 Scene load_scene(const std::string& path) {
   return load_scene(path, {});
 }

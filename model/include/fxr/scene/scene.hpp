@@ -176,6 +176,9 @@ struct Scene {
 // Load and validate a scene. Throws ConfigError whose message names the file, key path and line.
 Scene load_scene(const std::string& path);
 Scene parse_scene(const std::string& json_text, const std::string& source_name);
+// The same with `--set KEY=VALUE` overrides applied first (as load_scene(path, overrides)).
+Scene parse_scene(const std::string& json_text, const std::string& source_name,
+                  const std::vector<std::string>& overrides);
 
 // The bytes of the buffers a render of `s` allocates (fxr/common/limits.hpp): the framebuffer
 // and a shadow map for every shadow-casting light (without the reference image of
