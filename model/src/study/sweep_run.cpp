@@ -11,12 +11,16 @@
 #include "fxr/common/errors.hpp"
 #include "fxr/common/input_file.hpp"
 #include "fxr/depth/depth.hpp"
+#include "fxr/io/triangles.hpp"
+#include "fxr/pipeline/pipeline.hpp"
+#include "fxr/pipeline/stats_json.hpp"
 #include "fxr/reference/compare.hpp"
 #include "fxr/reference/reference.hpp"
 #include "fxr/scene/scene.hpp"
 #include "fxr/shade/render.hpp"
 #include "fxr/study/datapath_cost.hpp"
 #include "fxr/study/sweep.hpp"
+#include "fxr/study/zfight.hpp"
 #include "fxr/timing/timing.hpp"
 
 namespace fxr::study {
@@ -38,6 +42,7 @@ std::vector<std::string> metric_columns(const SweepSpec& s) {
   }
   v.push_back("changed_color_px");
   v.push_back("changed_depth_px");
+  if (s.has_zfight()) v.push_back("zfight_fraction");
   if (s.timing) {
     v.push_back("cycles");
     v.push_back("frame_time_us");
@@ -123,6 +128,67 @@ std::vector<std::string> host_columns(const SweepSpec& spec) {
   return v;
 }
 
+PrecisionConfig sweep_input_precision(const SweepSpec& spec, int scene,
+                                      const std::vector<std::string>& scene_overrides) {
+  const SweepInput& in = spec.inputs[std::size_t(scene)];
+  const std::string& label = spec.scenes[std::size_t(scene)];
+  PrecisionConfig p;
+  int w = 0, h = 0;
+  if (in.kind == SweepInputKind::Triangles) {
+    // As `fxraster raster` (model/cli/cmd_raster.cpp): its options, and max_viewport_bits raised
+    // until the framebuffer fits.
+    p.subpixel_bits = in.subpixel_bits;
+    p.depth_format = in.depth;
+    p.tie_rule = in.tie_rule;
+    w = in.width;
+    h = in.height;
+    while ((1 << p.max_viewport_bits) < std::max(w, h)) {
+      if (++p.max_viewport_bits > p.guard_band_bits)
+        throw ConfigError("", label + ": a " + std::to_string(w) + " x " + std::to_string(h) +
+                                  " framebuffer exceeds the guard band (2^" +
+                                  std::to_string(p.guard_band_bits) + " pixels)");
+    }
+  } else if (in.kind == SweepInputKind::Zfight) {
+    const std::vector<DepthSetup> setups = zfight_config(false).setups;
+    const auto it = std::find_if(setups.begin(), setups.end(),
+                                 [&](const DepthSetup& d) { return d.name == in.setup; });
+    if (it == setups.end()) throw InternalError("sweep: unknown z-fight set-up " + in.setup);
+    p = pair_precision(*it);
+    w = h = in.size;
+  } else {
+    throw InternalError("sweep: sweep_input_precision of a scene file");
+  }
+  for (const std::string& o : scene_overrides)
+    if (o.rfind("precision.", 0) != 0)
+      throw ConfigError(
+          o.substr(0, o.find('=')),
+          "has no meaning for " + label + " (" +
+              (in.kind == SweepInputKind::Triangles ? "a triangle list" : "a z-fight pair") +
+              " takes precision.* keys)");
+  // The scene loader's own rules for the overrides (types, ranges, budgets, the framebuffer
+  // against max_viewport_bits), on a scene of no objects holding the input's precision.
+  const ordered_json text = {{"precision", precision_to_json(p)},
+                             {"framebuffer", {{"width", w}, {"height", h}}},
+                             {"objects", ordered_json::array()}};
+  return parse_scene(text.dump(), label, scene_overrides).precision;
+}
+
+namespace {
+
+// What one render gives the measurements.
+struct Rendered {
+  const Framebuffer* fb = nullptr;
+  const PipelineStats* stats = nullptr;
+  Budgets budgets;
+  PrecisionConfig precision;
+  std::optional<timing::TimingReport> trep;
+  std::optional<CompareReport> rep;
+  std::optional<double> zfight;
+  std::string render_s, back_end_s, timing_s, reference_s;  // host.csv's cells
+};
+
+}  // namespace
+
 SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int scene,
                             const SweepBaseline* base, SweepBaseline* keep) {
   SceneResult out;
@@ -137,12 +203,22 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
     out.host.resize(out.host.size() + 4);
     return out;
   };
+  const SweepInput& in = spec.inputs[std::size_t(scene)];
+  const std::string& path = spec.scene_paths[std::size_t(scene)];
   std::optional<Scene> sc;
+  std::optional<PrecisionConfig> prec;
   std::optional<timing::TimingConfig> tcfg;
   try {
-    sc = load_scene(spec.scene_paths[std::size_t(scene)], point.scene_overrides);
-    if (spec.timing) tcfg = timing::timing_config_from_overrides(point.timing_overrides);
-    (void)derive_budgets(sc->precision);
+    if (in.kind == SweepInputKind::Scene) {
+      sc = load_scene(path, point.scene_overrides);
+      prec = sc->precision;
+    } else {
+      prec = sweep_input_precision(spec, scene, point.scene_overrides);
+    }
+    // A z-fight pair has no timing (render_pair records no work).
+    if (spec.timing && in.kind != SweepInputKind::Zfight)
+      tcfg = timing::timing_config_from_overrides(point.timing_overrides);
+    (void)derive_budgets(*prec);
   } catch (const ConfigError& e) {
     // A combination the model refuses (each value alone was checked when the sweep started).
     return invalid(e);
@@ -150,23 +226,71 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
 
   timing::WorkRecorder recorder;
   std::optional<EffectsResult> er;
-  double render_s = 0, timing_s = 0, reference_s = 0;
-  std::optional<timing::TimingReport> trep;
-  std::optional<CompareReport> rep;
+  std::optional<RenderResult> rr;
+  std::optional<PairImage> pair;
+  Rendered m;
+  m.precision = *prec;
   try {
     const auto t0 = Clock::now();
-    er.emplace(render_effects(*sc, tcfg ? &recorder : nullptr));
-    render_s = seconds(t0);
+    if (in.kind == SweepInputKind::Scene) {
+      er.emplace(render_effects(*sc, tcfg ? &recorder : nullptr));
+      m.render_s = num(seconds(t0));
+      m.fb = &er->main.fb;
+      m.stats = &er->main.stats;
+      m.budgets = er->main.budgets;
+    } else if (in.kind == SweepInputKind::Triangles) {
+      // As `fxraster raster` renders the list (model/cli/cmd_raster.cpp).
+      RasterCoreConfig cfg;
+      cfg.width = in.width;
+      cfg.height = in.height;
+      cfg.viewport = {0, 0, in.width, in.height};
+      cfg.precision = *prec;
+      cfg.depth_func = in.depth_func;
+      cfg.cull = in.cull;
+      timing::WorkRecorder* rec = tcfg ? &recorder : nullptr;
+      if (in.window) {
+        rr.emplace(render_window_triangles(load_window_triangles(path), cfg, rec));
+      } else {
+        ClipConfig clip;
+        clip.viewport = cfg.viewport;
+        clip.guard_band_bits = cfg.precision.guard_band_bits;
+        rr.emplace(render_clip_triangles(load_clip_triangles(path), cfg, clip, rec));
+      }
+      m.render_s = num(seconds(t0));
+      m.fb = &rr->fb;
+      m.stats = &rr->stats;
+      m.budgets = rr->budgets;
+    } else {
+      const std::vector<DepthSetup> setups = zfight_config(false).setups;
+      const auto it = std::find_if(setups.begin(), setups.end(),
+                                   [&](const DepthSetup& d) { return d.name == in.setup; });
+      pair.emplace();
+      const PairRender pr = render_pair(*prec, it->reversed, in.size, 1.0, in.ratio, in.z,
+                                        in.d_rel * in.z, in.tilted, &*pair);
+      m.render_s = num(seconds(t0));
+      m.zfight = pr.fraction;
+      m.fb = &pair->fb;
+      m.stats = &pair->stats;
+      m.budgets = derive_budgets(*prec);
+    }
+    const HostTimes& h = m.stats->host;
+    m.back_end_s = num(h.setup + h.raster);
     if (tcfg) {
       const auto t1 = Clock::now();
-      trep = timing::run_timing(*tcfg, recorder.trace());
-      timing_s = seconds(t1);
+      m.trep = timing::run_timing(*tcfg, recorder.trace());
+      m.timing_s = num(seconds(t1));
+    } else if (in.kind == SweepInputKind::Scene) {
+      m.timing_s = num(0.0);
     }
-    if (spec.reference) {
+    if (spec.reference && in.kind == SweepInputKind::Scene) {
+      // Only scenes have a float64 reference (the raster command and the z-fight study have
+      // none): the accuracy columns of the other inputs are empty.
       const auto t2 = Clock::now();
       const ReferenceImage ref = render_reference(er->prepared);
-      rep = compare(er->main.fb, ref, er->prepared);
-      reference_s = seconds(t2);
+      m.rep = compare(er->main.fb, ref, er->prepared);
+      m.reference_s = num(seconds(t2));
+    } else if (in.kind == SweepInputKind::Scene) {
+      m.reference_s = num(0.0);
     }
   } catch (const ConfigError& e) {
     // Some refusals come only from the blocks a render builds (the interpolators' 128-bit
@@ -176,13 +300,14 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
     if (point.index == 0) throw;
     return invalid(e);
   }
-  const RenderResult& r = er->main;
+  const Framebuffer& fb = *m.fb;
 
   std::vector<std::string>& c = out.cells;
   c.push_back("ok");
-  c.push_back(num(r.stats.raster.fragments));
-  c.push_back(num(r.stats.rop.pixels_written));
-  if (rep) {
+  c.push_back(num(m.stats->raster.fragments));
+  c.push_back(num(m.stats->rop.pixels_written));
+  if (m.rep) {
+    const CompareReport* rep = &*m.rep;
     c.push_back(num(rep->coverage_mismatch));
     c.push_back(num(rep->fragment_count_mismatch));
     c.push_back(rep->depth_unit);
@@ -194,56 +319,61 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
     c.push_back(num(rep->color_mean));
     c.push_back(rep->psnr_db ? num(*rep->psnr_db) : "inf");
     c.push_back(num(rep->color_pixels_off));
+  } else if (spec.reference) {
+    c.resize(c.size() + 13);  // no reference for this input
   }
   // Pixels that differ from the baseline's render of the scene (0 for the baseline itself; every
   // pixel when the framebuffer size differs).
   std::uint64_t changed_color = 0, changed_depth = 0;
-  const std::vector<std::uint32_t>& depth = r.fb.depth.data();
+  const std::vector<std::uint32_t>& depth = fb.depth.data();
   if (base) {
-    const std::size_t n = r.fb.color.size();
-    if (base->width != r.fb.width || base->height != r.fb.height) {
+    const std::size_t n = fb.color.size();
+    if (base->width != fb.width || base->height != fb.height) {
       changed_color = changed_depth = n;
     } else {
-      const bool same_format = base->depth_format == r.fb.depth_format;
+      const bool same_format = base->depth_format == fb.depth_format;
       for (std::size_t i = 0; i < n; ++i) {
         std::uint32_t rgba = 0;
-        std::memcpy(&rgba, r.fb.color[i].data(), 4);
+        std::memcpy(&rgba, fb.color[i].data(), 4);
         changed_color += rgba != base->color[i];
         changed_depth += same_format ? depth[i] != base->depth[i]
-                                     : depth_to_double(r.fb.depth_format, depth[i]) !=
+                                     : depth_to_double(fb.depth_format, depth[i]) !=
                                            depth_to_double(base->depth_format, base->depth[i]);
       }
     }
   }
   c.push_back(num(changed_color));
   c.push_back(num(changed_depth));
-  if (trep) {
-    c.push_back(num(trep->cycles));
-    c.push_back(num(trep->frame_time_us()));
-    c.push_back(trep->bottleneck >= 0 ? trep->stages[std::size_t(trep->bottleneck)].name : "");
+  if (spec.has_zfight()) c.push_back(m.zfight ? num(*m.zfight) : "");
+  if (m.trep) {
+    c.push_back(num(m.trep->cycles));
+    c.push_back(num(m.trep->frame_time_us()));
+    c.push_back(m.trep->bottleneck >= 0 ? m.trep->stages[std::size_t(m.trep->bottleneck)].name
+                                        : "");
+  } else if (spec.timing) {
+    c.resize(c.size() + 3);  // no timing for this input
   }
-  c.push_back(std::to_string(r.budgets.edge_value_bits));
-  c.push_back(std::to_string(r.budgets.persp_sum_bits));
-  c.push_back(std::to_string(r.budgets.depth_eval_bits));
-  for (const auto& [name, value] : datapath_cost_columns(datapath_cost(sc->precision, r.budgets)))
+  c.push_back(std::to_string(m.budgets.edge_value_bits));
+  c.push_back(std::to_string(m.budgets.persp_sum_bits));
+  c.push_back(std::to_string(m.budgets.depth_eval_bits));
+  for (const auto& [name, value] : datapath_cost_columns(datapath_cost(m.precision, m.budgets)))
     c.push_back(num(value));
   if (c.size() != out.host.size() + 1 + n_metrics)
     throw InternalError("sweep: a row's cells do not match its columns");
 
   out.host.push_back("ok");
-  const HostTimes& h = r.stats.host;
-  out.host.push_back(num(render_s));
-  out.host.push_back(num(h.setup + h.raster));
-  out.host.push_back(num(timing_s));
-  out.host.push_back(num(reference_s));
+  out.host.push_back(m.render_s);
+  out.host.push_back(m.back_end_s);
+  out.host.push_back(m.timing_s);
+  out.host.push_back(m.reference_s);
 
   if (keep) {
-    keep->width = r.fb.width;
-    keep->height = r.fb.height;
-    keep->depth_format = r.fb.depth_format;
-    keep->color.resize(r.fb.color.size());
-    for (std::size_t i = 0; i < r.fb.color.size(); ++i)
-      std::memcpy(&keep->color[i], r.fb.color[i].data(), 4);
+    keep->width = fb.width;
+    keep->height = fb.height;
+    keep->depth_format = fb.depth_format;
+    keep->color.resize(fb.color.size());
+    for (std::size_t i = 0; i < fb.color.size(); ++i)
+      std::memcpy(&keep->color[i], fb.color[i].data(), 4);
     keep->depth = depth;
   }
   return out;

@@ -1,6 +1,7 @@
 // The sweep spec (fxr/study/sweep.hpp, docs/sweep.md): the strict reader of SPEC.json, its
 // canonical form and hash, and the design's points.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -9,9 +10,12 @@
 
 #include "fxr/common/errors.hpp"
 #include "fxr/common/input_file.hpp"
+#include "fxr/common/limits.hpp"
+#include "fxr/io/triangles.hpp"
 #include "fxr/json/reader.hpp"
 #include "fxr/scene/scene.hpp"
 #include "fxr/study/sweep.hpp"
+#include "fxr/study/zfight.hpp"
 #include "fxr/timing/timing.hpp"
 
 namespace fxr::study {
@@ -57,6 +61,111 @@ struct SplitMix {
   }
 };
 
+// A number's text for a label: an integer as one ("1000"), anything else as JSON writes it (the
+// shortest text that reads back as the same double: "0.0001", "1e-07").
+std::string short_num(double v) {
+  if (v == std::floor(v) && std::fabs(v) < 1e15) return std::to_string((long long)v);
+  return json(v).dump();
+}
+
+template <class E>
+E enum_value(const jsonr::Ctx& c, const json& j, const std::string& path) {
+  const std::string v = jsonr::string(c, j, path);
+  E e{};
+  if (!parse(v, e))
+    c.fail(path, "unknown value '" + printable(v) + "' (expected one of " + names_of<E>() + ")");
+  return e;
+}
+
+// One object entry of "scenes": a triangle list or a z-fight pair. Returns its label (the scene
+// column: "name", else the list's file as written, else the pair's parameters); `file` the list.
+std::string parse_input(const jsonr::Ctx& c, const json& j, const std::string& p, SweepInput& in,
+                        std::string& file) {
+  jsonr::Obj o(c, j, p);
+  std::string label;
+  if (const json* n = o.opt("name")) {
+    label = jsonr::string(c, *n, o.at("name"));
+    if (label.empty()) c.fail(o.at("name"), "an empty name");
+  }
+  const bool has_tri = j.contains("triangles"), has_zf = j.contains("zfight");
+  const json* tri = has_tri ? o.opt("triangles") : nullptr;
+  const json* zf = has_zf ? o.opt("zfight") : nullptr;
+  if (has_tri == has_zf)
+    c.fail(p,
+           "an object entry of scenes is a triangle list {\"triangles\": FILE, \"size\": [W, "
+           "H], ...} or a z-fight pair {\"zfight\": {...}}: name one of the two");
+  if (tri) {
+    // `fxraster raster FILE --size WxH [--window] [--subpixel-bits S] [--depth F] [--tie-rule R]
+    // [--depth-func F] [--cull C]`, each option by its name.
+    in.kind = SweepInputKind::Triangles;
+    file = jsonr::string(c, *tri, o.at("triangles"));
+    if (file.empty()) c.fail(o.at("triangles"), "an empty file name");
+    const json& size = o.req("size");
+    const std::string sp = o.at("size");
+    if (!size.is_array() || size.size() != 2)
+      c.fail(sp, "expected [W, H], the framebuffer size, got " + jsonr::show(size));
+    const PrecisionConfig defaults;
+    const long long side_max = 1LL << defaults.guard_band_bits;  // as raster --size
+    in.width = jsonr::integer(c, size[0], jsonr::index_path(sp, 0), 1, side_max);
+    in.height = jsonr::integer(c, size[1], jsonr::index_path(sp, 1), 1, side_max);
+    if (const std::string ex = buffer_excess(std::uint64_t(in.width) * std::uint64_t(in.height) *
+                                             kFramebufferBytesPerPixel);
+        !ex.empty())
+      c.fail(sp, "a " + std::to_string(in.width) + " x " + std::to_string(in.height) +
+                     " framebuffer " + ex);
+    if (const json* v = o.opt("window")) in.window = jsonr::boolean(c, *v, o.at("window"));
+    if (const json* v = o.opt("subpixel_bits"))
+      in.subpixel_bits = jsonr::integer(c, *v, o.at("subpixel_bits"), 0, 16);
+    if (const json* v = o.opt("depth")) in.depth = enum_value<DepthFormat>(c, *v, o.at("depth"));
+    if (const json* v = o.opt("tie_rule"))
+      in.tie_rule = enum_value<TieRule>(c, *v, o.at("tie_rule"));
+    if (const json* v = o.opt("depth_func"))
+      in.depth_func = enum_value<DepthFunc>(c, *v, o.at("depth_func"));
+    if (const json* v = o.opt("cull")) in.cull = enum_value<CullMode>(c, *v, o.at("cull"));
+    o.finish("a triangle list entry");
+    return label.empty() ? file : label;
+  }
+  in.kind = SweepInputKind::Zfight;
+  const std::string zp = o.at("zfight");
+  jsonr::Obj z(c, *zf, zp);
+  if (const json* v = z.opt("setup")) {
+    in.setup = jsonr::string(c, *v, z.at("setup"));
+    std::string names;
+    bool found = false;
+    for (const DepthSetup& d : zfight_config(false).setups) {
+      names += (names.empty() ? "" : ", ") + d.name;
+      found = found || d.name == in.setup;
+    }
+    if (!found)
+      c.fail(z.at("setup"),
+             "unknown set-up '" + printable(in.setup) + "' (expected one of " + names + ")");
+  }
+  // n = 1; f = ratio; the pair at eye distance z, the far plane at z + d_rel z; the study's own
+  // limits: both planes within [n, f] (the tilted pair spans +-6 % of z).
+  in.ratio = jsonr::number_in(c, z.req("ratio"), z.at("ratio"), 1, 1e9, true);
+  if (const json* v = z.opt("pair")) {
+    const std::string pr = jsonr::string(c, *v, z.at("pair"));
+    if (pr != "facing" && pr != "tilted")
+      c.fail(z.at("pair"), "unknown pair '" + printable(pr) + "' (facing, tilted)");
+    in.tilted = pr == "tilted";
+  }
+  const double reach = in.tilted ? 1.06 : 1.0;
+  in.z = jsonr::number_in(c, z.req("z"), z.at("z"), in.tilted ? 1 / 0.94 : 1.0, in.ratio / reach,
+                          !in.tilted, false);
+  in.d_rel = jsonr::number_in(c, z.req("d_rel"), z.at("d_rel"), 0, 1);
+  if ((in.z + in.d_rel * in.z) * reach > in.ratio)
+    c.fail(z.at("d_rel"), "the far plane (z + d_rel z = " + short_num(in.z + in.d_rel * in.z) +
+                              (in.tilted ? ", +6 % tilted" : "") +
+                              ") lies beyond f = ratio = " + short_num(in.ratio));
+  if (const json* v = z.opt("size")) in.size = jsonr::integer(c, *v, z.at("size"), 1, 4096);
+  z.finish("a z-fight pair");
+  o.finish("a z-fight entry");
+  if (!label.empty()) return label;
+  return "zfight " + std::string(in.tilted ? "tilted" : "facing") + " " + in.setup +
+         " ratio=" + short_num(in.ratio) + " z=" + short_num(in.z) +
+         " d_rel=" + short_num(in.d_rel) + " size=" + std::to_string(in.size);
+}
+
 SweepSpec build(const json& root, const jsonr::Ctx& c, const std::string& source,
                 const fs::path& base) {
   SweepSpec s;
@@ -66,18 +175,34 @@ SweepSpec build(const json& root, const jsonr::Ctx& c, const std::string& source
 
   const json& scenes = top.req("scenes");
   if (!scenes.is_array() || scenes.empty())
-    c.fail("scenes", "expected a non-empty array of scene file names, got " + jsonr::show(scenes));
+    c.fail("scenes",
+           "expected a non-empty array of scene file names, triangle lists "
+           "{\"triangles\": FILE, ...} or z-fight pairs {\"zfight\": {...}}, got " +
+               jsonr::show(scenes));
+  ordered_json canon_scenes = ordered_json::array();
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     const std::string p = jsonr::index_path("scenes", i);
-    const std::string name = jsonr::string(c, scenes[i], p);
-    if (name.empty()) c.fail(p, "an empty file name");
+    std::string name, file;
+    SweepInput in;
+    if (scenes[i].is_object()) {
+      name = parse_input(c, scenes[i], p, in, file);
+      canon_scenes.push_back(ordered_json::parse(scenes[i].dump()));
+    } else {
+      name = jsonr::string(c, scenes[i], p);
+      if (name.empty()) c.fail(p, "an empty file name");
+      file = name;
+      canon_scenes.push_back(name);
+    }
     if (std::find(s.scenes.begin(), s.scenes.end(), name) != s.scenes.end())
-      c.fail(p, "scene '" + printable(name) + "' is listed twice");
+      c.fail(p, "scene '" + printable(name) + "' is listed twice" +
+                    (scenes[i].is_object() ? " (give one of them a \"name\")" : ""));
     s.scenes.push_back(name);
-    s.scene_paths.push_back(base.empty() ? name : (base / name).lexically_normal().string());
+    s.scene_paths.push_back(
+        file.empty() || base.empty() ? file : (base / file).lexically_normal().string());
     s.scene_where.push_back(c.where(p));
+    s.inputs.push_back(in);
   }
-  canon["scenes"] = s.scenes;
+  canon["scenes"] = canon_scenes;
 
   static const json kNoAxes = json::object();
   const json* axes_p = top.opt("axes");
@@ -227,6 +352,7 @@ SweepSpec build(const json& root, const jsonr::Ctx& c, const std::string& source
   if (s.reference)
     allowed.insert(allowed.end(), reference_metrics().begin(), reference_metrics().end());
   if (s.timing) allowed.push_back("cycles");
+  if (s.has_zfight()) allowed.push_back("zfight_fraction");
   if (const json* ob = top.opt("objectives")) {
     if (!ob->is_array() || ob->empty())
       c.fail("objectives", "expected a non-empty array of column names, got " + jsonr::show(*ob));
@@ -283,6 +409,11 @@ const char* name(SweepDesign d) {
   return "?";
 }
 
+bool SweepSpec::has_zfight() const {
+  return std::any_of(inputs.begin(), inputs.end(),
+                     [](const SweepInput& in) { return in.kind == SweepInputKind::Zfight; });
+}
+
 std::uint64_t fnv1a64(const std::string& text) {
   std::uint64_t h = 0xcbf29ce484222325ull;
   for (const char ch : text) {
@@ -317,37 +448,70 @@ SweepSpec sweep_spec_from_canonical(const ordered_json& canonical, const std::st
 void check_sweep_values(const SweepSpec& spec) {
   // The scenes as written first: an unreadable or invalid scene is not a value's fault.
   for (std::size_t s = 0; s < spec.scene_paths.size(); ++s) {
+    const SweepInput& in = spec.inputs[s];
+    const std::string p = jsonr::index_path("scenes", s);
+    const std::string where = " (" + spec.scene_where[s] + ")";
     try {
-      (void)load_scene(spec.scene_paths[s]);
+      switch (in.kind) {
+        case SweepInputKind::Scene:
+          (void)load_scene(spec.scene_paths[s]);
+          break;
+        case SweepInputKind::Triangles:
+          try {
+            if (in.window) {
+              (void)load_window_triangles(spec.scene_paths[s]);
+            } else {
+              (void)load_clip_triangles(spec.scene_paths[s]);
+            }
+          } catch (const ConfigError& e) {
+            throw ConfigError(p + ".triangles", printable(std::string(e.what()) + where, 4096));
+          }
+          (void)derive_budgets(sweep_input_precision(spec, int(s), {}));
+          break;
+        case SweepInputKind::Zfight:
+          (void)derive_budgets(sweep_input_precision(spec, int(s), {}));
+          break;
+      }
     } catch (const ConfigError& e) {
-      throw ConfigError(jsonr::index_path("scenes", s),
-                        printable(std::string(e.what()) + " (" + spec.scene_where[s] + ")", 4096));
+      if (e.path() == p + ".triangles") throw;
+      throw ConfigError(p, printable(std::string(e.what()) + where, 4096));
     }
   }
   for (const SweepAxis& a : spec.axes) {
     for (std::size_t i = 0; i < a.values.size(); ++i) {
       const std::vector<std::string> kv = {a.target + "=" + a.values[i].dump()};
       const std::string path = jsonr::index_path(jsonr::child_path("axes", a.key), i);
-      auto fail = [&](const std::string& what, const ConfigError& e) {
+      auto fail = [&](const std::string& what, const std::string& e) {
         throw ConfigError(printable(path, 512),
                           printable("the value " + jsonr::show(a.values[i]) + " " + what + ": " +
-                                        e.what() + " (" + a.where[i] + ")",
+                                        e + " (" + a.where[i] + ")",
                                     4096));
       };
       if (a.timing) {
         try {
           (void)timing::timing_config_from_overrides(kv);
         } catch (const ConfigError& e) {
-          fail("is refused by the timing model", e);
+          fail("is refused by the timing model", e.what());
         }
         continue;
       }
       for (std::size_t s = 0; s < spec.scene_paths.size(); ++s) {
+        const SweepInput& in = spec.inputs[s];
+        if (in.kind != SweepInputKind::Scene && a.target.rfind("precision.", 0) != 0)
+          fail("has no meaning for " + printable(spec.scenes[s]),
+               std::string(in.kind == SweepInputKind::Triangles ? "a triangle list"
+                                                                : "a z-fight pair") +
+                   " takes precision.* and timing.* keys only (" + jsonr::index_path("scenes", s) +
+                   ", " + spec.scene_where[s] + ")");
         try {
-          const Scene sc = load_scene(spec.scene_paths[s], kv);
-          (void)derive_budgets(sc.precision);
+          if (in.kind == SweepInputKind::Scene) {
+            const Scene sc = load_scene(spec.scene_paths[s], kv);
+            (void)derive_budgets(sc.precision);
+          } else {
+            (void)derive_budgets(sweep_input_precision(spec, int(s), kv));
+          }
         } catch (const ConfigError& e) {
-          fail("is refused on scene " + printable(spec.scenes[s]), e);
+          fail("is refused on scene " + printable(spec.scenes[s]), e.what());
         }
       }
     }

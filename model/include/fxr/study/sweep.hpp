@@ -37,11 +37,36 @@ enum class SweepDesign { Grid, Random, Lhs, OneAtATime, List };
 inline constexpr std::size_t kNotSet = ~std::size_t(0);
 const char* name(SweepDesign d);
 
+// One entry of the spec's "scenes" (docs/sweep.md, "Inputs"): a scene file (a string), a raw
+// triangle list rendered as `fxraster raster` renders it ({"triangles": FILE, ...}, the raster
+// command's options by their names), or one of the depth-fighting study's plane pairs
+// ({"zfight": {...}}, fxr/study/zfight.hpp, near plane at 1).
+enum class SweepInputKind { Scene, Triangles, Zfight };
+struct SweepInput {
+  SweepInputKind kind = SweepInputKind::Scene;
+  // Triangles: `fxraster raster FILE --size WxH [--window] [--subpixel-bits S] [--depth F]
+  // [--tie-rule R] [--depth-func F] [--cull C]`.
+  bool window = false;
+  int width = 0, height = 0;
+  int subpixel_bits = 8;
+  DepthFormat depth = DepthFormat::D24;
+  TieRule tie_rule = TieRule::TopLeft;
+  DepthFunc depth_func = DepthFunc::Less;
+  CullMode cull = CullMode::None;
+  // Zfight: one render_pair() configuration: the set-up (its depth format, reversed Z, ZF and
+  // guard band), f:n (n = 1), the eye distance z, the separation d = d_rel z, the pair.
+  std::string setup = "d24";
+  double ratio = 1000, z = 0, d_rel = 0;
+  bool tilted = false;
+  int size = 64;
+};
+
 struct SweepSpec {
   std::string source;                    // the spec file (or the name given to parse_sweep_spec)
-  std::vector<std::string> scenes;       // as written
+  std::vector<std::string> scenes;       // as written: the file, or the entry's label
   std::vector<std::string> scene_paths;  // resolved against the spec file's directory
   std::vector<std::string> scene_where;  // "SPEC, line N" of each (for messages)
+  std::vector<SweepInput> inputs;        // per scene: what kind of input, and its options
   std::vector<SweepAxis> axes;
   SweepDesign design = SweepDesign::Grid;
   int samples = 0;                               // random / lhs: points besides the baseline
@@ -52,6 +77,7 @@ struct SweepSpec {
   std::vector<std::string> objectives;  // pareto.csv: sweep.csv columns, each minimized
   nlohmann::ordered_json canonical;     // the spec normalized: what the hash covers
   std::uint64_t hash = 0;               // FNV-1a 64 of canonical.dump()
+  bool has_zfight() const;              // some input is a z-fight pair: the zfight_fraction column
 };
 
 // Throws ConfigError naming the file, key path and line (as the scene loader does).
@@ -66,6 +92,13 @@ SweepSpec sweep_spec_from_canonical(const nlohmann::ordered_json& canonical,
 // itself is an error of the spec (ConfigError naming the spec's key path and line, and the
 // model's message); combinations the model refuses are recorded as invalid points instead.
 void check_sweep_values(const SweepSpec& spec);
+
+// The precision a triangle list or z-fight input renders with at a point: the input's own (the
+// raster command's defaults and options, or the z-fight set-up's) with the point's scene
+// overrides applied by the scene loader's rules (precision.* keys only; ConfigError otherwise, or
+// for a value the loader or derive_budgets refuses).
+PrecisionConfig sweep_input_precision(const SweepSpec& spec, int scene,
+                                      const std::vector<std::string>& scene_overrides);
 
 struct SweepPoint {
   int index = 0;  // 0: the baseline (every axis at the scene's or timing model's own value)
