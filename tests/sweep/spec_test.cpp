@@ -11,6 +11,9 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "common/run_cli.hpp"
 #include "fxr/common/errors.hpp"
 #include "fxr/study/sweep.hpp"
 
@@ -85,6 +88,135 @@ TEST(SweepSpec, ErrorsNameTheKeyPathAndLine) {
   EXPECT_NE(error_of(big).find("1030301 points"), std::string::npos) << error_of(big);
   // Not JSON: the position of the syntax error.
   EXPECT_NE(error_of("{\"scenes\": [\"a.json\"],\n\"axes\": {").find("line 2"), std::string::npos);
+}
+
+// The object entries of "scenes": a triangle list and a z-fight pair (docs/sweep.md, "Inputs").
+TEST(SweepSpec, InputEntryErrorsNameTheKeyPathAndLine) {
+  const std::string t = R"("triangles": "t.txt", "size": [8, 8])";
+  struct Case {
+    std::string entry;
+    const char* path;
+    int line;
+  } cases[] = {
+      // An unknown key of either kind; neither or both kinds; a list of the same label twice.
+      {"{" + t + ",\n\"windw\": true}", "scenes[1].windw", 3},
+      {"{\"zfight\": {\"ratio\": 100, \"z\": 5, \"d_rel\": 0.1,\n\"colour\": 1}}",
+       "scenes[1].zfight.colour", 3},
+      {"{\"zfight\": {\"ratio\": 100, \"z\": 5, \"d_rel\": 0.1},\n\"size\": 3}", "scenes[1].size",
+       3},
+      {"{\"name\": \"x\"}", "scenes[1]", 2},
+      {"{" + t + ", \"zfight\": {}}", "scenes[1]", 2},
+      {"{\"triangles\": \"a.json\", \"size\": [8, 8]}", "scenes[1]", 2},
+      // Bad values of a triangle list: raster's own ranges and names.
+      {"{\"triangles\": \"t.txt\",\n\"size\": [8]}", "scenes[1].size", 3},
+      {"{\"triangles\": \"t.txt\", \"size\": [8,\n 0]}", "scenes[1].size[1]", 3},
+      {"{\"triangles\": \"t.txt\", \"size\": [8193, 8]}", "scenes[1].size[0]", 2},
+      {"{\"triangles\": \"\", \"size\": [8, 8]}", "scenes[1].triangles", 2},
+      {"{" + t + ",\n\"subpixel_bits\": 17}", "scenes[1].subpixel_bits", 3},
+      {"{" + t + ",\n\"depth\": \"d8\"}", "scenes[1].depth", 3},
+      {"{" + t + ",\n\"cull\": \"sideways\"}", "scenes[1].cull", 3},
+      {"{" + t + ",\n\"window\": 1}", "scenes[1].window", 3},
+      {"{\"triangles\": \"t.txt\"}", "scenes[1].size", 2},
+      // Bad values of a z-fight pair: n = 1 < z, the far plane z (1 + d_rel) within f = ratio.
+      {"{\"zfight\": {\"ratio\": 1,\n \"z\": 5, \"d_rel\": 0.1}}", "scenes[1].zfight.ratio", 2},
+      {"{\"zfight\": {\"ratio\": 100,\n \"z\": 1, \"d_rel\": 0.1}}", "scenes[1].zfight.z", 3},
+      {"{\"zfight\": {\"ratio\": 100,\n \"z\": 200, \"d_rel\": 0.1}}", "scenes[1].zfight.z", 3},
+      {"{\"zfight\": {\"ratio\": 100, \"z\": 95,\n \"d_rel\": 0.1}}", "scenes[1].zfight.d_rel", 3},
+      {"{\"zfight\": {\"ratio\": 100, \"z\": 5,\n \"d_rel\": -1}}", "scenes[1].zfight.d_rel", 3},
+      {"{\"zfight\": {\"ratio\": 100, \"z\": 5, \"d_rel\": 0.1,\n\"pair\": \"side\"}}",
+       "scenes[1].zfight.pair", 3},
+      {"{\"zfight\": {\"ratio\": 100, \"z\": 5, \"d_rel\": 0.1,\n\"setup\": \"d8\"}}",
+       "scenes[1].zfight.setup", 3},
+      {"{\"zfight\": {\"ratio\": 100, \"z\": 5, \"d_rel\": 0.1,\n\"size\": 0}}",
+       "scenes[1].zfight.size", 3},
+      {"{\"zfight\": {\"z\": 5, \"d_rel\": 0.1}}", "scenes[1].zfight.ratio", 2},
+  };
+  for (const Case& c : cases) {
+    const std::string text = "{\"scenes\": [\"a.json\",\n" + c.entry + "],\n\"axes\": {}}";
+    const std::string e = error_of(text);
+    EXPECT_EQ(e.rfind(std::string(c.path) + ": ", 0), 0u) << text << "\n -> " << e;
+    EXPECT_NE(e.find("spec.json, line " + std::to_string(c.line)), std::string::npos)
+        << text << "\n -> " << e;
+  }
+  // zfight_fraction is an objective only where some input is a pair.
+  const std::string e =
+      error_of("{\"scenes\": [\"a.json\"], \"axes\": {},\n\"objectives\": [\"zfight_fraction\"]}");
+  EXPECT_EQ(e.rfind("objectives[0]: ", 0), 0u) << e;
+  const SweepSpec ok = parse(R"({"scenes": [{"zfight": {"ratio": 10, "z": 2, "d_rel": 0.1}}],
+      "objectives": ["zfight_fraction"]})");
+  EXPECT_EQ(ok.objectives, std::vector<std::string>{"zfight_fraction"});
+}
+
+TEST(SweepSpec, InputEntriesTheirOptionsAndLabels) {
+  const SweepSpec s = parse(R"({"scenes": ["a.json",
+      {"triangles": "l/t.txt", "size": [40, 30], "window": true, "subpixel_bits": 4,
+       "depth": "d16", "tie_rule": "all_inclusive", "depth_func": "lequal", "cull": "back"},
+      {"name": "same list, 8 x 8", "triangles": "l/t.txt", "size": [8, 8]},
+      {"zfight": {"ratio": 1000, "z": 50, "d_rel": 1e-4}},
+      {"zfight": {"setup": "d32f_rev", "ratio": 1e5, "z": 316.5, "d_rel": 1e-7, "pair": "tilted",
+                  "size": 32}}]})");
+  ASSERT_EQ(s.inputs.size(), 5u);
+  EXPECT_EQ(s.inputs[0].kind, SweepInputKind::Scene);
+  const SweepInput& t = s.inputs[1];
+  EXPECT_EQ(t.kind, SweepInputKind::Triangles);
+  EXPECT_TRUE(t.window);
+  EXPECT_EQ(t.width, 40);
+  EXPECT_EQ(t.height, 30);
+  EXPECT_EQ(t.subpixel_bits, 4);
+  EXPECT_EQ(t.depth, DepthFormat::D16);
+  EXPECT_EQ(t.tie_rule, TieRule::AllInclusive);
+  EXPECT_EQ(t.depth_func, DepthFunc::LEqual);
+  EXPECT_EQ(t.cull, CullMode::Back);
+  // The raster command's defaults where the entry says nothing.
+  const SweepInput& t2 = s.inputs[2];
+  EXPECT_FALSE(t2.window);
+  EXPECT_EQ(t2.subpixel_bits, 8);
+  EXPECT_EQ(t2.depth, DepthFormat::D24);
+  EXPECT_EQ(t2.tie_rule, TieRule::TopLeft);
+  EXPECT_EQ(t2.depth_func, DepthFunc::Less);
+  EXPECT_EQ(t2.cull, CullMode::None);
+  const SweepInput& z = s.inputs[3];
+  EXPECT_EQ(z.kind, SweepInputKind::Zfight);
+  EXPECT_EQ(z.setup, "d24");
+  EXPECT_FALSE(z.tilted);
+  EXPECT_EQ(z.size, 64);
+  EXPECT_EQ(z.ratio, 1000);
+  EXPECT_EQ(s.inputs[4].setup, "d32f_rev");
+  EXPECT_TRUE(s.inputs[4].tilted);
+  // The scene column: the file as written, the name, or the pair's parameters.
+  EXPECT_EQ(s.scenes[1], "l/t.txt");
+  EXPECT_EQ(s.scenes[2], "same list, 8 x 8");
+  EXPECT_EQ(s.scenes[3], "zfight facing d24 ratio=1000 z=50 d_rel=0.0001 size=64");
+  EXPECT_EQ(s.scenes[4], "zfight tilted d32f_rev ratio=100000 z=316.5 d_rel=1e-07 size=32");
+  EXPECT_EQ(s.scene_paths[1], "l/t.txt");  // relative to the spec's directory (here: none)
+  EXPECT_EQ(s.scene_paths[3], "");
+  EXPECT_TRUE(s.has_zfight());
+  // The canonical form reads back to the same spec and the same inputs (sweep-merge).
+  const SweepSpec back = sweep_spec_from_canonical(s.canonical, "sweep.json");
+  EXPECT_EQ(back.hash, s.hash);
+  EXPECT_EQ(back.scenes, s.scenes);
+  // The column sits after changed_depth_px, before the timing columns.
+  const std::vector<std::string> cols = sweep_columns(s);
+  const auto at = std::find(cols.begin(), cols.end(), "zfight_fraction");
+  ASSERT_NE(at, cols.end());
+  EXPECT_EQ(*(at - 1), "changed_depth_px");
+  EXPECT_EQ(*(at + 1), "cycles");
+  EXPECT_FALSE(parse(R"({"scenes": ["a.json"]})").has_zfight());
+}
+
+// A spec of scene files alone is what it was before the new inputs: the hash and the columns of
+// docs/sweeps/accuracy-vs-cost, written by the binary of the study (before this code existed).
+TEST(SweepSpec, SceneFileSpecsKeepTheirHashAndColumns) {
+  const std::string dir = std::string(FXR_SOURCE_DIR) + "/docs/sweeps/";
+  const SweepSpec s = load_sweep_spec(dir + "accuracy-vs-cost.json");
+  const nlohmann::json j =
+      nlohmann::json::parse(fxr::test::file_bytes(dir + "accuracy-vs-cost/sweep.json"));
+  EXPECT_EQ(hex64(s.hash), j["spec_hash"].get<std::string>());
+  const std::string csv = fxr::test::file_bytes(dir + "accuracy-vs-cost/sweep.csv");
+  std::string header;
+  for (const std::string& c : sweep_columns(s))
+    header += (header.empty() ? "" : ",") + c;
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), header);
 }
 
 TEST(SweepSpec, CanonicalHashFollowsTheContentNotTheLayout) {
