@@ -42,7 +42,10 @@ def num(v):
 
 
 def short(scene):
-    return os.path.splitext(os.path.basename(scene))[0]
+    """A panel's title: a scene file's or triangle list's name without its extension; a z-fight
+    pair's label ("zfight tilted d24 ratio=1000 z=30 d_rel=0.0001 size=64") as it is."""
+    base, ext = os.path.splitext(os.path.basename(scene))
+    return base if ext in (".json", ".txt") else scene
 
 
 def front_2d(points):
