@@ -1,8 +1,9 @@
 // fxr/study/sweep.hpp — the accuracy / cycles / host-time / datapath-cost sweep behind
-// `fxraster sweep` (docs/sweep.md): a spec names scenes, axes (scene keys such as precision.*,
-// timing keys) and a design (grid, random, Latin hypercube); every point is rendered on every
-// scene and measured against the float64 reference, the baseline point, the timing model and the
-// datapath cost proxy (fxr/study/datapath_cost.hpp).
+// `fxraster sweep` (docs/sweep.md): a spec names inputs (scene files, raw triangle lists, the
+// depth-fighting study's plane pairs), axes (scene keys such as precision.*, timing keys) and a
+// design (grid, random, Latin hypercube); every point is rendered on every input and measured
+// against the float64 reference (scenes), the baseline point, the timing model, the z-fight
+// fraction (pairs) and the datapath cost proxy (fxr/study/datapath_cost.hpp).
 //
 // The pieces are separable so that a run can be split across processes and machines: the spec and
 // its points are pure functions of the spec file; one point's result is a record (PointRecord)
