@@ -58,7 +58,6 @@ int cmd_raster(const RasterOptions& o) {
   cfg.cull = parse_enum<fxr::CullMode>("--cull", o.cull);
   cfg.precision.vertex_arithmetic =
       parse_enum<fxr::VertexArithmetic>("--vertex-arithmetic", o.vertex_arithmetic);
-  const bool fp64 = cfg.precision.vertex_arithmetic == fxr::VertexArithmetic::FP64;
   while ((1 << cfg.precision.max_viewport_bits) < std::max(w, h)) {
     if (++cfg.precision.max_viewport_bits > cfg.precision.guard_band_bits)
       throw InputError("--size: " + o.size + " exceeds the guard band (2^" +
@@ -71,21 +70,7 @@ int cmd_raster(const RasterOptions& o) {
   fxr::refuse_overwriting_inputs(
       {o.input}, {paths.color_png, paths.coverage_raw, paths.depth_raw, paths.stats_json});
 
-  fxr::RenderResult r;
-  if (o.window) {
-    r = fp64 ? fxr::render_window_triangles(fxr::load_window_triangles64(o.input), cfg, nullptr,
-                                            passes)
-             : fxr::render_window_triangles(fxr::load_window_triangles(o.input), cfg, nullptr,
-                                            passes);
-  } else {
-    fxr::ClipConfig clip;
-    clip.viewport = cfg.viewport;
-    clip.guard_band_bits = cfg.precision.guard_band_bits;
-    r = fp64 ? fxr::render_clip_triangles(fxr::load_clip_triangles64(o.input), cfg, clip, nullptr,
-                                          passes)
-             : fxr::render_clip_triangles(fxr::load_clip_triangles(o.input), cfg, clip, nullptr,
-                                          passes);
-  }
+  const fxr::RenderResult r = fxr::render_triangle_file(o.input, o.window, cfg, nullptr, passes);
   ordered_json stats = run_header("raster", o.input);
   stats["framebuffer"] = {{"width", w}, {"height", h}};
   stats["precision"] = fxr::precision_to_json(cfg.precision);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
@@ -61,6 +62,29 @@ TEST(Zfight, FightingBelowAndNoneAboveTheResolution) {
   EXPECT_EQ(hi.tris.size(), 4u);
   // Identical planes tie everywhere: fighting everywhere.
   EXPECT_EQ(study::render_pair(s, 32, n, f, z, 0.0, false).fraction, 1.0);
+}
+
+// The case precision.vertex_arithmetic was asked for: two facing planes whose exact window depths
+// are k / (2^24 - 1) and (k + 1) / (2^24 - 1) (one D24 step apart; z from the inverse of the
+// study's depth mapping w(z) = f (z - n) / (z (f - n))), drawn from clip space. An exact front end
+// stores k and k + 1: no pixel fights. The FP64 front end does that for every k tried; the FP32
+// one (its clip z rounded to float, then the divide) merges some of them (the count is printed).
+TEST(Zfight, PlanesOneD24StepApartAndTheFrontEnd) {
+  const DepthSetup s = setup_named("d24");
+  const double n = 1, f = 1000, one = 16777215.0;
+  PrecisionConfig p64 = study::pair_precision(s), p32 = p64;
+  p64.vertex_arithmetic = VertexArithmetic::FP64;
+  int fights32 = 0, tried = 0;
+  for (std::int64_t k = 9000000; k < 16700000; k += 250000) {
+    auto z_of = [&](double w) { return f * n / (f - w * (f - n)); };
+    const double z0 = z_of(double(k) / one), z1 = z_of(double(k + 1) / one);
+    EXPECT_EQ(study::render_pair(p64, false, 16, n, f, z0, z1 - z0, false).fraction, 0.0)
+        << "k=" << k;
+    fights32 += study::render_pair(p32, false, 16, n, f, z0, z1 - z0, false).fraction > 0;
+    ++tried;
+  }
+  std::printf("FP32 front end: %d of %d one-step pairs fight; FP64: none\n", fights32, tried);
+  EXPECT_GT(fights32, 0);
 }
 
 TEST(Zfight, QuickStudyAgreesWithTheAnalyticResolution) {

@@ -229,4 +229,17 @@ std::vector<WindowTriangle64> load_window_triangles64(const std::string& path) {
   return guard_input(path, [&] { return parse<WindowTriangle64>(in, path, Space::Window); });
 }
 
+RenderResult render_triangle_file(const std::string& path, bool window, const RasterCoreConfig& cfg,
+                                  timing::WorkRecorder* rec, int passes) {
+  const bool fp64 = cfg.precision.vertex_arithmetic == VertexArithmetic::FP64;
+  if (window)
+    return fp64 ? render_window_triangles(load_window_triangles64(path), cfg, rec, passes)
+                : render_window_triangles(load_window_triangles(path), cfg, rec, passes);
+  ClipConfig clip;
+  clip.viewport = cfg.viewport;
+  clip.guard_band_bits = cfg.precision.guard_band_bits;
+  return fp64 ? render_clip_triangles(load_clip_triangles64(path), cfg, clip, rec, passes)
+              : render_clip_triangles(load_clip_triangles(path), cfg, clip, rec, passes);
+}
+
 }  // namespace fxr

@@ -248,14 +248,7 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
       cfg.depth_func = in.depth_func;
       cfg.cull = in.cull;
       timing::WorkRecorder* rec = tcfg ? &recorder : nullptr;
-      if (in.window) {
-        rr.emplace(render_window_triangles(load_window_triangles(path), cfg, rec));
-      } else {
-        ClipConfig clip;
-        clip.viewport = cfg.viewport;
-        clip.guard_band_bits = cfg.precision.guard_band_bits;
-        rr.emplace(render_clip_triangles(load_clip_triangles(path), cfg, clip, rec));
-      }
+      rr.emplace(render_triangle_file(path, in.window, cfg, rec));
       m.render_s = num(seconds(t0));
       m.fb = &rr->fb;
       m.stats = &rr->stats;

@@ -43,33 +43,35 @@ ClipConfig clip_config(const DepthSetup& s, int size) {
   return clip_config(pair_precision(s), size);
 }
 
-// Clip-space vertex (FP32, correctly rounded from double) of the eye-space point (X, Y) at
-// distance dist in front of the eye: Vulkan-style projection with depth [0, 1] (reversed: near
-// at 1, far at 0).
-ClipVertex clip_vertex(bool reversed, double n, double f, double X, double Y, double dist) {
-  ClipVertex v;
+// Clip-space vertex (FP32, correctly rounded from double; or the double itself for the FP64
+// front end, precision.vertex_arithmetic) of the eye-space point (X, Y) at distance dist in
+// front of the eye: Vulkan-style projection with depth [0, 1] (reversed: near at 1, far at 0).
+template <class Real>
+ClipVertexT<Real> clip_vertex(bool reversed, double n, double f, double X, double Y, double dist) {
+  ClipVertexT<Real> v;
   const double zc = reversed ? n * (f - dist) / (f - n) : f * (dist - n) / (f - n);
-  v.pos = {float(X / kSlope), float(Y / kSlope), float(zc), float(dist)};
+  v.pos = {Real(X / kSlope), Real(Y / kSlope), Real(zc), Real(dist)};
   return v;
 }
 
 // A plane at distance zq on the view axis, facing the eye or tilted 45 degrees about x
 // (distance zq + Y), as a quad of two triangles; `extent` is the half size relative to the
 // screen edge at that distance; `alt` picks the other diagonal (another tessellation).
+template <class Real>
 void plane_quad(bool reversed, double n, double f, double zq, bool tilted, double extent, bool alt,
                 std::uint32_t id, const std::array<std::uint8_t, 4>& rgba,
-                std::vector<ClipTriangle>& out) {
-  std::array<ClipVertex, 4> c;
+                std::vector<ClipTriangleT<Real>>& out) {
+  std::array<ClipVertexT<Real>, 4> c;
   const double a = extent * kSlope * zq;
   const double xs[4] = {-1, 1, 1, -1}, ys[4] = {-1, -1, 1, 1};
   for (int i = 0; i < 4; ++i) {
     const double Y = ys[i] * a;
     const double dist = tilted ? zq + Y : zq;
-    c[i] = clip_vertex(reversed, n, f, xs[i] * extent * kSlope * dist, Y, dist);
+    c[i] = clip_vertex<Real>(reversed, n, f, xs[i] * extent * kSlope * dist, Y, dist);
   }
   const int t[2][3] = {{0, 1, 2}, {0, 2, 3}}, ta[2][3] = {{0, 1, 3}, {1, 2, 3}};
   for (int k = 0; k < 2; ++k) {
-    ClipTriangle tri;
+    ClipTriangleT<Real> tri;
     for (int j = 0; j < 3; ++j)
       tri.v[j] = c[alt ? ta[k][j] : t[k][j]];
     tri.id = id + k;
@@ -78,14 +80,15 @@ void plane_quad(bool reversed, double n, double f, double zq, bool tilted, doubl
   }
 }
 
-void draw_all(RasterCore& core, const ClipConfig& cc, const std::vector<ClipTriangle>& tris,
+template <class Real>
+void draw_all(RasterCore& core, const ClipConfig& cc, const std::vector<ClipTriangleT<Real>>& tris,
               std::vector<SetupTriangle>* setups) {
-  std::vector<WindowTriangle> win;
+  std::vector<WindowTriangleT<Real>> win;
   ClipStats cs;
-  for (const ClipTriangle& t : tris) {
+  for (const ClipTriangleT<Real>& t : tris) {
     win.clear();
     clip_triangle(cc, t, win, cs);
-    for (const WindowTriangle& w : win) {
+    for (const WindowTriangleT<Real>& w : win) {
       if (setups) {
         SetupStats ss;
         if (auto st = setup_triangle(core.setup_config(), w, ss)) {
@@ -195,19 +198,33 @@ PairRender render_pair(const DepthSetup& s, int size, double n, double f, double
   return render_pair(pair_precision(s), s.reversed, size, n, f, z, d, tilted);
 }
 
+namespace {
+
+// The pair in both orders through the front end of arithmetic Real into cores a and b.
+template <class Real>
+void draw_pair(RasterCore& a, RasterCore& b, const ClipConfig& cc, bool reversed, double n,
+               double f, double z, double d, bool tilted, std::vector<SetupTriangle>& tris) {
+  std::vector<ClipTriangleT<Real>> near_t, far_t;
+  plane_quad(reversed, n, f, z, tilted, 2.0, false, 0, kNear, near_t);
+  plane_quad(reversed, n, f, z + d, tilted, 2.0, false, 2, kFar, far_t);
+  draw_all(a, cc, near_t, &tris);
+  draw_all(a, cc, far_t, &tris);
+  draw_all(b, cc, far_t, nullptr);
+  draw_all(b, cc, near_t, nullptr);
+}
+
+}  // namespace
+
 PairRender render_pair(const PrecisionConfig& p, bool reversed, int size, double n, double f,
                        double z, double d, bool tilted, PairImage* image) {
   const RasterCoreConfig rc = core_config(p, reversed, size);
   const ClipConfig cc = clip_config(p, size);
-  std::vector<ClipTriangle> near_t, far_t;
-  plane_quad(reversed, n, f, z, tilted, 2.0, false, 0, kNear, near_t);
-  plane_quad(reversed, n, f, z + d, tilted, 2.0, false, 2, kFar, far_t);
   PairRender out;
   RasterCore a(rc), b(rc);
-  draw_all(a, cc, near_t, &out.tris);
-  draw_all(a, cc, far_t, &out.tris);
-  draw_all(b, cc, far_t, nullptr);
-  draw_all(b, cc, near_t, nullptr);
+  if (p.vertex_arithmetic == VertexArithmetic::FP64)
+    draw_pair<double>(a, b, cc, reversed, n, f, z, d, tilted, out.tris);
+  else
+    draw_pair<float>(a, b, cc, reversed, n, f, z, d, tilted, out.tris);
   const Framebuffer &fa = a.framebuffer(), &fb = b.framebuffer();
   out.fight.assign(std::size_t(size) * size, 0);
   std::size_t count = 0;

@@ -26,6 +26,7 @@
 
 #include "fxr/common/precision.hpp"  // ConfigError
 #include "fxr/common/records.hpp"
+#include "fxr/pipeline/pipeline.hpp"
 
 namespace fxr {
 
@@ -39,5 +40,12 @@ std::vector<WindowTriangle> load_window_triangles(const std::string& path);
 // as the double it reads as (and must still be a finite FP32 value, as above).
 std::vector<ClipTriangle64> load_clip_triangles64(const std::string& path);
 std::vector<WindowTriangle64> load_window_triangles64(const std::string& path);
+
+// A list file as `fxraster raster` renders it: read in the arithmetic of
+// cfg.precision.vertex_arithmetic, window-space lines straight into the raster core, clip-space
+// lines through clipping (viewport and guard band from cfg). `rec`, `passes`: as
+// render_clip_triangles.
+RenderResult render_triangle_file(const std::string& path, bool window, const RasterCoreConfig& cfg,
+                                  timing::WorkRecorder* rec = nullptr, int passes = 1);
 
 }  // namespace fxr
