@@ -277,3 +277,42 @@ TEST(Compare, SizeMismatchIsRefused) {
 
 }  // namespace
 }  // namespace fxr
+
+namespace fxr {
+namespace {
+
+// compare_shadows on four 4x1 images written by hand: pixel 0 shadowed in both, 1 in the
+// reference only (acne would be the other way), 2 in the model only, 3 in neither; a fifth
+// column is unwritten in the model and must not count. The reference's colours differ by less
+// than half an 8-bit step at pixel 3 (not shadowed at RGBA8).
+TEST(CompareShadows, ClassifiesByTheColourChangeAtRgba8) {
+  const int w = 5;
+  Framebuffer m(w, 1, DepthFormat::D24, {0, 0, 0, 255}, 0), mu = m;
+  ReferenceImage r, ru;
+  r.width = ru.width = w;
+  r.height = ru.height = 1;
+  r.rgba.assign(w, {0.5, 0.5, 0.5, 1});
+  ru.rgba = r.rgba;
+  r.written.assign(w, 1);
+  for (int i = 0; i < w; ++i) {
+    m.coverage[std::size_t(i)] = i < 4 ? 1 : 0;
+    m.color[std::size_t(i)] = mu.color[std::size_t(i)] = {128, 128, 128, 255};
+  }
+  m.color[0] = {64, 64, 64, 255};  // model: pixel 0 and 2 darker with shadows
+  m.color[2] = {127, 128, 128, 255};
+  m.color[4] = {1, 1, 1, 255};        // unwritten in the model (coverage 0)
+  r.rgba[0] = {0.25, 0.25, 0.25, 1};  // reference: pixels 0 and 1 darker
+  r.rgba[1] = {0.3, 0.5, 0.5, 1};
+  r.rgba[3] = {0.5 + 0.4 / 255, 0.5, 0.5, 1};  // rounds to the same 8-bit value
+  r.rgba[4] = {0, 0, 0, 1};
+  const ShadowReport s = compare_shadows(m, mu, r, ru);
+  EXPECT_EQ(s.compared, 4u);
+  EXPECT_EQ(s.reference_shadowed, 2u);
+  EXPECT_EQ(s.model_shadowed, 2u);
+  EXPECT_EQ(s.mismatch, 2u);
+  Framebuffer small(4, 1, DepthFormat::D24, {0, 0, 0, 255}, 0);
+  EXPECT_THROW(compare_shadows(small, mu, r, ru), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace fxr

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -231,6 +232,56 @@ TEST_F(CliSweep, RefusedCombinationIsAnInvalidRow) {
   EXPECT_NE(bad.output.find("axes.precision.subpixel_bits[1]"), std::string::npos) << bad.output;
   EXPECT_NE(bad.output.find("bad.json, line 3"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
+// The shadow columns (compare_shadows): on fx-shadow the reference's shadowed pixels are the same
+// at every point (the model's settings do not touch the reference), and a map without bias
+// (shadow acne over the lit floor) disagrees with the exact shadows on far more pixels than the
+// scene's own bias; a scene without shadow-casting lights leaves both cells empty.
+TEST_F(CliSweep, ShadowColumnsSeeAcne) {
+  const std::string s = write("shadow.json", std::string("{\"scenes\": [\"") + FXR_SOURCE_DIR +
+                                                 "/scenes/fx-shadow.json\"], \"timing\": false,\n"
+                                                 "\"design\": {\"type\": \"list\", \"points\": ["
+                                                 "{\"lights[0].shadow.bias_constant\": 0, "
+                                                 "\"lights[0].shadow.bias_slope\": 0}]}}\n");
+  sweep(s, "out");
+  sweep(write("quad-only.json", "{\"scenes\": [\"quad.json\"], \"timing\": false}\n"), "quad");
+  auto split = [](const std::string& l) {
+    std::vector<std::string> f;
+    std::stringstream ss(l);
+    for (std::string x; std::getline(ss, x, ',');)
+      f.push_back(x);
+    if (!l.empty() && l.back() == ',') f.push_back("");
+    return f;
+  };
+  // The rows of a sweep.csv, each as column name -> cell.
+  auto rows = [&](const std::string& text) {
+    std::istringstream in(text);
+    std::string line;
+    std::getline(in, line);
+    const std::vector<std::string> head = split(line);
+    std::vector<std::map<std::string, std::string>> out;
+    while (std::getline(in, line)) {
+      const auto f = split(line);
+      EXPECT_EQ(f.size(), head.size()) << line;
+      std::map<std::string, std::string> r;
+      for (std::size_t k = 0; k < head.size() && k < f.size(); ++k)
+        r[head[k]] = f[k];
+      out.push_back(r);
+    }
+    return out;
+  };
+  const auto shadow = rows(csv("out")), quad = rows(csv("quad"));
+  ASSERT_EQ(shadow.size(), 2u);
+  ASSERT_EQ(quad.size(), 1u);
+  ASSERT_EQ(quad[0].count("shadow_px"), 1u);
+  EXPECT_EQ(quad[0].at("shadow_px"), "");
+  EXPECT_EQ(quad[0].at("shadow_mismatch_px"), "");
+  EXPECT_EQ(shadow[0].at("shadow_px"), shadow[1].at("shadow_px"));
+  EXPECT_GT(std::stoll(shadow[0].at("shadow_px")), 1000);
+  const long long base = std::stoll(shadow[0].at("shadow_mismatch_px"));
+  const long long acne = std::stoll(shadow[1].at("shadow_mismatch_px"));
+  EXPECT_GT(acne, 10 * base + 1000) << "baseline " << base << ", no bias " << acne;
 }
 
 TEST_F(CliSweep, DryRunPrintsThePointsAndWritesNothing) {

@@ -284,4 +284,28 @@ Image8 depth_error_image(const Framebuffer& fb, const ReferenceImage& ref, const
   return img;
 }
 
+ShadowReport compare_shadows(const Framebuffer& model, const Framebuffer& model_unshadowed,
+                             const ReferenceImage& ref, const ReferenceImage& ref_unshadowed) {
+  const std::size_t n = std::size_t(model.width) * std::size_t(model.height);
+  if (model_unshadowed.width != model.width || model_unshadowed.height != model.height ||
+      ref.width != model.width || ref.height != model.height ||
+      ref_unshadowed.width != model.width || ref_unshadowed.height != model.height ||
+      model.color.size() != n || model.coverage.size() != n || model_unshadowed.color.size() != n ||
+      ref.rgba.size() != n || ref.written.size() != n || ref_unshadowed.rgba.size() != n)
+    throw std::invalid_argument("compare_shadows: the four images' sizes differ");
+  ShadowReport r;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(model.coverage[i] > 0 && ref.written[i])) continue;
+    ++r.compared;
+    bool ref_shadow = false;
+    for (int k = 0; k < 4; ++k)
+      ref_shadow = ref_shadow || round8(ref.rgba[i][k]) != round8(ref_unshadowed.rgba[i][k]);
+    const bool model_shadow = model.color[i] != model_unshadowed.color[i];
+    r.reference_shadowed += ref_shadow;
+    r.model_shadowed += model_shadow;
+    r.mismatch += ref_shadow != model_shadow;
+  }
+  return r;
+}
+
 }  // namespace fxr

@@ -16,6 +16,7 @@
 #include "fxr/pipeline/stats_json.hpp"
 #include "fxr/reference/compare.hpp"
 #include "fxr/reference/reference.hpp"
+#include "fxr/scene/effects.hpp"
 #include "fxr/scene/scene.hpp"
 #include "fxr/shade/render.hpp"
 #include "fxr/study/datapath_cost.hpp"
@@ -35,9 +36,10 @@ namespace {
 std::vector<std::string> metric_columns(const SweepSpec& s) {
   std::vector<std::string> v = {"fragments", "pixels_written"};
   if (s.reference) {
-    for (const char* c : {"coverage_mismatch", "fragment_count_mismatch", "depth_unit", "depth_p50",
-                          "depth_p99", "depth_max", "depth_mean", "eye_max", "eye_rel_max",
-                          "color_max", "color_mean", "psnr_db", "color_pixels_off"})
+    for (const char* c :
+         {"coverage_mismatch", "fragment_count_mismatch", "depth_unit", "depth_p50", "depth_p99",
+          "depth_max", "depth_mean", "eye_max", "eye_rel_max", "color_max", "color_mean", "psnr_db",
+          "color_pixels_off", "shadow_px", "shadow_mismatch_px"})
       v.push_back(c);
   }
   v.push_back("changed_color_px");
@@ -183,6 +185,7 @@ struct Rendered {
   PrecisionConfig precision;
   std::optional<timing::TimingReport> trep;
   std::optional<CompareReport> rep;
+  std::optional<ShadowReport> shadows;  // scenes with a light casting shadows
   std::optional<double> zfight;
   std::string render_s, back_end_s, timing_s, reference_s;  // host.csv's cells
 };
@@ -281,6 +284,15 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
       const auto t2 = Clock::now();
       const ReferenceImage ref = render_reference(er->prepared);
       m.rep = compare(er->main.fb, ref, er->prepared);
+      if (scene_casts_shadows(*sc)) {
+        // The shadow classification (compare_shadows): both renderers once more with no light
+        // casting shadows (timed with the reference).
+        Scene unshadowed = *sc;
+        for (SceneLight& l : unshadowed.lights)
+          l.casts_shadows = false;
+        const EffectsResult eu = render_effects(unshadowed, nullptr);
+        m.shadows = compare_shadows(er->main.fb, eu.main.fb, ref, render_reference(eu.prepared));
+      }
       m.reference_s = num(seconds(t2));
     } else if (in.kind == SweepInputKind::Scene) {
       m.reference_s = num(0.0);
@@ -312,8 +324,10 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
     c.push_back(num(rep->color_mean));
     c.push_back(rep->psnr_db ? num(*rep->psnr_db) : "inf");
     c.push_back(num(rep->color_pixels_off));
+    c.push_back(m.shadows ? num(m.shadows->reference_shadowed) : "");
+    c.push_back(m.shadows ? num(m.shadows->mismatch) : "");
   } else if (spec.reference) {
-    c.resize(c.size() + 13);  // no reference for this input
+    c.resize(c.size() + 15);  // no reference for this input
   }
   // Pixels that differ from the baseline's render of the scene (0 for the baseline itself; every
   // pixel when the framebuffer size differs).

@@ -37,7 +37,8 @@ const std::vector<std::string>& reference_metrics() {
                                              "depth_p50",         "depth_p99",
                                              "depth_max",         "depth_mean",
                                              "eye_max",           "color_max",
-                                             "color_mean",        "color_pixels_off"};
+                                             "color_mean",        "color_pixels_off",
+                                             "shadow_mismatch_px"};
   return v;
 }
 

@@ -63,6 +63,21 @@ struct CompareReport {
 // Throws std::invalid_argument when the sizes differ.
 CompareReport compare(const Framebuffer& fb, const ReferenceImage& ref, const Scene& scene);
 
+// Shadow classification against the reference's exact geometric shadows. A pixel is shadowed
+// in a renderer where its RGBA8 colour (the reference's rounded half to even, as compare()
+// rounds it) differs between the scene and the same scene with no light casting shadows. Over
+// the pixels written in both shadowed renders (model coverage > 0, reference written):
+struct ShadowReport {
+  std::uint64_t compared = 0;            // pixels written in both renders
+  std::uint64_t reference_shadowed = 0;  // of those, shadowed in the reference
+  std::uint64_t model_shadowed = 0;      // shadowed in the model
+  std::uint64_t mismatch = 0;            // shadowed in one and not the other (acne, peter-panning,
+                                         // the map's resolution at the edges)
+};
+// Throws std::invalid_argument when the sizes differ.
+ShadowReport compare_shadows(const Framebuffer& model, const Framebuffer& model_unshadowed,
+                             const ReferenceImage& ref, const ReferenceImage& ref_unshadowed);
+
 // |model - ref * 255| * scale per RGB channel, rounded and clamped to 255; alpha 255.
 Image8 color_diff_image(const Framebuffer& fb, const ReferenceImage& ref, double scale = 16);
 
