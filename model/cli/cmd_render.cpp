@@ -1,11 +1,16 @@
 // fxraster render SCENE.json [-o DIR] [--set KEY=VALUE ...] [--compare-reference]
 //                 [--timing] [--timing-config FILE.json] [--timing-set KEY=VALUE ...] [--repeat N]
+//                 [--timing-trace FILE.json] [--timing-window FIRST:LAST]
+//                 [--timing-pipeview FILE.log] [--timing-pipeview-unit triangle|quad]
+//                 [--timing-utilization FILE.csv] [--timing-utilization-window N]
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli.hpp"
@@ -22,6 +27,7 @@
 #include "fxr/scene/scene.hpp"
 #include "fxr/shade/render.hpp"
 #include "fxr/timing/timing.hpp"
+#include "fxr/timing/views.hpp"
 
 namespace fxr::cli {
 namespace {
@@ -84,7 +90,27 @@ struct TimingRequest {
   bool on = false;
   std::string file;  // empty: the defaults
   std::vector<std::string> sets;
+  // The trace files (docs/timing.md, "Traces"); empty: not asked for.
+  std::string trace, pipeview, utilization;
+  fxr::timing::CycleWindow window;  // --timing-window (trace and pipeview)
+  bool window_given = false;
+  fxr::timing::PipeviewUnit unit = fxr::timing::PipeviewUnit::Triangle;
+  std::uint64_t utilization_window = 256;
+  bool recording() const { return !trace.empty() || !pipeview.empty() || !utilization.empty(); }
 };
+
+// The trace files as (option, path), in the order they are staged.
+std::vector<std::pair<std::string, std::string>> trace_outputs(const TimingRequest& t) {
+  std::vector<std::pair<std::string, std::string>> v;
+  if (!t.trace.empty()) v.emplace_back("--timing-trace", t.trace);
+  if (!t.pipeview.empty()) v.emplace_back("--timing-pipeview", t.pipeview);
+  if (!t.utilization.empty()) v.emplace_back("--timing-utilization", t.utilization);
+  return v;
+}
+
+std::string normal_path(const std::string& p) {
+  return fs::absolute(fs::path(p)).lexically_normal().string();
+}
 
 int cmd_render(const std::string& scene_path, const std::string& out_dir,
                const std::vector<std::string>& sets, bool compare_reference,
@@ -106,7 +132,22 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
   const fxr::OutputPaths paths = fxr::output_paths(prefix);
   const std::vector<std::string> inputs = render_inputs(scene, scene_path, timing.file);
   // An output that is one of the inputs is refused before anything runs (exit status 2).
-  fxr::refuse_overwriting_inputs(inputs, render_outputs(paths, scene.outputs, compare_reference));
+  std::vector<std::string> outputs = render_outputs(paths, scene.outputs, compare_reference);
+  // A trace file may not be an input, nor another output of the run (exit status 2).
+  for (const auto& [option, path] : trace_outputs(timing)) {
+    for (const std::string& o : outputs) {
+      if (normal_path(o) == normal_path(path) || fxr::same_file(o, path))
+        throw InputError(option + ": '" + path + "' is also another output of this run ('" + o +
+                         "')");
+    }
+    try {
+      fxr::refuse_overwriting_inputs(inputs, {path});
+    } catch (const std::exception& e) {
+      throw InputError(option + ": " + e.what());
+    }
+    outputs.push_back(path);
+  }
+  fxr::refuse_overwriting_inputs(inputs, outputs);
   // The timing model runs only when asked (docs/timing.md); its configuration is checked first.
   std::optional<fxr::timing::TimingConfig> tcfg;
   if (timing.on) {
@@ -114,6 +155,7 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
                                : fxr::timing::load_timing_config(timing.file, timing.sets);
   }
   fxr::timing::WorkRecorder recorder;
+  fxr::timing::FrameRecording frame_rec;
   // The pipeline composed from what the scene's objects use (docs/effects.md); with --repeat N,
   // N whole renders, the outputs (and the timing trace) those of the last, which every pass
   // equals (tests/cli).
@@ -132,8 +174,51 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
   double timing_host_s = 0;
   if (tcfg) {
     const auto t0 = std::chrono::steady_clock::now();
-    trep = fxr::timing::run_timing(*tcfg, recorder.trace());
+    trep =
+        fxr::timing::run_timing(*tcfg, recorder.trace(), timing.recording() ? &frame_rec : nullptr);
     timing_host_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  // The trace files, built and sized before anything is staged (docs/timing.md, "Traces").
+  std::optional<fxr::timing::ChromeTrace> chrome;
+  std::optional<fxr::timing::Pipeview> pipeview;
+  if (trep && (!timing.trace.empty() || !timing.pipeview.empty()) && timing.window_given &&
+      timing.window.first >= trep->cycles) {
+    throw InputError("--timing-window: the first cycle " + std::to_string(timing.window.first) +
+                     " is not inside the frame (cycles 0.." + std::to_string(trep->cycles - 1) +
+                     ")");
+  }
+  auto window_hint = [&](std::uint64_t size, std::uint64_t limit, const char* what) {
+    const std::uint64_t w = std::min(timing.window.last, trep->cycles) - timing.window.first;
+    const std::uint64_t fit = std::max<std::uint64_t>(1, w / (size / limit + 1));
+    return " (" + std::to_string(size) + " " + what + ", at most " + std::to_string(limit) +
+           "); give a shorter --timing-window FIRST:LAST, e.g. " +
+           std::to_string(timing.window.first) + ":" + std::to_string(timing.window.first + fit);
+  };
+  if (trep && !timing.trace.empty()) {
+    chrome.emplace(*trep, frame_rec, timing.window, scene_path);
+    if (chrome->events() > fxr::timing::kMaxTraceEvents) {
+      throw InputError("--timing-trace: the trace would be too large" +
+                       window_hint(chrome->events(), fxr::timing::kMaxTraceEvents, "events"));
+    }
+  }
+  if (trep && !timing.pipeview.empty()) {
+    pipeview.emplace(*trep, frame_rec, timing.window, timing.unit);
+    if (pipeview->lines() > fxr::timing::kMaxPipeviewLines) {
+      throw InputError("--timing-pipeview: the log would be too large" +
+                       window_hint(pipeview->lines(), fxr::timing::kMaxPipeviewLines, "lines"));
+    }
+  }
+  if (trep && !timing.utilization.empty()) {
+    const std::uint64_t rows = fxr::timing::utilization_rows(*trep, timing.utilization_window);
+    if (rows > fxr::timing::kMaxUtilizationRows) {
+      throw InputError("--timing-utilization-window: " + std::to_string(rows) +
+                       " rows for the frame's " + std::to_string(trep->cycles) +
+                       " cycles, at most " + std::to_string(fxr::timing::kMaxUtilizationRows) +
+                       "; give at least " +
+                       std::to_string((trep->cycles + fxr::timing::kMaxUtilizationRows - 1) /
+                                      fxr::timing::kMaxUtilizationRows) +
+                       " cycles a window");
+    }
   }
   // Everything is computed before the first file is staged, and the files are one transaction
   // (fxr/io/output_set.hpp): a failure leaves none of them.
@@ -178,6 +263,19 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
     fxr::write_png(out, paths.depth_error_png, fxr::depth_error_image(r.fb, *ref, er.prepared));
   }
   if (o.stats_json) fxr::write_json(out, paths.stats_json, stats);
+  for (const auto& [option, path] : trace_outputs(timing)) {
+    const fs::path parent = fs::path(path).parent_path();
+    if (!parent.empty()) out.make_directories(parent.string());
+    if (option == "--timing-trace") {
+      out.stage(path, [&](std::ostream& os) { chrome->write(os); });
+    } else if (option == "--timing-pipeview") {
+      out.stage(path, [&](std::ostream& os) { pipeview->write(os); });
+    } else {
+      out.stage(path, [&](std::ostream& os) {
+        fxr::timing::write_utilization_csv(os, *trep, frame_rec, timing.utilization_window);
+      });
+    }
+  }
   out.commit();
 
   std::printf("fxraster render %s: %dx%d, %s, %d subpixel bits\n", scene_path.c_str(), r.fb.width,
@@ -224,7 +322,57 @@ struct RenderOptions {
   bool compare = false;
   TimingRequest timing;
   std::string repeat = "1";
+  std::string window, unit, utilization_window;  // empty: not given
 };
+
+// The trace options: each needs the timing model, the window and unit the files they shape.
+void resolve_trace_options(RenderOptions& o) {
+  TimingRequest& t = o.timing;
+  const std::pair<const char*, bool> given[] = {
+      {"--timing-trace", !t.trace.empty()},
+      {"--timing-pipeview", !t.pipeview.empty()},
+      {"--timing-utilization", !t.utilization.empty()},
+      {"--timing-window", !o.window.empty()},
+      {"--timing-pipeview-unit", !o.unit.empty()},
+      {"--timing-utilization-window", !o.utilization_window.empty()}};
+  for (const auto& [option, on] : given) {
+    if (on && !t.on)
+      throw InputError(std::string(option) + ": needs --timing (the timing model's trace)");
+  }
+  if (!o.window.empty()) {
+    if (t.trace.empty() && t.pipeview.empty())
+      throw InputError("--timing-window: needs --timing-trace or --timing-pipeview");
+    const std::size_t c = o.window.find(':');
+    if (c == std::string::npos)
+      throw InputError("--timing-window: expected FIRST:LAST cycles, got '" + o.window + "'");
+    const std::uint64_t hi = std::uint64_t(1) << 62;
+    t.window.first = parse_uint("--timing-window (FIRST)", o.window.substr(0, c), 0, hi);
+    t.window.last = parse_uint("--timing-window (LAST)", o.window.substr(c + 1), 1, hi);
+    if (t.window.last <= t.window.first) {
+      throw InputError("--timing-window: LAST (" + std::to_string(t.window.last) +
+                       ") must be above FIRST (" + std::to_string(t.window.first) +
+                       "): the window is cycles FIRST..LAST-1");
+    }
+    t.window_given = true;
+  }
+  if (!o.unit.empty()) {
+    if (t.pipeview.empty()) throw InputError("--timing-pipeview-unit: needs --timing-pipeview");
+    if (o.unit == "triangle") {
+      t.unit = fxr::timing::PipeviewUnit::Triangle;
+    } else if (o.unit == "quad") {
+      t.unit = fxr::timing::PipeviewUnit::Quad;
+    } else {
+      throw InputError("--timing-pipeview-unit: unknown value '" + o.unit +
+                       "' (expected one of triangle, quad)");
+    }
+  }
+  if (!o.utilization_window.empty()) {
+    if (t.utilization.empty())
+      throw InputError("--timing-utilization-window: needs --timing-utilization");
+    t.utilization_window =
+        parse_uint("--timing-utilization-window", o.utilization_window, 1, 1'000'000'000);
+  }
+}
 
 }  // namespace
 
@@ -242,12 +390,29 @@ Command add_render(CLI::App& app) {
                      "timing configuration FILE.json (implies --timing)");
   render->add_option("--timing-set", o->timing.sets,
                      "override a timing key, e.g. interp.reciprocal_units=4 (implies --timing)");
+  render->add_option("--timing-trace", o->timing.trace,
+                     "with --timing: write a Chrome trace-event JSON FILE (Perfetto, "
+                     "chrome://tracing; 1 us = 1 cycle)");
+  render->add_option("--timing-window", o->window,
+                     "cycles FIRST:LAST (LAST excluded) of the trace and the pipeview (default the "
+                     "frame)");
+  render->add_option("--timing-pipeview", o->timing.pipeview,
+                     "with --timing: write a Kanata log FILE (Konata)");
+  render->add_option("--timing-pipeview-unit", o->unit,
+                     "what a pipeview row is: triangle (default) or quad");
+  render->add_option(
+      "--timing-utilization", o->timing.utilization,
+      "with --timing: write the stages' busy/stalled/starved fractions per window as "
+      "CSV FILE");
+  render->add_option("--timing-utilization-window", o->utilization_window,
+                     "cycles a CSV row covers (1..1000000000, default 256)");
   render->add_option("--repeat", o->repeat,
                      "render N times (1..10000), write the outputs of the last, min/median host "
                      "times in stats.json host.repeat");
   return {render,
           [o] {
             o->timing.on = o->timing.on || !o->timing.file.empty() || !o->timing.sets.empty();
+            resolve_trace_options(*o);
             const int passes = int(parse_uint("--repeat", o->repeat, 1, 10000));
             return cmd_render(o->scene_path, o->out_dir, o->sets, o->compare, o->timing, passes);
           },

@@ -262,13 +262,22 @@ std::vector<StageSpec> build_stages(const TimingConfig& c, const PassTrace& p) {
   return st;
 }
 
-TimingReport run_timing(const TimingConfig& cfg, const WorkTrace& trace) {
+TimingReport run_timing(const TimingConfig& cfg, const WorkTrace& trace, FrameRecording* rec) {
   TimingReport rep;
   rep.clock_mhz = cfg.clock_mhz;
   for (const PassTrace& p : trace.passes) {
     PassTiming pt;
     pt.name = p.name;
-    pt.chain = simulate_chain(build_stages(cfg, p));
+    if (rec) {
+      PassRecording pr;
+      pr.name = p.name;
+      pr.offset = rep.cycles;
+      pr.stages = build_stages(cfg, p);
+      pt.chain = simulate_chain(pr.stages, &pr.chain);
+      rec->passes.push_back(std::move(pr));
+    } else {
+      pt.chain = simulate_chain(build_stages(cfg, p));
+    }
     rep.cycles += pt.chain.cycles;
     rep.passes.push_back(std::move(pt));
   }

@@ -67,10 +67,45 @@ struct ChainResult {
   int bottleneck = -1;  // the stage with the most busy cycles (the first of equals); -1: none
 };
 
+// What one stage did in each cycle (docs/timing.md, "Traces"). Per cycle, a stage with a job is
+// busy when the job's remaining unimpeded need max(work - done, children - handed over) (at its
+// start: max(1, work, children)) fell in that cycle, stalled when it did not (a hand-over refused
+// by a full FIFO downstream); so the busy cycles of a job are exactly max(1, work, children),
+// the engine's count.
+enum class StageState : std::uint8_t { Idle, Starved, Busy, Stalled };
+const char* name(StageState s);
+
+struct StateRun {
+  std::uint64_t start = 0, length = 0;  // cycles [start, start + length) of the chain
+  StageState state = StageState::Idle;
+};
+
+struct FifoSample {
+  std::uint64_t cycle = 0;      // the cycle at whose end the occupancy changed
+  std::uint32_t occupancy = 0;  // slots held (credits used: items in flight and waiting)
+};
+
+struct JobSpan {
+  std::uint64_t first = 0, last = 0;  // the cycles the job was in the stage, inclusive
+};
+
+struct StageRecording {
+  std::vector<StateRun> runs;    // maximal runs covering [0, chain cycles), in order
+  std::vector<FifoSample> fifo;  // the FIFO in front of the stage: its changes (empty before)
+  std::vector<JobSpan> jobs;     // per job, in order
+  std::vector<std::uint64_t> handovers;  // the cycle of each item handed to the next stage
+};
+
+struct ChainRecording {
+  std::vector<StageRecording> stages;
+};
+
 // Throws std::invalid_argument when the stages do not fit together: a latency or FIFO depth
 // below 1, or a stage's children not matching the jobs that pop in the next stage. The last
-// stage's children leave the unit (no FIFO).
-ChainResult simulate_chain(const std::vector<StageSpec>& stages);
+// stage's children leave the unit (no FIFO). With `rec`, also what every stage did in every cycle
+// (a separate instantiation of the loop: without it nothing is recorded and nothing is tested
+// per cycle); the result is the same either way.
+ChainResult simulate_chain(const std::vector<StageSpec>& stages, ChainRecording* rec = nullptr);
 
 // ---- the configuration -------------------------------------------------------------------
 
@@ -179,8 +214,21 @@ struct TimingReport {
   double frame_time_us() const { return clock_mhz > 0 ? double(cycles) / clock_mhz : 0.0; }
 };
 
-// Passes run back to back: a shadow pass must finish before the main pass samples its map.
-TimingReport run_timing(const TimingConfig& cfg, const WorkTrace& trace);
+// The recording of a whole frame: per pass its stages (with their jobs) and what they did.
+struct PassRecording {
+  std::string name;
+  std::uint64_t offset = 0;  // the pass's first cycle in the frame
+  std::vector<StageSpec> stages;
+  ChainRecording chain;
+};
+struct FrameRecording {
+  std::vector<PassRecording> passes;
+};
+
+// Passes run back to back: a shadow pass must finish before the main pass samples its map. With
+// `rec`, the per-cycle recording of every pass (the report is the same either way).
+TimingReport run_timing(const TimingConfig& cfg, const WorkTrace& trace,
+                        FrameRecording* rec = nullptr);
 
 nlohmann::ordered_json timing_to_json(const TimingReport& r, const TimingConfig& cfg);
 // The lines the CLI prints (each starting with two spaces, ending with a newline).
