@@ -97,9 +97,10 @@ int cmd_info(const InfoOptions& o) {
   if (timing) j["timing"] = fxr::timing::timing_config_to_json(*timing);
   std::cout << j.dump(2) << "\n\nbit budgets:\n" << b.str();
   if (timing) {
-    std::cout << "\ntiming stages (docs/timing.md; latencies for precision.recip_iterations = "
+    std::cout << "\ntiming stages (docs/timing.md; latencies for this precision, "
+                 "precision.recip_iterations = "
               << precision.recip_iterations << "):\n"
-              << fxr::timing::timing_stage_table(*timing, precision.recip_iterations);
+              << fxr::timing::timing_stage_table(*timing, precision);
   }
   return 0;
 }

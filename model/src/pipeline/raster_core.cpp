@@ -63,9 +63,7 @@ void RasterCore::clear() {
 void RasterCore::record(timing::WorkRecorder* rec) {
   rec_ = rec;
   if (rec_) {
-    rec_->raster_config(raster_cfg_.tile_levels,
-                        cfg_.precision.interpolation == InterpMode::Perspective,
-                        cfg_.precision.recip_iterations);
+    rec_->raster_config(cfg_.precision);  // its tile_levels are raster_cfg_'s
   }
 }
 

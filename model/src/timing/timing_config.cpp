@@ -36,6 +36,22 @@ void read_latency_fifo(Obj& o, int& latency, int* fifo) {
   if (fifo) read_int(o, "fifo", *fifo, 1, kMaxFifo);
 }
 
+void read_bool(Obj& o, const std::string& key, bool& out) {
+  if (const json* v = o.opt(key)) {
+    if (!v->is_boolean()) o.ctx().fail(o.at(key), "expected true or false, got " + show(*v));
+    out = v->get<bool>();
+  }
+}
+
+// A stage whose latency the logic-depth model derives from the precision's widths: a latency
+// given here is the stage's at every precision, unless latency_from_widths: true makes it the
+// calibration point at the default widths (the form timing_config_to_json writes).
+void read_derived_latency(Obj& o, int& latency, bool& from_widths, int* fifo) {
+  if (o.opt("latency")) from_widths = false;
+  read_bool(o, "latency_from_widths", from_widths);
+  read_latency_fifo(o, latency, fifo);
+}
+
 TimingConfig build(const json& root, const Ctx& c) {
   TimingConfig t;
   Obj top(c, root, "");
@@ -84,17 +100,18 @@ TimingConfig build(const json& root, const Ctx& c) {
               integer(c, (*v)[i], jsonr::index_path(p, i), 1, kMaxRate));
       }
     }
-    read_latency_fifo(o, t.tile_walk.latency, &t.tile_walk.fifo);
+    read_derived_latency(o, t.tile_walk.latency, t.tile_walk.latency_from_widths,
+                         &t.tile_walk.fifo);
   });
   section("coverage", [&](Obj& o) {
     read_int(o, "initiation_interval", t.coverage.initiation_interval, 1, kMaxRate);
     read_int(o, "units", t.coverage.units, 1, kMaxRate);
-    read_latency_fifo(o, t.coverage.latency, &t.coverage.fifo);
+    read_derived_latency(o, t.coverage.latency, t.coverage.latency_from_widths, &t.coverage.fifo);
   });
   section("depth", [&](Obj& o) {
     read_int(o, "units", t.depth.units, 1, kMaxRate);
     read_int(o, "initiation_interval", t.depth.initiation_interval, 1, kMaxRate);
-    read_latency_fifo(o, t.depth.latency, &t.depth.fifo);
+    read_derived_latency(o, t.depth.latency, t.depth.latency_from_widths, &t.depth.fifo);
   });
   section("interp", [&](Obj& o) {
     read_int(o, "pixels_per_cycle", t.interp.pixels_per_cycle, 1, kMaxRate);
@@ -113,11 +130,11 @@ TimingConfig build(const json& root, const Ctx& c) {
                "false sets the reciprocal's II to its latency; give reciprocal_ii or this, not "
                "both");
     }
-    read_latency_fifo(o, t.interp.latency, &t.interp.fifo);
+    read_derived_latency(o, t.interp.latency, t.interp.latency_from_widths, &t.interp.fifo);
   });
   section("texture", [&](Obj& o) {
     read_int(o, "taps_per_cycle", t.texture.taps_per_cycle, 1, kMaxRate);
-    read_latency_fifo(o, t.texture.latency, &t.texture.fifo);
+    read_derived_latency(o, t.texture.latency, t.texture.latency_from_widths, &t.texture.fifo);
   });
   section("shade", [&](Obj& o) {
     read_int(o, "lanes", t.shade.lanes, 1, kMaxRate);
@@ -129,6 +146,9 @@ TimingConfig build(const json& root, const Ctx& c) {
   section("rop", [&](Obj& o) {
     read_int(o, "pixels_per_cycle", t.rop.pixels_per_cycle, 1, kMaxRate);
     read_latency_fifo(o, t.rop.latency, &t.rop.fifo);
+  });
+  section("logic", [&](Obj& o) {
+    read_int(o, "levels_per_cycle", t.logic.levels_per_cycle, 1, kMaxLatency);
   });
   top.finish("the timing configuration");
   return t;
@@ -188,16 +208,19 @@ ordered_json timing_config_to_json(const TimingConfig& c) {
       {"tile_walk",
        {{"tiles_per_cycle", c.tile_walk.tiles_per_cycle},
         {"latency", c.tile_walk.latency},
+        {"latency_from_widths", c.tile_walk.latency_from_widths},
         {"fifo", c.tile_walk.fifo}}},
       {"coverage",
        {{"initiation_interval", c.coverage.initiation_interval},
         {"units", c.coverage.units},
         {"latency", c.coverage.latency},
+        {"latency_from_widths", c.coverage.latency_from_widths},
         {"fifo", c.coverage.fifo}}},
       {"depth",
        {{"units", c.depth.units},
         {"initiation_interval", c.depth.initiation_interval},
         {"latency", c.depth.latency},
+        {"latency_from_widths", c.depth.latency_from_widths},
         {"fifo", c.depth.fifo}}},
       {"interp",
        {{"pixels_per_cycle", c.interp.pixels_per_cycle},
@@ -207,10 +230,12 @@ ordered_json timing_config_to_json(const TimingConfig& c) {
         {"reciprocal_ii", opt(c.interp.reciprocal_ii)},
         {"reciprocal_pipelined", c.interp.reciprocal_pipelined},
         {"latency", c.interp.latency},
+        {"latency_from_widths", c.interp.latency_from_widths},
         {"fifo", c.interp.fifo}}},
       {"texture",
        {{"taps_per_cycle", c.texture.taps_per_cycle},
         {"latency", c.texture.latency},
+        {"latency_from_widths", c.texture.latency_from_widths},
         {"fifo", c.texture.fifo}}},
       {"shade",
        {{"lanes", c.shade.lanes},
@@ -223,6 +248,7 @@ ordered_json timing_config_to_json(const TimingConfig& c) {
        {{"pixels_per_cycle", c.rop.pixels_per_cycle},
         {"latency", c.rop.latency},
         {"fifo", c.rop.fifo}}},
+      {"logic", {{"levels_per_cycle", c.logic.levels_per_cycle}}},
   };
 }
 

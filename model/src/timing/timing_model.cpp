@@ -150,6 +150,34 @@ UnitTiming TimingConfig::reciprocal(int iterations) const {
   return r;
 }
 
+StageLatencies stage_latencies(const TimingConfig& c, const PrecisionConfig& p) {
+  StageLatencies s;
+  const PrecisionConfig cal = calibration_precision(p);
+  s.levels = unit_levels(p);
+  s.calibration = unit_levels(cal);
+  const int lpc = c.logic.levels_per_cycle;
+  const auto derive = [&](bool from_widths, int latency, int levels, int calibration) {
+    return from_widths ? latency_from_levels(latency, levels, calibration, lpc) : latency;
+  };
+  s.tile_walk = derive(c.tile_walk.latency_from_widths, c.tile_walk.latency, s.levels.tile_walk,
+                       s.calibration.tile_walk);
+  s.coverage = derive(c.coverage.latency_from_widths, c.coverage.latency, s.levels.coverage,
+                      s.calibration.coverage);
+  s.depth =
+      derive(c.depth.latency_from_widths, c.depth.latency, s.levels.depth, s.calibration.depth);
+  s.interp =
+      derive(c.interp.latency_from_widths, c.interp.latency, s.levels.interp, s.calibration.interp);
+  s.texture = derive(c.texture.latency_from_widths, c.texture.latency, s.levels.texture,
+                     s.calibration.texture);
+  const UnitTiming unit = reciprocal_timing(p.recip_iterations);
+  s.reciprocal.latency = c.interp.reciprocal_latency.value_or(
+      latency_from_levels(unit.latency, s.levels.reciprocal, s.calibration.reciprocal, lpc));
+  s.reciprocal.initiation_interval = c.interp.reciprocal_pipelined
+                                         ? c.interp.reciprocal_ii.value_or(unit.initiation_interval)
+                                         : s.reciprocal.latency;
+  return s;
+}
+
 namespace {
 
 // A configuration built in code bypasses the JSON checks: refuse what would divide by zero.
@@ -171,7 +199,8 @@ void check_config(const TimingConfig& c) {
   const int costs[] = {c.vertex.cycles_per_vertex,      c.vertex.cycles_per_lighting,
                        c.clip.cycles_per_clipped,       c.shade.cycles_per_light,
                        c.shade.cycles_per_perturbation, c.shade.cycles_per_reflection};
-  bool ok = c.interp.reciprocal_latency.value_or(1) >= 1 && c.interp.reciprocal_ii.value_or(1) >= 1;
+  bool ok = c.interp.reciprocal_latency.value_or(1) >= 1 &&
+            c.interp.reciprocal_ii.value_or(1) >= 1 && c.logic.levels_per_cycle >= 1;
   for (int r : rates)
     ok &= r >= 1;
   for (int r : costs)
@@ -187,7 +216,18 @@ std::vector<StageSpec> build_stages(const TimingConfig& c, const PassTrace& p) {
   check_config(c);
   if (p.tile_levels.empty() || p.tile_levels.size() > std::size_t(kMaxTileLevels))
     bad_trace(p, "tile levels");
-  const UnitTiming recip = c.reciprocal(p.recip_iterations);
+  // The pass's widths; its own structural facts win over its precision block's.
+  PrecisionConfig prec = p.precision;
+  prec.tile_levels = p.tile_levels;
+  prec.interpolation = p.perspective ? InterpMode::Perspective : InterpMode::Affine;
+  prec.recip_iterations = p.recip_iterations;
+  StageLatencies lat;
+  try {
+    lat = stage_latencies(c, prec);
+  } catch (const ConfigError& e) {
+    bad_trace(p, std::string("precision: ") + e.what());
+  }
+  const UnitTiming recip = lat.reciprocal;
   bool any_interp = false, any_attr = false, any_taps = false;
   for (const QuadWork& q : p.quads)
     any_interp |= q.interpolated > 0;
@@ -204,13 +244,12 @@ std::vector<StageSpec> build_stages(const TimingConfig& c, const PassTrace& p) {
   }
   const int setup_latency = c.setup.latency + (!p.perspective && any_attr ? recip.latency : 0);
   st.push_back({"setup", setup_latency, c.setup.fifo, setup_jobs(c, p, recip)});
-  st.push_back({"tile_walk", c.tile_walk.latency, c.tile_walk.fifo, walk_jobs(c, p)});
-  st.push_back({"coverage", c.coverage.latency, c.coverage.fifo, coverage_jobs(c, p)});
+  st.push_back({"tile_walk", lat.tile_walk, c.tile_walk.fifo, walk_jobs(c, p)});
+  st.push_back({"coverage", lat.coverage, c.coverage.fifo, coverage_jobs(c, p)});
 
-  StageSpec depth{"depth", c.depth.latency, c.depth.fifo, {}};
-  StageSpec interp{
-      "interp", c.interp.latency + (p.perspective ? recip.latency : 0), c.interp.fifo, {}};
-  StageSpec texture{"texture", c.texture.latency, c.texture.fifo, {}};
+  StageSpec depth{"depth", lat.depth, c.depth.fifo, {}};
+  StageSpec interp{"interp", lat.interp + (p.perspective ? recip.latency : 0), c.interp.fifo, {}};
+  StageSpec texture{"texture", lat.texture, c.texture.fifo, {}};
   StageSpec shade{"shade", c.shade.latency, c.shade.fifo, {}};
   StageSpec rop{"rop", c.rop.latency, c.rop.fifo, {}};
   depth.jobs.reserve(p.quads.size());
@@ -389,8 +428,10 @@ std::string timing_summary(const TimingReport& r) {
   return out;
 }
 
-std::string timing_stage_table(const TimingConfig& c, int k) {
-  const UnitTiming recip = c.reciprocal(k);
+namespace {
+
+std::string stage_table(const TimingConfig& c, const StageLatencies& lat) {
+  const UnitTiming recip = lat.reciprocal;
   std::string tpc;
   for (int t : c.tile_walk.tiles_per_cycle) {
     if (!tpc.empty()) tpc += ',';
@@ -415,24 +456,24 @@ std::string timing_stage_table(const TimingConfig& c, int k) {
            std::to_string(c.setup.attributes_per_cycle) + " (affine: + reciprocal II " +
            std::to_string(recip.initiation_interval) + ")",
        c.setup.latency, c.setup.fifo},
-      {"tile_walk", "tiles/cycle per level [" + tpc + "]", c.tile_walk.latency, c.tile_walk.fifo},
+      {"tile_walk", "tiles/cycle per level [" + tpc + "]", lat.tile_walk, c.tile_walk.fifo},
       {"coverage",
        std::to_string(c.coverage.units) + " quad(s) / " +
            std::to_string(c.coverage.initiation_interval) + " cycle(s) (coverage_quad)",
-       c.coverage.latency, c.coverage.fifo},
+       lat.coverage, c.coverage.fifo},
       {"depth",
        std::to_string(c.depth.units) + " pixels / " + std::to_string(c.depth.initiation_interval) +
            " cycle(s) (depth_unit)",
-       c.depth.latency, c.depth.fifo},
+       lat.depth, c.depth.fifo},
       {"interp",
        std::to_string(c.interp.pixels_per_cycle) + " pixels, " +
            std::to_string(c.interp.channels_per_cycle) + " channels, " +
            std::to_string(c.interp.reciprocal_units) + " reciprocal(s) / " +
            std::to_string(recip.initiation_interval) + " cycle(s); latency " +
-           std::to_string(c.interp.latency) + " + reciprocal " + std::to_string(recip.latency) +
+           std::to_string(lat.interp) + " + reciprocal " + std::to_string(recip.latency) +
            " (perspective)",
-       c.interp.latency + recip.latency, c.interp.fifo},
-      {"texture", std::to_string(c.texture.taps_per_cycle) + " taps/cycle", c.texture.latency,
+       lat.interp + recip.latency, c.interp.fifo},
+      {"texture", std::to_string(c.texture.taps_per_cycle) + " taps/cycle", lat.texture,
        c.texture.fifo},
       {"shade",
        std::to_string(c.shade.lanes) + " lanes; per pixel 1 + " +
@@ -449,6 +490,52 @@ std::string timing_stage_table(const TimingConfig& c, int k) {
   for (const Row& r : rows) {
     std::snprintf(buf, sizeof buf, "%-10s %5d %5s  %s\n", r.name, r.latency,
                   r.fifo ? std::to_string(r.fifo).c_str() : "-", r.rate.c_str());
+    out += buf;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string timing_stage_table(const TimingConfig& c, int k) {
+  PrecisionConfig p;
+  p.recip_iterations = k;
+  return stage_table(c, stage_latencies(c, p));
+}
+
+std::string timing_stage_table(const TimingConfig& c, const PrecisionConfig& p) {
+  const StageLatencies lat = stage_latencies(c, p);
+  std::string out = stage_table(c, lat);
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "\nlogic depth (docs/timing.md \"Logic depth\"; latency = the calibration's + "
+                "ceil((levels - calibration levels) / %d levels per cycle) unless given):\n",
+                c.logic.levels_per_cycle);
+  out += buf;
+  std::snprintf(buf, sizeof buf, "%-10s %6s %6s %5s  %s\n", "unit", "levels", "calib", "lat",
+                "latency");
+  out += buf;
+  struct Row {
+    const char* name;
+    int levels, calibration, latency;
+    bool derived;
+  };
+  const Row rows[] = {
+      {"tile_walk", lat.levels.tile_walk, lat.calibration.tile_walk, lat.tile_walk,
+       c.tile_walk.latency_from_widths},
+      {"coverage", lat.levels.coverage, lat.calibration.coverage, lat.coverage,
+       c.coverage.latency_from_widths},
+      {"depth", lat.levels.depth, lat.calibration.depth, lat.depth, c.depth.latency_from_widths},
+      {"reciprocal", lat.levels.reciprocal, lat.calibration.reciprocal, lat.reciprocal.latency,
+       !c.interp.reciprocal_latency},
+      {"interp", lat.levels.interp, lat.calibration.interp, lat.interp,
+       c.interp.latency_from_widths},
+      {"texture", lat.levels.texture, lat.calibration.texture, lat.texture,
+       c.texture.latency_from_widths},
+  };
+  for (const Row& r : rows) {
+    std::snprintf(buf, sizeof buf, "%-10s %6d %6d %5d  %s\n", r.name, r.levels, r.calibration,
+                  r.latency, r.derived ? "from the widths" : "given");
     out += buf;
   }
   return out;

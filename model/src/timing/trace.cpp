@@ -29,6 +29,12 @@ void WorkRecorder::raster_config(const std::vector<int>& tile_levels, bool persp
   p.recip_iterations = recip_iterations;
 }
 
+void WorkRecorder::raster_config(const PrecisionConfig& precision) {
+  raster_config(precision.tile_levels, precision.interpolation == InterpMode::Perspective,
+                precision.recip_iterations);
+  pass().precision = precision;
+}
+
 void WorkRecorder::front_end(std::vector<ObjectWork> objects, std::uint64_t lit_evaluations) {
   PassTrace& p = pass();
   p.objects = std::move(objects);

@@ -30,6 +30,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fxr/timing/logic_depth.hpp"
 #include "fxr/timing/trace.hpp"
 #include "fxr/timing/unit_timing.hpp"
 
@@ -98,26 +99,30 @@ struct TimingConfig {
   } setup;
   struct TileWalk {
     std::vector<int> tiles_per_cycle{1, 4};  // per level; the last entry repeats for deeper ones
-    int latency = 2;
+    int latency = 2;                         // at the default precision's widths (see Logic)
+    bool latency_from_widths = true;         // false: `latency` at every precision
     int fifo = 4;
   } tile_walk;
   struct Coverage {
-    int latency = coverage_quad_timing().latency;
+    int latency = coverage_quad_timing().latency;  // at the default precision's widths
+    bool latency_from_widths = true;
     int initiation_interval = coverage_quad_timing().initiation_interval;  // cycles per quad
     int units = 1;  // quad evaluators side by side (quads per initiation interval)
     int fifo = 4;
   } coverage;
   struct Depth {
     int units = 4;  // depth units side by side (pixels per initiation interval)
-    int latency = depth_unit_timing().latency;
+    int latency = depth_unit_timing().latency;  // at the default precision's widths
+    bool latency_from_widths = true;
     int initiation_interval = depth_unit_timing().initiation_interval;
     int fifo = 8;
   } depth;
   struct Interp {
-    int pixels_per_cycle = 4;     // barycentric lanes
-    int channels_per_cycle = 32;  // attribute channels per cycle, all lanes together
-    int latency = 4;              // barycentric products and attribute sums; + the reciprocal
-    int reciprocal_units = 4;     // reciprocal units, one per lane (perspective only)
+    int pixels_per_cycle = 4;         // barycentric lanes
+    int channels_per_cycle = 32;      // attribute channels per cycle, all lanes together
+    int latency = 4;                  // barycentric products and attribute sums; + the reciprocal
+    bool latency_from_widths = true;  // (the reciprocal's: unless reciprocal_latency is given)
+    int reciprocal_units = 4;         // reciprocal units, one per lane (perspective only)
     std::optional<int> reciprocal_latency;  // default reciprocal_timing(recip_iterations)
     std::optional<int> reciprocal_ii;       // default reciprocal_timing(...).initiation_interval
     bool reciprocal_pipelined = true;       // false: II = the reciprocal's latency
@@ -125,7 +130,8 @@ struct TimingConfig {
   } interp;
   struct Texture {
     int taps_per_cycle = 16;  // texel reads per cycle: one bilinear sample per pixel of a quad
-    int latency = 16;
+    int latency = 16;         // at the default precision's filter widths
+    bool latency_from_widths = true;
     int fifo = 16;
   } texture;
   struct Shade {
@@ -142,9 +148,29 @@ struct TimingConfig {
     int fifo = 16;
   } rop;
 
-  // The reciprocal unit as the interpolator uses it for `iterations` Newton-Raphson steps.
+  // The logic-depth model (fxr/timing/logic_depth.hpp, docs/timing.md "Logic depth"): a stage
+  // whose latency_from_widths is true (the reciprocal: whose reciprocal_latency is not given)
+  // takes its latency at the default precision plus ceil(extra levels / levels_per_cycle).
+  struct Logic {
+    int levels_per_cycle = 9;  // the RTL coverage and depth units: ceil(26 / 3), ceil(53 / 6)
+  } logic;
+
+  // The reciprocal unit as the interpolator uses it for `iterations` Newton-Raphson steps at the
+  // default precision's widths.
   UnitTiming reciprocal(int iterations) const;
 };
+
+// The latencies of the stages the precision sizes, resolved for one precision (the pass's).
+struct StageLatencies {
+  int tile_walk = 0, coverage = 0, depth = 0;
+  int interp = 0;  // without the reciprocal
+  int texture = 0;
+  UnitTiming reciprocal;   // p.recip_iterations steps; II = latency when not pipelined
+  UnitLevels levels;       // unit_levels(p)
+  UnitLevels calibration;  // unit_levels(calibration_precision(p))
+};
+// Throws ConfigError when `p` is out of range (derive_budgets).
+StageLatencies stage_latencies(const TimingConfig& c, const PrecisionConfig& p);
 
 // Strict JSON: every key optional with the default above; an unknown key, a wrong type or a value
 // out of range is a ConfigError naming the key path and the file and line (or the override).
@@ -185,7 +211,10 @@ TimingReport run_timing(const TimingConfig& cfg, const WorkTrace& trace);
 nlohmann::ordered_json timing_to_json(const TimingReport& r, const TimingConfig& cfg);
 // The lines the CLI prints (each starting with two spaces, ending with a newline).
 std::string timing_summary(const TimingReport& r);
-// One line per stage of the configuration: rate, latency, FIFO (fxraster info --timing).
+// One line per stage of the configuration: rate, latency, FIFO (fxraster info --timing), at the
+// default precision with `recip_iterations` steps, or at precision `p`, where a second table
+// lists each unit's logic levels, its calibration levels and the latency they give.
 std::string timing_stage_table(const TimingConfig& cfg, int recip_iterations);
+std::string timing_stage_table(const TimingConfig& cfg, const PrecisionConfig& p);
 
 }  // namespace fxr::timing

@@ -89,6 +89,9 @@ struct PassTrace {
   std::vector<int> tile_levels{64, 16, 4};
   bool perspective = true;
   int recip_iterations = 1;
+  // The whole precision block, for the widths of the logic-depth model (fxr/timing/
+  // logic_depth.hpp); tile_levels, perspective and recip_iterations above take precedence.
+  PrecisionConfig precision;
 
   std::vector<ObjectWork> objects;         // empty: a raw triangle list (3 vertices per triangle)
   std::uint64_t lit_evaluations = 0;       // vertex-stage lighting evaluations of the pass
@@ -113,6 +116,8 @@ class WorkRecorder {
   void begin_pass(const std::string& name, bool depth_only);
   // The precision facts of the raster core that draws the current pass.
   void raster_config(const std::vector<int>& tile_levels, bool perspective, int recip_iterations);
+  // The same from the core's precision block, which the pass keeps for its widths.
+  void raster_config(const PrecisionConfig& precision);
   void front_end(std::vector<ObjectWork> objects, std::uint64_t lit_evaluations);
   void clip(ClipOutcome outcome, int outputs);
   void setup(SetupOutcome outcome, int attributes);
