@@ -228,7 +228,7 @@ void run_quads(const std::vector<Quad>& quads, const Targets& targets, DepthStag
     const std::size_t base = t.base(q);
     const std::uint8_t live = depth.run(q, base);
     const int interpolated = colour.run(q, base, live);
-    if (rec) rec->quad(q.mask, live, interpolated, channels);
+    if (rec) rec->quad(q.x, q.y, q.mask, live, interpolated, channels);
   }
   depth_io.tested = depth.tested;
   depth_io.passed = depth.passed;

@@ -10,12 +10,53 @@ PassTrace& WorkRecorder::pass() {
   return trace_.passes.back();
 }
 
+const char* name(SurfaceKind k) {
+  switch (k) {
+    case SurfaceKind::Depth:
+      return "depth";
+    case SurfaceKind::Color:
+      return "color";
+    case SurfaceKind::Texture:
+      return "texture";
+  }
+  return "?";
+}
+
 void WorkRecorder::begin_pass(const std::string& name, bool depth_only) {
   PassTrace p;
   p.name = name;
   p.depth_only = depth_only;
   trace_.passes.push_back(std::move(p));
   has_pending_ = false;
+  tap_mark_ = 0;
+}
+
+std::uint32_t WorkRecorder::surface(const void* key, Surface s) {
+  for (const auto& [k, id] : surface_keys_)
+    if (k == key) return id;
+  const auto id = std::uint32_t(trace_.surfaces.size());
+  trace_.surfaces.push_back(std::move(s));
+  surface_keys_.emplace_back(key, id);
+  return id;
+}
+
+void WorkRecorder::framebuffer(int width, int height, std::uint32_t depth_surface,
+                               bool depth_write, std::int32_t color_surface) {
+  PassTrace& p = pass();
+  p.width = width;
+  p.height = height;
+  p.depth_surface = std::int32_t(depth_surface);
+  p.depth_write = depth_write;
+  p.color_surface = color_surface;
+}
+
+void WorkRecorder::fragment(const FragmentWork& w) {
+  PassTrace& p = pass();
+  pending_ = w;
+  pending_.first_tap = std::uint32_t(tap_mark_);
+  pending_.tap_count = std::uint32_t(p.taps.size() - tap_mark_);
+  tap_mark_ = p.taps.size();
+  has_pending_ = true;
 }
 
 void WorkRecorder::raster_config(const std::vector<int>& tile_levels, bool perspective,
@@ -63,9 +104,12 @@ void WorkRecorder::tile_group(const TileGroupWork& g) {
   p.groups.push_back(g);
 }
 
-void WorkRecorder::quad(std::uint8_t covered, std::uint8_t live, int interpolated, int channels) {
+void WorkRecorder::quad(int x, int y, std::uint8_t covered, std::uint8_t live, int interpolated,
+                        int channels) {
   PassTrace& p = pass();
   QuadWork q;
+  q.x = std::uint16_t(x);
+  q.y = std::uint16_t(y);
   q.covered = covered;
   q.live = live;
   q.interpolated = std::uint8_t(std::clamp(interpolated, 0, 4));

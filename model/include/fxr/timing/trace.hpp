@@ -15,8 +15,13 @@
 //   tile walk  per set-up triangle, per top-level tile that produced quads (a "tile group"),
 //              plus a tail for the tests after the last such tile: tiles tested and accepted
 //              per level, partial tiles of the last level, quads emitted
-//   quads      per quad in walk order: covered mask, depth-passing ("live") mask, pixels
-//              interpolated and channels, and for a fragment program the FragmentWork
+//   quads      per quad in walk order: its position, covered mask, depth-passing ("live")
+//              mask, pixels interpolated and channels, and for a fragment program the
+//              FragmentWork with the texels its taps read
+//   memory     per frame the surfaces (framebuffers, textures by level, shadow maps) with their
+//              sizes and bytes per element; per pass the framebuffer's surfaces; per texel tap
+//              its surface, level and texel coordinates. The timing model's memory system
+//              (docs/timing.md, "Memory") turns these into addresses under its layouts.
 #pragma once
 
 #include <array>
@@ -72,9 +77,36 @@ struct FragmentWork {
   std::uint32_t perturbations = 0;  // bump / normal-map normal perturbations (pixels)
   std::uint32_t reflections = 0;    // environment reflections and skybox directions (pixels)
   std::uint32_t taps() const { return texture_taps + cube_taps + shadow_taps; }
+  // The texels read, in the order the units read them: PassTrace::taps[first_tap, first_tap +
+  // tap_count); tap_count == taps() when the texel recording is complete.
+  std::uint32_t first_tap = 0, tap_count = 0;
+};
+
+// A buffer in memory that a cache reads or writes (WorkTrace::surfaces). Each level is a
+// row-major image (row 0 = the bottom row, as the framebuffer and textures); the memory system
+// places the surfaces and lays each level out linearly or in blocks (docs/timing.md, "Memory").
+enum class SurfaceKind : std::uint8_t { Depth, Color, Texture };
+const char* name(SurfaceKind k);  // "depth", "color", "texture"
+struct Surface {
+  std::string name;  // e.g. "main depth", "texture 'brick.png'", "cube 'sky' +x"
+  SurfaceKind kind = SurfaceKind::Texture;
+  int bytes_per_element = 4;  // D16 2; D24 (in a 32-bit word) and D32F 4; RGBA8 4
+  struct Level {
+    int width = 0, height = 0;
+  };
+  std::vector<Level> levels;  // one for a framebuffer; a texture's mip pyramid, level 0 first
+};
+
+// One texel read by the texture unit (or one shadow-map texel compared): its surface (index into
+// WorkTrace::surfaces), mip level and texel coordinates after wrapping.
+struct TexelTap {
+  std::uint16_t surface = 0;
+  std::uint8_t level = 0;
+  std::uint16_t x = 0, y = 0;
 };
 
 struct QuadWork {
+  std::uint16_t x = 0, y = 0;            // the quad's lower-left pixel (even coordinates)
   std::uint8_t covered = 0;              // coverage mask (bit i: pixel i of the quad)
   std::uint8_t live = 0;                 // covered and passing the depth test
   std::uint8_t interpolated = 0;         // pixels whose attributes were interpolated (0..4)
@@ -93,6 +125,12 @@ struct PassTrace {
   // logic_depth.hpp); tile_levels, perspective and recip_iterations above take precedence.
   PrecisionConfig precision;
 
+  // The framebuffer the pass draws into: its size and surfaces (indices into WorkTrace::surfaces;
+  // -1: none, e.g. no colour in a shadow depth pass, or nothing recorded).
+  int width = 0, height = 0;
+  std::int32_t depth_surface = -1, color_surface = -1;
+  bool depth_write = true;  // passing samples store their depth
+
   std::vector<ObjectWork> objects;         // empty: a raw triangle list (3 vertices per triangle)
   std::uint64_t lit_evaluations = 0;       // vertex-stage lighting evaluations of the pass
   bool has_front_end = false;              // the pass started from clip space (vertex and clip ran)
@@ -102,10 +140,12 @@ struct PassTrace {
   std::vector<TileGroupWork> groups;
   std::vector<QuadWork> quads;
   std::vector<FragmentWork> fragments;
+  std::vector<TexelTap> taps;  // every fragment's texel taps, in quad order
 };
 
 struct WorkTrace {
   std::vector<PassTrace> passes;
+  std::vector<Surface> surfaces;  // every pass's, in the order they were first used
 };
 
 // The recording side. Blocks call it in pipeline order; it appends to the current pass (a pass
@@ -123,13 +163,26 @@ class WorkRecorder {
   void setup(SetupOutcome outcome, int attributes);
   void walk_begin();  // an accepted triangle's walk starts
   void tile_group(const TileGroupWork& g);
-  // The fragment program's work for the quad recorded next.
-  void fragment(const FragmentWork& w) {
-    pending_ = w;
-    has_pending_ = true;
+  // A surface of the frame, registered once per key (the address of the buffer's storage, which
+  // stays put while the frame is recorded): the same key gives the same index, so a shadow map
+  // written by its depth pass and read by the main pass is one surface.
+  std::uint32_t surface(const void* key, Surface s);
+  // The framebuffer of the current pass (color_surface -1: no colour writes).
+  void framebuffer(int width, int height, std::uint32_t depth_surface, bool depth_write,
+                   std::int32_t color_surface);
+  // One texel read by the quad being shaded (belongs to the FragmentWork recorded next).
+  void tap(std::uint32_t surface, int level, int x, int y) {
+    pass().taps.push_back(TexelTap{std::uint16_t(surface), std::uint8_t(level), std::uint16_t(x),
+                                   std::uint16_t(y)});
   }
-  void quad(std::uint8_t covered, std::uint8_t live, int interpolated, int channels);
+  // The fragment program's work for the quad recorded next; its taps are those recorded since
+  // the previous fragment().
+  void fragment(const FragmentWork& w);
+  void quad(int x, int y, std::uint8_t covered, std::uint8_t live, int interpolated,
+            int channels);
 
+  // The current pass (begun by the first record when none was).
+  const PassTrace& current_pass() { return pass(); }
   const WorkTrace& trace() const { return trace_; }
   WorkTrace take() { return std::move(trace_); }
 
@@ -138,6 +191,8 @@ class WorkRecorder {
   WorkTrace trace_;
   FragmentWork pending_;
   bool has_pending_ = false;
+  std::size_t tap_mark_ = 0;  // taps of the current pass claimed by a FragmentWork
+  std::vector<std::pair<const void*, std::uint32_t>> surface_keys_;
 };
 
 }  // namespace fxr::timing
