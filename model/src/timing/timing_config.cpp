@@ -100,6 +100,8 @@ TimingConfig build(const json& root, const Ctx& c) {
               integer(c, (*v)[i], jsonr::index_path(p, i), 1, kMaxRate));
       }
     }
+    read_int(o, "descend_latency", t.tile_walk.descend_latency, 0, kMaxLatency);
+    read_bool(o, "tile_jobs", t.tile_walk.tile_jobs);
     read_derived_latency(o, t.tile_walk.latency, t.tile_walk.latency_from_widths,
                          &t.tile_walk.fifo);
   });
@@ -209,7 +211,9 @@ ordered_json timing_config_to_json(const TimingConfig& c) {
        {{"tiles_per_cycle", c.tile_walk.tiles_per_cycle},
         {"latency", c.tile_walk.latency},
         {"latency_from_widths", c.tile_walk.latency_from_widths},
-        {"fifo", c.tile_walk.fifo}}},
+        {"fifo", c.tile_walk.fifo},
+        {"descend_latency", c.tile_walk.descend_latency},
+        {"tile_jobs", c.tile_walk.tile_jobs}}},
       {"coverage",
        {{"initiation_interval", c.coverage.initiation_interval},
         {"units", c.coverage.units},

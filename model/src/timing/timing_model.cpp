@@ -103,9 +103,25 @@ std::vector<Job> walk_jobs(const TimingConfig& c, const PassTrace& p) {
       if (g >= p.groups.size()) bad_trace(p, "walk groups beyond the tile-group records");
       const TileGroupWork& w = p.groups[g];
       Job j;
-      for (std::size_t l = 0; l < levels; ++l)
+      std::size_t deepest = 0;
+      for (std::size_t l = 0; l < levels; ++l) {
         j.work += ceil_div(w.tested[l], std::uint64_t(tiles_per_cycle(c, l)));
-      j.children = w.quads > 0 ? 1 : 0;
+        if (w.tested[l] > 0) deepest = l;
+      }
+      // The first group's descent: each level waits for its parent's test
+      // (tile_walk.descend_latency).
+      if (i == 0 && c.tile_walk.descend_latency > 0)
+        j.work = std::max<std::uint32_t>(
+            j.work, std::uint32_t(deepest * std::size_t(c.tile_walk.descend_latency)) +
+                        ceil_div(w.tested[deepest], std::uint64_t(tiles_per_cycle(c, deepest))));
+      // A tile job for the coverage unit when the group has quads or partial tiles of the last
+      // level (the unit tests their quads even when none is covered: a triangle's tail).
+      j.children = w.quads > 0 || w.partial_last > 0 ? 1 : 0;
+      if (c.tile_walk.tile_jobs) {  // one per accepted tile and per partial last-level tile
+        j.children = w.partial_last;
+        for (std::size_t l = 0; l < levels; ++l)
+          j.children += w.accepted[l];
+      }
       j.pops = i == 0;
       jobs.push_back(j);
     }
@@ -121,7 +137,27 @@ std::vector<Job> coverage_jobs(const TimingConfig& c, const PassTrace& p) {
   std::vector<Job> jobs;
   const std::size_t levels = std::min<std::size_t>(p.tile_levels.size(), kMaxTileLevels);
   for (const TileGroupWork& w : p.groups) {
-    if (w.quads == 0) continue;
+    if (w.quads == 0 && w.partial_last == 0) continue;
+    const std::uint64_t units = std::uint64_t(c.coverage.units);
+    const auto cycles_of = [&](std::uint64_t slots) {
+      return std::uint32_t((slots * std::uint64_t(c.coverage.initiation_interval) + units - 1) /
+                           units);
+    };
+    if (c.tile_walk.tile_jobs) {  // the accepted tiles' quads, then the partial tiles' quads
+      std::uint64_t full = 0;
+      for (std::size_t l = 0; l < levels; ++l) {
+        const std::uint64_t q = std::uint64_t(p.tile_levels[l] / 2);
+        for (std::uint32_t k = 0; k < w.accepted[l]; ++k)
+          jobs.push_back(Job{cycles_of(q * q), std::uint32_t(q * q), true});
+        full += std::uint64_t(w.accepted[l]) * q * q;
+      }
+      const std::uint64_t ql = std::uint64_t(p.tile_levels[levels - 1] / 2);
+      const std::uint64_t rest = w.quads - std::min<std::uint64_t>(full, w.quads);
+      for (std::uint32_t k = 0; k < w.partial_last; ++k)
+        jobs.push_back(
+            Job{cycles_of(ql * ql), std::uint32_t(share(rest, k, w.partial_last)), true});
+      continue;
+    }
     std::uint64_t slots = 0;
     for (std::size_t l = 0; l < levels; ++l) {
       const std::uint64_t q = std::uint64_t(p.tile_levels[l] / 2);
@@ -130,10 +166,7 @@ std::vector<Job> coverage_jobs(const TimingConfig& c, const PassTrace& p) {
     const std::uint64_t ql = std::uint64_t(p.tile_levels[levels - 1] / 2);
     slots += std::uint64_t(w.partial_last) * ql * ql;
     slots = std::max<std::uint64_t>(slots, w.quads);
-    const std::uint64_t units = std::uint64_t(c.coverage.units);
-    const std::uint64_t cycles =
-        (slots * std::uint64_t(c.coverage.initiation_interval) + units - 1) / units;
-    jobs.push_back(Job{std::uint32_t(cycles), w.quads, true});
+    jobs.push_back(Job{cycles_of(slots), w.quads, true});
   }
   return jobs;
 }

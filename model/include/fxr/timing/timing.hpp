@@ -137,6 +137,14 @@ struct TimingConfig {
     int latency = 2;                         // at the default precision's widths (see Logic)
     bool latency_from_widths = true;         // false: `latency` at every precision
     int fifo = 4;
+    // Cycles from a partial tile's test to its children's first test (a pipelined tile
+    // evaluator: its latency + 1); a triangle's first tile group takes at least this per level it
+    // descends. 0: not modelled (the children are tested at once).
+    int descend_latency = 0;
+    // true: the walk hands the coverage unit one job per tile (each accepted tile and each
+    // partial tile of the last level, the coverage FIFO holding tiles), as a streaming tile
+    // sequencer does; false: one job per top-level tile group.
+    bool tile_jobs = false;
   } tile_walk;
   struct Coverage {
     int latency = coverage_quad_timing().latency;  // at the default precision's widths
