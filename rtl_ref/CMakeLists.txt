@@ -16,6 +16,9 @@ message(STATUS "rtl_ref: Verilator ${verilator_VERSION} at ${VERILATOR_BIN}: cos
 
 set(FXR_RTL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/rtl)
 set(FXR_RTL_COMMON ${FXR_RTL_DIR}/fxr_pipe_ctrl.sv)
+# The raster pipeline's other modules (fxr_raster_top instantiates the units).
+set(FXR_RTL_PIPE ${FXR_RTL_DIR}/fxr_fifo.sv ${FXR_RTL_DIR}/fxr_tile.sv ${FXR_RTL_DIR}/fxr_coverage.sv
+                 ${FXR_RTL_DIR}/fxr_depth.sv)
 
 # The configurations verilated, each one model class (Vfxr_<variant>). The parameter values are
 # those the model derives for the named precision (derive_budgets); the cosim checks them against
@@ -29,7 +32,12 @@ set(FXR_RTL_VARIANTS
     "depth_d16|fxr_depth|S=8,N=16,P=28,RNE=1,ZW=45,DW=68,XW=24,PW=12"
     "depth_d16_trn|fxr_depth|S=8,N=16,P=28,RNE=0,ZW=45,DW=68,XW=24,PW=12"
     "recip|fxr_recip|M=24,T=8,K=1,R=24"
-    "recip_small|fxr_recip|M=12,T=4,K=2,R=12")
+    "recip_small|fxr_recip|M=12,T=4,K=2,R=12"
+    # The raster pipeline (TL = the tile levels' log2 sizes, level l in bits [4l +: 4]: 582 =
+    # 0x246 is 64, 16, 4; FIFO depths F_*; docs/rtl.md "The raster pipeline").
+    "frame|fxr_raster_top|S=8,CW=25,EW=48,PW=12,N=24,P=28,RNE=1,ZW=53,DW=76,XW=24,NL=3,TL=582,FBL=8,CNTW=16,F_TRI=4,F_TILE=4,F_QUAD=8,F_ROP=8"
+    "frame_d16_t8|fxr_raster_top|S=8,CW=25,EW=48,PW=12,N=16,P=28,RNE=1,ZW=45,DW=68,XW=24,NL=1,TL=3,FBL=8,CNTW=16,F_TRI=4,F_TILE=4,F_QUAD=8,F_ROP=8"
+    "frame_fifo1|fxr_raster_top|S=8,CW=25,EW=48,PW=12,N=24,P=28,RNE=1,ZW=53,DW=76,XW=24,NL=3,TL=582,FBL=8,CNTW=16,F_TRI=1,F_TILE=1,F_QUAD=1,F_ROP=1")
 
 add_library(fxr_rtl STATIC)
 set(_vdirs)
@@ -51,8 +59,12 @@ foreach(_v ${FXR_RTL_VARIANTS})
     string(APPEND _params_hpp "  static constexpr int ${_k} = ${_val};\n")
   endforeach()
   string(APPEND _params_hpp "};\n")
+  set(_extra)
+  if(_top STREQUAL "fxr_raster_top")
+    set(_extra ${FXR_RTL_PIPE})
+  endif()
   verilate(fxr_rtl
-           SOURCES ${FXR_RTL_DIR}/${_top}.sv ${FXR_RTL_COMMON}
+           SOURCES ${FXR_RTL_DIR}/${_top}.sv ${_extra} ${FXR_RTL_COMMON}
            TOP_MODULE ${_top}
            PREFIX Vfxr_${_name}
            TRACE_FST
@@ -79,7 +91,9 @@ list(FILTER _cosim_srcs EXCLUDE REGEX "/main\\.cpp$")
 add_library(fxr_cosim STATIC ${_cosim_srcs})
 target_include_directories(fxr_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cosim)
 target_link_libraries(fxr_cosim PUBLIC fxr_rtl fxr_setup fxr_raster fxr_depth fxr_interp fxr_io
-                                       nlohmann_json::nlohmann_json)
+                                       fxr_pipeline fxr_scene fxr_vertex fxr_clip fxr_timing
+                                       nlohmann_json::nlohmann_json CLI11::CLI11)
+target_compile_definitions(fxr_cosim PRIVATE FXR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 add_executable(fxraster-cosim ${CMAKE_CURRENT_SOURCE_DIR}/cosim/main.cpp)
 target_link_libraries(fxraster-cosim PRIVATE fxr_cosim CLI11::CLI11)
@@ -121,10 +135,50 @@ if(FXR_BUILD_TESTS)
     foreach(_p ${_plist})
       list(APPEND _gargs -G${_p})
     endforeach()
+    set(_extra)
+    if(_top STREQUAL "fxr_raster_top")
+      set(_extra ${FXR_RTL_PIPE})
+    endif()
     add_test(NAME rtl_lint_${_name}
              COMMAND ${VERILATOR_BIN} --lint-only -Wall --top-module ${_top} ${_gargs}
-                     ${FXR_RTL_DIR}/${_top}.sv ${FXR_RTL_COMMON})
+                     ${FXR_RTL_DIR}/${_top}.sv ${_extra} ${FXR_RTL_COMMON})
     set_tests_properties(rtl_lint_${_name} PROPERTIES LABELS rtl)
+  endforeach()
+
+  # The frame cosimulation (docs/rtl.md "Frame cosimulation"): every pixel's depth, colour and
+  # coverage count bit for bit, and the timing model's cycles within the case's bound of
+  # docs/timing-validation.md (scripts/timing-validation.py runs the same cases and more).
+  #   name | input | arguments | bound (percent)
+  set(_frames ${CMAKE_CURRENT_SOURCE_DIR}/tests/frames)
+  set(_list "--size,256x256,--window")
+  set(_t8 "--size,256x256,--window,--depth,d16,--tile-levels,8")
+  set(_f1 "--size,256x256,--window,--fifo1")
+  set(_scene256 "--set,framebuffer.width=256,--set,framebuffer.height=256")
+  set(FXR_FRAME_CASES
+      "big|${_frames}/big.txt|${_list}|2" "fullscreen|${_frames}/fullscreen.txt|${_list}|2"
+      "tiny|${_frames}/tiny.txt|${_list}|2" "slivers|${_frames}/slivers.txt|${_list}|2"
+      "needles|${_frames}/needles.txt|${_list}|5" "ties|${_frames}/ties.txt|${_list}|5"
+      "overlap|${_frames}/overlap.txt|${_list}|5" "mixed|${_frames}/mixed.txt|${_list}|5"
+      "t8_big|${_frames}/big.txt|${_t8}|2" "t8_fullscreen|${_frames}/fullscreen.txt|${_t8}|2"
+      "t8_tiny|${_frames}/tiny.txt|${_t8}|2" "t8_slivers|${_frames}/slivers.txt|${_t8}|2"
+      "t8_mixed|${_frames}/mixed.txt|${_t8}|5"
+      "fifo1_big|${_frames}/big.txt|${_f1}|2" "fifo1_fullscreen|${_frames}/fullscreen.txt|${_f1}|2"
+      "fifo1_tiny|${_frames}/tiny.txt|${_f1}|2" "fifo1_overlap|${_frames}/overlap.txt|${_f1}|5"
+      "fifo1_mixed|${_frames}/mixed.txt|${_f1}|5" "fifo1_slivers|${_frames}/slivers.txt|${_f1}|15"
+      "fifo1_needles|${_frames}/needles.txt|${_f1}|20" "fifo1_ties|${_frames}/ties.txt|${_f1}|10"
+      "scene_default|${CMAKE_SOURCE_DIR}/scenes/default.json|${_scene256}|5"
+      "scene_intersecting|${CMAKE_SOURCE_DIR}/scenes/intersecting.json|${_scene256}|5"
+      "scene_flat_vs_gouraud|${CMAKE_SOURCE_DIR}/scenes/flat-vs-gouraud.json|${_scene256}|5")
+  foreach(_c ${FXR_FRAME_CASES})
+    string(REPLACE "|" ";" _f "${_c}")
+    list(GET _f 0 _name)
+    list(GET _f 1 _input)
+    list(GET _f 2 _args)
+    list(GET _f 3 _bound)
+    string(REPLACE "," ";" _args "${_args}")
+    add_test(NAME frame_${_name}
+             COMMAND fxraster-cosim --frame ${_input} ${_args} --max-cycle-error ${_bound})
+    set_tests_properties(frame_${_name} PROPERTIES LABELS "cosim;frame")
   endforeach()
 
   file(GLOB _test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)

@@ -26,6 +26,7 @@
 #include "Vfxr_recip_small.h"
 #include "Vfxr_tile.h"
 #include "file_units.hpp"
+#include "frame.hpp"
 #include "fxr/io/output_set.hpp"
 #include "lockstep.hpp"
 #include "units.hpp"
@@ -290,6 +291,9 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)  // the frame cosim has its own options (frame.hpp)
+    if (std::string(argv[i]) == "--frame" || std::string(argv[i]).rfind("--frame=", 0) == 0)
+      return fxr::rtl::frame_main(argc, argv);
   CLI::App app{
       "Check a golden vector file against the Verilated RTL reference unit, in lockstep "
       "with the C++ block (docs/rtl.md)"};
