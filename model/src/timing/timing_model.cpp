@@ -109,11 +109,18 @@ std::vector<Job> walk_jobs(const TimingConfig& c, const PassTrace& p) {
         if (w.tested[l] > 0) deepest = l;
       }
       // The first group's descent: each level waits for its parent's test
-      // (tile_walk.descend_latency).
-      if (i == 0 && c.tile_walk.descend_latency > 0)
+      // (tile_walk.descend_latency), and no tile reaches the last level before; a job of its own
+      // (the tests above the last level fill it), then the rest of the group's tests.
+      bool descent = false;
+      if (i == 0 && c.tile_walk.descend_latency > 0 && deepest > 0) {
+        const std::uint32_t chain =
+            std::uint32_t(deepest * std::size_t(c.tile_walk.descend_latency));
+        jobs.push_back(Job{chain, 0, true});
         j.work = std::max<std::uint32_t>(
-            j.work, std::uint32_t(deepest * std::size_t(c.tile_walk.descend_latency)) +
-                        ceil_div(w.tested[deepest], std::uint64_t(tiles_per_cycle(c, deepest))));
+            {1, j.work > chain ? j.work - chain : 0,
+             ceil_div(w.tested[deepest], std::uint64_t(tiles_per_cycle(c, deepest)))});
+        descent = true;
+      }
       // A tile job for the coverage unit when the group has quads or partial tiles of the last
       // level (the unit tests their quads even when none is covered: a triangle's tail).
       j.children = w.quads > 0 || w.partial_last > 0 ? 1 : 0;
@@ -122,7 +129,7 @@ std::vector<Job> walk_jobs(const TimingConfig& c, const PassTrace& p) {
         for (std::size_t l = 0; l < levels; ++l)
           j.children += w.accepted[l];
       }
-      j.pops = i == 0;
+      j.pops = i == 0 && !descent;
       jobs.push_back(j);
     }
   }
