@@ -165,7 +165,7 @@ if(FXR_BUILD_TESTS)
       "fifo1_big|${_frames}/big.txt|${_f1}|2" "fifo1_fullscreen|${_frames}/fullscreen.txt|${_f1}|2"
       "fifo1_tiny|${_frames}/tiny.txt|${_f1}|2" "fifo1_overlap|${_frames}/overlap.txt|${_f1}|5"
       "fifo1_mixed|${_frames}/mixed.txt|${_f1}|5" "fifo1_slivers|${_frames}/slivers.txt|${_f1}|15"
-      "fifo1_needles|${_frames}/needles.txt|${_f1}|20" "fifo1_ties|${_frames}/ties.txt|${_f1}|10"
+      "fifo1_needles|${_frames}/needles.txt|${_f1}|20" "fifo1_ties|${_frames}/ties.txt|${_f1}|5"
       "scene_default|${CMAKE_SOURCE_DIR}/scenes/default.json|${_scene256}|5"
       "scene_intersecting|${CMAKE_SOURCE_DIR}/scenes/intersecting.json|${_scene256}|5"
       "scene_flat_vs_gouraud|${CMAKE_SOURCE_DIR}/scenes/flat-vs-gouraud.json|${_scene256}|5")

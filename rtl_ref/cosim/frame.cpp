@@ -44,7 +44,7 @@ struct InputError : std::runtime_error {
 struct Options {
   std::string input, size, depth = "d24", tie_rule = "top_left", depth_func = "less";
   std::string cull = "none", subpixel_bits = "8", fst, timing_config, json;
-  std::vector<std::string> sets, tile_levels;
+  std::vector<std::string> sets, tile_levels, timing_sets;
   bool window = false, scene = false;
   int fst_window = 16;
   double max_cycle_error = -1;  // percent; < 0: not checked
@@ -514,13 +514,13 @@ int run_frame(const Options& o, bool fifo1) {
   // configuration"): the coverage and depth units' pipeline stages hold a quad each (valid/ready
   // per stage), so the FIFO behind a unit of latency L is the RTL's FIFO + L slots; the tile
   // classifier's stages hold tiles under test, most of them rejected, and a tile that cannot
-  // enter the tile FIFO stops it, so the coverage FIFO is the RTL's tile FIFO.
+  // enter the tile FIFO stops it: the coverage FIFO is the RTL's tile FIFO + 1 (calibrated).
   const int lc = timing::coverage_quad_timing().latency, ld = timing::depth_unit_timing().latency;
-  if (tc.tile_walk.fifo != var->v.F_TRI || tc.coverage.fifo != var->v.F_TILE ||
+  if (tc.tile_walk.fifo != var->v.F_TRI || tc.coverage.fifo != var->v.F_TILE + 1 ||
       tc.depth.fifo != var->v.F_QUAD + lc || tc.rop.fifo != var->v.F_ROP + ld)
     throw InputError(tpath + ": the FIFO depths differ from the RTL's (" + var->v.name +
                      ": tile_walk.fifo = F_TRI = " + std::to_string(var->v.F_TRI) +
-                     ", coverage.fifo = F_TILE = " + std::to_string(var->v.F_TILE) +
+                     ", coverage.fifo = F_TILE + 1 = " + std::to_string(var->v.F_TILE + 1) +
                      ", depth.fifo = F_QUAD + " + std::to_string(lc) + " = " +
                      std::to_string(var->v.F_QUAD + lc) + ", rop.fifo = F_ROP + " +
                      std::to_string(ld) + " = " + std::to_string(var->v.F_ROP + ld) + ")");
@@ -559,10 +559,17 @@ int run_frame(const Options& o, bool fifo1) {
     }
   }
 
-  const timing::TimingReport rep = timing::run_timing(tc, rec.trace());
+  // --timing-set: after the check (a study of the configuration, e.g. its FIFO depths).
+  const timing::TimingConfig tcs =
+      o.timing_sets.empty() ? tc : timing::load_timing_config(tpath, o.timing_sets);
+  const timing::TimingReport rep = timing::run_timing(tcs, rec.trace());
   const double err = pct_error(double(rep.cycles), double(r.cycles));
-  std::printf("timing: model %llu cycles, RTL %llu cycles, error %+.2f %% (%s)\n",
-              (unsigned long long)rep.cycles, (unsigned long long)r.cycles, err, tpath.c_str());
+  std::string over;
+  for (const std::string& t : o.timing_sets)
+    over += " --timing-set " + t;
+  std::printf("timing: model %llu cycles, RTL %llu cycles, error %+.2f %% (%s%s)\n",
+              (unsigned long long)rep.cycles, (unsigned long long)r.cycles, err, tpath.c_str(),
+              over.c_str());
   std::printf("    %-10s %10s %10s %10s %10s %10s %10s\n", "block", "busy", "model", "stalled",
               "model", "starved", "model");
   nlohmann::ordered_json blocks = nlohmann::ordered_json::array();
@@ -627,6 +634,9 @@ int frame_main(int argc, char** argv) {
   app.add_option("--timing-config", o.timing_config,
                  "the timing model's configuration (default rtl_ref/timing/VARIANT.json)");
   app.add_option("--json", o.json, "write the comparison as JSON");
+  app.add_option("--timing-set", o.timing_sets,
+                 "KEY=VALUE over the timing configuration, after its check against the RTL's "
+                 "parameters (as fxraster render --timing-set)");
   app.add_option("--corrupt-expected", o.corrupt,
                  "X,Y: change the model's depth at pixel (X, Y) by one LSB before the "
                  "comparison (a test of the mismatch report)")

@@ -94,7 +94,7 @@ TEST_F(FrameCosim, BadInputIsExit2NamingIt) {
 
 TEST_F(FrameCosim, ACycleErrorOverTheBoundFails) {
   // The default configuration of the timing model (not the RTL's) is far off this RTL.
-  std::ofstream(path("t.json")) << "{\"tile_walk\": {\"fifo\": 4}, \"coverage\": {\"fifo\": 4}, "
+  std::ofstream(path("t.json")) << "{\"tile_walk\": {\"fifo\": 4}, \"coverage\": {\"fifo\": 5}, "
                                    "\"depth\": {\"fifo\": 11}, \"rop\": {\"fifo\": 14}}\n";
   const Proc r = frame(kFrames + "tiny.txt --size 256x256 --window --timing-config " +
                        path("t.json") + " --max-cycle-error 2");
