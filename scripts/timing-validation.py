@@ -68,6 +68,8 @@ def main():
     ap.add_argument("--long", type=int, default=0)
     ap.add_argument("--plot", default="")
     ap.add_argument("--out", default="out/timing-validation")
+    ap.add_argument("--timing-set", action="append", default=[],
+                    help="KEY=VALUE passed to every run (a study of the configuration)")
     ap.add_argument("--coverage-fifo-offset", type=int, default=None,
                     help="run the model with coverage.fifo = the RTL's tile FIFO + K (the "
                          "calibration of docs/timing-validation.md; default: the checked-in + 1)")
@@ -88,6 +90,8 @@ def main():
         if a.coverage_fifo_offset is not None:
             f_tile = 1 if "--fifo1" in args else 4
             extra = ["--timing-set", "coverage.fifo=%d" % (f_tile + a.coverage_fifo_offset)]
+        for t in a.timing_set:
+            extra += ["--timing-set", t]
         r = subprocess.run([cosim, "--frame", inp, *args, *extra, "--json", js], capture_output=True,
                            text=True)
         if r.returncode not in (0, 1) or not os.path.exists(js):
