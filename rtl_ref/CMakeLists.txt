@@ -31,12 +31,13 @@ set(FXR_RTL_VARIANTS
     "depth_d24|fxr_depth|S=8,N=24,P=28,RNE=1,ZW=53,DW=76,XW=24,PW=12"
     "depth_d16|fxr_depth|S=8,N=16,P=28,RNE=1,ZW=45,DW=68,XW=24,PW=12"
     "depth_d16_trn|fxr_depth|S=8,N=16,P=28,RNE=0,ZW=45,DW=68,XW=24,PW=12"
+    "depth_d32f|fxr_depth|S=8,N=32,F32=1,ZF=32,P=28,RNE=1,ZW=61,DW=84,XW=24,PW=12"
     "recip|fxr_recip|M=24,T=8,K=1,R=24"
     "recip_small|fxr_recip|M=12,T=4,K=2,R=12"
     # The raster pipeline (TL = the tile levels' log2 sizes, level l in bits [4l +: 4]: 582 =
     # 0x246 is 64, 16, 4; FIFO depths F_*; docs/rtl.md "The raster pipeline").
     "frame|fxr_raster_top|S=8,CW=25,EW=48,PW=12,N=24,P=28,RNE=1,ZW=53,DW=76,XW=24,NL=3,TL=582,FBL=8,CNTW=16,F_TRI=4,F_TILE=4,F_QUAD=8,F_ROP=8"
-    "frame_d16_t8|fxr_raster_top|S=8,CW=25,EW=48,PW=12,N=16,P=28,RNE=1,ZW=45,DW=68,XW=24,NL=1,TL=3,FBL=8,CNTW=16,F_TRI=4,F_TILE=4,F_QUAD=8,F_ROP=8"
+    "frame_d32f_t8|fxr_raster_top|S=8,CW=25,EW=48,PW=12,N=32,F32=1,ZF=32,P=28,RNE=1,ZW=61,DW=84,XW=24,NL=1,TL=3,FBL=8,CNTW=16,F_TRI=4,F_TILE=4,F_QUAD=8,F_ROP=8"
     "frame_fifo1|fxr_raster_top|S=8,CW=25,EW=48,PW=12,N=24,P=28,RNE=1,ZW=53,DW=76,XW=24,NL=3,TL=582,FBL=8,CNTW=16,F_TRI=1,F_TILE=1,F_QUAD=1,F_ROP=1")
 
 add_library(fxr_rtl STATIC)
@@ -151,7 +152,7 @@ if(FXR_BUILD_TESTS)
   #   name | input | arguments | bound (percent)
   set(_frames ${CMAKE_CURRENT_SOURCE_DIR}/tests/frames)
   set(_list "--size,256x256,--window")
-  set(_t8 "--size,256x256,--window,--depth,d16,--tile-levels,8")
+  set(_t8 "--size,256x256,--window,--depth,d32f,--tile-levels,8")
   set(_f1 "--size,256x256,--window,--fifo1")
   set(_scene256 "--set,framebuffer.width=256,--set,framebuffer.height=256")
   set(FXR_FRAME_CASES
@@ -168,7 +169,8 @@ if(FXR_BUILD_TESTS)
       "fifo1_needles|${_frames}/needles.txt|${_f1}|20" "fifo1_ties|${_frames}/ties.txt|${_f1}|5"
       "scene_default|${CMAKE_SOURCE_DIR}/scenes/default.json|${_scene256}|5"
       "scene_intersecting|${CMAKE_SOURCE_DIR}/scenes/intersecting.json|${_scene256}|5"
-      "scene_flat_vs_gouraud|${CMAKE_SOURCE_DIR}/scenes/flat-vs-gouraud.json|${_scene256}|5")
+      "scene_flat_vs_gouraud|${CMAKE_SOURCE_DIR}/scenes/flat-vs-gouraud.json|${_scene256}|5"
+      "t8_scene_intersecting|${CMAKE_SOURCE_DIR}/scenes/intersecting.json|${_scene256},--set,precision.depth_format=d32f,--set,precision.tile_levels=[8]|5")
   foreach(_c ${FXR_FRAME_CASES})
     string(REPLACE "|" ";" _f "${_c}")
     list(GET _f 0 _name)

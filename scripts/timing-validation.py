@@ -20,7 +20,7 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FR = "rtl_ref/tests/frames/"
 LIST = ["--size", "256x256", "--window"]
-T8 = LIST + ["--depth", "d16", "--tile-levels", "8"]
+T8 = LIST + ["--depth", "d32f", "--tile-levels", "8"]
 F1 = LIST + ["--fifo1"]
 S256 = ["--set", "framebuffer.width=256", "--set", "framebuffer.height=256"]
 
@@ -47,6 +47,8 @@ CASES = [
     ("scene_default", "scene", "scenes/default.json", S256, 5),
     ("scene_intersecting", "scene", "scenes/intersecting.json", S256, 5),
     ("scene_flat_vs_gouraud", "scene", "scenes/flat-vs-gouraud.json", S256, 5),
+    ("t8_scene_intersecting", "scene", "scenes/intersecting.json",
+     S256 + ["--set", "precision.depth_format=d32f", "--set", "precision.tile_levels=[8]"], 5),
     ("fifo1_slivers", "fifo1-walk", FR + "slivers.txt", F1, 15),
     ("fifo1_needles", "fifo1-walk", FR + "needles.txt", F1, 20),
     ("fifo1_ties", "hard", FR + "ties.txt", F1, 5),

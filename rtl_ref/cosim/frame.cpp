@@ -16,7 +16,7 @@
 #include <stdexcept>
 
 #include "Vfxr_frame.h"
-#include "Vfxr_frame_d16_t8.h"
+#include "Vfxr_frame_d32f_t8.h"
 #include "Vfxr_frame_fifo1.h"
 #include "fxr/clip/clip.hpp"
 #include "fxr/depth/depth_bias.hpp"
@@ -430,7 +430,8 @@ struct Variant {
 
 const Variant kVariants[] = {
     {info<params::frame>("frame"), &run_rtl<Vfxr_frame, params::frame>},
-    {info<params::frame_d16_t8>("frame_d16_t8"), &run_rtl<Vfxr_frame_d16_t8, params::frame_d16_t8>},
+    {info<params::frame_d32f_t8>("frame_d32f_t8"),
+     &run_rtl<Vfxr_frame_d32f_t8, params::frame_d32f_t8>},
     {info<params::frame_fifo1>("frame_fifo1"), &run_rtl<Vfxr_frame_fifo1, params::frame_fifo1>},
 };
 
@@ -620,7 +621,7 @@ int frame_main(int argc, char** argv) {
   app.add_option("--size", o.size, "WxH: the list's framebuffer (a list only)");
   app.add_flag("--window", o.window, "the list is in window space");
   app.add_option("--subpixel-bits", o.subpixel_bits, "as fxraster raster");
-  app.add_option("--depth", o.depth, "d16|d24 (as fxraster raster)");
+  app.add_option("--depth", o.depth, "d16|d24|d32f (as fxraster raster)");
   app.add_option("--tie-rule", o.tie_rule, "as fxraster raster");
   app.add_option("--depth-func", o.depth_func, "as fxraster raster");
   app.add_option("--cull", o.cull, "as fxraster raster");

@@ -22,6 +22,7 @@
 #include "Vfxr_depth_d16.h"
 #include "Vfxr_depth_d16_trn.h"
 #include "Vfxr_depth_d24.h"
+#include "Vfxr_depth_d32f.h"
 #include "Vfxr_recip.h"
 #include "Vfxr_recip_small.h"
 #include "Vfxr_tile.h"
@@ -258,9 +259,12 @@ int run(const Options& o) {
       return go(DepthUnit<Vfxr_depth_d16, params::depth_d16>{}, 16, true, "depth_d16");
     if (S == 8 && fmt == "d16" && rnd == "trn")
       return go(DepthUnit<Vfxr_depth_d16_trn, params::depth_d16_trn>{}, 16, false, "depth_d16_trn");
+    if (S == 8 && fmt == "d32f" && rnd == "rnd_conv")
+      return go(DepthUnit<Vfxr_depth_d32f, params::depth_d32f>{}, 32, true, "depth_d32f");
     bad(o.file + ".json: precision.depth_format/depth_rounding/subpixel_bits: " + fmt + "/" + rnd +
         "/" + std::to_string(S) +
-        " has no verilated depth unit (built: d24/rnd_conv/8, d16/rnd_conv/8, d16/trn/8)");
+        " has no verilated depth unit (built: d24/rnd_conv/8, d16/rnd_conv/8, d16/trn/8, "
+        "d32f/rnd_conv/8)");
   }
   if (o.unit == "reciprocal") {
     const fxr::RecipConfig c{

@@ -138,7 +138,9 @@ PrecisionConfig coverage_precision(int subpixel_bits) {
 PrecisionConfig depth_precision(int subpixel_bits, int depth_bits, bool rne) {
   PrecisionConfig p;
   p.subpixel_bits = subpixel_bits;
-  p.depth_format = depth_bits == 16 ? DepthFormat::D16 : DepthFormat::D24;
+  p.depth_format = depth_bits == 16   ? DepthFormat::D16
+                   : depth_bits == 32 ? DepthFormat::D32F
+                                      : DepthFormat::D24;
   p.depth_rounding = rne ? fxp::Quant::RndConv : fxp::Quant::Trn;
   return p;
 }

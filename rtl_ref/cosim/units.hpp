@@ -151,7 +151,9 @@ struct DepthUnit {
     d.in_write = in.write;
   }
   static Out read(const D& d) { return {d.out_z, bool(d.out_pass), d.out_value}; }
-  static DepthFormat format() { return Prm::N == 16 ? DepthFormat::D16 : DepthFormat::D24; }
+  static DepthFormat format() {
+    return Prm::N == 16 ? DepthFormat::D16 : Prm::N == 32 ? DepthFormat::D32F : DepthFormat::D24;
+  }
   static fxp::Quant rounding() { return Prm::RNE ? fxp::Quant::RndConv : fxp::Quant::Trn; }
   static PrecisionConfig precision() {
     PrecisionConfig p;

@@ -4,16 +4,21 @@
 // Z(x, y) = z0 + dzdx*(x - x_ref) + dzdy*(y - y_ref) with P fraction bits below the output LSB,
 // sampled at the centre of pixel (px, py), x = px * 2^(S+1) + 2^S (internal units); clamped to
 // [zmin, zmax] and to >= 0; stored as round(Z / 2^P) (rnd_conv: half to even, or trn: floor)
-// clamped to 2^N - 1. pass = func(new, stored) with the DepthFunc order Never, Less, Equal,
-// LEqual, Greater, NotEqual, GEqual, Always; the new stored value is the incoming depth when the
-// test passes and writes are enabled, else the old one. UNORM formats only (D16, D24).
+// clamped to 2^N - 1; D32F (F32 = 1, N = 32): Z is depth * 2^(ZF + P), stored as the binary32
+// bits of the float nearest to Z / 2^(ZF + P) (ties to even), at most 1.0f (the model's
+// depth_encode / f32_bits_round). pass = func(new, stored) with the DepthFunc order Never, Less,
+// Equal, LEqual, Greater, NotEqual, GEqual, Always (D32F: the unsigned order of non-negative
+// floats' bits is their order); the new stored value is the incoming depth when the test passes
+// and writes are enabled, else the old one.
 //
 // Pipeline (latency 6, one pixel per cycle):
 //   1  sample offsets dx, dy        2  products dzdx*dx, dzdy*dy     3  sum
-//   4  clamp to [zmin, zmax], >= 0  5  UNORM rounding                6  compare, write select
+//   4  clamp to [zmin, zmax], >= 0  5  UNORM / float rounding        6  compare, write select
 module fxr_depth #(
     parameter int S   = 8,   // precision.subpixel_bits
-    parameter int N   = 24,  // depth bits: 24 (D24) or 16 (D16)
+    parameter int N   = 24,  // depth bits: 24 (D24), 16 (D16) or 32 (D32F, with F32 = 1)
+    parameter int F32 = 0,   // 1: D32F (float encoding), 0: UNORM
+    parameter int ZF  = 32,  // D32F: precision.depth_vertex_frac_bits (ZF + P <= 126: no subnormal)
     parameter int P   = 28,  // plane fraction bits (Budgets::depth_plane_frac), >= 1
     parameter int RNE = 1,   // 1: rnd_conv (ties to even), 0: trn (floor)
     parameter int ZW  = 53,  // width of z0, zmin, zmax (unsigned; N + P + 1)
@@ -121,7 +126,7 @@ module fxr_depth #(
     if (take[4]) s4_z <= zc[SW-2:0];
   end
 
-  // ---- stage 5: UNORM rounding (round(z / 2^P), clamped to 2^N - 1) ----
+  // ---- stage 5: UNORM rounding (round(z / 2^P), clamped to 2^N - 1), or D32F ----
   logic [SW-2:0] zr;
   always_comb begin
     if (RNE != 0)  // add half - 1 plus the kept LSB: carries past a tie only when the kept part is odd
@@ -129,9 +134,37 @@ module fxr_depth #(
     else
       zr = s4_z >> P;
   end
+  // D32F: v = s4_z > 0 with len significant bits is v * 2^-(ZF+P); its leading bit has exponent
+  // len - 1 - (ZF + P) <= 0 (v <= 2^(ZF+P): the clamp range is [0, 1]), so the result is normal:
+  // mantissa m = round(v / 2^(len - 24)) half to even (a carry to 2^24 steps the exponent by
+  // itself), bits = ((len - 24 - (ZF + P)) + 149) << 23 + m, at most 1.0f = 0x3f800000.
+  localparam int FW = SW - 1;
+  function automatic logic [31:0] f32_round(input logic [FW-1:0] v);
+    int len, sh;
+    logic [FW:0] m, rem, half;
+    logic [31:0] bits;
+    len = 0;
+    for (int i = 0; i < FW; i++)
+      if (v[i]) len = i + 1;
+    if (len == 0) return 32'd0;
+    sh = len - 24;
+    if (sh <= 0) begin
+      m = {1'b0, v} << (-sh);
+    end else begin
+      m = {1'b0, v} >> sh;
+      rem = {1'b0, v} & (((FW + 1)'(1) << sh) - 1'b1);
+      half = (FW + 1)'(1) << (sh - 1);
+      if (rem > half || (rem == half && m[0])) m = m + 1'b1;
+    end
+    bits = 32'((len - 24 - (ZF + P) + 149) << 23) + 32'(m);
+    return bits > 32'h3f800000 ? 32'h3f800000 : bits;
+  endfunction
   logic [N-1:0] s5_z;
   always_ff @(posedge clk) begin
-    if (take[5]) s5_z <= (zr > (SW-1)'(ZMAX_OUT)) ? ZMAX_OUT : zr[N-1:0];
+    if (take[5]) begin
+      if (F32 != 0) s5_z <= N'(f32_round(s4_z));
+      else s5_z <= (zr > (SW-1)'(ZMAX_OUT)) ? ZMAX_OUT : zr[N-1:0];
+    end
   end
 
   // ---- stage 6: depth test and write ----

@@ -34,7 +34,9 @@ module fxr_raster_top #(
     parameter int CW     = 25,         // edge coefficient a, b width
     parameter int EW     = 48,         // edge constant c width
     parameter int PW     = 12,         // pixel position width (max_viewport_bits)
-    parameter int N      = 24,         // stored depth bits (24, 16)
+    parameter int N      = 24,         // stored depth bits (24, 16; 32 with F32)
+    parameter int F32    = 0,          // 1: D32F
+    parameter int ZF     = 32,         // D32F: precision.depth_vertex_frac_bits
     parameter int P      = 28,         // depth plane fraction bits
     parameter int RNE    = 1,          // depth rounding: 1 rnd_conv, 0 trn
     parameter int ZW     = 53,         // z0, zmin, zmax width
@@ -450,7 +452,8 @@ module fxr_raster_top #(
   logic [4*N-1:0] lane_value;
   for (genvar i = 0; i < 4; i++) begin : lane
     logic [N-1:0] z_unused;
-    fxr_depth #(.S(S), .N(N), .P(P), .RNE(RNE), .ZW(ZW), .DW(DW), .XW(XW), .PW(PW)) unit (
+    fxr_depth #(.S(S), .N(N), .F32(F32), .ZF(ZF), .P(P), .RNE(RNE), .ZW(ZW), .DW(DW), .XW(XW),
+                .PW(PW)) unit (
         .clk, .rst_n, .in_valid(d_accept), .in_ready(lane_in_ready[i]),
         .in_z0(quad_head.p.z0), .in_dzdx(quad_head.p.dzdx), .in_dzdy(quad_head.p.dzdy),
         .in_x_ref(quad_head.p.x_ref), .in_y_ref(quad_head.p.y_ref),

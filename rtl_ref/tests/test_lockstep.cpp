@@ -15,6 +15,7 @@
 #include "Vfxr_depth_d16.h"
 #include "Vfxr_depth_d16_trn.h"
 #include "Vfxr_depth_d24.h"
+#include "Vfxr_depth_d32f.h"
 #include "Vfxr_recip.h"
 #include "Vfxr_recip_small.h"
 #include "Vfxr_tile.h"
@@ -31,6 +32,7 @@ using Tile = TileUnit<Vfxr_tile, params::tile>;
 using DepthD16Rne = DepthUnit<Vfxr_depth_d16, params::depth_d16>;
 using DepthD24 = DepthUnit<Vfxr_depth_d24, params::depth_d24>;
 using DepthD16 = DepthUnit<Vfxr_depth_d16_trn, params::depth_d16_trn>;
+using DepthD32F = DepthUnit<Vfxr_depth_d32f, params::depth_d32f>;
 using Recip = RecipUnit<Vfxr_recip, params::recip>;
 using RecipSmall = RecipUnit<Vfxr_recip_small, params::recip_small>;
 
@@ -267,6 +269,19 @@ TEST(Lockstep, DepthD16Trn) {
   ASSERT_EQ(b.depth_coef_bits, params::depth_d16_trn::DW);
   ASSERT_EQ(b.depth_out_bits + b.depth_plane_frac + 1, params::depth_d16_trn::ZW);
   lockstep(DepthD16{}, random_depth(rng, 10000, p), rng());
+}
+
+// D32F: the float encoding of the plane value (f32_bits_round), ties to even, at most 1.0f.
+TEST(Lockstep, DepthD32F) {
+  std::mt19937_64 rng(test::test_seed(9));
+  const PrecisionConfig p = depth_precision(params::depth_d32f::S, 32, true);
+  const Budgets b = derive_budgets(p);
+  ASSERT_EQ(b.depth_plane_frac, params::depth_d32f::P);
+  ASSERT_EQ(b.depth_coef_bits, params::depth_d32f::DW);
+  ASSERT_EQ(b.coord_bits, params::depth_d32f::XW);
+  ASSERT_EQ(p.depth_vertex_frac_bits, params::depth_d32f::ZF);
+  ASSERT_EQ(p.depth_vertex_frac_bits + b.depth_plane_frac + 1, params::depth_d32f::ZW);
+  lockstep(DepthD32F{}, random_depth(rng, 20000, p), rng());
 }
 
 TEST(Lockstep, ReciprocalDefault) {
