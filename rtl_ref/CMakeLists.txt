@@ -160,6 +160,7 @@ if(FXR_BUILD_TESTS)
       "tiny|${_frames}/tiny.txt|${_list}|2" "slivers|${_frames}/slivers.txt|${_list}|2"
       "needles|${_frames}/needles.txt|${_list}|5" "ties|${_frames}/ties.txt|${_list}|5"
       "overlap|${_frames}/overlap.txt|${_list}|5" "mixed|${_frames}/mixed.txt|${_list}|5"
+      "clusters|${_frames}/clusters.txt|${_list}|5" "fifo1_clusters|${_frames}/clusters.txt|${_f1}|5"
       "t8_big|${_frames}/big.txt|${_t8}|2" "t8_fullscreen|${_frames}/fullscreen.txt|${_t8}|2"
       "t8_tiny|${_frames}/tiny.txt|${_t8}|2" "t8_slivers|${_frames}/slivers.txt|${_t8}|2"
       "t8_mixed|${_frames}/mixed.txt|${_t8}|5"
@@ -170,6 +171,7 @@ if(FXR_BUILD_TESTS)
       "scene_default|${CMAKE_SOURCE_DIR}/scenes/default.json|${_scene256}|5"
       "scene_intersecting|${CMAKE_SOURCE_DIR}/scenes/intersecting.json|${_scene256}|5"
       "scene_flat_vs_gouraud|${CMAKE_SOURCE_DIR}/scenes/flat-vs-gouraud.json|${_scene256}|5"
+      "scene_intersecting_scissor|${CMAKE_SOURCE_DIR}/scenes/intersecting.json|${_scene256},--set,scissor={\"x\":36%C\"y\":21%C\"width\":151%C\"height\":179}|5"
       "t8_scene_intersecting|${CMAKE_SOURCE_DIR}/scenes/intersecting.json|${_scene256},--set,precision.depth_format=d32f,--set,precision.tile_levels=[8]|5")
   foreach(_c ${FXR_FRAME_CASES})
     string(REPLACE "|" ";" _f "${_c}")
@@ -178,6 +180,7 @@ if(FXR_BUILD_TESTS)
     list(GET _f 2 _args)
     list(GET _f 3 _bound)
     string(REPLACE "," ";" _args "${_args}")
+    string(REPLACE "%C" "," _args "${_args}")  # a comma inside an argument
     add_test(NAME frame_${_name}
              COMMAND fxraster-cosim --frame ${_input} ${_args} --max-cycle-error ${_bound})
     set_tests_properties(frame_${_name} PROPERTIES LABELS "cosim;frame")

@@ -125,8 +125,26 @@ def mixed(r, n=1000):
     return tris
 
 
+def clusters(r):
+    # 2 to 5 triangles over each cell of a 12 x 12 grid (21 pixels apart, no two cells
+    # overlapping), random depths: a quad of the next triangle that read the depth buffer before
+    # the previous triangle's write (a missing read-after-write wait) leaves a wrong final value.
+    tris = []
+    for gy in range(12):
+        for gx in range(12):
+            cx, cy = 11 + 21 * gx + r.uniform(-1, 1), 11 + 21 * gy + r.uniform(-1, 1)
+            for _ in range(r.randint(2, 5)):
+                s = r.uniform(1.5, 8)
+                zz = z(r)
+                j = lambda: r.uniform(-0.9, 0.9)
+                tris.append((v(cx - s + j(), cy - s + j(), zz), v(cx + s + j(), cy - s + j(), zz),
+                             v(cx + j(), cy + s + j(), zz), col(r)))
+    return tris
+
+
 CASES = {"big": big, "fullscreen": fullscreen, "tiny": tiny, "slivers": slivers,
-         "needles": needles, "ties": ties, "overlap": overlap, "mixed": mixed}
+         "needles": needles, "ties": ties, "overlap": overlap, "mixed": mixed,
+         "clusters": clusters}
 
 
 def main():
