@@ -186,6 +186,21 @@ if(FXR_BUILD_TESTS)
     set_tests_properties(frame_${_name} PROPERTIES LABELS "cosim;frame")
   endforeach()
 
+  # Yosys reads every unit (the SystemVerilog subset both tools read: no multi-dimensional packed
+  # arrays, no return, no assignment patterns with keys in the units); scripts/synth.sh
+  # synthesizes them (minutes, not a ctest).
+  find_program(FXR_YOSYS yosys)
+  if(FXR_YOSYS)
+    foreach(_u fxr_coverage fxr_tile fxr_depth fxr_recip fxr_fifo)
+      add_test(NAME rtl_yosys_${_u}
+               COMMAND ${FXR_YOSYS} -q -p
+                       "read_verilog -sv ${FXR_RTL_DIR}/${_u}.sv ${FXR_RTL_COMMON}; hierarchy -check -top ${_u}; proc")
+      set_tests_properties(rtl_yosys_${_u} PROPERTIES LABELS rtl)
+    endforeach()
+  else()
+    message(STATUS "rtl_ref: yosys not found: the rtl_yosys_* tests are skipped")
+  endif()
+
   file(GLOB _test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
   add_executable(test_cosim ${_test_srcs})
   target_include_directories(test_cosim PRIVATE ${CMAKE_SOURCE_DIR}/tests)

@@ -9,6 +9,7 @@ set -euo pipefail
 pkgs=(build-essential cmake git pkg-config libglm-dev libopenimageio-dev openimageio-tools
       libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
       libtinyobjloader-dev verilator zlib1g-dev
+      yosys  # scripts/synth.sh and the rtl_yosys_* ctests (docs/rtl.md, "Synthesis")
       clang libclang-rt-dev clang-format  # clang, libclang-rt-dev: libFuzzer; clang-format: CI
       python3  # scripts/output-hashes.sh (the bit-identity check of a refactor)
       python3-matplotlib  # scripts/sweep-plots.py (docs/sweep.md)

@@ -22,9 +22,9 @@ module fxr_coverage #(
     input  logic                 rst_n,
     input  logic                 in_valid,
     output logic                 in_ready,
-    input  logic [2:0][CW-1:0]   in_a,
-    input  logic [2:0][CW-1:0]   in_b,
-    input  logic [2:0][EW-1:0]   in_c,
+    input  logic [3*CW-1:0]      in_a,  // edge i in bits [i*CW +: CW]
+    input  logic [3*CW-1:0]      in_b,
+    input  logic [3*EW-1:0]      in_c,  // edge i in bits [i*EW +: EW]
     input  logic [2:0]           in_bias,
     input  logic [PW-1:0]        in_qx,
     input  logic [PW-1:0]        in_qy,
@@ -47,23 +47,23 @@ module fxr_coverage #(
   assign xs = (XW'(in_qx) <<< (S + 1)) + (XW'(1) <<< S);
   assign ys = (XW'(in_qy) <<< (S + 1)) + (XW'(1) <<< S);
 
-  logic signed [2:0][IW-1:0] s1_ta, s1_tb, s1_c, s1_sx, s1_sy;
+  logic signed [IW-1:0] s1_ta[3], s1_tb[3], s1_c[3], s1_sx[3], s1_sy[3];
   logic [2:0] s1_bias;
   always_ff @(posedge clk) begin
     if (take[1]) begin
       for (int i = 0; i < 3; i++) begin
-        s1_ta[i] <= IW'($signed(in_a[i])) * IW'(xs);
-        s1_tb[i] <= IW'($signed(in_b[i])) * IW'(ys);
-        s1_c[i]  <= IW'($signed(in_c[i]));
-        s1_sx[i] <= IW'($signed(in_a[i])) <<< (S + 1);
-        s1_sy[i] <= IW'($signed(in_b[i])) <<< (S + 1);
+        s1_ta[i] <= IW'($signed(in_a[i*CW +: CW])) * IW'(xs);
+        s1_tb[i] <= IW'($signed(in_b[i*CW +: CW])) * IW'(ys);
+        s1_c[i]  <= IW'($signed(in_c[i*EW +: EW]));
+        s1_sx[i] <= IW'($signed(in_a[i*CW +: CW])) <<< (S + 1);
+        s1_sy[i] <= IW'($signed(in_b[i*CW +: CW])) <<< (S + 1);
       end
       s1_bias <= in_bias;
     end
   end
 
   // ---- stage 2: edge values at the four pixel centres ----
-  logic signed [2:0][3:0][IW-1:0] s2_e;
+  logic signed [IW-1:0] s2_e[3][4];
   logic [2:0] s2_bias;
   always_ff @(posedge clk) begin
     if (take[2]) begin

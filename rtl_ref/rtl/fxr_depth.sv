@@ -61,16 +61,22 @@ module fxr_depth #(
   );
 
   // Fields that travel down the pipeline unchanged.
-  typedef struct packed {
-    logic [N-1:0] stored;
-    logic [2:0]   func;
-    logic         write;
-  } side_t;
-  side_t side [5:1];
+  logic [N-1:0] side_stored[5:1];
+  logic [2:0] side_func[5:1];
+  logic side_write[5:1];
   always_ff @(posedge clk) begin
-    if (take[1]) side[1] <= '{stored: in_stored, func: in_func, write: in_write};
-    for (int i = 2; i <= 5; i++)
-      if (take[i]) side[i] <= side[i-1];
+    if (take[1]) begin
+      side_stored[1] <= in_stored;
+      side_func[1] <= in_func;
+      side_write[1] <= in_write;
+    end
+    for (int i = 2; i <= 5; i++) begin
+      if (take[i]) begin
+        side_stored[i] <= side_stored[i-1];
+        side_func[i] <= side_func[i-1];
+        side_write[i] <= side_write[i-1];
+      end
+    end
   end
 
   // ---- stage 1: sample offsets ----
@@ -146,7 +152,9 @@ module fxr_depth #(
     len = 0;
     for (int i = 0; i < FW; i++)
       if (v[i]) len = i + 1;
-    if (len == 0) return 32'd0;
+    f32_round = 32'd0;
+    rem = '0;
+    half = '0;
     sh = len - 24;
     if (sh <= 0) begin
       m = {1'b0, v} << (-sh);
@@ -157,7 +165,7 @@ module fxr_depth #(
       if (rem > half || (rem == half && m[0])) m = m + 1'b1;
     end
     bits = 32'((len - 24 - (ZF + P) + 149) << 23) + 32'(m);
-    return bits > 32'h3f800000 ? 32'h3f800000 : bits;
+    if (len != 0) f32_round = bits > 32'h3f800000 ? 32'h3f800000 : bits;
   endfunction
   logic [N-1:0] s5_z;
   always_ff @(posedge clk) begin
@@ -170,14 +178,14 @@ module fxr_depth #(
   // ---- stage 6: depth test and write ----
   logic pass;
   always_comb begin
-    unique case (side[5].func)
+    unique case (side_func[5])
       3'd0: pass = 1'b0;                     // Never
-      3'd1: pass = s5_z < side[5].stored;    // Less
-      3'd2: pass = s5_z == side[5].stored;   // Equal
-      3'd3: pass = s5_z <= side[5].stored;   // LEqual
-      3'd4: pass = s5_z > side[5].stored;    // Greater
-      3'd5: pass = s5_z != side[5].stored;   // NotEqual
-      3'd6: pass = s5_z >= side[5].stored;   // GEqual
+      3'd1: pass = s5_z < side_stored[5];    // Less
+      3'd2: pass = s5_z == side_stored[5];   // Equal
+      3'd3: pass = s5_z <= side_stored[5];   // LEqual
+      3'd4: pass = s5_z > side_stored[5];    // Greater
+      3'd5: pass = s5_z != side_stored[5];   // NotEqual
+      3'd6: pass = s5_z >= side_stored[5];   // GEqual
       default: pass = 1'b1;                  // Always
     endcase
   end
@@ -185,7 +193,7 @@ module fxr_depth #(
     if (take[6]) begin
       out_z     <= s5_z;
       out_pass  <= pass;
-      out_value <= (pass && side[5].write) ? s5_z : side[5].stored;
+      out_value <= (pass && side_write[5]) ? s5_z : side_stored[5];
     end
   end
   wire unused_ok = &{1'b0, valid};

@@ -33,7 +33,7 @@ module fxr_fifo #(
   assign out_data = mem[rd];
 
   function automatic logic [AW-1:0] next(input logic [AW-1:0] p);
-    return (p == AW'(D - 1)) ? '0 : p + 1'b1;
+    next = (p == AW'(D - 1)) ? '0 : p + 1'b1;
   endfunction
 
   always_ff @(posedge clk or negedge rst_n) begin

@@ -41,9 +41,9 @@ module fxr_recip #(
     q = num / den;
     rem = num % den;
     if (2 * rem > den || (2 * rem == den && q[0])) q = q + 1;
-    return q[W:0];
+    seed_entry = q[W:0];
   endfunction
-  logic [W:0] rom[2**T];
+  logic [W:0] rom[2**T];  // a ROM: filled once, by a constant function
   initial begin
     for (int i = 0; i < 2 ** T; i++) rom[i] = seed_entry(i);
   end
@@ -75,7 +75,7 @@ module fxr_recip #(
     rem = v - (fl <<< s);
     half = PRW'(1) <<< (s - 1);
     if (rem > half || (rem == half && fl[0])) fl = fl + 1;
-    return fl;
+    rne_shift = fl;
   endfunction
 
   // ---- stages 2..2K+1: Newton-Raphson ----

@@ -29,9 +29,9 @@ module fxr_tile #(
     input  logic                 rst_n,
     input  logic                 in_valid,
     output logic                 in_ready,
-    input  logic [2:0][CW-1:0]   in_a,
-    input  logic [2:0][CW-1:0]   in_b,
-    input  logic [2:0][EW-1:0]   in_c,
+    input  logic [3*CW-1:0]      in_a,  // edge i in bits [i*CW +: CW]
+    input  logic [3*CW-1:0]      in_b,
+    input  logic [3*EW-1:0]      in_c,  // edge i in bits [i*EW +: EW]
     input  logic [2:0]           in_bias,
     input  logic [PW-1:0]        in_tx,
     input  logic [PW-1:0]        in_ty,
@@ -60,21 +60,21 @@ module fxr_tile #(
   // v * ext = v * (2^log2_size - 1) * 2^(S+1), as a difference of shifts.
   function automatic logic signed [IW-1:0] times_ext(input logic signed [IW-1:0] v,
                                                      input logic [LW-1:0] l);
-    return (v <<< (32'(l) + S + 1)) - (v <<< (S + 1));
+    times_ext = (v <<< (32'(l) + S + 1)) - (v <<< (S + 1));
   endfunction
 
-  logic signed [2:0][IW-1:0] s1_ta, s1_tb, s1_c, s1_hi, s1_lo;
+  logic signed [IW-1:0] s1_ta[3], s1_tb[3], s1_c[3], s1_hi[3], s1_lo[3];
   always_ff @(posedge clk) begin
     if (take[1]) begin
       for (int i = 0; i < 3; i++) begin
         logic signed [IW-1:0] a, b, ea, eb;
-        a = IW'($signed(in_a[i]));
-        b = IW'($signed(in_b[i]));
+        a = IW'($signed(in_a[i*CW +: CW]));
+        b = IW'($signed(in_b[i*CW +: CW]));
         ea = times_ext(a, in_log2_size);
         eb = times_ext(b, in_log2_size);
         s1_ta[i] <= a * IW'(xs);
         s1_tb[i] <= b * IW'(ys);
-        s1_c[i]  <= IW'($signed(in_c[i])) - IW'(in_bias[i]);
+        s1_c[i]  <= IW'($signed(in_c[i*EW +: EW])) - IW'(in_bias[i]);
         s1_hi[i] <= (a > 0 ? ea : '0) + (b > 0 ? eb : '0);
         s1_lo[i] <= (a < 0 ? ea : '0) + (b < 0 ? eb : '0);
       end
@@ -82,7 +82,7 @@ module fxr_tile #(
   end
 
   // ---- stage 2: each edge's largest and smallest value over the corner samples ----
-  logic signed [2:0][IW-1:0] s2_max, s2_min;
+  logic signed [IW-1:0] s2_max[3], s2_min[3];
   always_ff @(posedge clk) begin
     if (take[2]) begin
       for (int i = 0; i < 3; i++) begin
