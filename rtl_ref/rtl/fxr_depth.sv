@@ -142,30 +142,35 @@ module fxr_depth #(
   end
   // D32F: v = s4_z > 0 with len significant bits is v * 2^-(ZF+P); its leading bit has exponent
   // len - 1 - (ZF + P) <= 0 (v <= 2^(ZF+P): the clamp range is [0, 1]), so the result is normal:
-  // mantissa m = round(v / 2^(len - 24)) half to even (a carry to 2^24 steps the exponent by
-  // itself), bits = ((len - 24 - (ZF + P)) + 149) << 23 + m, at most 1.0f = 0x3f800000.
+  // mantissa m = round(v / 2^(len - 24)) half to even (exact when len <= 24; a carry to 2^24
+  // steps the exponent by itself), bits = ((len - 24 - (ZF + P)) + 149) << 23 + m, at most
+  // 1.0f = 0x3f800000.
   localparam int FW = SW - 1;
+  localparam int LZB = $clog2(FW);  // normalizer steps: shifts of 2^(LZB-1) .. 1 bits
+  // The normalizer is a tree: LZB steps, each shifting the value left by 2^k when its top 2^k
+  // bits are zero, count the leading zeros; then the top 24 bits are the mantissa, the next bit
+  // rounds (half to even, the bits below it sticky).
   function automatic logic [31:0] f32_round(input logic [FW-1:0] v);
-    int len, sh;
-    logic [FW:0] m, rem, half;
-    logic [31:0] bits;
-    len = 0;
-    for (int i = 0; i < FW; i++)
-      if (v[i]) len = i + 1;
-    f32_round = 32'd0;
-    rem = '0;
-    half = '0;
-    sh = len - 24;
-    if (sh <= 0) begin
-      m = {1'b0, v} << (-sh);
-    end else begin
-      m = {1'b0, v} >> sh;
-      rem = {1'b0, v} & (((FW + 1)'(1) << sh) - 1'b1);
-      half = (FW + 1)'(1) << (sh - 1);
-      if (rem > half || (rem == half && m[0])) m = m + 1'b1;
+    logic [FW-1:0] x;
+    logic [LZB:0] lz;
+    logic [24:0] m;
+    logic round, sticky;
+    int len;
+    x = v;
+    lz = '0;
+    for (int k = LZB - 1; k >= 0; k--) begin
+      if ((x >> (FW - (1 << k))) == '0) begin
+        x = x << (1 << k);
+        lz = lz + (LZB + 1)'(1 << k);
+      end
     end
-    bits = 32'((len - 24 - (ZF + P) + 149) << 23) + 32'(m);
-    if (len != 0) f32_round = bits > 32'h3f800000 ? 32'h3f800000 : bits;
+    round = x[FW-25];
+    sticky = |x[FW-26:0];
+    m = {1'b0, x[FW-1 -: 24]} + 25'(round && (sticky || x[FW-24]));
+    len = FW - 32'(lz);
+    f32_round = 32'((len - 24 - (ZF + P) + 149) << 23) + 32'(m);
+    if (v == '0) f32_round = 32'd0;
+    else if (f32_round > 32'h3f800000) f32_round = 32'h3f800000;
   endfunction
   logic [N-1:0] s5_z;
   always_ff @(posedge clk) begin
