@@ -63,7 +63,7 @@ TEST_F(CliTiming, TimingFileAndOverridesAreUsed) {
     "clip": {"latency": 1}, "setup": {"cycles_per_triangle": 1, "latency": 1},
     "tile_walk": {"tiles_per_cycle": 1, "latency": 1}, "coverage": {"latency": 1},
     "depth": {"units": 1, "initiation_interval": 4, "latency": 1}, "rop": {"latency": 1},
-    "clock_mhz": 500})");
+    "memory": {"enabled": false}, "clock_mhz": 500})");
   RunResult r = render("--timing-config " + path("t.json"));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(stats()["timing"]["cycles"], 264);

@@ -189,7 +189,8 @@ TEST(LogicDepth, WiderSubpixelsCostTheTinySceneItsRegisters) {
     "tile_walk": {"tiles_per_cycle": 1, "latency": 1, "latency_from_widths": true},
     "coverage": {"latency": 1, "latency_from_widths": true},
     "depth": {"units": 1, "initiation_interval": 4, "latency": 1, "latency_from_widths": true},
-    "rop": {"latency": 1}})";
+    "rop": {"latency": 1},
+    "memory": {"enabled": false}})";
   const TimingConfig cfg = timing::parse_timing_config(cfg_text, "tiny-timing.json");
   const timing::WorkTrace t8 = tiny_trace({});
   const timing::WorkTrace t16 = tiny_trace({"precision.subpixel_bits=16"});
@@ -210,7 +211,8 @@ TEST(LogicDepth, WiderSubpixelsCostTheTinySceneItsRegisters) {
     "vertex": {"cycles_per_vertex": 0, "cycles_per_lighting": 0, "latency": 1},
     "clip": {"latency": 1}, "setup": {"cycles_per_triangle": 1, "latency": 1},
     "tile_walk": {"tiles_per_cycle": 1, "latency": 1}, "coverage": {"latency": 1},
-    "depth": {"units": 1, "initiation_interval": 4, "latency": 1}, "rop": {"latency": 1}})",
+    "depth": {"units": 1, "initiation_interval": 4, "latency": 1}, "rop": {"latency": 1},
+    "memory": {"enabled": false}})",
       "tiny-timing.json");
   EXPECT_EQ(timing::run_timing(fixed, t16).cycles, 264u);
   // The default configuration: the latencies of the wider units, and a slower frame.

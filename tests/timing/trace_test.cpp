@@ -206,7 +206,8 @@ TEST(WorkTrace, TinySceneCyclesByHand) {
     "vertex": {"cycles_per_vertex": 0, "cycles_per_lighting": 0, "latency": 1},
     "clip": {"latency": 1}, "setup": {"cycles_per_triangle": 1, "latency": 1},
     "tile_walk": {"tiles_per_cycle": 1, "latency": 1}, "coverage": {"latency": 1},
-    "depth": {"units": 1, "initiation_interval": 4, "latency": 1}, "rop": {"latency": 1}})",
+    "depth": {"units": 1, "initiation_interval": 4, "latency": 1}, "rop": {"latency": 1},
+    "memory": {"enabled": false}})",
                                                        "tiny-timing.json");
   const timing::TimingReport t = timing::run_timing(cfg, rec.trace());
   EXPECT_EQ(t.cycles, 264u);
@@ -347,11 +348,14 @@ TEST(TimingModel, SameTraceSameNumbers) {
   EXPECT_EQ(ja["passes"].size(), 2u);
 }
 
-// On a real trace: every faster rate or deeper FIFO, one at a time, never makes the frame slower.
+// On a real trace: every faster rate or deeper FIFO, one at a time, never makes the frame slower
+// with the ideal memory. (With a memory system it may, by a few cycles: a faster stage reorders
+// the requests in the one memory; on this scene one variant cost 16 cycles of 229 278.)
 TEST(TimingModel, FasterUnitsAndDeeperFifosNeverSlowTheFrame) {
   WorkRecorder rec;
   render_effects(scene_file("fx-cubemap.json"), &rec);
-  const TimingConfig base;
+  TimingConfig base;
+  base.memory.enabled = false;
   const std::uint64_t c0 = timing::run_timing(base, rec.trace()).cycles;
   std::vector<TimingConfig> variants(15, base);
   variants[0].interp.reciprocal_units = 8;

@@ -49,11 +49,15 @@ Recorded record_chain(const std::vector<StageSpec>& stages) {
   return r;
 }
 
-Recorded record_scene(const std::string& json) {
+// The tiny scenes' counts below are derived for the ideal memory; `memory` turns the memory
+// system on.
+Recorded record_scene(const std::string& json, bool memory = false) {
   WorkRecorder wr;
   fxr::render_effects(fxr::parse_scene(json, "tiny.json"), &wr);
   Recorded r;
-  r.rep = run_timing(TimingConfig{}, wr.trace(), &r.rec);
+  TimingConfig c;
+  c.memory.enabled = memory;
+  r.rep = run_timing(c, wr.trace(), &r.rec);
   return r;
 }
 

@@ -1,6 +1,7 @@
 // The cycle-stepped chain simulation (fxr/timing/timing.hpp has the rules; docs/timing.md,
 // "Simulation").
 #include <algorithm>
+#include <optional>
 #include <stdexcept>
 
 #include "fxr/timing/timing.hpp"
@@ -35,7 +36,38 @@ struct Runtime {
   std::size_t next = 0;  // next job
   bool active = false;
   std::uint32_t done = 0, emitted = 0;
+  std::uint32_t issued = 0;   // memory requests of the current job issued
   std::uint64_t present = 0;  // cycles with a job in the stage
+};
+
+// The memory side of a chain (Mem): the channel and, per port, its fills in flight.
+struct PortState {
+  const MemPort* port = nullptr;
+  std::vector<std::uint64_t> fill_ready;   // per fill issued: the cycle its data is in the cache
+  std::vector<std::uint64_t> outstanding;  // ring of fill_ready of the fills holding an MSHR
+  std::size_t head = 0;                    // first outstanding entry
+  int high_water = 0;
+  std::size_t in_flight(std::uint64_t now) {
+    while (head < outstanding.size() && outstanding[head] <= now)
+      ++head;
+    return outstanding.size() - head;
+  }
+};
+
+class Channel {
+ public:
+  explicit Channel(const MemoryChannel& m)
+      : bw_(std::uint64_t(m.bytes_per_cycle)), lat_(std::uint64_t(m.latency)) {}
+  // The cycle a transfer of `bytes` issued in cycle `now` ends (served in issue order).
+  std::uint64_t transfer(std::uint64_t now, std::uint64_t bytes) {
+    free_ = std::max(free_, now * bw_) + bytes;
+    return (free_ + bw_ - 1) / bw_;
+  }
+  std::uint64_t latency() const { return lat_; }
+  std::uint64_t idle_from() const { return (free_ + bw_ - 1) / bw_; }
+
+ private:
+  std::uint64_t bw_, lat_, free_ = 0;  // free_: when the channel is free, in bytes (cycle * bw)
 };
 
 // The per-cycle state of one stage as maximal runs (only with a recording).
@@ -70,10 +102,11 @@ void check(const std::vector<StageSpec>& stages) {
   }
 }
 
-// Record: a separate instantiation, so that the loop without a recording is the one it always
-// was (no per-cycle test of a recorder).
-template <bool Record>
-ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec) {
+// Record, Mem: separate instantiations, so that the loop without a recording or a memory is the
+// one it always was (no per-cycle test of a recorder or a port).
+template <bool Record, bool Mem>
+ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
+                     const MemoryChannel* memory) {
   check(stages);
   const std::size_t S = stages.size();
   ChainResult res;
@@ -96,6 +129,20 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec) 
     if (st.jobs.empty()) ++finished;
     max_latency = std::max(max_latency, st.latency);
   }
+  std::vector<PortState> ports;
+  std::optional<Channel> channel;
+  if constexpr (Mem) {
+    ports.resize(S);
+    channel.emplace(*memory);
+    res.memory.enabled = true;
+    res.memory.bytes_per_cycle = memory->bytes_per_cycle;
+    for (std::size_t s = 0; s < S; ++s) {
+      const MemPort* p = stages[s].memory.get();
+      if (!p || p->empty()) continue;
+      ports[s].port = p;
+      ports[s].fill_ready.reserve(std::size_t(p->stats.fills));
+    }
+  }
   std::vector<std::size_t> last_count;
   if constexpr (Record) {
     rec->stages.assign(S, StageRecording{});
@@ -113,6 +160,8 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec) 
       StageResult& out = res.stages[s];
       bool progress = false;
       std::uint64_t need_before = 0;
+      const MemPort* port = nullptr;
+      if constexpr (Mem) port = ports[s].port;
       if (!r.active) {
         if (r.next == st.jobs.size()) {
           ++out.idle;
@@ -128,49 +177,93 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec) 
           fifo[s].pop();
         }
         r.active = true;
-        r.done = r.emitted = 0;
+        r.done = r.emitted = r.issued = 0;
         progress = true;
-        if constexpr (Record) {
-          const Job& j = st.jobs[r.next];
+        const Job& j = st.jobs[r.next];
+        if (Record || port) {
           need_before = std::max<std::uint64_t>({1, j.work, j.children});
-          rec->stages[s].jobs[r.next].first = now;
+          if (port) need_before = std::max<std::uint64_t>(need_before, port->jobs[r.next].count);
         }
-      } else if constexpr (Record) {
+        if constexpr (Record) rec->stages[s].jobs[r.next].first = now;
+      } else if (Record || port) {
         const Job& j = st.jobs[r.next];
         need_before = std::max(j.work - r.done, j.children - r.emitted);
+        if (port)
+          need_before = std::max(need_before, std::uint64_t(port->jobs[r.next].count - r.issued));
       }
       const Job& j = st.jobs[r.next];
       if (r.done < j.work) {
         ++r.done;
         progress = true;
       }
-      if (r.emitted < j.children &&
+      // Memory: the job's next request, a fill only with an MSHR free.
+      bool mem_blocked = false;
+      std::uint64_t ready_from = 0;  // the fill this job's results wait for has returned
+      if constexpr (Mem) {
+        if (port) {
+          PortState& ps = ports[s];
+          const MemJob& mj = port->jobs[r.next];
+          if (r.issued < mj.count) {
+            const MemRequest& q = port->requests[mj.first + r.issued];
+            if (!q.write && ps.in_flight(now) >= std::size_t(port->mshrs)) {
+              mem_blocked = true;
+            } else {
+              const std::uint64_t t = channel->transfer(now, q.bytes);
+              if (q.write) {
+                res.memory.bytes_written += q.bytes;
+              } else {
+                res.memory.bytes_read += q.bytes;
+                ps.fill_ready.push_back(t + channel->latency());
+                ps.outstanding.push_back(t + channel->latency());
+                ps.high_water = std::max(ps.high_water, int(ps.in_flight(now)));
+              }
+              if constexpr (Record) rec->transfers.push_back(Transfer{t, q.bytes, q.write});
+              ++r.issued;
+              progress = true;
+            }
+          }
+          if (mj.needs >= 0 && std::size_t(mj.needs) < ps.fill_ready.size())
+            ready_from = ps.fill_ready[std::size_t(mj.needs)];
+        }
+      }
+      const bool requests_done = !Mem || !port || r.issued == port->jobs[r.next].count;
+      if (r.emitted < j.children && requests_done &&
           std::uint64_t(r.done) * j.children >= std::uint64_t(r.emitted + 1) * j.work) {
+        const std::uint64_t ready = std::max(now + std::uint64_t(st.latency), ready_from);
         if (s + 1 == S) {  // leaves the unit
           ++r.emitted;
           progress = true;
           if constexpr (Record) rec->stages[s].handovers.push_back(now);
         } else if (!fifo[s + 1].full()) {
-          fifo[s + 1].push(now + std::uint64_t(st.latency));
+          fifo[s + 1].push(ready);
           ++r.emitted;
           progress = true;
           if constexpr (Record) rec->stages[s].handovers.push_back(now);
         }
       }
       ++r.present;
-      if constexpr (Record) {
-        const std::uint64_t need_after = std::max(j.work - r.done, j.children - r.emitted);
-        note(rec->stages[s], need_after < need_before ? StageState::Busy : StageState::Stalled,
-             now);
+      if (Record || port) {
+        std::uint64_t need_after = std::max(j.work - r.done, j.children - r.emitted);
+        if (port)
+          need_after = std::max(need_after, std::uint64_t(port->jobs[r.next].count - r.issued));
+        const bool busy = need_after < need_before;
+        if (!busy && mem_blocked) ++out.memory;
+        if constexpr (Record)
+          note(rec->stages[s],
+               busy ? StageState::Busy : (mem_blocked ? StageState::Memory : StageState::Stalled),
+               now);
       }
       if (progress) last_progress = now;
-      if (r.done == j.work && r.emitted == j.children) {
-        // Busy: the cycles the job needs unimpeded (one work cycle and one hand-over per cycle);
-        // the rest of its cycles it was stalled by the FIFO downstream.
-        out.busy += std::max<std::uint64_t>({1, j.work, j.children});
+      if (r.done == j.work && r.emitted == j.children && requests_done) {
+        // Busy: the cycles the job needs unimpeded (one work cycle, one hand-over and one
+        // memory request per cycle); the rest of its cycles it was stalled by the FIFO
+        // downstream or waiting for an MSHR.
+        std::uint64_t need = std::max<std::uint64_t>({1, j.work, j.children});
+        if (port) need = std::max<std::uint64_t>(need, port->jobs[r.next].count);
+        out.busy += need;
         r.active = false;
         if constexpr (Record) rec->stages[s].jobs[r.next].last = now;
-        end = std::max(end, now + std::uint64_t(st.latency));
+        end = std::max({end, now + std::uint64_t(st.latency), ready_from});
         if (++r.next == st.jobs.size()) ++finished;
       }
     }
@@ -183,12 +276,37 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec) 
       }
     }
     ++now;
-    if (now - last_progress > std::uint64_t(max_latency) + 2)
+    // No progress for longer than any latency: only a fill in flight can still unblock it.
+    std::uint64_t patience = std::uint64_t(max_latency) + 2;
+    if constexpr (Mem)
+      patience +=
+          channel->latency() + (channel->idle_from() > now ? channel->idle_from() - now : 0);
+    if (now - last_progress > patience)
       throw std::logic_error("timing: the chain made no progress (a model bug)");
   }
   res.cycles = std::max(end, now == 0 ? 0 : now);
+  if constexpr (Mem) {
+    // The pass ends when the dirty lines are written back (the next pass may read them).
+    for (std::size_t s = 0; s < S; ++s) {
+      const MemPort* p = ports[s].port;
+      if (!p) continue;
+      if (p->flush_bytes > 0) {
+        const std::uint64_t t = channel->transfer(now, p->flush_bytes);
+        res.memory.bytes_written += p->flush_bytes;
+        if constexpr (Record)
+          rec->transfers.push_back(Transfer{t, std::uint32_t(p->flush_bytes), true});
+      }
+      CacheResult c;
+      c.name = p->cache;
+      c.stats = p->stats;
+      c.mshrs = p->mshrs;
+      c.mshr_high_water = ports[s].high_water;
+      res.caches.push_back(c);
+    }
+    res.cycles = std::max(res.cycles, channel->idle_from());
+  }
   for (std::size_t s = 0; s < S; ++s) {
-    res.stages[s].stalled = rt[s].present - res.stages[s].busy;
+    res.stages[s].stalled = rt[s].present - res.stages[s].busy - res.stages[s].memory;
     res.stages[s].idle += res.cycles - now;
     if constexpr (Record) {
       for (std::uint64_t c = now; c < res.cycles; ++c)
@@ -200,6 +318,18 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec) 
     if (res.stages[s].busy > 0 &&
         (res.bottleneck < 0 || res.stages[s].busy > res.stages[std::size_t(res.bottleneck)].busy))
       res.bottleneck = int(s);
+  }
+  if constexpr (Mem) {
+    std::uint64_t bound = 0;
+    const StageResult* top = nullptr;
+    for (const StageResult& r : res.stages) {
+      if (!top || r.busy + r.memory > bound) {
+        top = &r;
+        bound = r.busy + r.memory;
+      }
+    }
+    res.memory_bound = top && (res.memory.transfer_cycles() >= bound || top->memory > top->busy) &&
+                       res.memory.transfer_cycles() > 0;
   }
   return res;
 }
@@ -216,12 +346,35 @@ const char* name(StageState s) {
       return "busy";
     case StageState::Stalled:
       return "stalled";
+    case StageState::Memory:
+      return "memory";
   }
   return "?";
 }
 
-ChainResult simulate_chain(const std::vector<StageSpec>& stages, ChainRecording* rec) {
-  return rec ? simulate<true>(stages, rec) : simulate<false>(stages, nullptr);
+ChainResult simulate_chain(const std::vector<StageSpec>& stages, ChainRecording* rec,
+                           const MemoryChannel* memory) {
+  bool ports = false;
+  for (const StageSpec& st : stages) {
+    if (!st.memory || st.memory->empty()) continue;
+    ports = true;
+    if (st.memory->jobs.size() != st.jobs.size())
+      throw std::invalid_argument("timing: stage " + st.name + ": " +
+                                  std::to_string(st.memory->jobs.size()) + " memory jobs for " +
+                                  std::to_string(st.jobs.size()) + " jobs");
+    if (st.memory->mshrs < 1)
+      throw std::invalid_argument("timing: stage " + st.name + ": a port needs an MSHR");
+  }
+  if (ports && !memory)
+    throw std::invalid_argument("timing: stages with memory ports but no memory");
+  if (memory && (memory->bytes_per_cycle < 1 || memory->latency < 0))
+    throw std::invalid_argument("timing: memory bandwidth below 1 or latency below 0");
+  if (ports) {
+    return rec ? simulate<true, true>(stages, rec, memory)
+               : simulate<false, true>(stages, nullptr, memory);
+  }
+  return rec ? simulate<true, false>(stages, rec, nullptr)
+             : simulate<false, false>(stages, nullptr, nullptr);
 }
 
 }  // namespace fxr::timing

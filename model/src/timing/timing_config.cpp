@@ -52,6 +52,50 @@ void read_derived_latency(Obj& o, int& latency, bool& from_widths, int* fifo) {
   read_latency_fifo(o, latency, fifo);
 }
 
+void read_layout(Obj& o, const std::string& key, Layout& out) {
+  if (const json* v = o.opt(key)) {
+    const std::string name = jsonr::string(o.ctx(), *v, o.at(key));
+    if (!parse(name, out))
+      o.ctx().fail(o.at(key), "expected \"linear\" or \"tiled\", got " + show(*v));
+  }
+}
+
+constexpr int kMaxCacheBytes = 1 << 30;
+
+void read_cache(Obj& m, const std::string& name, CacheConfig& cache) {
+  const json* v = m.opt(name);
+  if (!v) return;
+  Obj o(m.ctx(), *v, m.at(name));
+  read_int(o, "size_bytes", cache.size_bytes, 1, kMaxCacheBytes);
+  read_int(o, "line_bytes", cache.line_bytes, 1, 1 << 16);
+  read_int(o, "ways", cache.ways, 1, 1 << 16);
+  read_int(o, "mshrs", cache.mshrs, 1, kMaxFifo);
+  read_int(o, "queue", cache.queue, 0, kMaxFifo);
+  if (const json* r = o.opt("replacement")) {
+    const std::string policy = jsonr::string(o.ctx(), *r, o.at("replacement"));
+    if (policy != "lru")
+      o.ctx().fail(o.at("replacement"), "expected \"lru\" (the only policy), got " + show(*r));
+  }
+  o.finish("a cache");
+  const long long way_bytes = (long long)cache.line_bytes * cache.ways;
+  if (cache.size_bytes % way_bytes != 0)
+    m.ctx().fail(o.at("size_bytes"),
+                 std::to_string(cache.size_bytes) +
+                     " is not a multiple of line_bytes * ways = " + std::to_string(way_bytes));
+}
+
+void read_memory(Obj& o, MemoryConfig& m) {
+  read_bool(o, "enabled", m.enabled);
+  read_int(o, "bytes_per_cycle", m.bytes_per_cycle, 1, kMaxRate);
+  read_int(o, "latency", m.latency, 0, kMaxLatency);
+  read_layout(o, "framebuffer_layout", m.framebuffer_layout);
+  read_int(o, "framebuffer_tile", m.framebuffer_tile, 1, 1 << 12);
+  read_layout(o, "texture_layout", m.texture_layout);
+  read_cache(o, "depth_cache", m.depth_cache);
+  read_cache(o, "color_cache", m.color_cache);
+  read_cache(o, "texture_cache", m.texture_cache);
+}
+
 TimingConfig build(const json& root, const Ctx& c) {
   TimingConfig t;
   Obj top(c, root, "");
@@ -150,6 +194,7 @@ TimingConfig build(const json& root, const Ctx& c) {
   section("logic", [&](Obj& o) {
     read_int(o, "levels_per_cycle", t.logic.levels_per_cycle, 1, kMaxLatency);
   });
+  section("memory", [&](Obj& o) { read_memory(o, t.memory); });
   top.finish("the timing configuration");
   return t;
 }
@@ -188,6 +233,11 @@ TimingConfig timing_config_from_overrides(const std::vector<std::string>& overri
 
 ordered_json timing_config_to_json(const TimingConfig& c) {
   auto opt = [](const std::optional<int>& v) { return v ? ordered_json(*v) : ordered_json(); };
+  auto cache = [](const CacheConfig& k) {
+    return ordered_json{
+        {"size_bytes", k.size_bytes}, {"line_bytes", k.line_bytes}, {"ways", k.ways},
+        {"mshrs", k.mshrs},           {"queue", k.queue},           {"replacement", "lru"}};
+  };
   return {
       {"clock_mhz", c.clock_mhz},
       {"vertex",
@@ -249,6 +299,16 @@ ordered_json timing_config_to_json(const TimingConfig& c) {
         {"latency", c.rop.latency},
         {"fifo", c.rop.fifo}}},
       {"logic", {{"levels_per_cycle", c.logic.levels_per_cycle}}},
+      {"memory",
+       {{"enabled", c.memory.enabled},
+        {"bytes_per_cycle", c.memory.bytes_per_cycle},
+        {"latency", c.memory.latency},
+        {"framebuffer_layout", name(c.memory.framebuffer_layout)},
+        {"framebuffer_tile", c.memory.framebuffer_tile},
+        {"texture_layout", name(c.memory.texture_layout)},
+        {"depth_cache", cache(c.memory.depth_cache)},
+        {"color_cache", cache(c.memory.color_cache)},
+        {"texture_cache", cache(c.memory.texture_cache)}}},
   };
 }
 

@@ -2,6 +2,8 @@
 // "Stages"), the frame report and its JSON / text forms.
 #include <algorithm>
 #include <cstdio>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "fxr/timing/timing.hpp"
@@ -208,11 +210,25 @@ void check_config(const TimingConfig& c) {
   for (int t : c.tile_walk.tiles_per_cycle)
     ok &= t >= 1;
   if (!ok) throw std::invalid_argument("timing: a rate below 1 or a cost below 0 in TimingConfig");
+  const int fifos[] = {c.clip.fifo,     c.setup.fifo, c.tile_walk.fifo,
+                       c.coverage.fifo, c.depth.fifo, c.interp.fifo,
+                       c.texture.fifo,  c.shade.fifo, c.rop.fifo};
+  for (int f : fifos)
+    if (f < 1) throw std::invalid_argument("timing: a FIFO depth below 1 in TimingConfig");
+  const MemoryConfig& m = c.memory;
+  if (m.bytes_per_cycle < 1 || m.latency < 0 || m.framebuffer_tile < 1)
+    throw std::invalid_argument(
+        "timing: memory bandwidth below 1, latency below 0 or tile below 1");
+  for (const CacheConfig* k : {&m.depth_cache, &m.color_cache, &m.texture_cache}) {
+    if (k->queue < 0) throw std::invalid_argument("timing: a cache queue below 0");
+    CacheModel check(*k);  // throws for a bad shape or no MSHR
+  }
 }
 
 }  // namespace
 
-std::vector<StageSpec> build_stages(const TimingConfig& c, const PassTrace& p) {
+std::vector<StageSpec> build_stages(const TimingConfig& c, const PassTrace& p,
+                                    const AddressMap* map) {
   check_config(c);
   if (p.tile_levels.empty() || p.tile_levels.size() > std::size_t(kMaxTileLevels))
     bad_trace(p, "tile levels");
@@ -291,6 +307,31 @@ std::vector<StageSpec> build_stages(const TimingConfig& c, const PassTrace& p) {
     if (!p.depth_only)
       rop.jobs.push_back(Job{ceil_div(live, std::uint64_t(c.rop.pixels_per_cycle)), 0, true});
   }
+  if (map && c.memory.enabled) {
+    auto port = [](MemPort p) -> std::shared_ptr<const MemPort> {
+      if (p.empty()) return nullptr;
+      return std::make_shared<const MemPort>(std::move(p));
+    };
+    depth.memory = port(depth_port(p, *map, c.memory));
+    if (any_taps) texture.memory = port(texture_port(p, *map, c.memory));
+    if (!p.depth_only) rop.memory = port(color_port(p, *map, c.memory));
+    // The latency FIFO behind a cache: the next stage's FIFO grows by the cache's queue.
+    StageSpec* order[] = {&depth, any_interp ? &interp : nullptr, any_taps ? &texture : nullptr,
+                          any_program ? &shade : nullptr, p.depth_only ? nullptr : &rop};
+    const std::pair<StageSpec*, int> caches[] = {{&depth, c.memory.depth_cache.queue},
+                                                 {&texture, c.memory.texture_cache.queue}};
+    for (const auto& [stage, queue] : caches) {
+      if (!stage->memory) continue;
+      bool after = false;
+      for (StageSpec* next : order) {
+        if (after && next) {
+          next->fifo_depth += queue;
+          break;
+        }
+        after = after || next == stage;
+      }
+    }
+  }
   st.push_back(std::move(depth));
   if (any_interp) st.push_back(std::move(interp));
   if (any_taps) st.push_back(std::move(texture));
@@ -304,6 +345,15 @@ std::vector<StageSpec> build_stages(const TimingConfig& c, const PassTrace& p) {
 TimingReport run_timing(const TimingConfig& cfg, const WorkTrace& trace, FrameRecording* rec) {
   TimingReport rep;
   rep.clock_mhz = cfg.clock_mhz;
+  std::optional<AddressMap> map;
+  const MemoryChannel channel{cfg.memory.bytes_per_cycle, cfg.memory.latency};
+  if (cfg.memory.enabled) {
+    map.emplace(trace.surfaces, cfg.memory);
+    rep.memory.enabled = true;
+    rep.memory.bytes_per_cycle = cfg.memory.bytes_per_cycle;
+  }
+  const AddressMap* const m = map ? &*map : nullptr;
+  const MemoryChannel* const mem = map ? &channel : nullptr;
   for (const PassTrace& p : trace.passes) {
     PassTiming pt;
     pt.name = p.name;
@@ -311,15 +361,34 @@ TimingReport run_timing(const TimingConfig& cfg, const WorkTrace& trace, FrameRe
       PassRecording pr;
       pr.name = p.name;
       pr.offset = rep.cycles;
-      pr.stages = build_stages(cfg, p);
-      pt.chain = simulate_chain(pr.stages, &pr.chain);
+      pr.stages = build_stages(cfg, p, m);
+      pt.chain = simulate_chain(pr.stages, &pr.chain, mem);
       rec->passes.push_back(std::move(pr));
     } else {
-      pt.chain = simulate_chain(build_stages(cfg, p));
+      pt.chain = simulate_chain(build_stages(cfg, p, m), nullptr, mem);
     }
     rep.cycles += pt.chain.cycles;
+    rep.memory.bytes_read += pt.chain.memory.bytes_read;
+    rep.memory.bytes_written += pt.chain.memory.bytes_written;
+    for (const CacheResult& c : pt.chain.caches) {
+      auto it = std::find_if(rep.caches.begin(), rep.caches.end(),
+                             [&](const CacheResult& r) { return r.name == c.name; });
+      if (it == rep.caches.end()) {
+        rep.caches.push_back(c);
+      } else {
+        it->stats += c.stats;
+        it->mshr_high_water = std::max(it->mshr_high_water, c.mshr_high_water);
+      }
+    }
     rep.passes.push_back(std::move(pt));
   }
+  // Caches in a fixed order.
+  static const char* kCaches[] = {"depth", "texture", "color"};
+  std::vector<CacheResult> ordered;
+  for (const char* n : kCaches)
+    for (const CacheResult& c : rep.caches)
+      if (c.name == n) ordered.push_back(c);
+  rep.caches = std::move(ordered);
   // Summed by stage name in chain order; a stage a pass does not build is idle for that pass.
   static const char* kOrder[] = {"vertex", "clip",   "setup",   "tile_walk", "coverage",
                                  "depth",  "interp", "texture", "shade",     "rop"};
@@ -340,6 +409,7 @@ TimingReport run_timing(const TimingConfig& cfg, const WorkTrace& trace, FrameRe
       sum.busy += it->busy;
       sum.starved += it->starved;
       sum.stalled += it->stalled;
+      sum.memory += it->memory;
       sum.idle += it->idle;
       sum.latency = std::max(sum.latency, it->latency);
       sum.fifo_depth = std::max(sum.fifo_depth, it->fifo_depth);
@@ -351,6 +421,18 @@ TimingReport run_timing(const TimingConfig& cfg, const WorkTrace& trace, FrameRe
     if (rep.stages[s].busy > 0 &&
         (rep.bottleneck < 0 || rep.stages[s].busy > rep.stages[std::size_t(rep.bottleneck)].busy))
       rep.bottleneck = int(s);
+  }
+  if (rep.memory.enabled) {
+    std::uint64_t bound = 0;
+    const StageResult* top = nullptr;
+    for (const StageResult& r : rep.stages) {
+      if (!top || r.busy + r.memory > bound) {
+        top = &r;
+        bound = r.busy + r.memory;
+      }
+    }
+    const std::uint64_t t = rep.memory.transfer_cycles();
+    rep.memory_bound = top && t > 0 && (t >= bound || top->memory > top->busy);
   }
   return rep;
 }
@@ -368,6 +450,7 @@ ordered_json stages_json(const std::vector<StageResult>& stages, std::uint64_t c
                  {"busy", s.busy},
                  {"starved", s.starved},
                  {"stalled", s.stalled},
+                 {"memory_stalled", s.memory},
                  {"idle", s.idle},
                  {"utilization", s.utilization(cycles)},
                  {"latency", s.latency},
@@ -377,8 +460,38 @@ ordered_json stages_json(const std::vector<StageResult>& stages, std::uint64_t c
   return a;
 }
 
-std::string bottleneck_name(const std::vector<StageResult>& s, int b) {
+std::string bottleneck_name(const std::vector<StageResult>& s, int b, bool memory_bound) {
+  if (memory_bound) return "memory";
   return b >= 0 ? s[std::size_t(b)].name : std::string("none");
+}
+
+ordered_json caches_json(const std::vector<CacheResult>& caches) {
+  ordered_json a = ordered_json::array();
+  for (const CacheResult& c : caches) {
+    const CacheStats& s = c.stats;
+    a.push_back({{"name", c.name},
+                 {"accesses", s.accesses},
+                 {"hits", s.hits},
+                 {"misses", s.misses},
+                 {"hit_rate", s.hit_rate()},
+                 {"reads", s.reads},
+                 {"writes", s.writes},
+                 {"fills", s.fills},
+                 {"writebacks", s.writebacks},
+                 {"flushed", s.flushed},
+                 {"mshrs", c.mshrs},
+                 {"mshr_high_water", c.mshr_high_water}});
+  }
+  return a;
+}
+
+ordered_json memory_json(const MemoryResult& m, std::uint64_t cycles) {
+  return {{"enabled", m.enabled},
+          {"bytes_per_cycle", m.bytes_per_cycle},
+          {"bytes_read", m.bytes_read},
+          {"bytes_written", m.bytes_written},
+          {"transfer_cycles", m.transfer_cycles()},
+          {"bandwidth_utilization", m.utilization(cycles)}};
 }
 
 }  // namespace
@@ -386,17 +499,25 @@ std::string bottleneck_name(const std::vector<StageResult>& s, int b) {
 ordered_json timing_to_json(const TimingReport& r, const TimingConfig& cfg) {
   ordered_json passes = ordered_json::array();
   for (const PassTiming& p : r.passes) {
-    passes.push_back({{"name", p.name},
-                      {"cycles", p.chain.cycles},
-                      {"bottleneck", bottleneck_name(p.chain.stages, p.chain.bottleneck)},
-                      {"stages", stages_json(p.chain.stages, p.chain.cycles)}});
+    ordered_json pj = {
+        {"name", p.name},
+        {"cycles", p.chain.cycles},
+        {"bottleneck", bottleneck_name(p.chain.stages, p.chain.bottleneck, p.chain.memory_bound)},
+        {"stages", stages_json(p.chain.stages, p.chain.cycles)}};
+    if (r.memory.enabled) {
+      pj["memory"] = memory_json(p.chain.memory, p.chain.cycles);
+      pj["caches"] = caches_json(p.chain.caches);
+    }
+    passes.push_back(std::move(pj));
   }
   return {{"clock_mhz", r.clock_mhz},
           {"cycles", r.cycles},
           {"frame_time_us", r.frame_time_us()},
           {"frames_per_s", r.cycles ? r.clock_mhz * 1e6 / double(r.cycles) : 0.0},
-          {"bottleneck", bottleneck_name(r.stages, r.bottleneck)},
+          {"bottleneck", bottleneck_name(r.stages, r.bottleneck, r.memory_bound)},
           {"stages", stages_json(r.stages, r.cycles)},
+          {"memory", memory_json(r.memory, r.cycles)},
+          {"caches", caches_json(r.caches)},
           {"passes", passes},
           {"config", timing_config_to_json(cfg)}};
 }
@@ -404,35 +525,62 @@ ordered_json timing_to_json(const TimingReport& r, const TimingConfig& cfg) {
 std::string timing_summary(const TimingReport& r) {
   std::string out;
   char buf[256];
-  const double util =
-      r.bottleneck >= 0 ? r.stages[std::size_t(r.bottleneck)].utilization(r.cycles) : 0.0;
+  const double util = r.memory_bound ? r.memory.utilization(r.cycles)
+                      : r.bottleneck >= 0
+                          ? r.stages[std::size_t(r.bottleneck)].utilization(r.cycles)
+                          : 0.0;
   std::snprintf(buf, sizeof buf,
                 "  timing: %llu cycles = %.1f us per frame at %g MHz (%.0f frames/s); "
                 "bottleneck %s (%.0f%% busy)\n",
                 (unsigned long long)r.cycles, r.frame_time_us(), r.clock_mhz,
                 r.cycles ? r.clock_mhz * 1e6 / double(r.cycles) : 0.0,
-                bottleneck_name(r.stages, r.bottleneck).c_str(), 100.0 * util);
+                bottleneck_name(r.stages, r.bottleneck, r.memory_bound).c_str(), 100.0 * util);
   out += buf;
   if (r.passes.size() > 1) {
     out += "  timing passes:";
     for (const PassTiming& p : r.passes) {
-      std::snprintf(buf, sizeof buf, " %s %llu (%s)", p.name.c_str(),
-                    (unsigned long long)p.chain.cycles,
-                    bottleneck_name(p.chain.stages, p.chain.bottleneck).c_str());
+      std::snprintf(
+          buf, sizeof buf, " %s %llu (%s)", p.name.c_str(), (unsigned long long)p.chain.cycles,
+          bottleneck_name(p.chain.stages, p.chain.bottleneck, p.chain.memory_bound).c_str());
       out += buf;
     }
     out += "\n";
   }
-  std::snprintf(buf, sizeof buf, "    %-10s %10s %10s %10s %10s %10s %6s %8s %5s\n", "stage",
-                "jobs", "busy", "starved", "stalled", "idle", "util", "fifo hw", "lat");
+  const bool mem = r.memory.enabled;
+  std::snprintf(buf, sizeof buf, "    %-10s %10s %10s %10s %10s %s%10s %6s %8s %5s\n", "stage",
+                "jobs", "busy", "starved", "stalled", mem ? "    memory " : "", "idle", "util",
+                "fifo hw", "lat");
   out += buf;
   for (const StageResult& s : r.stages) {
+    char m[32] = "";
+    if (mem) std::snprintf(m, sizeof m, "%10llu ", (unsigned long long)s.memory);
     std::snprintf(
-        buf, sizeof buf, "    %-10s %10llu %10llu %10llu %10llu %10llu %5.1f%% %3d/%-4d %5d\n",
+        buf, sizeof buf, "    %-10s %10llu %10llu %10llu %10llu %s%10llu %5.1f%% %3d/%-4d %5d\n",
         s.name.c_str(), (unsigned long long)s.jobs, (unsigned long long)s.busy,
-        (unsigned long long)s.starved, (unsigned long long)s.stalled, (unsigned long long)s.idle,
+        (unsigned long long)s.starved, (unsigned long long)s.stalled, m, (unsigned long long)s.idle,
         100.0 * s.utilization(r.cycles), s.fifo_high_water, s.fifo_depth, s.latency);
     out += buf;
+  }
+  if (mem) {
+    std::snprintf(buf, sizeof buf,
+                  "  memory: %llu bytes read, %llu written = %llu transfer cycles at %d B/cycle "
+                  "(%.1f%% of the frame)\n",
+                  (unsigned long long)r.memory.bytes_read,
+                  (unsigned long long)r.memory.bytes_written,
+                  (unsigned long long)r.memory.transfer_cycles(), r.memory.bytes_per_cycle,
+                  100.0 * r.memory.utilization(r.cycles));
+    out += buf;
+    std::snprintf(buf, sizeof buf, "    %-8s %10s %7s %10s %10s %10s %8s\n", "cache", "accesses",
+                  "hit", "fills", "writebacks", "flushed", "mshr hw");
+    out += buf;
+    for (const CacheResult& c : r.caches) {
+      std::snprintf(buf, sizeof buf, "    %-8s %10llu %6.1f%% %10llu %10llu %10llu %3d/%-4d\n",
+                    c.name.c_str(), (unsigned long long)c.stats.accesses,
+                    100.0 * c.stats.hit_rate(), (unsigned long long)c.stats.fills,
+                    (unsigned long long)c.stats.writebacks, (unsigned long long)c.stats.flushed,
+                    c.mshr_high_water, c.mshrs);
+      out += buf;
+    }
   }
   return out;
 }
@@ -499,6 +647,30 @@ std::string stage_table(const TimingConfig& c, const StageLatencies& lat) {
   for (const Row& r : rows) {
     std::snprintf(buf, sizeof buf, "%-10s %5d %5s  %s\n", r.name, r.latency,
                   r.fifo ? std::to_string(r.fifo).c_str() : "-", r.rate.c_str());
+    out += buf;
+  }
+  const MemoryConfig& m = c.memory;
+  if (!m.enabled) {
+    out += "\nmemory: ideal (memory.enabled false: every access on chip, no traffic)\n";
+    return out;
+  }
+  std::snprintf(buf, sizeof buf,
+                "\nmemory: %d bytes/cycle, latency %d cycles; framebuffer %s%s, textures %s%s\n",
+                m.bytes_per_cycle, m.latency, name(m.framebuffer_layout),
+                m.framebuffer_layout == Layout::Tiled ? (" " + std::to_string(m.framebuffer_tile) +
+                                                         "x" + std::to_string(m.framebuffer_tile))
+                                                            .c_str()
+                                                      : "",
+                name(m.texture_layout), m.texture_layout == Layout::Tiled ? " 4x4" : "");
+  out += buf;
+  std::snprintf(buf, sizeof buf, "%-10s %8s %5s %5s %6s %6s  %s\n", "cache", "bytes", "line",
+                "ways", "mshrs", "queue", "policy");
+  out += buf;
+  const std::pair<const char*, const CacheConfig*> caches[] = {
+      {"depth", &m.depth_cache}, {"texture", &m.texture_cache}, {"color", &m.color_cache}};
+  for (const auto& [n, k] : caches) {
+    std::snprintf(buf, sizeof buf, "%-10s %8d %5d %5d %6d %6d  LRU, write-back, write-allocate\n",
+                  n, k->size_bytes, k->line_bytes, k->ways, k->mshrs, k->queue);
     out += buf;
   }
   return out;

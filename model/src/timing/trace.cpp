@@ -40,8 +40,8 @@ std::uint32_t WorkRecorder::surface(const void* key, Surface s) {
   return id;
 }
 
-void WorkRecorder::framebuffer(int width, int height, std::uint32_t depth_surface,
-                               bool depth_write, std::int32_t color_surface) {
+void WorkRecorder::framebuffer(int width, int height, std::uint32_t depth_surface, bool depth_write,
+                               std::int32_t color_surface) {
   PassTrace& p = pass();
   p.width = width;
   p.height = height;

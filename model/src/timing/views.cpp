@@ -122,10 +122,12 @@ ChromeTrace::ChromeTrace(const TimingReport& rep, const FrameRecording& rec, Cyc
         events_.push_back(Event{s, e - s, std::uint32_t(1 + i), 'X', std::uint8_t(r.state)});
     }
   }
+  if (rep.memory.enabled && a < b) memory_counters(rep, rec);
   for (std::size_t i = 0; i < tl.size(); ++i) {
     if (tl[i].fifo.empty() || a >= b) continue;
     const std::uint32_t c = std::uint32_t(counters_.size());
-    counters_.push_back(tl[i].name);
+    counters_.push_back(tl[i].name + " FIFO");
+    counter_arg_.push_back("occupancy");
     // The occupancy at the window's first cycle, then every change inside the window.
     std::uint32_t at_first = 0;
     for (const FifoSample& f : tl[i].fifo)
@@ -133,6 +135,62 @@ ChromeTrace::ChromeTrace(const TimingReport& rep, const FrameRecording& rec, Cyc
     events_.push_back(Event{a, at_first, c, 'C', 0});
     for (const FifoSample& f : tl[i].fifo)
       if (f.cycle > a && f.cycle < b) events_.push_back(Event{f.cycle, f.occupancy, c, 'C', 0});
+  }
+}
+
+// Per cache its hit rate, and the memory's bandwidth use, over kMemoryCounterBins bins of the
+// window: a cache's accesses counted at the first cycle of the job that made them, a transfer's
+// bytes at the cycle it ended.
+void ChromeTrace::memory_counters(const TimingReport& rep, const FrameRecording& rec) {
+  const std::uint64_t a = window_.first, b = window_.last;
+  const std::uint64_t bin =
+      std::max<std::uint64_t>(1, (b - a + kMemoryCounterBins - 1) / kMemoryCounterBins);
+  const std::size_t bins = std::size_t((b - a + bin - 1) / bin);
+  std::vector<std::string> caches;
+  std::vector<std::vector<std::uint64_t>> acc, hit;
+  std::vector<std::uint64_t> bytes(bins, 0);
+  for (const PassRecording& p : rec.passes) {
+    for (std::size_t s = 0; s < p.stages.size(); ++s) {
+      const MemPort* port = p.stages[s].memory.get();
+      if (!port || port->empty()) continue;
+      std::size_t c = 0;
+      while (c < caches.size() && caches[c] != port->cache)
+        ++c;
+      if (c == caches.size()) {
+        caches.push_back(port->cache);
+        acc.emplace_back(bins, 0);
+        hit.emplace_back(bins, 0);
+      }
+      const std::vector<JobSpan>& spans = p.chain.stages[s].jobs;
+      for (std::size_t j = 0; j < port->jobs.size() && j < spans.size(); ++j) {
+        const std::uint64_t t = p.offset + spans[j].first;
+        if (t < a || t >= b) continue;
+        acc[c][std::size_t((t - a) / bin)] += port->jobs[j].accesses;
+        hit[c][std::size_t((t - a) / bin)] += port->jobs[j].hits;
+      }
+    }
+    for (const Transfer& t : p.chain.transfers) {
+      const std::uint64_t c = p.offset + t.cycle;
+      if (c >= a && c < b) bytes[std::size_t((c - a) / bin)] += t.bytes;
+    }
+  }
+  // Values in parts per million (the events hold integers).
+  for (std::size_t c = 0; c < caches.size(); ++c) {
+    const std::uint32_t id = std::uint32_t(counters_.size());
+    counters_.push_back(caches[c] + " cache hit rate");
+    counter_arg_.push_back("ppm");
+    for (std::size_t k = 0; k < bins; ++k) {
+      if (acc[c][k] == 0) continue;
+      events_.push_back(Event{a + k * bin, hit[c][k] * 1'000'000 / acc[c][k], id, 'C', 0});
+    }
+  }
+  const std::uint32_t id = std::uint32_t(counters_.size());
+  counters_.push_back("memory bandwidth use");
+  counter_arg_.push_back("ppm");
+  const std::uint64_t bw = std::uint64_t(std::max(rep.memory.bytes_per_cycle, 1));
+  for (std::size_t k = 0; k < bins; ++k) {
+    const std::uint64_t len = std::min(bin, b - (a + k * bin));
+    events_.push_back(Event{a + k * bin, bytes[k] * 1'000'000 / (bw * len), id, 'C', 0});
   }
 }
 
@@ -166,9 +224,9 @@ void ChromeTrace::write(std::ostream& os) const {
          << "\",\"ph\":\"X\",\"pid\":1,\"tid\":" << e.track << ",\"ts\":" << e.ts
          << ",\"dur\":" << e.dur_or_value << "}";
     } else {
-      os << ",\n{\"name\":" << json_string(counters_[e.track] + " FIFO")
-         << ",\"ph\":\"C\",\"pid\":1,\"tid\":0,\"ts\":" << e.ts
-         << ",\"args\":{\"occupancy\":" << e.dur_or_value << "}}";
+      os << ",\n{\"name\":" << json_string(counters_[e.track])
+         << ",\"ph\":\"C\",\"pid\":1,\"tid\":0,\"ts\":" << e.ts << ",\"args\":{\""
+         << counter_arg_[e.track] << "\":" << e.dur_or_value << "}}";
     }
   }
   os << "\n]}\n";
@@ -259,7 +317,8 @@ Pipeview::Pipeview(const TimingReport& rep, const FrameRecording& rec, CycleWind
     std::vector<std::vector<StateRun>> stall_runs(S);
     for (std::size_t s = 0; s < S; ++s)
       for (const StateRun& r : p.chain.stages[s].runs)
-        if (r.state == StageState::Stalled) stall_runs[s].push_back(r);
+        if (r.state == StageState::Stalled || r.state == StageState::Memory)
+          stall_runs[s].push_back(r);
     const char* unit_name = unit == PipeviewUnit::Quad ? "quad" : "triangle";
     for (std::size_t id = 0; id < n; ++id) {
       // The stages it reached, in order; a stage is drawn until the next one starts.
@@ -350,17 +409,30 @@ void write_utilization_csv(std::ostream& os, const TimingReport& rep, const Fram
                            std::uint64_t window) {
   if (window == 0) throw std::invalid_argument("timing: a utilization window of 0 cycles");
   const std::vector<StageTimeline> tl = frame_timelines(rep, rec);
+  const bool mem = rep.memory.enabled;
   os << "first_cycle,cycles";
-  for (const StageTimeline& t : tl)
+  for (const StageTimeline& t : tl) {
     os << "," << t.name << ".busy," << t.name << ".stalled," << t.name << ".starved";
+    if (mem) os << "," << t.name << ".memory";
+  }
+  if (mem) os << ",memory.bandwidth";
   os << "\n";
+  std::vector<std::uint64_t> bytes;  // per window: bytes whose transfer ended in it
+  if (mem) {
+    bytes.assign(std::size_t(utilization_rows(rep, window)), 0);
+    for (const PassRecording& p : rec.passes)
+      for (const Transfer& t : p.chain.transfers) {
+        const std::uint64_t c = std::min(p.offset + t.cycle, rep.cycles ? rep.cycles - 1 : 0);
+        if (!bytes.empty()) bytes[std::size_t(c / window)] += t.bytes;
+      }
+  }
   std::vector<std::size_t> pos(tl.size(), 0);
   char buf[32];
   for (std::uint64_t a = 0; a < rep.cycles; a += window) {
     const std::uint64_t b = std::min(rep.cycles, a + window);
     os << a << "," << (b - a);
     for (std::size_t i = 0; i < tl.size(); ++i) {
-      std::uint64_t n[4] = {0, 0, 0, 0};
+      std::uint64_t n[5] = {0, 0, 0, 0, 0};
       const std::vector<StateRun>& runs = tl[i].runs;
       std::size_t& r = pos[i];
       while (r < runs.size() && runs[r].start + runs[r].length <= a)
@@ -370,10 +442,18 @@ void write_utilization_csv(std::ostream& os, const TimingReport& rep, const Fram
         const std::uint64_t e = std::min(b, runs[q].start + runs[q].length);
         n[std::size_t(runs[q].state)] += e - s;
       }
-      for (const StageState st : {StageState::Busy, StageState::Stalled, StageState::Starved}) {
+      for (const StageState st :
+           {StageState::Busy, StageState::Stalled, StageState::Starved, StageState::Memory}) {
+        if (st == StageState::Memory && !mem) continue;
         std::snprintf(buf, sizeof buf, ",%.6f", double(n[std::size_t(st)]) / double(b - a));
         os << buf;
       }
+    }
+    if (mem) {
+      std::snprintf(buf, sizeof buf, ",%.6f",
+                    double(bytes[std::size_t(a / window)]) /
+                        (double(rep.memory.bytes_per_cycle) * double(b - a)));
+      os << buf;
     }
     os << "\n";
   }

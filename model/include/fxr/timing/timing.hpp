@@ -24,6 +24,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +32,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fxr/timing/logic_depth.hpp"
+#include "fxr/timing/memory.hpp"
 #include "fxr/timing/trace.hpp"
 #include "fxr/timing/unit_timing.hpp"
 
@@ -45,27 +47,76 @@ struct Job {
 };
 
 struct StageSpec {
+  StageSpec() = default;
+  StageSpec(std::string n, int lat, int fifo, std::vector<Job> j,
+            std::shared_ptr<const MemPort> mem = nullptr)
+      : name(std::move(n)),
+        latency(lat),
+        fifo_depth(fifo),
+        jobs(std::move(j)),
+        memory(std::move(mem)) {}
   std::string name;
   int latency = 1;     // >= 1: an item handed over in cycle c is usable in cycle c + latency
   int fifo_depth = 0;  // the FIFO in front of the stage (>= 1); ignored for the first stage,
                        // which reads the command stream
   std::vector<Job> jobs;
+  // The stage's port to memory (null: none), one MemJob per job (fxr/timing/memory.hpp). A job
+  // issues its requests one per cycle from its first cycle, a fill only while fewer than the
+  // port's MSHRs are outstanding; it hands over its items only after its last request, and an
+  // item (or, in the last stage, the result) is valid no earlier than the fill it needs returns.
+  std::shared_ptr<const MemPort> memory;
+};
+
+// The one memory behind every port: requests are served in issue order, each taking bytes /
+// bytes_per_cycle cycles of transfer (kept exactly, in bytes); a fill's data returns `latency`
+// cycles after its transfer ends; a write-back is done when its transfer ends.
+struct MemoryChannel {
+  int bytes_per_cycle = 32;
+  int latency = 100;
 };
 
 struct StageResult {
   std::string name;
   std::uint64_t jobs = 0, work = 0;  // jobs run, sum of their work cycles
   std::uint64_t busy = 0, starved = 0, stalled = 0, idle = 0;
+  std::uint64_t memory = 0;  // stalled on memory: a fill waiting for a free MSHR
   int latency = 0, fifo_depth = 0, fifo_high_water = 0;
   double utilization(std::uint64_t cycles) const {
     return cycles ? double(busy) / double(cycles) : 0.0;
   }
 };
 
+// A cache's counters and the memory's, for a pass or summed over the frame.
+struct CacheResult {
+  std::string name;  // "depth", "color", "texture"
+  CacheStats stats;
+  int mshrs = 0, mshr_high_water = 0;
+};
+struct MemoryResult {
+  bool enabled = false;
+  int bytes_per_cycle = 0;
+  std::uint64_t bytes_read = 0, bytes_written = 0;
+  std::uint64_t transfer_cycles() const {  // the cycles the memory moved data
+    return bytes_per_cycle ? (bytes_read + bytes_written + std::uint64_t(bytes_per_cycle) - 1) /
+                                 std::uint64_t(bytes_per_cycle)
+                           : 0;
+  }
+  double utilization(std::uint64_t cycles) const {
+    return cycles && bytes_per_cycle
+               ? double(bytes_read + bytes_written) / (double(bytes_per_cycle) * double(cycles))
+               : 0.0;
+  }
+};
+
 struct ChainResult {
-  std::uint64_t cycles = 0;  // the frame (or pass): last result valid
+  std::uint64_t cycles = 0;  // the frame (or pass): last result valid, dirty lines written back
   std::vector<StageResult> stages;
   int bottleneck = -1;  // the stage with the most busy cycles (the first of equals); -1: none
+  std::vector<CacheResult> caches;  // the ports', in stage order
+  MemoryResult memory;
+  // The memory, not a stage, limits the chain: its transfer cycles are at least the busiest
+  // stage's busy cycles plus memory stalls, or that stage was stalled on memory more than busy.
+  bool memory_bound = false;
 };
 
 // What one stage did in each cycle (docs/timing.md, "Traces"). Per cycle, a stage with a job is
@@ -73,7 +124,7 @@ struct ChainResult {
 // start: max(1, work, children)) fell in that cycle, stalled when it did not (a hand-over refused
 // by a full FIFO downstream); so the busy cycles of a job are exactly max(1, work, children),
 // the engine's count.
-enum class StageState : std::uint8_t { Idle, Starved, Busy, Stalled };
+enum class StageState : std::uint8_t { Idle, Starved, Busy, Stalled, Memory };
 const char* name(StageState s);
 
 struct StateRun {
@@ -97,8 +148,16 @@ struct StageRecording {
   std::vector<std::uint64_t> handovers;  // the cycle of each item handed to the next stage
 };
 
+// A memory transfer: the cycle it ended and its bytes (fills and write-backs).
+struct Transfer {
+  std::uint64_t cycle = 0;
+  std::uint32_t bytes = 0;
+  bool write = false;
+};
+
 struct ChainRecording {
   std::vector<StageRecording> stages;
+  std::vector<Transfer> transfers;  // in issue order (flushes last)
 };
 
 // Throws std::invalid_argument when the stages do not fit together: a latency or FIFO depth
@@ -106,7 +165,9 @@ struct ChainRecording {
 // stage's children leave the unit (no FIFO). With `rec`, also what every stage did in every cycle
 // (a separate instantiation of the loop: without it nothing is recorded and nothing is tested
 // per cycle); the result is the same either way.
-ChainResult simulate_chain(const std::vector<StageSpec>& stages, ChainRecording* rec = nullptr);
+// With `memory`, the stages' ports issue into it (without it a port is an error).
+ChainResult simulate_chain(const std::vector<StageSpec>& stages, ChainRecording* rec = nullptr,
+                           const MemoryChannel* memory = nullptr);
 
 // ---- the configuration -------------------------------------------------------------------
 
@@ -190,6 +251,10 @@ struct TimingConfig {
     int levels_per_cycle = 9;  // the RTL coverage and depth units: ceil(26 / 3), ceil(53 / 6)
   } logic;
 
+  // The memory system (fxr/timing/memory.hpp, docs/timing.md "Memory"): the depth, colour and
+  // texture caches and the one memory behind them. enabled false: today's ideal on-chip memory.
+  MemoryConfig memory;
+
   // The reciprocal unit as the interpolator uses it for `iterations` Newton-Raphson steps at the
   // default precision's widths.
   UnitTiming reciprocal(int iterations) const;
@@ -224,7 +289,9 @@ nlohmann::ordered_json timing_config_to_json(const TimingConfig& c);
 
 // The stages and jobs of one traced pass under a configuration. Throws std::invalid_argument for
 // an inconsistent trace.
-std::vector<StageSpec> build_stages(const TimingConfig& cfg, const PassTrace& pass);
+// With `map` (and cfg.memory.enabled) the depth, texture and rop stages get their memory ports.
+std::vector<StageSpec> build_stages(const TimingConfig& cfg, const PassTrace& pass,
+                                    const AddressMap* map = nullptr);
 
 struct PassTiming {
   std::string name;
@@ -237,6 +304,9 @@ struct TimingReport {
   std::vector<PassTiming> passes;
   std::vector<StageResult> stages;  // summed over the passes (absent in a pass: idle)
   int bottleneck = -1;              // index into stages
+  std::vector<CacheResult> caches;  // summed over the passes by cache (depth, color, texture)
+  MemoryResult memory;
+  bool memory_bound = false;  // the frame's bottleneck is the memory (see ChainResult)
   double frame_time_us() const { return clock_mhz > 0 ? double(cycles) / clock_mhz : 0.0; }
 };
 

@@ -172,14 +172,13 @@ class WorkRecorder {
                    std::int32_t color_surface);
   // One texel read by the quad being shaded (belongs to the FragmentWork recorded next).
   void tap(std::uint32_t surface, int level, int x, int y) {
-    pass().taps.push_back(TexelTap{std::uint16_t(surface), std::uint8_t(level), std::uint16_t(x),
-                                   std::uint16_t(y)});
+    pass().taps.push_back(
+        TexelTap{std::uint16_t(surface), std::uint8_t(level), std::uint16_t(x), std::uint16_t(y)});
   }
   // The fragment program's work for the quad recorded next; its taps are those recorded since
   // the previous fragment().
   void fragment(const FragmentWork& w);
-  void quad(int x, int y, std::uint8_t covered, std::uint8_t live, int interpolated,
-            int channels);
+  void quad(int x, int y, std::uint8_t covered, std::uint8_t live, int interpolated, int channels);
 
   // The current pass (begun by the first record when none was).
   const PassTrace& current_pass() { return pass(); }

@@ -1,11 +1,14 @@
 // fxr/timing/views.hpp — files people open to look at a frame's timing (docs/timing.md, "Traces"),
 // built from a FrameRecording (run_timing(cfg, trace, &rec)):
 //   - ChromeTrace: Chrome trace-event JSON (Perfetto, chrome://tracing): one track per stage with
-//     a slice per maximal run of busy / stalled / starved cycles, a counter per FIFO's occupancy,
-//     a track of the passes; 1 us of trace time = 1 cycle;
+//     a slice per maximal run of busy / stalled / starved / memory cycles, a counter per FIFO's
+//     occupancy, with a memory system a counter per cache's hit rate and one of the memory's
+//     bandwidth use (each over kMemoryCounterBins bins of the window), a track of the passes;
+//     1 us of trace time = 1 cycle;
 //   - Pipeview: a Kanata log (Konata): each triangle (or quad) as an instruction moving through
 //     the stages, stalls on lane 1;
-//   - utilization_csv: per window of N cycles, per stage the fractions busy / stalled / starved.
+//   - utilization_csv: per window of N cycles, per stage the fractions busy / stalled / starved
+//     (and stalled on memory), and the memory's bandwidth use, with a memory system.
 // Everything is integers and fixed formatting: the same recording gives the same bytes.
 #pragma once
 
@@ -28,6 +31,7 @@ struct CycleWindow {
 inline constexpr std::uint64_t kMaxTraceEvents = 4'000'000;
 inline constexpr std::uint64_t kMaxPipeviewLines = 20'000'000;
 inline constexpr std::uint64_t kMaxUtilizationRows = 1'000'000;
+inline constexpr std::uint64_t kMemoryCounterBins = 256;
 
 // One stage over the whole frame (the passes back to back; a pass without the stage: idle, its
 // FIFO empty).
@@ -57,8 +61,9 @@ class ChromeTrace {
   std::string title_;
   CycleWindow window_;
   double clock_mhz_ = 0;
-  std::vector<std::string> stages_, passes_, counters_;
+  std::vector<std::string> stages_, passes_, counters_, counter_arg_;
   std::vector<Event> events_;
+  void memory_counters(const TimingReport& rep, const FrameRecording& rec);
 };
 
 enum class PipeviewUnit { Triangle, Quad };
@@ -84,7 +89,9 @@ class Pipeview {
 };
 
 // "first_cycle,cycles,STAGE.busy,STAGE.stalled,STAGE.starved,..." then one row per window of
-// `window` cycles (the last may be shorter): the fractions of its cycles, 6 decimals.
+// `window` cycles (the last may be shorter): the fractions of its cycles, 6 decimals. With a
+// memory system also STAGE.memory per stage and a last column memory.bandwidth: the bytes whose
+// transfer ended in the window over bytes_per_cycle * its cycles.
 std::uint64_t utilization_rows(const TimingReport& rep, std::uint64_t window);
 void write_utilization_csv(std::ostream& os, const TimingReport& rep, const FrameRecording& rec,
                            std::uint64_t window);

@@ -1,0 +1,246 @@
+// The memory system's addresses, caches and ports (fxr/timing/memory.hpp, docs/timing.md
+// "Memory").
+#include "fxr/timing/memory.hpp"
+
+#include <algorithm>
+#include <array>
+#include <stdexcept>
+
+namespace fxr::timing {
+namespace {
+
+std::uint64_t align_up(std::uint64_t v, std::uint64_t a) {
+  return (v + a - 1) / a * a;
+}
+
+// The distinct lines a job touches, in first-touch order, each with whether it is written.
+class LineSet {
+ public:
+  void add(std::uint64_t line, bool write) {
+    for (auto& [l, w] : lines_) {
+      if (l == line) {
+        w = w || write;
+        return;
+      }
+    }
+    lines_.emplace_back(line, write);
+  }
+  void clear() { lines_.clear(); }
+  const std::vector<std::pair<std::uint64_t, bool>>& lines() const { return lines_; }
+
+ private:
+  std::vector<std::pair<std::uint64_t, bool>> lines_;
+};
+
+// The port of one cache: the job's lines through the cache, in order.
+class PortBuilder {
+ public:
+  PortBuilder(const char* name, const CacheConfig& cfg) : cache_(cfg), line_(cfg.line_bytes) {
+    port_.cache = name;
+    port_.mshrs = cfg.mshrs;
+  }
+  LineSet& lines() { return set_; }
+  std::uint64_t line_of(std::uint64_t address) const { return address / std::uint64_t(line_); }
+  void end_job() {
+    MemJob j;
+    j.first = std::uint32_t(port_.requests.size());
+    for (const auto& [line, write] : set_.lines()) {
+      const CacheModel::Outcome o = cache_.access(line * std::uint64_t(line_), write);
+      ++j.accesses;
+      j.hits += o.hit ? 1 : 0;
+      if (o.writeback) port_.requests.push_back(MemRequest{true, std::uint32_t(line_)});
+      if (!o.hit) port_.requests.push_back(MemRequest{false, std::uint32_t(line_)});
+      j.needs = std::max(j.needs, o.fill);
+    }
+    j.count = std::uint32_t(port_.requests.size()) - j.first;
+    port_.jobs.push_back(j);
+    set_.clear();
+  }
+  MemPort finish() {
+    port_.flush_bytes = cache_.flush() * std::uint64_t(line_);
+    port_.stats = cache_.stats();
+    return std::move(port_);
+  }
+
+ private:
+  CacheModel cache_;
+  int line_;
+  LineSet set_;
+  MemPort port_;
+};
+
+constexpr int kQuadDx[4] = {0, 1, 0, 1}, kQuadDy[4] = {0, 0, 1, 1};
+
+}  // namespace
+
+const char* name(Layout l) {
+  return l == Layout::Linear ? "linear" : "tiled";
+}
+
+bool parse(const std::string& s, Layout& out) {
+  if (s == "linear") {
+    out = Layout::Linear;
+  } else if (s == "tiled") {
+    out = Layout::Tiled;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+AddressMap::AddressMap(const std::vector<Surface>& surfaces, const MemoryConfig& cfg) {
+  std::uint64_t at = 0;
+  for (const Surface& s : surfaces) {
+    Placed p;
+    p.bytes = std::uint32_t(std::max(s.bytes_per_element, 1));
+    const bool fb = s.kind != SurfaceKind::Texture;
+    const Layout layout = fb ? cfg.framebuffer_layout : cfg.texture_layout;
+    p.block = layout == Layout::Linear
+                  ? 1u
+                  : std::uint32_t(fb ? std::max(cfg.framebuffer_tile, 1) : kTextureBlock);
+    at = align_up(at, kSurfaceAlign);
+    for (const Surface::Level& l : s.levels) {
+      at = align_up(at, kLevelAlign);
+      Level lv;
+      lv.base = at;
+      lv.width = std::uint32_t(std::max(l.width, 1));
+      lv.blocks_x = (lv.width + p.block - 1) / p.block;
+      const std::uint64_t rows = align_up(std::uint64_t(std::max(l.height, 1)), p.block);
+      at += std::uint64_t(lv.blocks_x) * p.block * rows * p.bytes;
+      p.levels.push_back(lv);
+    }
+    surfaces_.push_back(std::move(p));
+  }
+  end_ = at;
+}
+
+std::uint64_t AddressMap::address(std::uint32_t s, int level, int x, int y) const {
+  const Placed& p = surfaces_.at(s);
+  const Level& l = p.levels.at(std::size_t(level));
+  const std::uint64_t ux = std::uint64_t(x), uy = std::uint64_t(y);
+  if (p.block == 1) return l.base + (uy * l.width + ux) * p.bytes;
+  const std::uint64_t T = p.block;
+  const std::uint64_t block = (uy / T) * l.blocks_x + ux / T;
+  return l.base + (block * T * T + (uy % T) * T + ux % T) * p.bytes;
+}
+
+CacheStats& CacheStats::operator+=(const CacheStats& o) {
+  accesses += o.accesses;
+  hits += o.hits;
+  misses += o.misses;
+  reads += o.reads;
+  writes += o.writes;
+  fills += o.fills;
+  writebacks += o.writebacks;
+  flushed += o.flushed;
+  return *this;
+}
+
+CacheModel::CacheModel(const CacheConfig& cfg) : line_(cfg.line_bytes), ways_(cfg.ways) {
+  if (cfg.line_bytes < 1 || cfg.ways < 1 || cfg.mshrs < 1 ||
+      cfg.size_bytes < cfg.line_bytes * cfg.ways ||
+      cfg.size_bytes % (cfg.line_bytes * cfg.ways) != 0)
+    throw std::invalid_argument(
+        "timing: a cache's size must be a positive multiple of line_bytes * ways");
+  sets_ = std::uint64_t(cfg.size_bytes / (cfg.line_bytes * cfg.ways));
+  ways_v_.resize(std::size_t(sets_) * std::size_t(ways_));
+}
+
+CacheModel::Outcome CacheModel::access(std::uint64_t address, bool write) {
+  const std::uint64_t line = address / std::uint64_t(line_);
+  const std::uint64_t set = line % sets_, tag = line / sets_;
+  Way* w = &ways_v_[std::size_t(set) * std::size_t(ways_)];
+  ++clock_;
+  ++stats_.accesses;
+  ++(write ? stats_.writes : stats_.reads);
+  Outcome o;
+  Way* victim = nullptr;
+  for (int i = 0; i < ways_; ++i) {
+    if (w[i].valid && w[i].tag == tag) {
+      w[i].used = clock_;
+      w[i].dirty = w[i].dirty || write;
+      ++stats_.hits;
+      o.hit = true;
+      o.fill = w[i].fill;
+      return o;
+    }
+    if (!victim || (victim->valid && (!w[i].valid || w[i].used < victim->used))) victim = &w[i];
+  }
+  ++stats_.misses;
+  if (victim->valid && victim->dirty) {
+    o.writeback = true;
+    ++stats_.writebacks;
+  }
+  victim->valid = true;
+  victim->tag = tag;
+  victim->used = clock_;
+  victim->dirty = write;
+  victim->fill = std::int64_t(fills_++);
+  ++stats_.fills;
+  o.fill = victim->fill;
+  return o;
+}
+
+std::uint64_t CacheModel::flush() {
+  std::uint64_t n = 0;
+  for (Way& w : ways_v_) {
+    if (w.valid && w.dirty) {
+      w.dirty = false;
+      ++n;
+    }
+  }
+  stats_.writebacks += n;
+  stats_.flushed += n;
+  return n;
+}
+
+MemPort depth_port(const PassTrace& p, const AddressMap& map, const MemoryConfig& cfg) {
+  if (p.depth_surface < 0) return {};
+  PortBuilder b("depth", cfg.depth_cache);
+  const auto s = std::uint32_t(p.depth_surface);
+  for (const QuadWork& q : p.quads) {
+    for (int i = 0; i < 4; ++i) {
+      if (!(q.covered & (1u << i))) continue;
+      const bool write = p.depth_write && (q.live & (1u << i));
+      b.lines().add(b.line_of(map.address(s, 0, q.x + kQuadDx[i], q.y + kQuadDy[i])), write);
+    }
+    b.end_job();
+  }
+  return b.finish();
+}
+
+MemPort color_port(const PassTrace& p, const AddressMap& map, const MemoryConfig& cfg) {
+  if (p.color_surface < 0 || p.depth_only) return {};
+  PortBuilder b("color", cfg.color_cache);
+  const auto s = std::uint32_t(p.color_surface);
+  for (const QuadWork& q : p.quads) {
+    if (!q.live) continue;
+    for (int i = 0; i < 4; ++i)
+      if (q.live & (1u << i))
+        b.lines().add(b.line_of(map.address(s, 0, q.x + kQuadDx[i], q.y + kQuadDy[i])), true);
+    b.end_job();
+  }
+  return b.finish();
+}
+
+MemPort texture_port(const PassTrace& p, const AddressMap& map, const MemoryConfig& cfg) {
+  if (p.taps.empty()) return {};
+  PortBuilder b("texture", cfg.texture_cache);
+  for (const QuadWork& q : p.quads) {
+    if (!q.live) continue;
+    if (q.fragment != kNoFragment) {
+      const FragmentWork& f = p.fragments.at(q.fragment);
+      if (std::uint64_t(f.first_tap) + f.tap_count > p.taps.size())
+        throw std::invalid_argument("timing: pass " + p.name +
+                                    ": inconsistent trace: texel taps beyond the tap records");
+      for (std::uint32_t i = 0; i < f.tap_count; ++i) {
+        const TexelTap& t = p.taps[f.first_tap + i];
+        b.lines().add(b.line_of(map.address(t.surface, t.level, t.x, t.y)), false);
+      }
+    }
+    b.end_job();
+  }
+  return b.finish();
+}
+
+}  // namespace fxr::timing

@@ -1,0 +1,334 @@
+// The timing model's memory system (fxr/timing/memory.hpp, docs/timing.md "Memory"): addresses,
+// the LRU write-back cache, the ports, and the engine with a memory, each against counts derived
+// by hand from the stated rules.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "fxr/timing/memory.hpp"
+#include "fxr/timing/timing.hpp"
+
+namespace {
+
+using namespace fxr::timing;
+
+Surface surface(SurfaceKind kind, int bytes, std::vector<Surface::Level> levels) {
+  Surface s;
+  s.name = "s";
+  s.kind = kind;
+  s.bytes_per_element = bytes;
+  s.levels = std::move(levels);
+  return s;
+}
+
+// Linear: (y * W + x) * B from the surface's base; tiled T x T: blocks row-major over
+// ceil(W / T) blocks a row, elements row-major within a block. The second surface starts at the
+// next multiple of 4096 after the first (a 10 x 3 surface of 4-byte elements: 120 bytes, or
+// padded to 2 x 1 blocks of 8 x 8: 512 bytes).
+TEST(MemoryAddress, LinearAndTiledByHand) {
+  MemoryConfig lin;
+  lin.framebuffer_layout = Layout::Linear;
+  const std::vector<Surface> s = {surface(SurfaceKind::Depth, 4, {{10, 3}}),
+                                  surface(SurfaceKind::Color, 2, {{10, 3}})};
+  const AddressMap a(s, lin);
+  EXPECT_EQ(a.address(0, 0, 0, 0), 0u);
+  EXPECT_EQ(a.address(0, 0, 3, 2), (2u * 10 + 3) * 4);
+  EXPECT_EQ(a.address(1, 0, 0, 0), 4096u);
+  EXPECT_EQ(a.address(1, 0, 9, 1), 4096u + (10u + 9) * 2);
+
+  MemoryConfig tiled;  // framebuffer_tile 8
+  const AddressMap t(s, tiled);
+  // (9, 2): block (1, 0), element (1, 2) in it: (1 * 64 + 2 * 8 + 1) * 4.
+  EXPECT_EQ(t.address(0, 0, 9, 2), (64u + 16 + 1) * 4);
+  EXPECT_EQ(t.address(0, 0, 7, 7), (7u * 8 + 7) * 4);
+  EXPECT_EQ(t.address(1, 0, 0, 0), 4096u);
+
+  // A texture's levels, 4 x 4 blocks, each level at a multiple of 256: 8 x 8 RGBA8 = 256 bytes,
+  // then 4 x 4 = 64, then 2 x 2 padded to one block = 64.
+  const std::vector<Surface> tex = {surface(SurfaceKind::Texture, 4, {{8, 8}, {4, 4}, {2, 2}})};
+  const AddressMap m(tex, tiled);
+  // (5, 6): block (1, 1), two blocks a row: block 3; element (1, 2) in it.
+  EXPECT_EQ(m.address(0, 0, 5, 6), (3u * 16 + 2 * 4 + 1) * 4);
+  EXPECT_EQ(m.address(0, 1, 0, 0), 256u);
+  EXPECT_EQ(m.address(0, 2, 1, 1), 512u + (4u + 1) * 4);
+  EXPECT_EQ(m.end(), 512u + 64);
+}
+
+// 2 sets x 2 ways of 16-byte lines (64 bytes). Lines 0, 2, 4 map to set 0; 1, 3 to set 1.
+//   r 0   miss (fill 0)          set 0: {0}
+//   w 2   miss (fill 1), dirty   set 0: {0, 2*}
+//   r 0   hit (fill 0)           0 becomes most recent
+//   r 4   miss (fill 2): evicts the LRU line 2, dirty -> write-back
+//   r 1   miss (fill 3)          set 1: {1}
+//   w 4   hit (fill 2), dirty
+//   r 2   miss (fill 4): evicts 0 (clean, LRU)
+//   flush: 4 is dirty -> 1 write-back
+TEST(MemoryCache, LruWriteBackWriteAllocateByHand) {
+  CacheConfig c;
+  c.size_bytes = 64;
+  c.line_bytes = 16;
+  c.ways = 2;
+  CacheModel m(c);
+  struct Step {
+    std::uint64_t line;
+    bool write, hit, writeback;
+    std::int64_t fill;
+  };
+  const Step steps[] = {{0, false, false, false, 0}, {2, true, false, false, 1},
+                        {0, false, true, false, 0},  {4, false, false, true, 2},
+                        {1, false, false, false, 3}, {4, true, true, false, 2},
+                        {2, false, false, false, 4}};
+  for (const Step& s : steps) {
+    const CacheModel::Outcome o = m.access(s.line * 16 + 5, s.write);
+    EXPECT_EQ(o.hit, s.hit) << s.line;
+    EXPECT_EQ(o.writeback, s.writeback) << s.line;
+    EXPECT_EQ(o.fill, s.fill) << s.line;
+  }
+  EXPECT_EQ(m.flush(), 1u);
+  EXPECT_EQ(m.flush(), 0u);
+  const CacheStats& st = m.stats();
+  EXPECT_EQ(st.accesses, 7u);
+  EXPECT_EQ(st.hits, 2u);
+  EXPECT_EQ(st.misses, 5u);
+  EXPECT_EQ(st.fills, 5u);
+  EXPECT_EQ(st.writebacks, 2u);
+  EXPECT_EQ(st.flushed, 1u);
+  EXPECT_EQ(st.writes, 2u);
+  EXPECT_EQ(st.reads, 5u);
+}
+
+TEST(MemoryCache, RejectsABadShape) {
+  CacheConfig c;
+  c.size_bytes = 100;  // not a multiple of 64 * 4
+  EXPECT_THROW(CacheModel{c}, std::invalid_argument);
+  c.size_bytes = 128;  // smaller than one set
+  EXPECT_THROW(CacheModel{c}, std::invalid_argument);
+}
+
+// One stage (the last) of N one-cycle jobs, each with one 64-byte fill, one MSHR, memory 64
+// bytes a cycle and latency L. Fill i is issued in cycle t_i, its transfer ends in t_i + 1, its
+// data is there at t_i + 1 + L, when the MSHR frees: t_i = i (L + 1). Each job is done in its
+// issue cycle; its result is valid at max(t_i + 1, t_i + 1 + L). So the frame is
+// (N - 1)(L + 1) + 1 + L = N (L + 1) cycles, the stage busy N cycles and stalled on memory
+// (N - 1) L of them.
+std::shared_ptr<const MemPort> fills_port(std::uint32_t n, int mshrs, std::uint32_t bytes) {
+  MemPort p;
+  p.cache = "texture";
+  p.mshrs = mshrs;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    p.requests.push_back(MemRequest{false, bytes});
+    p.jobs.push_back(MemJob{i, 1, std::int64_t(i)});
+  }
+  p.stats.fills = n;
+  return std::make_shared<const MemPort>(std::move(p));
+}
+
+TEST(MemoryEngine, OneMshrSerializesTheLatencyByHand) {
+  for (const auto& [n, L] : {std::pair{10u, 100}, {1u, 5}, {7u, 0}}) {
+    StageSpec s{"texture", 1, 0, std::vector<Job>(n, Job{1, 0, true}), fills_port(n, 1, 64)};
+    const MemoryChannel mem{64, L};
+    const ChainResult r = simulate_chain({s}, nullptr, &mem);
+    EXPECT_EQ(r.cycles, std::uint64_t(n) * std::uint64_t(L + 1)) << n << " " << L;
+    EXPECT_EQ(r.stages[0].busy, n);
+    EXPECT_EQ(r.stages[0].memory, std::uint64_t(n - 1) * std::uint64_t(L));
+    EXPECT_EQ(r.stages[0].stalled, 0u);
+    EXPECT_EQ(r.memory.bytes_read, 64u * n);
+    ASSERT_EQ(r.caches.size(), 1u);
+    EXPECT_EQ(r.caches[0].mshr_high_water, 1);
+  }
+}
+
+// The same with MSHRs enough and 16 bytes a cycle: a fill issued every cycle, the transfers back
+// to back, transfer i ends in 4 (i + 1), its data at 4 (i + 1) + L; the frame ends with the last:
+// 4 N + L, the memory busy 4 N of them (bandwidth-bound).
+TEST(MemoryEngine, BandwidthBoundByHand) {
+  const std::uint32_t n = 50;
+  const int L = 30;
+  StageSpec s{"texture", 1, 0, std::vector<Job>(n, Job{1, 0, true}), fills_port(n, 1000, 64)};
+  const MemoryChannel mem{16, L};
+  const ChainResult r = simulate_chain({s}, nullptr, &mem);
+  EXPECT_EQ(r.cycles, 4u * n + std::uint64_t(L));
+  EXPECT_EQ(r.memory.transfer_cycles(), 4u * n);
+  EXPECT_EQ(r.stages[0].memory, 0u);
+  EXPECT_TRUE(r.memory_bound);
+}
+
+// An item handed on waits for its fill: a producer whose one job fills a line (latency 40, 64
+// bytes at 64 a cycle: data at 1 + 40) feeds a consumer of one one-cycle job, which can take the
+// item from cycle 41 and whose result (latency 1) is valid at 42.
+TEST(MemoryEngine, AnItemWaitsForItsFill) {
+  StageSpec a{"depth", 1, 0, {Job{1, 1, true}}, fills_port(1, 4, 64)};
+  StageSpec b{"rop", 1, 4, {Job{1, 0, true}}};
+  const MemoryChannel mem{64, 40};
+  const ChainResult r = simulate_chain({a, b}, nullptr, &mem);
+  EXPECT_EQ(r.cycles, 42u);
+  EXPECT_EQ(r.stages[1].starved, 41u);
+}
+
+TEST(MemoryEngine, PortsWithoutAMemoryOrWithTheWrongJobsAreErrors) {
+  StageSpec s{"texture", 1, 0, std::vector<Job>(3, Job{1, 0, true}), fills_port(3, 1, 64)};
+  EXPECT_THROW(simulate_chain({s}), std::invalid_argument);
+  s.jobs.pop_back();
+  const MemoryChannel mem{64, 1};
+  EXPECT_THROW(simulate_chain({s}, nullptr, &mem), std::invalid_argument);
+}
+
+// A pass of W x H pixels in full quads: one covered, live quad per 2 x 2 block, row by row.
+PassTrace full_screen(int w, int h) {
+  PassTrace p;
+  p.width = w;
+  p.height = h;
+  p.depth_surface = 0;
+  p.color_surface = 1;
+  p.has_front_end = false;
+  p.tile_levels = {4};
+  p.setup.push_back(SetupWork{});
+  p.walk_groups.push_back(0);
+  for (int ty = 0; ty < h; ty += 4) {
+    for (int tx = 0; tx < w; tx += 4) {
+      TileGroupWork g;
+      g.tested[0] = 1;
+      g.accepted[0] = 1;
+      g.quads = 4;
+      p.groups.push_back(g);
+      ++p.walk_groups.back();
+      for (int qy = ty; qy < ty + 4; qy += 2)
+        for (int qx = tx; qx < tx + 4; qx += 2) {
+          QuadWork q;
+          q.x = std::uint16_t(qx);
+          q.y = std::uint16_t(qy);
+          q.covered = q.live = 0xF;
+          p.quads.push_back(q);
+        }
+    }
+  }
+  return p;
+}
+
+WorkTrace full_screen_trace(int w, int h, int depth_bytes) {
+  WorkTrace t;
+  t.surfaces = {surface(SurfaceKind::Depth, depth_bytes, {{w, h}}),
+                surface(SurfaceKind::Color, 4, {{w, h}})};
+  t.passes.push_back(full_screen(w, h));
+  return t;
+}
+
+// A full-screen D24 quad with linear layouts and 8-byte lines (one row of a quad): no line is
+// touched twice, so every depth and colour line is read once (the fill; write-allocate for
+// colour) and written once (evicted or flushed): 4 W H bytes each way for each buffer, 16 W H
+// in all. At 8 bytes a cycle that is 2 W H transfer cycles, twice the pipeline's one quad (4
+// pixels, 64 bytes) a cycle: memory-bound, the memory never idle once the requests back up. It
+// idles only before the first request (the upstream latencies and set-up: under 32 cycles),
+// while the last quads' colour writes wait for their depth reads (one latency), and while the
+// last colour fill's data travels back (one more): the frame is the transfers plus at most
+// 32 + 2 latencies.
+TEST(MemoryMicro, FullScreenD24IsBandwidthBound) {
+  const int W = 64, H = 32;
+  TimingConfig c;
+  c.memory.framebuffer_layout = Layout::Linear;
+  c.memory.bytes_per_cycle = 8;
+  for (CacheConfig* k : {&c.memory.depth_cache, &c.memory.color_cache}) {
+    k->size_bytes = 64;
+    k->line_bytes = 8;
+    k->ways = 2;
+    k->mshrs = 64;
+  }
+  const TimingReport r = run_timing(c, full_screen_trace(W, H, 4));
+  const std::uint64_t bytes = 16ull * W * H;
+  EXPECT_EQ(r.memory.bytes_read, bytes / 2);
+  EXPECT_EQ(r.memory.bytes_written, bytes / 2);
+  const std::uint64_t transfer = bytes / 8;
+  EXPECT_EQ(r.memory.transfer_cycles(), transfer);
+  ASSERT_EQ(r.caches.size(), 2u);
+  for (const CacheResult& k : r.caches) {
+    EXPECT_EQ(k.stats.hits, 0u) << k.name;
+    EXPECT_EQ(k.stats.fills, 2ull * W * H / 4) << k.name;  // two 8-byte lines a quad
+  }
+  EXPECT_TRUE(r.memory_bound);
+  const std::uint64_t head = 32 + 2 * std::uint64_t(c.memory.latency);
+  EXPECT_GE(r.cycles, transfer);
+  EXPECT_LE(r.cycles, transfer + head);
+  // D16: the depth traffic halves (2 bytes a pixel, 4-byte lines would be needed for one line a
+  // row; with 8-byte lines two quads' rows share a line in D16, so count bytes, not lines).
+  const TimingReport r16 = run_timing(c, full_screen_trace(W, H, 2));
+  EXPECT_EQ(r16.memory.bytes_read + r16.memory.bytes_written, bytes - 4ull * W * H);
+}
+
+// A texture walk with a known stride: N quads each read one texel at (k s, 0) of a linear
+// 4096 x 1 RGBA8 texture, 64-byte lines of 16 texels and a cache larger than the walk. Stride 1:
+// one miss per 16 texels; stride 16 or more: every tap a new line.
+TEST(MemoryMicro, TextureStrideGivesItsMissCount) {
+  for (const int stride : {1, 2, 4, 16, 32}) {
+    PassTrace p;
+    const int n = 128;
+    for (int k = 0; k < n; ++k) {
+      QuadWork q;
+      q.covered = q.live = 1;
+      q.fragment = std::uint32_t(k);
+      p.quads.push_back(q);
+      FragmentWork f;
+      f.texture_taps = 1;
+      f.first_tap = std::uint32_t(k);
+      f.tap_count = 1;
+      p.fragments.push_back(f);
+      p.taps.push_back(TexelTap{0, 0, std::uint16_t(k * stride), 0});
+    }
+    MemoryConfig m;
+    m.texture_layout = Layout::Linear;
+    m.texture_cache.size_bytes = 1 << 16;
+    const AddressMap map({surface(SurfaceKind::Texture, 4, {{4096, 1}})}, m);
+    const MemPort port = texture_port(p, map, m);
+    const std::uint64_t texels_per_line = 16;
+    const std::uint64_t misses =
+        stride >= 16 ? n : (std::uint64_t(n) * stride + texels_per_line - 1) / texels_per_line;
+    EXPECT_EQ(port.stats.misses, misses) << stride;
+    EXPECT_EQ(port.stats.accesses, std::uint64_t(n)) << stride;
+    EXPECT_EQ(port.requests.size(), misses) << stride;
+    EXPECT_EQ(port.flush_bytes, 0u);
+  }
+}
+
+// The depth port reads each covered pixel's line and writes those of live pixels when depth
+// writes are on; a quad in one 8 x 8 tile touches one line of 64 bytes (two rows of 8 D24
+// pixels), and the next three quads along the row hit it.
+TEST(MemoryPorts, DepthQuadsShareATiledLine) {
+  WorkTrace t = full_screen_trace(8, 8, 4);
+  MemoryConfig m;  // tiled 8 x 8, 64-byte lines
+  const AddressMap map(t.surfaces, m);
+  const MemPort d = depth_port(t.passes[0], map, m);
+  // 16 quads; the 8 x 8 block is 4 lines (rows 0-1, 2-3, 4-5, 6-7), quad (x, y) touches line
+  // y / 2: 4 misses, 12 hits.
+  EXPECT_EQ(d.stats.accesses, 16u);
+  EXPECT_EQ(d.stats.misses, 4u);
+  EXPECT_EQ(d.flush_bytes, 4u * 64);
+  t.passes[0].depth_write = false;
+  EXPECT_EQ(depth_port(t.passes[0], map, m).flush_bytes, 0u);
+}
+
+TEST(MemoryConfig, ParsesAndRejectsWithTheKeyPath) {
+  const TimingConfig c = parse_timing_config(
+      R"({"memory": {"bytes_per_cycle": 16, "texture_layout": "linear",
+          "depth_cache": {"size_bytes": 8192, "ways": 2, "replacement": "lru"}}})",
+      "t.json");
+  EXPECT_EQ(c.memory.bytes_per_cycle, 16);
+  EXPECT_EQ(c.memory.texture_layout, Layout::Linear);
+  EXPECT_EQ(c.memory.depth_cache.size_bytes, 8192);
+  EXPECT_EQ(c.memory.depth_cache.ways, 2);
+  const auto fails = [](const std::string& text, const std::string& what) {
+    try {
+      parse_timing_config(text, "t.json");
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  fails(R"({"memory": {"depth_cache": {"size_bytes": 1000}}})", "memory.depth_cache.size_bytes");
+  fails(R"({"memory": {"texture_layout": "swizzled"}})", "memory.texture_layout");
+  fails(R"({"memory": {"color_cache": {"assoc": 2}}})", "assoc");
+  fails(R"({"memory": {"color_cache": {"replacement": "random"}}})", "replacement");
+  fails(R"({"memory": {"bytes_per_cycle": 0}})", "memory.bytes_per_cycle");
+  const TimingConfig o = timing_config_from_overrides({"memory.enabled=false"});
+  EXPECT_FALSE(o.memory.enabled);
+}
+
+}  // namespace
