@@ -40,12 +40,12 @@ class PortBuilder {
     port_.mshrs = cfg.mshrs;
   }
   LineSet& lines() { return set_; }
-  std::uint64_t line_of(std::uint64_t address) const { return address / std::uint64_t(line_); }
+  std::uint64_t line_of(std::uint64_t address) const { return cache_.line_of(address); }
   void end_job() {
     MemJob j;
     j.first = std::uint32_t(port_.requests.size());
     for (const auto& [line, write] : set_.lines()) {
-      const CacheModel::Outcome o = cache_.access(line * std::uint64_t(line_), write);
+      const CacheModel::Outcome o = cache_.access_line(line, write);
       ++j.accesses;
       j.hits += o.hit ? 1 : 0;
       if (o.writeback) port_.requests.push_back(MemRequest{true, std::uint32_t(line_)});
@@ -70,6 +70,16 @@ class PortBuilder {
 };
 
 constexpr int kQuadDx[4] = {0, 1, 0, 1}, kQuadDy[4] = {0, 0, 1, 1};
+
+// Every covered pixel of the pass's quads lies in the framebuffer surface `s`.
+void check_surface(const PassTrace& p, const AddressMap& map, std::uint32_t s) {
+  for (const QuadWork& q : p.quads)
+    for (int i = 0; i < 4; ++i)
+      if ((q.covered & (1u << i)) && !map.contains(s, 0, q.x + kQuadDx[i], q.y + kQuadDy[i]))
+        throw std::invalid_argument("timing: pass " + p.name +
+                                    ": inconsistent trace: a quad's pixel outside the "
+                                    "framebuffer surface");
+}
 
 }  // namespace
 
@@ -98,12 +108,14 @@ AddressMap::AddressMap(const std::vector<Surface>& surfaces, const MemoryConfig&
     p.block = layout == Layout::Linear
                   ? 1u
                   : std::uint32_t(fb ? std::max(cfg.framebuffer_tile, 1) : kTextureBlock);
+    if ((p.block & (p.block - 1)) == 0) p.block_shift = __builtin_ctz(p.block);
     at = align_up(at, kSurfaceAlign);
     for (const Surface::Level& l : s.levels) {
       at = align_up(at, kLevelAlign);
       Level lv;
       lv.base = at;
       lv.width = std::uint32_t(std::max(l.width, 1));
+      lv.height = std::uint32_t(std::max(l.height, 1));
       lv.blocks_x = (lv.width + p.block - 1) / p.block;
       const std::uint64_t rows = align_up(std::uint64_t(std::max(l.height, 1)), p.block);
       at += std::uint64_t(lv.blocks_x) * p.block * rows * p.bytes;
@@ -115,10 +127,16 @@ AddressMap::AddressMap(const std::vector<Surface>& surfaces, const MemoryConfig&
 }
 
 std::uint64_t AddressMap::address(std::uint32_t s, int level, int x, int y) const {
-  const Placed& p = surfaces_.at(s);
-  const Level& l = p.levels.at(std::size_t(level));
+  const Placed& p = surfaces_[s];
+  const Level& l = p.levels[std::size_t(level)];
   const std::uint64_t ux = std::uint64_t(x), uy = std::uint64_t(y);
   if (p.block == 1) return l.base + (uy * l.width + ux) * p.bytes;
+  if (p.block_shift >= 0) {
+    const int k = p.block_shift;
+    const std::uint64_t m = p.block - 1;
+    const std::uint64_t block = (uy >> k) * l.blocks_x + (ux >> k);
+    return l.base + (((block << k) + (uy & m)) << k | (ux & m)) * p.bytes;
+  }
   const std::uint64_t T = p.block;
   const std::uint64_t block = (uy / T) * l.blocks_x + ux / T;
   return l.base + (block * T * T + (uy % T) * T + ux % T) * p.bytes;
@@ -143,12 +161,14 @@ CacheModel::CacheModel(const CacheConfig& cfg) : line_(cfg.line_bytes), ways_(cf
     throw std::invalid_argument(
         "timing: a cache's size must be a positive multiple of line_bytes * ways");
   sets_ = std::uint64_t(cfg.size_bytes / (cfg.line_bytes * cfg.ways));
+  if ((sets_ & (sets_ - 1)) == 0) set_shift_ = __builtin_ctzll(sets_);
+  if ((line_ & (line_ - 1)) == 0) line_shift_ = __builtin_ctz(unsigned(line_));
   ways_v_.resize(std::size_t(sets_) * std::size_t(ways_));
 }
 
-CacheModel::Outcome CacheModel::access(std::uint64_t address, bool write) {
-  const std::uint64_t line = address / std::uint64_t(line_);
-  const std::uint64_t set = line % sets_, tag = line / sets_;
+CacheModel::Outcome CacheModel::access_line(std::uint64_t line, bool write) {
+  const std::uint64_t set = set_shift_ >= 0 ? line & (sets_ - 1) : line % sets_;
+  const std::uint64_t tag = set_shift_ >= 0 ? line >> set_shift_ : line / sets_;
   Way* w = &ways_v_[std::size_t(set) * std::size_t(ways_)];
   ++clock_;
   ++stats_.accesses;
@@ -198,6 +218,7 @@ MemPort depth_port(const PassTrace& p, const AddressMap& map, const MemoryConfig
   if (p.depth_surface < 0) return {};
   PortBuilder b("depth", cfg.depth_cache);
   const auto s = std::uint32_t(p.depth_surface);
+  check_surface(p, map, s);
   for (const QuadWork& q : p.quads) {
     for (int i = 0; i < 4; ++i) {
       if (!(q.covered & (1u << i))) continue;
@@ -213,6 +234,7 @@ MemPort color_port(const PassTrace& p, const AddressMap& map, const MemoryConfig
   if (p.color_surface < 0 || p.depth_only) return {};
   PortBuilder b("color", cfg.color_cache);
   const auto s = std::uint32_t(p.color_surface);
+  check_surface(p, map, s);
   for (const QuadWork& q : p.quads) {
     if (!q.live) continue;
     for (int i = 0; i < 4; ++i)
@@ -235,6 +257,9 @@ MemPort texture_port(const PassTrace& p, const AddressMap& map, const MemoryConf
                                     ": inconsistent trace: texel taps beyond the tap records");
       for (std::uint32_t i = 0; i < f.tap_count; ++i) {
         const TexelTap& t = p.taps[f.first_tap + i];
+        if (!map.contains(t.surface, t.level, t.x, t.y))
+          throw std::invalid_argument("timing: pass " + p.name +
+                                      ": inconsistent trace: a texel tap outside its surface");
         b.lines().add(b.line_of(map.address(t.surface, t.level, t.x, t.y)), false);
       }
     }

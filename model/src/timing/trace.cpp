@@ -45,6 +45,8 @@ void WorkRecorder::framebuffer(int width, int height, std::uint32_t depth_surfac
   PassTrace& p = pass();
   p.width = width;
   p.height = height;
+  // A quad record per 2 x 2 pixels once over (grown geometrically beyond).
+  p.quads.reserve(std::size_t(width / 2 + 1) * std::size_t(height / 2 + 1));
   p.depth_surface = std::int32_t(depth_surface);
   p.depth_write = depth_write;
   p.color_surface = color_surface;

@@ -67,12 +67,25 @@ class AddressMap {
  private:
   struct Level {
     std::uint64_t base = 0;
-    std::uint32_t width = 0, blocks_x = 0;
+    std::uint32_t width = 0, height = 0, blocks_x = 0;
   };
   struct Placed {
     std::uint32_t bytes = 4, block = 1;  // block 1: linear
+    int block_shift = -1;                // log2(block) when a power of two
     std::vector<Level> levels;
   };
+
+ public:
+  // Whether element (x, y) of `level` of surface `s` exists (a trace's tap is checked with it).
+  bool contains(std::uint32_t s, int level, int x, int y) const {
+    if (s >= surfaces_.size() || level < 0 ||
+        std::size_t(level) >= surfaces_[s].levels.size() || x < 0 || y < 0)
+      return false;
+    const Level& l = surfaces_[s].levels[std::size_t(level)];
+    return std::uint32_t(x) < l.width && std::uint32_t(y) < l.height;
+  }
+
+ private:
   std::vector<Placed> surfaces_;
   std::uint64_t end_ = 0;
 };
@@ -99,7 +112,16 @@ class CacheModel {
     std::int64_t fill = -1;  // the fill that brought this line in (index in fill order)
   };
   // One line access (the address of any byte of the line).
-  Outcome access(std::uint64_t address, bool write);
+  Outcome access(std::uint64_t address, bool write) {
+    return access_line(line_shift_ >= 0 ? address >> line_shift_ : address / std::uint64_t(line_),
+                       write);
+  }
+  // The same by line number (address / line_bytes).
+  Outcome access_line(std::uint64_t line, bool write);
+  // The line number of an address.
+  std::uint64_t line_of(std::uint64_t address) const {
+    return line_shift_ >= 0 ? address >> line_shift_ : address / std::uint64_t(line_);
+  }
   // Writes back every dirty line (the count) and keeps the lines clean.
   std::uint64_t flush();
   const CacheStats& stats() const { return stats_; }
@@ -113,6 +135,8 @@ class CacheModel {
   };
   int line_, ways_;
   std::uint64_t sets_;
+  int set_shift_ = -1;   // log2(sets_) when a power of two
+  int line_shift_ = -1;  // log2(line_) when a power of two
   std::vector<Way> ways_v_;
   std::uint64_t clock_ = 0, fills_ = 0;
   CacheStats stats_;
