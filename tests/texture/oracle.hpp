@@ -90,6 +90,11 @@ inline int oracle_wrap(Wrap w, std::int64_t i, int n) {
   return 0;
 }
 
+// One texel the filter reads: its level and coordinates after wrapping.
+struct OracleTap {
+  int level, x, y;
+};
+
 // A level's filtered value per channel as an exact rational: num / 2^den_log2.
 struct Rational4 {
   std::array<std::int64_t, 4> num{};
@@ -109,14 +114,18 @@ inline void oracle_linear_coord(std::int64_t num, int cf, int sb, std::int64_t& 
   aq = floor_div(2 * frac_num * (std::int64_t(1) << sb) + d2, 2 * d2);
 }
 
+// `taps` (optional) gets the texels read: nearest 1, bilinear 4 in the spec's order (i0j0, i1j0,
+// i0j1, i1j1).
 inline Rational4 oracle_level(const Texture& tex, int level, Filter f, Wrap ws, Wrap wt,
-                              std::int32_t s, std::int32_t t, const TexturePrecision& p) {
+                              std::int32_t s, std::int32_t t, const TexturePrecision& p,
+                              std::vector<OracleTap>* taps = nullptr) {
   const int w = tex.level(level).width, h = tex.level(level).height;
   const std::int64_t un = std::int64_t(s) * w, vn = std::int64_t(t) * h;  // / 2^cf
   Rational4 r;
   if (f == Filter::Nearest) {
     const int x = oracle_wrap(ws, floor_div(un, std::int64_t(1) << p.coord_frac_bits), w);
     const int y = oracle_wrap(wt, floor_div(vn, std::int64_t(1) << p.coord_frac_bits), h);
+    if (taps) taps->push_back({level, x, y});
     for (int c = 0; c < 4; ++c)
       r.num[std::size_t(c)] = tex.texel(level, x, y)[std::size_t(c)];
     r.den_log2 = 0;
@@ -128,6 +137,8 @@ inline Rational4 oracle_level(const Texture& tex, int level, Filter f, Wrap ws, 
   const std::int64_t one = std::int64_t(1) << p.subtexel_bits;
   const int x0 = oracle_wrap(ws, i0, w), x1 = oracle_wrap(ws, i0 + 1, w);
   const int y0 = oracle_wrap(wt, j0, h), y1 = oracle_wrap(wt, j0 + 1, h);
+  if (taps)
+    taps->insert(taps->end(), {{level, x0, y0}, {level, x1, y0}, {level, x0, y1}, {level, x1, y1}});
   for (std::size_t c = 0; c < 4; ++c) {
     // Vulkan: τ = (1−α)(1−β)τ_i0j0 + α(1−β)τ_i1j0 + (1−α)βτ_i0j1 + αβτ_i1j1
     r.num[c] = (one - a) * (one - b) * tex.texel(level, x0, y0)[c] +
@@ -144,13 +155,16 @@ inline std::int64_t oracle_round(std::int64_t num, int d) {
 }
 
 // The whole sample with an explicit λ (lod / 2^LF), from the Vulkan spec's selection rules.
+// `taps` (optional) gets the texels read, level by level; a second level of blend weight δ = 0
+// is not read (it contributes nothing).
 inline Texel oracle_sample(const Texture& tex, const SamplerConfig& cfg, std::int32_t s,
-                           std::int32_t t, std::int32_t lod) {
+                           std::int32_t t, std::int32_t lod,
+                           std::vector<OracleTap>* taps = nullptr) {
   const TexturePrecision& p = cfg.precision;
   const std::int64_t one = std::int64_t(1) << p.lod_frac_bits;
   const int q = tex.num_levels() - 1;
   auto level_value = [&](int level, Filter f) {
-    return oracle_level(tex, level, f, cfg.wrap_s, cfg.wrap_t, s, t, p);
+    return oracle_level(tex, level, f, cfg.wrap_s, cfg.wrap_t, s, t, p, taps);
   };
   Texel out{};
   auto round_out = [&](const Rational4& r) {
@@ -173,7 +187,7 @@ inline Texel oracle_sample(const Texture& tex, const SamplerConfig& cfg, std::in
   const std::int64_t delta = lam - d * one;
   const Rational4 lo = level_value(d, cfg.min);
   if (d >= q) return round_out(lo);
-  const Rational4 hi = level_value(d + 1, cfg.min);
+  const Rational4 hi = delta == 0 ? lo : level_value(d + 1, cfg.min);
   // Both have the same denominator (the same filter): blend = ((1−δ)·lo + δ·hi).
   Rational4 r;
   for (std::size_t c = 0; c < 4; ++c)

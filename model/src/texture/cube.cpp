@@ -76,7 +76,7 @@ CubeMap CubeMap::from_faces(std::array<Texture, 6> faces, const std::string& nam
                                   std::to_string(faces[0].width()) + " with " +
                                   std::to_string(faces[0].num_levels()));
   }
-  return CubeMap{std::move(faces)};
+  return CubeMap{std::move(faces), name};
 }
 
 CubeMap CubeMap::from_cross_rgba8(int width, int height, const std::vector<Texel>& texels,
@@ -136,7 +136,7 @@ CubeCoord cube_project(CubeFace face, float rx, float ry, float rz, const Textur
 
 void sample_cube_quad(const CubeMap& cube, const SamplerConfig& cfg,
                       const std::array<std::array<float, 3>, 4>& dir, std::uint8_t live_mask,
-                      std::array<Texel, 4>& rgba_out, TextureStats& stats) {
+                      std::array<Texel, 4>& rgba_out, TextureStats& stats, TexelSink* sink) {
   rgba_out = {};
   if ((live_mask & 0xF) == 0 || cube.faces[0].empty()) return;
   ++stats.quads;
@@ -163,7 +163,7 @@ void sample_cube_quad(const CubeMap& cube, const SamplerConfig& cfg,
     if (!(live_mask & (1u << i))) continue;
     const CubeCoord c = cube_face_coords(dir[i][0], dir[i][1], dir[i][2], cfg.precision);
     ++stats.cube_faces[std::size_t(c.face)];
-    rgba_out[i] = sample_lod(cube.faces[std::size_t(c.face)], face_cfg, c.s, c.t, lod, stats);
+    rgba_out[i] = sample_lod(cube.faces[std::size_t(c.face)], face_cfg, c.s, c.t, lod, stats, sink);
   }
 }
 

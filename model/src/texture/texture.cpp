@@ -52,11 +52,12 @@ int wrap_coord(Wrap w, std::int64_t i, int size) {
   return 0;
 }
 
-// Per-channel filtered sum of one level with 2*SB fraction bits (nearest: texel << 2SB).
+// Per-channel filtered sum of one level with 2*SB fraction bits (nearest: texel << 2SB). The
+// texels read are reported to `sink` (when set) after the arithmetic, in the order read.
 using Sum = std::array<std::int64_t, 4>;
 
 Sum filter_level(const Texture& tex, const SamplerConfig& cfg, Filter f, int level, std::int32_t s,
-                 std::int32_t t, TextureStats& stats) {
+                 std::int32_t t, TextureStats& stats, TexelSink* sink) {
   const MipLevel& l = tex.level(level);
   const int cf = cfg.precision.coord_frac_bits;
   const int sb = cfg.precision.subtexel_bits;
@@ -72,6 +73,7 @@ Sum filter_level(const Texture& tex, const SamplerConfig& cfg, Filter f, int lev
     for (int ch = 0; ch < 4; ++ch)
       out[std::size_t(ch)] = std::int64_t(c[std::size_t(ch)]) << (2 * sb);
     stats.texel_fetches += 1;
+    if (sink) sink->texel(tex, level, x, y);
     return out;
   }
   // Linear: i0 = floor(u - 1/2), alpha = frac(u - 1/2) quantized to u0.SB, round half up.
@@ -97,11 +99,17 @@ Sum filter_level(const Texture& tex, const SamplerConfig& cfg, Filter f, int lev
   for (std::size_t ch = 0; ch < 4; ++ch)
     out[ch] = w00 * c00[ch] + w10 * c10[ch] + w01 * c01[ch] + w11 * c11[ch];
   stats.texel_fetches += 4;
+  if (sink) {
+    sink->texel(tex, level, x0, y0);
+    sink->texel(tex, level, x1, y0);
+    sink->texel(tex, level, x0, y1);
+    sink->texel(tex, level, x1, y1);
+  }
   return out;
 }
 
 Texel sample_one(const Texture& tex, const SamplerConfig& cfg, std::int32_t s, std::int32_t t,
-                 std::int32_t lod, TextureStats& stats) {
+                 std::int32_t lod, TextureStats& stats, TexelSink* sink) {
   const int sb = cfg.precision.subtexel_bits;
   const int lf = cfg.precision.lod_frac_bits;
   ++stats.samples;
@@ -113,28 +121,28 @@ Texel sample_one(const Texture& tex, const SamplerConfig& cfg, std::int32_t s, s
   };
   if (lod <= 0) {  // magnification (Vulkan: λ <= 0)
     ++stats.magnified;
-    return finish(filter_level(tex, cfg, cfg.mag, 0, s, t, stats), 2 * sb);
+    return finish(filter_level(tex, cfg, cfg.mag, 0, s, t, stats, sink), 2 * sb);
   }
   ++stats.minified;
   const int q = tex.num_levels() - 1;
   const std::int64_t one = std::int64_t(1) << lf;
   if (cfg.mip == MipFilter::None || q == 0)
-    return finish(filter_level(tex, cfg, cfg.min, 0, s, t, stats), 2 * sb);
+    return finish(filter_level(tex, cfg, cfg.min, 0, s, t, stats, sink), 2 * sb);
   if (cfg.mip == MipFilter::Nearest) {
     // d = ceil(λ + 1/2) − 1 = ceil((2λq + 2^LF) / 2^(LF+1)) − 1, clamped to q.
     const std::int64_t num = 2 * std::int64_t(lod) + one, den = 2 * one;
     const std::int64_t d = std::min<std::int64_t>((num + den - 1) / den - 1, q);
-    return finish(filter_level(tex, cfg, cfg.min, int(d), s, t, stats), 2 * sb);
+    return finish(filter_level(tex, cfg, cfg.min, int(d), s, t, stats, sink), 2 * sb);
   }
   // Linear: d_lo = floor(λ), δ = frac(λ) as u0.LF; λ >= q uses level q alone.
   if (std::int64_t(lod) >= std::int64_t(q) * one)
-    return finish(filter_level(tex, cfg, cfg.min, q, s, t, stats), 2 * sb);
+    return finish(filter_level(tex, cfg, cfg.min, q, s, t, stats, sink), 2 * sb);
   const int d = int(lod >> lf);
   const std::int64_t delta = lod & (one - 1);
-  const Sum s0 = filter_level(tex, cfg, cfg.min, d, s, t, stats);
+  const Sum s0 = filter_level(tex, cfg, cfg.min, d, s, t, stats, sink);
   if (delta == 0) return finish(s0, 2 * sb);
   ++stats.trilinear;
-  const Sum s1 = filter_level(tex, cfg, cfg.min, d + 1, s, t, stats);
+  const Sum s1 = filter_level(tex, cfg, cfg.min, d + 1, s, t, stats, sink);
   Sum blend{};
   for (std::size_t ch = 0; ch < 4; ++ch)
     blend[ch] = (one - delta) * s0[ch] + delta * s1[ch];
@@ -279,19 +287,19 @@ std::int32_t quad_lod(const Texture& tex, const TexturePrecision& p,
 
 void sample_quad(const Texture& tex, const SamplerConfig& cfg, const std::array<std::int32_t, 4>& s,
                  const std::array<std::int32_t, 4>& t, std::uint8_t live_mask,
-                 std::array<Texel, 4>& rgba_out, TextureStats& stats) {
+                 std::array<Texel, 4>& rgba_out, TextureStats& stats, TexelSink* sink) {
   rgba_out = {};
   if ((live_mask & 0xF) == 0 || tex.empty()) return;
   ++stats.quads;
   const std::int32_t lod = quad_lod(tex, cfg.precision, s, t);
   for (std::size_t i = 0; i < 4; ++i)
-    if (live_mask & (1u << i)) rgba_out[i] = sample_one(tex, cfg, s[i], t[i], lod, stats);
+    if (live_mask & (1u << i)) rgba_out[i] = sample_one(tex, cfg, s[i], t[i], lod, stats, sink);
 }
 
 Texel sample_lod(const Texture& tex, const SamplerConfig& cfg, std::int32_t s, std::int32_t t,
-                 std::int32_t lod, TextureStats& stats) {
+                 std::int32_t lod, TextureStats& stats, TexelSink* sink) {
   if (tex.empty()) return Texel{};
-  return sample_one(tex, cfg, s, t, lod, stats);
+  return sample_one(tex, cfg, s, t, lod, stats, sink);
 }
 
 }  // namespace fxr

@@ -111,6 +111,19 @@ class Texture {
   std::string name_;
 };
 
+// Where the texture unit reports the texels it reads, for the timing model's memory trace (only
+// when it is recording; docs/timing.md, "The work trace"): one call per texel, in the order the
+// filter reads them (nearest 1; bilinear 4: (i0, j0), (i1, j0), (i0, j1), (i1, j1); trilinear the
+// finer level's, then the coarser's), with the texture (a cube map's face), the level and the
+// coordinates after wrapping. Exactly as many calls as TextureStats::texel_fetches counts.
+class TexelSink {
+ public:
+  virtual void texel(const Texture& tex, int level, int x, int y) = 0;
+
+ protected:
+  ~TexelSink() = default;
+};
+
 struct SamplerConfig {
   Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
   Filter mag = Filter::Linear;        // used when λ <= 0
@@ -179,15 +192,15 @@ std::int32_t quad_lod(const Texture& tex, const TexturePrecision& p,
 
 // Filter the four pixels of a quad: λ from quad_lod, then per live pixel (bit i of live_mask)
 // mag/min choice, level selection, nearest or bilinear per level, trilinear blend. Dead pixels'
-// outputs are set to {0, 0, 0, 0} and fetch nothing.
+// outputs are set to {0, 0, 0, 0} and fetch nothing. `sink` (optional) is told every texel read.
 void sample_quad(const Texture& tex, const SamplerConfig& cfg, const std::array<std::int32_t, 4>& s,
                  const std::array<std::int32_t, 4>& t, std::uint8_t live_mask,
-                 std::array<Texel, 4>& rgba_out, TextureStats& stats);
+                 std::array<Texel, 4>& rgba_out, TextureStats& stats, TexelSink* sink = nullptr);
 
 // One sample with an explicit λ (lod_frac_bits fraction bits; kLodMinusInfinity or any value
 // <= 0 magnifies): for the vertex stage (displacement), shadow maps and tests.
 Texel sample_lod(const Texture& tex, const SamplerConfig& cfg, std::int32_t s, std::int32_t t,
-                 std::int32_t lod, TextureStats& stats);
+                 std::int32_t lod, TextureStats& stats, TexelSink* sink = nullptr);
 
 // ---- cube maps ----
 
@@ -201,6 +214,7 @@ const char* name(CubeFace);  // "+x", "-x", "+y", "-y", "+z", "-z"
 // docs/texture.md, "Cube maps").
 struct CubeMap {
   std::array<Texture, 6> faces;
+  std::string name;  // the source (a file, or a description) for messages and the work trace
 
   // Six image files in face order +X, −X, +Y, −Y, +Z, −Z.
   static CubeMap from_files(const std::array<std::string, 6>& paths, bool mipmaps);
@@ -240,9 +254,11 @@ CubeCoord cube_project(CubeFace face, float rx, float ry, float rz, const Textur
 // pixel samples its own face with wrap clamp-to-edge (no filtering across faces); λ comes from
 // the four directions projected on the face of the lowest live pixel (quad_lod on those
 // coordinates); where one of pixels 0, 1, 2 points away from that face, λ is the coarsest level
-// (num_levels − 1). cfg.wrap_* are ignored.
+// (num_levels − 1). cfg.wrap_* are ignored. `sink` (optional) is told every texel read, with the
+// face's Texture (one of cube.faces).
 void sample_cube_quad(const CubeMap& cube, const SamplerConfig& cfg,
                       const std::array<std::array<float, 3>, 4>& dir, std::uint8_t live_mask,
-                      std::array<Texel, 4>& rgba_out, TextureStats& stats);
+                      std::array<Texel, 4>& rgba_out, TextureStats& stats,
+                      TexelSink* sink = nullptr);
 
 }  // namespace fxr
