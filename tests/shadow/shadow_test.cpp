@@ -4,12 +4,15 @@
 // frustum edges, fixed-point limits and determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <vector>
 
 #include "fxr/displace/displace.hpp"
 #include "fxr/shadow/shadow.hpp"
+#include "fxr/timing/trace.hpp"
 
 namespace fxr {
 namespace {
@@ -447,6 +450,101 @@ TEST(Shadow, DisplacedGeometryCastsShadows) {
   const ShadowMap bumped = ShadowMap::render(s, l, cfg);
   EXPECT_GT(shadowed_between(bumped, 0.8, 1.1), 1050);
   EXPECT_EQ(shadowed_between(bumped, -1.9, -0.9), 0);
+}
+
+class RecordingSink final : public ShadowTexelSink {
+ public:
+  void texel(const ShadowMap& m, int x, int y) override {
+    EXPECT_EQ(&m, map);
+    taps.push_back({x, y});
+  }
+  const ShadowMap* map = nullptr;
+  std::vector<std::array<int, 2>> taps;
+};
+
+// A lookup reports each texel it compares: the nearest texel, or PCF's 2 x 2 from (tx, ty), in
+// that order, clamped to the map's edge; nothing outside the light frustum; the visibility and
+// counters are the same without a sink.
+TEST(Shadow, LookupReportsTheTexelsItCompares) {
+  const Scene s = square_over_floor();
+  ShadowLight l;
+  l.direction = {0.2, -1.0, 0.1};
+  for (const bool pcf : {false, true}) {
+    ShadowConfig cfg;
+    cfg.size = 64;
+    cfg.pcf = pcf;
+    const ShadowMap map = ShadowMap::render(s, l, cfg);
+    ShadowStats with, without;
+    int edge = 0;
+    for (int i = 0; i < 400; ++i) {
+      // Across the floor and beyond it (outside the frustum), and onto the map's edges.
+      const glm::vec3 p(-2.6f + 5.2f * float(i % 20) / 19.0f, 0,
+                        -2.6f + 5.2f * float(i / 20) / 19.0f);
+      RecordingSink sink;
+      sink.map = &map;
+      const std::uint64_t before = with.texel_compares;
+      const ShadowLookup a = map.lookup(p, nullptr, with, &sink);
+      const ShadowLookup b = map.lookup(p, nullptr, without);
+      ASSERT_EQ(a.visibility, b.visibility);
+      ASSERT_EQ(sink.taps.size(), with.texel_compares - before);
+      if (!a.inside) {
+        EXPECT_TRUE(sink.taps.empty());
+        continue;
+      }
+      auto clamp = [&](std::int64_t v) {
+        return int(std::clamp<std::int64_t>(v, 0, cfg.size - 1));
+      };
+      std::vector<std::array<int, 2>> want;
+      if (!pcf)
+        want = {{clamp(a.tx), clamp(a.ty)}};
+      else
+        want = {{clamp(a.tx), clamp(a.ty)},
+                {clamp(a.tx + 1), clamp(a.ty)},
+                {clamp(a.tx), clamp(a.ty + 1)},
+                {clamp(a.tx + 1), clamp(a.ty + 1)}};
+      EXPECT_EQ(sink.taps, want) << i;
+      // The texel under the sample (nearest): floor of the window position.
+      if (!pcf) {
+        EXPECT_EQ(sink.taps[0][0], clamp(std::int64_t(std::floor(a.window.x)))) << i;
+        EXPECT_EQ(sink.taps[0][1], clamp(std::int64_t(std::floor(a.window.y)))) << i;
+      }
+      edge += want.front()[0] == 0 || want.back()[0] == cfg.size - 1;
+    }
+    EXPECT_EQ(with.texel_compares, without.texel_compares);
+    EXPECT_GT(with.texel_compares, 0u);
+    std::printf("pcf=%d: %llu compares reported, %d lookups at the map's edge\n", int(pcf),
+                (unsigned long long)with.texel_compares, edge);
+  }
+}
+
+// The map is pass 1's depth buffer itself (moved, not copied): its storage is the key pass 1
+// registered its depth surface under, so the lookups' taps name that surface.
+TEST(Shadow, MapStorageIsThePassDepthSurface) {
+  const Scene s = square_over_floor();
+  ShadowLight l;
+  ShadowConfig cfg;
+  cfg.size = 64;
+  cfg.format = DepthFormat::D16;
+  timing::WorkRecorder rec;
+  rec.begin_pass("shadow_depth[0]", true);
+  const ShadowMap map = ShadowMap::render(s, l, cfg, &rec);
+  ASSERT_EQ(rec.trace().passes.size(), 1u);
+  const timing::PassTrace& p = rec.trace().passes[0];
+  ASSERT_GE(p.depth_surface, 0);
+  const std::size_t surfaces = rec.trace().surfaces.size();
+  const std::uint32_t id = rec.surface(map.depth().data().data(), timing::Surface{});
+  EXPECT_EQ(id, std::uint32_t(p.depth_surface));
+  EXPECT_EQ(rec.trace().surfaces.size(), surfaces);  // found, not added
+  const timing::Surface& d = rec.trace().surfaces[id];
+  EXPECT_EQ(d.name, "shadow_depth[0] depth");
+  EXPECT_EQ(d.kind, timing::SurfaceKind::Depth);
+  EXPECT_EQ(d.bytes_per_element, 2);
+  ASSERT_EQ(d.levels.size(), 1u);
+  EXPECT_EQ(d.levels[0].width, 64);
+  EXPECT_EQ(d.levels[0].height, 64);
+  // A copy has storage of its own: it would be a different surface.
+  const ShadowMap copy = map;
+  EXPECT_NE(copy.depth().data().data(), map.depth().data().data());
 }
 
 TEST(Shadow, BadConfigurations) {

@@ -193,7 +193,7 @@ ShadowMap ShadowMap::render(const Scene& scene, const ShadowLight& light, const 
   }
   m.pass1_ = r.stats;
   m.pass1_.vertex = vs;
-  m.depth_ = std::move(r.fb.depth);
+  m.depth_ = std::move(r.fb.depth);  // moved: the storage pass 1 registered (depth())
   m.render_stats_.texels_written = r.stats.depth.written;
 
   // The map's format, rounding and ZF (ls.precision.depth_format is cfg.format); looked up with
@@ -211,12 +211,12 @@ std::uint16_t ShadowMap::visibility(const glm::vec3& world_pos, ShadowStats& sta
 }
 
 std::uint16_t ShadowMap::visibility(const glm::vec3& world_pos, const glm::vec3& world_normal,
-                                    ShadowStats& stats) const {
-  return lookup(world_pos, &world_normal, stats).visibility;
+                                    ShadowStats& stats, ShadowTexelSink* sink) const {
+  return lookup(world_pos, &world_normal, stats, sink).visibility;
 }
 
 ShadowLookup ShadowMap::lookup(const glm::vec3& world_pos, const glm::vec3* world_normal,
-                               ShadowStats& stats) const {
+                               ShadowStats& stats, ShadowTexelSink* sink) const {
   ShadowLookup out;
   ++stats.lookups;
   // Light clip space, FP32 (P*V rounded once, as the vertex stage rounds its matrices).
@@ -287,6 +287,7 @@ ShadowLookup ShadowMap::lookup(const glm::vec3& world_pos, const glm::vec3* worl
     const int x = int(std::clamp<std::int64_t>(tx, 0, size - 1));
     const int y = int(std::clamp<std::int64_t>(ty, 0, size - 1));
     ++stats.texel_compares;
+    if (sink) sink->texel(*this, x, y);
     return depth_test(DepthFunc::LEqual, out.ref, depth_.at(x, y));
   };
   std::uint16_t vis = 0;

@@ -103,6 +103,20 @@ struct ShadowLookup {
   std::uint16_t visibility = kShadowVisibilityOne;  // u1.8
 };
 
+class ShadowMap;
+
+// Where a lookup reports the map texels it compares, for the timing model's memory trace (only
+// when it is recording): one call per compare, in order (PCF: (i0, j0), (i0 + 1, j0), (i0, j0 +
+// 1), (i0 + 1, j0 + 1)), with the texel after clamping to the map's edge. Exactly as many calls
+// as ShadowStats::texel_compares counts.
+class ShadowTexelSink {
+ public:
+  virtual void texel(const ShadowMap& map, int x, int y) = 0;
+
+ protected:
+  ~ShadowTexelSink() = default;
+};
+
 class ShadowMap {
  public:
   ShadowMap() = default;
@@ -114,12 +128,16 @@ class ShadowMap {
 
   // Pass 2: visibility (u1.8) of a world-space point; the normal (world space, need not be
   // unit length) gives the slope-scaled bias term, without it only the constant term applies.
+  // `sink` (optional) is told every map texel compared.
   std::uint16_t visibility(const glm::vec3& world_pos, ShadowStats& stats) const;
   std::uint16_t visibility(const glm::vec3& world_pos, const glm::vec3& world_normal,
-                           ShadowStats& stats) const;
-  ShadowLookup lookup(const glm::vec3& world_pos, const glm::vec3* world_normal,
-                      ShadowStats& stats) const;
+                           ShadowStats& stats, ShadowTexelSink* sink = nullptr) const;
+  ShadowLookup lookup(const glm::vec3& world_pos, const glm::vec3* world_normal, ShadowStats& stats,
+                      ShadowTexelSink* sink = nullptr) const;
 
+  // The map: the depth buffer pass 1's raster core drew into, moved here (not copied), so its
+  // storage, depth().data().data(), is the key under which pass 1 registered its depth surface
+  // with the work recorder (timing::WorkRecorder::surface).
   const DepthBuffer& depth() const { return depth_; }
   const ShadowConfig& config() const { return cfg_; }
   const ShadowLight& light() const { return light_; }
