@@ -43,6 +43,14 @@ TEST(WorkTrace, RecorderLeavesEveryOutputUntouched) {
       scene_file("fx-mipmap.json"),
       scene_file("fx-cubemap.json"),
       scene_file("fx-sphere-shading.json", {"objects[0].shading=phong"}),
+      // Shadows, a cube map, a normal map and a texture in one frame (the program's texel taps
+      // recorded from every unit at once).
+      scene_file("fx-shadow.json",
+                 {"lights[0].shadow.size=256", "lights[0].shadow.pcf=true",
+                  R"(objects[0].material={"texture": {"pattern": "checker", "size": 64}})",
+                  R"(objects[1].material.normal_map={"pattern": "grid", "size": 32, "cells": 4})",
+                  R"(objects[2].material.environment_map={"pattern": "sky", "size": 32})"}),
+      scene_file("fx-bump-displace.json"),
   };
   for (const Scene& s : scenes) {
     SCOPED_TRACE(s.source);

@@ -33,9 +33,42 @@ glm::vec4 texel_f(const Texel& t) {
 
 }  // namespace
 
+TextureTaps::TextureTaps(timing::WorkRecorder* rec, const Texture* tex) : rec_(rec), first_(tex) {}
+
+TextureTaps::TextureTaps(timing::WorkRecorder* rec, const CubeMap* cube)
+    : rec_(rec), first_(cube->faces.data()), cube_(cube) {}
+
+std::uint32_t TextureTaps::register_surface(std::size_t i) {
+  const Texture& tex = first_[i];
+  timing::Surface s;
+  s.name =
+      cube_ ? "cube '" + cube_->name + "' " + name(CubeFace(i)) : "texture '" + tex.name() + "'";
+  s.kind = timing::SurfaceKind::Texture;
+  s.bytes_per_element = int(sizeof(Texel));  // RGBA8
+  for (const MipLevel& l : tex.levels())
+    s.levels.push_back({l.width, l.height});
+  return rec_->surface(tex.texels().data(), std::move(s));
+}
+
+std::uint32_t ShadowTaps::register_surface(const ShadowMap& map) {
+  const DepthBuffer& d = map.depth();
+  return rec_->surface(d.data().data(),
+                       timing::Surface{"shadow map",
+                                       timing::SurfaceKind::Depth,
+                                       map.config().format == DepthFormat::D16 ? 2 : 4,
+                                       {{d.width(), d.height()}}});
+}
+
 ObjectProgram::ObjectProgram(const ProgramSetup& s) : s_(s) {
   af_ = s_.precision.attr_frac_bits;
   inv_scale_ = std::ldexp(1.0f, -af_);
+  if (timing::WorkRecorder* rec = s_.recorder) {
+    if (s_.texture) texture_taps_ = TextureTaps(rec, s_.texture);
+    if (s_.bump) bump_taps_ = TextureTaps(rec, s_.bump);
+    if (s_.normal_map) normal_taps_ = TextureTaps(rec, s_.normal_map);
+    if (s_.cube) cube_taps_ = TextureTaps(rec, s_.cube);
+    shadow_taps_.assign(s_.shadows.size(), ShadowTaps(rec));
+  }
 }
 
 std::int32_t ObjectProgram::to_coord(std::int32_t a) const {
@@ -126,11 +159,14 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
       t[p] = to_coord(attr[std::size_t(p)][std::size_t(L.uv + 1)]);
     }
   }
+  // The taps' sinks when recording (null: the units report nothing).
+  const bool rec = s_.recorder != nullptr;
   std::array<glm::vec4, 4> texc;
   texc.fill(glm::vec4(1));
   if (s_.texture) {
     std::array<Texel, 4> tx{};
-    sample_quad(*s_.texture, s_.texture_sampler, s, t, live, tx, st.texture);
+    sample_quad(*s_.texture, s_.texture_sampler, s, t, live, tx, st.texture,
+                rec ? &texture_taps_ : nullptr);
     for (int p = 0; p < 4; ++p)
       if (live & (1u << p)) texc[p] = texel_f(tx[std::size_t(p)]);
   }
@@ -140,11 +176,14 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
     const int cf = s_.bump_sampler.precision.coord_frac_bits;
     const std::int32_t du = std::int32_t((std::int64_t(1) << cf) / h.width());
     const std::int32_t dv = std::int32_t((std::int64_t(1) << cf) / h.height());
+    TexelSink* const sink = rec ? &bump_taps_ : nullptr;
     for (int p = 0; p < 4; ++p) {
       if (!(live & (1u << p))) continue;
-      const float h0 = sample_lod(h, s_.bump_sampler, s[p], t[p], lod, st.bump)[0] / 255.0f;
-      const float hu = sample_lod(h, s_.bump_sampler, s[p] + du, t[p], lod, st.bump)[0] / 255.0f;
-      const float hv = sample_lod(h, s_.bump_sampler, s[p], t[p] + dv, lod, st.bump)[0] / 255.0f;
+      const float h0 = sample_lod(h, s_.bump_sampler, s[p], t[p], lod, st.bump, sink)[0] / 255.0f;
+      const float hu =
+          sample_lod(h, s_.bump_sampler, s[p] + du, t[p], lod, st.bump, sink)[0] / 255.0f;
+      const float hv =
+          sample_lod(h, s_.bump_sampler, s[p], t[p] + dv, lod, st.bump, sink)[0] / 255.0f;
       const glm::vec3 B = glm::cross(N[p], T[p]);
       N[p] = safe_normalize(N[p] - s_.bump_scale * ((hu - h0) * T[p] + (hv - h0) * B));
       ++st.bump_fragments;
@@ -152,7 +191,8 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
   }
   if (s_.normal_map) {
     std::array<Texel, 4> tx{};
-    sample_quad(*s_.normal_map, s_.normal_sampler, s, t, live, tx, st.normal_map);
+    sample_quad(*s_.normal_map, s_.normal_sampler, s, t, live, tx, st.normal_map,
+                rec ? &normal_taps_ : nullptr);
     for (int p = 0; p < 4; ++p) {
       if (!(live & (1u << p))) continue;
       const glm::vec3 n = glm::vec3(texel_f(tx[std::size_t(p)])) * 2.0f - 1.0f;
@@ -168,7 +208,8 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
       dir[std::size_t(p)] = {d.x, d.y, d.z};
     }
     std::array<Texel, 4> tx{};
-    sample_cube_quad(*s_.cube, s_.cube_sampler, dir, live, tx, st.skybox);
+    sample_cube_quad(*s_.cube, s_.cube_sampler, dir, live, tx, st.skybox,
+                     rec ? &cube_taps_ : nullptr);
     for (int p = 0; p < 4; ++p)
       if (live & (1u << p)) c[p] = texel_f(tx[std::size_t(p)]);
     st.skybox_fragments += std::uint64_t(__builtin_popcount(live));
@@ -190,7 +231,8 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
           for (std::size_t i = 0; i < s_.shadows.size(); ++i) {
             vis[i] = 1.0f;
             if (s_.shadows[i])
-              vis[i] = float(s_.shadows[i]->visibility(P[p], N[p], st.shadow)) /
+              vis[i] = float(s_.shadows[i]->visibility(P[p], N[p], st.shadow,
+                                                       rec ? &shadow_taps_[i] : nullptr)) /
                        float(kShadowVisibilityOne);
           }
           v = vis.data();
@@ -208,7 +250,8 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
         dir[std::size_t(p)] = {R.x, R.y, R.z};
       }
       std::array<Texel, 4> tx{};
-      sample_cube_quad(*s_.cube, s_.cube_sampler, dir, live, tx, st.environment);
+      sample_cube_quad(*s_.cube, s_.cube_sampler, dir, live, tx, st.environment,
+                       rec ? &cube_taps_ : nullptr);
       const float r = s_.reflectivity;
       for (int p = 0; p < 4; ++p) {
         if (!(live & (1u << p))) continue;

@@ -2,10 +2,13 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <climits>
+#include <cstdint>
 #include <vector>
 
 #include "fxr/shade/render.hpp"
+#include "fxr/timing/trace.hpp"
 
 namespace fxr {
 
@@ -32,6 +35,48 @@ struct ProgramSetup {
   timing::WorkRecorder* recorder = nullptr;  // set: each quad's FragmentWork is recorded
 };
 
+// The program's texel reads as the work trace's taps (only with a recorder; docs/timing.md, "The
+// work trace"). A sink serves one 2D texture or one cube map's six faces and registers each as a
+// surface of the frame on its first tap (keyed by its texel storage), keeping the id: a tap then
+// costs a pointer difference, a compare and an append.
+class TextureTaps final : public TexelSink {
+ public:
+  TextureTaps() = default;
+  TextureTaps(timing::WorkRecorder* rec, const Texture* tex);   // "texture 'NAME'"
+  TextureTaps(timing::WorkRecorder* rec, const CubeMap* cube);  // "cube 'NAME' +x", ...
+  void texel(const Texture& tex, int level, int x, int y) override {
+    const auto i = std::size_t(&tex - first_);  // 0, or the cube face
+    if (ids_[i] == kUnregistered) ids_[i] = register_surface(i);
+    rec_->tap(ids_[i], level, x, y);
+  }
+
+ private:
+  static constexpr std::uint32_t kUnregistered = 0xFFFFFFFFu;
+  std::uint32_t register_surface(std::size_t i);
+  timing::WorkRecorder* rec_ = nullptr;
+  const Texture* first_ = nullptr;  // the texture, or the cube's face +x
+  const CubeMap* cube_ = nullptr;
+  std::array<std::uint32_t, 6> ids_{kUnregistered, kUnregistered, kUnregistered,
+                                    kUnregistered, kUnregistered, kUnregistered};
+};
+
+// A shadow map's compares as taps of the surface its depth pass registered (the same key: the
+// map's storage), "shadow map" should the pass not have been recorded.
+class ShadowTaps final : public ShadowTexelSink {
+ public:
+  explicit ShadowTaps(timing::WorkRecorder* rec) : rec_(rec) {}
+  void texel(const ShadowMap& map, int x, int y) override {
+    if (id_ == kUnregistered) id_ = register_surface(map);
+    rec_->tap(id_, 0, x, y);
+  }
+
+ private:
+  static constexpr std::uint32_t kUnregistered = 0xFFFFFFFFu;
+  std::uint32_t register_surface(const ShadowMap& map);
+  timing::WorkRecorder* rec_ = nullptr;
+  std::uint32_t id_ = kUnregistered;
+};
+
 class ObjectProgram final : public FragmentShader {
  public:
   explicit ObjectProgram(const ProgramSetup& s);
@@ -46,6 +91,9 @@ class ObjectProgram final : public FragmentShader {
   int af_ = 16;
   float inv_scale_ = 1;
   std::vector<float> vis_;  // scratch: per-light visibility
+  // The taps' sinks, used only when s_.recorder is set.
+  TextureTaps texture_taps_, bump_taps_, normal_taps_, cube_taps_;
+  std::vector<ShadowTaps> shadow_taps_;  // per entry of s_.shadows
 };
 
 }  // namespace fxr
