@@ -78,8 +78,8 @@ class AddressMap {
  public:
   // Whether element (x, y) of `level` of surface `s` exists (a trace's tap is checked with it).
   bool contains(std::uint32_t s, int level, int x, int y) const {
-    if (s >= surfaces_.size() || level < 0 ||
-        std::size_t(level) >= surfaces_[s].levels.size() || x < 0 || y < 0)
+    if (s >= surfaces_.size() || level < 0 || std::size_t(level) >= surfaces_[s].levels.size() ||
+        x < 0 || y < 0)
       return false;
     const Level& l = surfaces_[s].levels[std::size_t(level)];
     return std::uint32_t(x) < l.width && std::uint32_t(y) < l.height;
