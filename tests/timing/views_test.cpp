@@ -51,12 +51,13 @@ Recorded record_chain(const std::vector<StageSpec>& stages) {
 
 // The tiny scenes' counts below are derived for the ideal memory; `memory` turns the memory
 // system on.
-Recorded record_scene(const std::string& json, bool memory = false) {
+Recorded record_scene(const std::string& json, bool memory = false, int mshrs = 32) {
   WorkRecorder wr;
   fxr::render_effects(fxr::parse_scene(json, "tiny.json"), &wr);
   Recorded r;
   TimingConfig c;
   c.memory.enabled = memory;
+  c.memory.depth_cache.mshrs = c.memory.color_cache.mshrs = mshrs;
   r.rep = run_timing(c, wr.trace(), &r.rec);
   return r;
 }
@@ -206,7 +207,8 @@ std::map<std::string, std::map<std::string, std::uint64_t>> slice_sums(const nlo
     end[tid] = ts + dur;
     if (tid == 0) continue;  // the passes' track
     const std::string state = e["name"];
-    EXPECT_TRUE(state == "busy" || state == "stalled" || state == "starved") << state;
+    EXPECT_TRUE(state == "busy" || state == "stalled" || state == "starved" || state == "memory")
+        << state;
     sums[names.at(tid)][state] += dur;
   }
   return sums;
@@ -218,7 +220,82 @@ void expect_sums_equal_counters(const Recorded& r, const nlohmann::json& j) {
     EXPECT_EQ(sums[s.name]["busy"], s.busy) << s.name;
     EXPECT_EQ(sums[s.name]["stalled"], s.stalled) << s.name;
     EXPECT_EQ(sums[s.name]["starved"], s.starved) << s.name;
+    EXPECT_EQ(sums[s.name]["memory"], s.memory) << s.name;
   }
+}
+
+// With the memory system and one MSHR per cache (so that the depth and rop stages wait for
+// them): "memory" slices add up to the stages' memory counters, and the counters of each
+// cache's hit rate (parts per million, only where the bin had accesses) and of the memory's
+// bandwidth use (ppm, every bin) are there, within their ranges.
+TEST(ChromeTrace, MemorySlicesAndCounters) {
+  const Recorded r = record_scene(fxr::test::tiny_scene("gouraud"), true, 1);
+  ASSERT_TRUE(r.rep.memory.enabled);
+  std::uint64_t stalled = 0;
+  for (const StageResult& s : r.rep.stages)
+    stalled += s.memory;
+  EXPECT_GT(stalled, 0u);
+  const nlohmann::json j = chrome(r);
+  expect_sums_equal_counters(r, j);
+  std::map<std::string, std::uint64_t> count;
+  std::uint64_t bw_bins = 0;
+  for (const auto& e : j["traceEvents"]) {
+    if (e["ph"] != "C") continue;
+    const std::string n = e["name"];
+    ++count[n];
+    if (n.find("hit rate") != std::string::npos || n == "memory bandwidth use") {
+      const std::int64_t v = e["args"]["ppm"];
+      EXPECT_GE(v, 0) << n;
+      EXPECT_LE(v, 1'000'000) << n;
+      bw_bins += n == "memory bandwidth use";
+    }
+  }
+  EXPECT_GT(count["depth cache hit rate"], 0u);
+  EXPECT_GT(count["color cache hit rate"], 0u);
+  const std::uint64_t bins = fxr::timing::kMemoryCounterBins;
+  const std::uint64_t bin = (r.rep.cycles + bins - 1) / bins;
+  EXPECT_EQ(bw_bins, (r.rep.cycles + bin - 1) / bin);
+}
+
+// The utilization CSV with the memory system: a STAGE.memory column per stage and the
+// memory.bandwidth column, each adding up (times the window's cycles, and the bandwidth) to the
+// counters and the bytes moved.
+TEST(UtilizationCsv, MemoryColumnsAddUpToTheCounters) {
+  const Recorded r = record_scene(fxr::test::tiny_scene("gouraud"), true, 1);
+  const std::uint64_t N = 16;
+  std::ostringstream os;
+  write_utilization_csv(os, r.rep, r.rec, N);
+  std::istringstream in(os.str());
+  std::string line;
+  std::getline(in, line);
+  const std::size_t S = r.rep.stages.size();
+  std::vector<std::string> head;
+  {
+    std::istringstream ls(line);
+    std::string x;
+    while (std::getline(ls, x, ','))
+      head.push_back(x);
+  }
+  ASSERT_EQ(head.size(), 2 + 4 * S + 1);
+  EXPECT_EQ(head[5], r.rep.stages[0].name + ".memory");
+  EXPECT_EQ(head.back(), "memory.bandwidth");
+  std::vector<double> sum(head.size(), 0.0);
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string x;
+    std::vector<double> v;
+    while (std::getline(ls, x, ','))
+      v.push_back(std::stod(x));
+    ASSERT_EQ(v.size(), head.size());
+    for (std::size_t i = 2; i + 1 < v.size(); ++i)
+      sum[i] += v[i] * v[1];
+    sum.back() += v.back() * v[1] * double(r.rep.memory.bytes_per_cycle);
+  }
+  for (std::size_t s = 0; s < S; ++s) {
+    EXPECT_NEAR(sum[2 + 4 * s], double(r.rep.stages[s].busy), 1e-3);
+    EXPECT_NEAR(sum[5 + 4 * s], double(r.rep.stages[s].memory), 1e-3);
+  }
+  EXPECT_NEAR(sum.back(), double(r.rep.memory.bytes_read + r.rep.memory.bytes_written), 1e-2);
 }
 
 TEST(ChromeTrace, TracksSlicesAndCountersOfTheTinyScene) {

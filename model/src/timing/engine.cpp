@@ -60,14 +60,18 @@ class Channel {
       : bw_(std::uint64_t(m.bytes_per_cycle)), lat_(std::uint64_t(m.latency)) {}
   // The cycle a transfer of `bytes` issued in cycle `now` ends (served in issue order).
   std::uint64_t transfer(std::uint64_t now, std::uint64_t bytes) {
-    free_ = std::max(free_, now * bw_) + bytes;
+    begin_ = std::max(free_, now * bw_);
+    free_ = begin_ + bytes;
     return (free_ + bw_ - 1) / bw_;
   }
+  // The last transfer in byte-time.
+  Transfer last(bool write) const { return Transfer{begin_, free_, write}; }
   std::uint64_t latency() const { return lat_; }
   std::uint64_t idle_from() const { return (free_ + bw_ - 1) / bw_; }
 
  private:
   std::uint64_t bw_, lat_, free_ = 0;  // free_: when the channel is free, in bytes (cycle * bw)
+  std::uint64_t begin_ = 0;
 };
 
 // The per-cycle state of one stage as maximal runs (only with a recording).
@@ -217,7 +221,7 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
                 ps.outstanding.push_back(t + channel->latency());
                 ps.high_water = std::max(ps.high_water, int(ps.in_flight(now)));
               }
-              if constexpr (Record) rec->transfers.push_back(Transfer{t, q.bytes, q.write});
+              if constexpr (Record) rec->transfers.push_back(channel->last(q.write));
               ++r.issued;
               progress = true;
             }
@@ -291,10 +295,9 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
       const MemPort* p = ports[s].port;
       if (!p) continue;
       if (p->flush_bytes > 0) {
-        const std::uint64_t t = channel->transfer(now, p->flush_bytes);
+        channel->transfer(now, p->flush_bytes);
         res.memory.bytes_written += p->flush_bytes;
-        if constexpr (Record)
-          rec->transfers.push_back(Transfer{t, std::uint32_t(p->flush_bytes), true});
+        if constexpr (Record) rec->transfers.push_back(channel->last(true));
       }
       CacheResult c;
       c.name = p->cache;

@@ -100,6 +100,34 @@ std::vector<StageTimeline> frame_timelines(const TimingReport& rep, const FrameR
   return out;
 }
 
+// ---- memory ------------------------------------------------------------------------------
+
+namespace {
+
+// The bytes the memory moved in each bin of `bin` cycles from cycle `a` (bins.size() of them):
+// each transfer's bytes where its byte-time interval falls, pass offsets applied.
+void spread_transfers(const TimingReport& rep, const FrameRecording& rec, std::uint64_t a,
+                      std::uint64_t bin, std::vector<std::uint64_t>& bins) {
+  const std::uint64_t bw = std::uint64_t(std::max(rep.memory.bytes_per_cycle, 1));
+  const std::uint64_t lo = a * bw, hi = (a + bin * bins.size()) * bw, step = bin * bw;
+  for (const PassRecording& p : rec.passes) {
+    const std::uint64_t off = p.offset * bw;
+    for (const Transfer& t : p.chain.transfers) {
+      std::uint64_t s = std::max(off + t.begin, lo);
+      const std::uint64_t e = std::min(off + t.end, hi);
+      while (s < e) {
+        const std::uint64_t k = (s - lo) / step;
+        const std::uint64_t bin_end = lo + (k + 1) * step;
+        const std::uint64_t n = std::min(e, bin_end) - s;
+        bins[std::size_t(k)] += n;
+        s += n;
+      }
+    }
+  }
+}
+
+}  // namespace
+
 // ---- Chrome trace ------------------------------------------------------------------------
 
 ChromeTrace::ChromeTrace(const TimingReport& rep, const FrameRecording& rec, CycleWindow window,
@@ -140,7 +168,7 @@ ChromeTrace::ChromeTrace(const TimingReport& rep, const FrameRecording& rec, Cyc
 
 // Per cache its hit rate, and the memory's bandwidth use, over kMemoryCounterBins bins of the
 // window: a cache's accesses counted at the first cycle of the job that made them, a transfer's
-// bytes at the cycle it ended.
+// bytes in the cycles the memory moved them.
 void ChromeTrace::memory_counters(const TimingReport& rep, const FrameRecording& rec) {
   const std::uint64_t a = window_.first, b = window_.last;
   const std::uint64_t bin =
@@ -169,11 +197,8 @@ void ChromeTrace::memory_counters(const TimingReport& rep, const FrameRecording&
         hit[c][std::size_t((t - a) / bin)] += port->jobs[j].hits;
       }
     }
-    for (const Transfer& t : p.chain.transfers) {
-      const std::uint64_t c = p.offset + t.cycle;
-      if (c >= a && c < b) bytes[std::size_t((c - a) / bin)] += t.bytes;
-    }
   }
+  spread_transfers(rep, rec, a, bin, bytes);
   // Values in parts per million (the events hold integers).
   for (std::size_t c = 0; c < caches.size(); ++c) {
     const std::uint32_t id = std::uint32_t(counters_.size());
@@ -417,14 +442,10 @@ void write_utilization_csv(std::ostream& os, const TimingReport& rep, const Fram
   }
   if (mem) os << ",memory.bandwidth";
   os << "\n";
-  std::vector<std::uint64_t> bytes;  // per window: bytes whose transfer ended in it
+  std::vector<std::uint64_t> bytes;  // per window: bytes the memory moved in it
   if (mem) {
     bytes.assign(std::size_t(utilization_rows(rep, window)), 0);
-    for (const PassRecording& p : rec.passes)
-      for (const Transfer& t : p.chain.transfers) {
-        const std::uint64_t c = std::min(p.offset + t.cycle, rep.cycles ? rep.cycles - 1 : 0);
-        if (!bytes.empty()) bytes[std::size_t(c / window)] += t.bytes;
-      }
+    spread_transfers(rep, rec, 0, window, bytes);
   }
   std::vector<std::size_t> pos(tl.size(), 0);
   char buf[32];

@@ -148,10 +148,10 @@ struct StageRecording {
   std::vector<std::uint64_t> handovers;  // the cycle of each item handed to the next stage
 };
 
-// A memory transfer: the cycle it ended and its bytes (fills and write-backs).
+// A memory transfer (a fill or a write-back) in byte-time: the channel moved bytes [begin, end)
+// of its timeline, cycle c holding bytes [c B, (c + 1) B) for B bytes per cycle.
 struct Transfer {
-  std::uint64_t cycle = 0;
-  std::uint32_t bytes = 0;
+  std::uint64_t begin = 0, end = 0;
   bool write = false;
 };
 
