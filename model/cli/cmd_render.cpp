@@ -285,6 +285,20 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
   if (trep) {
     std::printf("%s", fxr::timing::timing_summary(*trep).c_str());
     std::printf("  timing model: %.3f s host\n", timing_host_s);
+    if (times.size() >= 2) {
+      // The cost of timing mode in this run (docs/timing.md, "The cost of timing mode"): the
+      // recorded render (the last) and the model against the fastest render without the
+      // recorder.
+      double plain = times[0].total_s;
+      for (std::size_t i = 0; i + 1 < times.size(); ++i)
+        plain = std::min(plain, times[i].total_s);
+      const double recorded = times.back().total_s;
+      std::printf(
+          "  timing mode: recorded render %.4f s + model %.4f s against %.4f s without the "
+          "recorder (fastest of %zu): %.2fx\n",
+          recorded, timing_host_s, plain, times.size() - 1,
+          plain > 0 ? (recorded + timing_host_s) / plain : 0.0);
+    }
   }
   {
     std::string units;

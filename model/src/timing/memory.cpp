@@ -40,6 +40,10 @@ class PortBuilder {
     port_.mshrs = cfg.mshrs;
   }
   LineSet& lines() { return set_; }
+  void reserve(std::size_t jobs) {
+    port_.jobs.reserve(jobs);
+    port_.requests.reserve(jobs / 2);
+  }
   std::uint64_t line_of(std::uint64_t address) const { return cache_.line_of(address); }
   void end_job() {
     MemJob j;
@@ -219,6 +223,7 @@ MemPort depth_port(const PassTrace& p, const AddressMap& map, const MemoryConfig
   PortBuilder b("depth", cfg.depth_cache);
   const auto s = std::uint32_t(p.depth_surface);
   check_surface(p, map, s);
+  b.reserve(p.quads.size());
   for (const QuadWork& q : p.quads) {
     for (int i = 0; i < 4; ++i) {
       if (!(q.covered & (1u << i))) continue;
@@ -235,6 +240,7 @@ MemPort color_port(const PassTrace& p, const AddressMap& map, const MemoryConfig
   PortBuilder b("color", cfg.color_cache);
   const auto s = std::uint32_t(p.color_surface);
   check_surface(p, map, s);
+  b.reserve(p.quads.size());
   for (const QuadWork& q : p.quads) {
     if (!q.live) continue;
     for (int i = 0; i < 4; ++i)
@@ -248,6 +254,7 @@ MemPort color_port(const PassTrace& p, const AddressMap& map, const MemoryConfig
 MemPort texture_port(const PassTrace& p, const AddressMap& map, const MemoryConfig& cfg) {
   if (p.taps.empty()) return {};
   PortBuilder b("texture", cfg.texture_cache);
+  b.reserve(p.quads.size());
   for (const QuadWork& q : p.quads) {
     if (!q.live) continue;
     if (q.fragment != kNoFragment) {

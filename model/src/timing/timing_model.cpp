@@ -574,7 +574,7 @@ std::string timing_summary(const TimingReport& r) {
                   "hit", "fills", "writebacks", "flushed", "mshr hw");
     out += buf;
     for (const CacheResult& c : r.caches) {
-      std::snprintf(buf, sizeof buf, "    %-8s %10llu %6.1f%% %10llu %10llu %10llu %3d/%-4d\n",
+      std::snprintf(buf, sizeof buf, "    %-8s %10llu %6.1f%% %10llu %10llu %10llu %3d/%d\n",
                     c.name.c_str(), (unsigned long long)c.stats.accesses,
                     100.0 * c.stats.hit_rate(), (unsigned long long)c.stats.fills,
                     (unsigned long long)c.stats.writebacks, (unsigned long long)c.stats.flushed,

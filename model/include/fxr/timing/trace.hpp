@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "fxr/clip/clip.hpp"  // ClipOutcome
+#include "fxr/common/big_buffer.hpp"
 #include "fxr/common/precision.hpp"
 #include "fxr/setup/setup.hpp"  // SetupOutcome
 
@@ -137,10 +138,13 @@ struct PassTrace {
   std::vector<ClipWork> clip;              // per clip-space triangle
   std::vector<SetupWork> setup;            // per window triangle
   std::vector<std::uint32_t> walk_groups;  // per accepted triangle: its TileGroupWork records
-  std::vector<TileGroupWork> groups;
-  std::vector<QuadWork> quads;
-  std::vector<FragmentWork> fragments;
-  std::vector<TexelTap> taps;  // every fragment's texel taps, in quad order
+  // The long records in buffers that ask for huge pages (fxr/common/big_buffer.hpp).
+  template <class T>
+  using Buffer = std::vector<T, BigBufferAllocator<T>>;
+  Buffer<TileGroupWork> groups;
+  Buffer<QuadWork> quads;
+  Buffer<FragmentWork> fragments;
+  Buffer<TexelTap> taps;  // every fragment's texel taps, in quad order
 };
 
 struct WorkTrace {
