@@ -355,8 +355,7 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
   if (m.trep) {
     c.push_back(num(m.trep->cycles));
     c.push_back(num(m.trep->frame_time_us()));
-    c.push_back(m.trep->bottleneck >= 0 ? m.trep->stages[std::size_t(m.trep->bottleneck)].name
-                                        : "");
+    c.push_back(timing::bottleneck_name(*m.trep));
   } else if (spec.timing) {
     c.resize(c.size() + 3);  // no timing for this input
   }

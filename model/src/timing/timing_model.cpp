@@ -496,6 +496,11 @@ ordered_json memory_json(const MemoryResult& m, std::uint64_t cycles) {
 
 }  // namespace
 
+std::string bottleneck_name(const TimingReport& r) {
+  if (r.memory_bound) return "memory";
+  return r.bottleneck >= 0 ? r.stages[std::size_t(r.bottleneck)].name : std::string();
+}
+
 ordered_json timing_to_json(const TimingReport& r, const TimingConfig& cfg) {
   ordered_json passes = ordered_json::array();
   for (const PassTiming& p : r.passes) {

@@ -327,6 +327,8 @@ TimingReport run_timing(const TimingConfig& cfg, const WorkTrace& trace,
                         FrameRecording* rec = nullptr);
 
 nlohmann::ordered_json timing_to_json(const TimingReport& r, const TimingConfig& cfg);
+// The frame's bottleneck: "memory" when memory_bound, else the busiest stage's name; "" for none.
+std::string bottleneck_name(const TimingReport& r);
 // The lines the CLI prints (each starting with two spaces, ending with a newline).
 std::string timing_summary(const TimingReport& r);
 // One line per stage of the configuration: rate, latency, FIFO (fxraster info --timing), at the
