@@ -5,8 +5,9 @@
     /usr/bin/python3 scripts/timing-plots.py FILE.csv [-o OUT.png] [--title TEXT]
 
 One panel per stage (in the CSV's column order, the chain's): the fractions of each window's
-cycles the stage was busy, stalled and starved, stacked (the rest, up to 1, is idle); x is the
-window's first cycle. OUT.png defaults to FILE.csv with .png. Needs python3-matplotlib
+cycles the stage was busy, stalled, stalled on memory (with the memory system) and starved,
+stacked (the rest, up to 1, is idle); with the memory system a last panel of the memory's
+bandwidth use; x is the window's first cycle. OUT.png defaults to FILE.csv with .png. Needs python3-matplotlib
 (scripts/install-deps.sh; the Debian python, /usr/bin/python3).
 """
 import argparse
@@ -19,7 +20,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-STATES = [("busy", "#2b8a3e"), ("stalled", "#e03131"), ("starved", "#f59f00")]
+STATES = [("busy", "#2b8a3e"), ("stalled", "#e03131"), ("memory", "#7048e8"),
+          ("starved", "#f59f00")]
 
 
 def main():
@@ -36,21 +38,33 @@ def main():
     stages = []
     for name in head[2:]:
         stage = name.rsplit(".", 1)[0]
-        if stage not in stages:
+        if stage not in stages and name != "memory.bandwidth":
             stages.append(stage)
     col = {name: i for i, name in enumerate(head)}
+    states = [(s, c) for s, c in STATES if f"{stages[0]}.{s}" in col]
+    memory = "memory.bandwidth" in col
     x = [int(r[0]) for r in data]
     width = [int(r[1]) for r in data]
     cycles = x[-1] + width[-1]
-    fig, axes = plt.subplots(len(stages), 1, figsize=(10, 1.1 * len(stages) + 1.0), sharex=True,
+    panels = len(stages) + (1 if memory else 0)
+    fig, axes = plt.subplots(panels, 1, figsize=(10, 1.1 * panels + 1.0), sharex=True,
                              squeeze=False)
     for ax, stage in zip(axes[:, 0], stages):
-        ys = [[float(r[col[f"{stage}.{s}"]]) for r in data] for s, _ in STATES]
+        ys = [[float(r[col[f"{stage}.{s}"]]) for r in data] for s, _ in states]
         ax.stackplot(x + [cycles], *[y + [y[-1]] for y in ys], step="post",
-                     colors=[c for _, c in STATES], labels=[s for s, _ in STATES], linewidth=0)
+                     colors=[c for _, c in states], labels=[s for s, _ in states], linewidth=0)
         ax.set_ylim(0, 1)
         ax.set_yticks([0, 0.5, 1])
         ax.set_ylabel(stage, rotation=0, ha="right", va="center")
+        ax.tick_params(labelsize=7)
+        ax.set_xlim(0, cycles)
+    if memory:
+        ax = axes[-1, 0]
+        y = [float(r[col["memory.bandwidth"]]) for r in data]
+        ax.fill_between(x + [cycles], y + [y[-1]], step="post", color="#1c7ed6", linewidth=0)
+        ax.set_ylim(0, 1)
+        ax.set_yticks([0, 0.5, 1])
+        ax.set_ylabel("memory\nbandwidth", rotation=0, ha="right", va="center")
         ax.tick_params(labelsize=7)
         ax.set_xlim(0, cycles)
     axes[0, 0].legend(loc="lower right", bbox_to_anchor=(1.0, 1.0), ncol=4, fontsize=8,
