@@ -130,22 +130,6 @@ AddressMap::AddressMap(const std::vector<Surface>& surfaces, const MemoryConfig&
   end_ = at;
 }
 
-std::uint64_t AddressMap::address(std::uint32_t s, int level, int x, int y) const {
-  const Placed& p = surfaces_[s];
-  const Level& l = p.levels[std::size_t(level)];
-  const std::uint64_t ux = std::uint64_t(x), uy = std::uint64_t(y);
-  if (p.block == 1) return l.base + (uy * l.width + ux) * p.bytes;
-  if (p.block_shift >= 0) {
-    const int k = p.block_shift;
-    const std::uint64_t m = p.block - 1;
-    const std::uint64_t block = (uy >> k) * l.blocks_x + (ux >> k);
-    return l.base + (((block << k) + (uy & m)) << k | (ux & m)) * p.bytes;
-  }
-  const std::uint64_t T = p.block;
-  const std::uint64_t block = (uy / T) * l.blocks_x + ux / T;
-  return l.base + (block * T * T + (uy % T) * T + ux % T) * p.bytes;
-}
-
 CacheStats& CacheStats::operator+=(const CacheStats& o) {
   accesses += o.accesses;
   hits += o.hits;

@@ -60,8 +60,22 @@ struct MemoryConfig {
 class AddressMap {
  public:
   AddressMap(const std::vector<Surface>& surfaces, const MemoryConfig& cfg);
-  // The address of element (x, y) of `level` of surface `s` (which must exist).
-  std::uint64_t address(std::uint32_t s, int level, int x, int y) const;
+  // The address of element (x, y) of `level` of surface `s` (which must exist: contains()).
+  std::uint64_t address(std::uint32_t s, int level, int x, int y) const {
+    const Placed& p = surfaces_[s];
+    const Level& l = p.levels[std::size_t(level)];
+    const std::uint64_t ux = std::uint64_t(x), uy = std::uint64_t(y);
+    if (p.block == 1) return l.base + (uy * l.width + ux) * p.bytes;
+    if (p.block_shift >= 0) {
+      const int k = p.block_shift;
+      const std::uint64_t m = p.block - 1;
+      const std::uint64_t block = (uy >> k) * l.blocks_x + (ux >> k);
+      return l.base + ((((block << k) + (uy & m)) << k) + (ux & m)) * p.bytes;
+    }
+    const std::uint64_t T = p.block;
+    const std::uint64_t block = (uy / T) * l.blocks_x + ux / T;
+    return l.base + (block * T * T + (uy % T) * T + ux % T) * p.bytes;
+  }
   std::uint64_t end() const { return end_; }  // one past the last surface's last byte
 
  private:
