@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "fxr/clip/clip.hpp"  // ClipOutcome
+#include "fxr/common/big_buffer.hpp"
 #include "fxr/common/precision.hpp"
 #include "fxr/setup/setup.hpp"  // SetupOutcome
 
@@ -137,10 +138,13 @@ struct PassTrace {
   std::vector<ClipWork> clip;              // per clip-space triangle
   std::vector<SetupWork> setup;            // per window triangle
   std::vector<std::uint32_t> walk_groups;  // per accepted triangle: its TileGroupWork records
-  std::vector<TileGroupWork> groups;
-  std::vector<QuadWork> quads;
-  std::vector<FragmentWork> fragments;
-  std::vector<TexelTap> taps;  // every fragment's texel taps, in quad order
+  // The long records in buffers that ask for huge pages (fxr/common/big_buffer.hpp).
+  template <class T>
+  using Buffer = std::vector<T, BigBufferAllocator<T>>;
+  Buffer<TileGroupWork> groups;
+  Buffer<QuadWork> quads;
+  Buffer<FragmentWork> fragments;
+  Buffer<TexelTap> taps;  // every fragment's texel taps, in quad order
 };
 
 struct WorkTrace {
@@ -172,14 +176,13 @@ class WorkRecorder {
                    std::int32_t color_surface);
   // One texel read by the quad being shaded (belongs to the FragmentWork recorded next).
   void tap(std::uint32_t surface, int level, int x, int y) {
-    pass().taps.push_back(TexelTap{std::uint16_t(surface), std::uint8_t(level), std::uint16_t(x),
-                                   std::uint16_t(y)});
+    pass().taps.push_back(
+        TexelTap{std::uint16_t(surface), std::uint8_t(level), std::uint16_t(x), std::uint16_t(y)});
   }
   // The fragment program's work for the quad recorded next; its taps are those recorded since
   // the previous fragment().
   void fragment(const FragmentWork& w);
-  void quad(int x, int y, std::uint8_t covered, std::uint8_t live, int interpolated,
-            int channels);
+  void quad(int x, int y, std::uint8_t covered, std::uint8_t live, int interpolated, int channels);
 
   // The current pass (begun by the first record when none was).
   const PassTrace& current_pass() { return pass(); }
