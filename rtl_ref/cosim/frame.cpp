@@ -560,6 +560,10 @@ int run_frame(const Options& o, bool fifo1) {
     }
   }
 
+  if (tc.memory.enabled)  // the RTL's buffers are on chip, read and written in the cycle
+    throw InputError(tpath +
+                     ": memory.enabled must be false for the RTL pipeline (its depth, "
+                     "colour and count memories are ideal: one access per cycle)");
   // --timing-set: after the check (a study of the configuration, e.g. its FIFO depths).
   const timing::TimingConfig tcs =
       o.timing_sets.empty() ? tc : timing::load_timing_config(tpath, o.timing_sets);

@@ -95,12 +95,23 @@ TEST_F(FrameCosim, BadInputIsExit2NamingIt) {
 TEST_F(FrameCosim, ACycleErrorOverTheBoundFails) {
   // The default configuration of the timing model (not the RTL's) is far off this RTL.
   std::ofstream(path("t.json")) << "{\"tile_walk\": {\"fifo\": 4}, \"coverage\": {\"fifo\": 5}, "
-                                   "\"depth\": {\"fifo\": 11}, \"rop\": {\"fifo\": 14}}\n";
+                                   "\"depth\": {\"fifo\": 11}, \"rop\": {\"fifo\": 14}, "
+                                   "\"memory\": {\"enabled\": false}}\n";
   const Proc r = frame(kFrames + "tiny.txt --size 256x256 --window --timing-config " +
                        path("t.json") + " --max-cycle-error 2");
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("exceeds the bound 2.00 %"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("pixels: 0 of 65536 mismatch"), std::string::npos) << r.output;
+}
+
+TEST_F(FrameCosim, TheMemorySystemIsRefused) {  // the RTL's memories are ideal
+  std::ofstream(path("m.json")) << "{\"tile_walk\": {\"tiles_per_cycle\": [1], \"fifo\": 4}, "
+                                   "\"coverage\": {\"fifo\": 5}, \"depth\": {\"fifo\": 11}, "
+                                   "\"rop\": {\"fifo\": 14}}\n";
+  const Proc r =
+      frame(kFrames + "big.txt --size 256x256 --window --timing-config " + path("m.json"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("memory.enabled must be false"), std::string::npos) << r.output;
 }
 
 }  // namespace
