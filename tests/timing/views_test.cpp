@@ -257,35 +257,44 @@ TEST(ChromeTrace, MemorySlicesAndCounters) {
   EXPECT_EQ(bw_bins, (r.rep.cycles + bin - 1) / bin);
 }
 
+// A utilization CSV: its header's columns and its rows of numbers.
+struct Csv {
+  std::vector<std::string> head;
+  std::vector<std::vector<double>> rows;
+};
+Csv utilization_csv(const Recorded& r, std::uint64_t window) {
+  std::ostringstream os;
+  write_utilization_csv(os, r.rep, r.rec, window);
+  std::istringstream in(os.str());
+  Csv c;
+  std::string line, x;
+  std::getline(in, line);
+  std::istringstream hs(line);
+  while (std::getline(hs, x, ','))
+    c.head.push_back(x);
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::vector<double> v;
+    while (std::getline(ls, x, ','))
+      v.push_back(std::stod(x));
+    c.rows.push_back(std::move(v));
+  }
+  return c;
+}
+
 // The utilization CSV with the memory system: a STAGE.memory column per stage and the
 // memory.bandwidth column, each adding up (times the window's cycles, and the bandwidth) to the
 // counters and the bytes moved.
 TEST(UtilizationCsv, MemoryColumnsAddUpToTheCounters) {
   const Recorded r = record_scene(fxr::test::tiny_scene("gouraud"), true, 1);
-  const std::uint64_t N = 16;
-  std::ostringstream os;
-  write_utilization_csv(os, r.rep, r.rec, N);
-  std::istringstream in(os.str());
-  std::string line;
-  std::getline(in, line);
+  const Csv c = utilization_csv(r, 16);
   const std::size_t S = r.rep.stages.size();
-  std::vector<std::string> head;
-  {
-    std::istringstream ls(line);
-    std::string x;
-    while (std::getline(ls, x, ','))
-      head.push_back(x);
-  }
+  const std::vector<std::string>& head = c.head;
   ASSERT_EQ(head.size(), 2 + 4 * S + 1);
   EXPECT_EQ(head[5], r.rep.stages[0].name + ".memory");
   EXPECT_EQ(head.back(), "memory.bandwidth");
   std::vector<double> sum(head.size(), 0.0);
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string x;
-    std::vector<double> v;
-    while (std::getline(ls, x, ','))
-      v.push_back(std::stod(x));
+  for (const std::vector<double>& v : c.rows) {
     ASSERT_EQ(v.size(), head.size());
     for (std::size_t i = 2; i + 1 < v.size(); ++i)
       sum[i] += v[i] * v[1];
@@ -487,28 +496,13 @@ TEST(Pipeview, StallsOnLaneOneByHand) {
 TEST(UtilizationCsv, RowsAddUpToTheCounters) {
   const Recorded r = record_scene(fxr::test::tiny_scene("gouraud"));
   const std::uint64_t N = 16;
-  std::ostringstream os;
-  write_utilization_csv(os, r.rep, r.rec, N);
-  std::istringstream in(os.str());
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> head;
-  {
-    std::istringstream ls(line);
-    std::string x;
-    while (std::getline(ls, x, ','))
-      head.push_back(x);
-  }
+  const Csv c = utilization_csv(r, N);
+  const std::vector<std::string>& head = c.head;
   ASSERT_EQ(head.size(), 2 + 3 * r.rep.stages.size());
   EXPECT_EQ(head[2], r.rep.stages[0].name + ".busy");
   std::vector<double> sum(head.size(), 0.0);
   std::uint64_t rows = 0, cycles = 0;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string x;
-    std::vector<double> v;
-    while (std::getline(ls, x, ','))
-      v.push_back(std::stod(x));
+  for (const std::vector<double>& v : c.rows) {
     ASSERT_EQ(v.size(), head.size());
     EXPECT_EQ(std::uint64_t(v[0]), rows * N);
     cycles += std::uint64_t(v[1]);

@@ -322,18 +322,7 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
         (res.bottleneck < 0 || res.stages[s].busy > res.stages[std::size_t(res.bottleneck)].busy))
       res.bottleneck = int(s);
   }
-  if constexpr (Mem) {
-    std::uint64_t bound = 0;
-    const StageResult* top = nullptr;
-    for (const StageResult& r : res.stages) {
-      if (!top || r.busy + r.memory > bound) {
-        top = &r;
-        bound = r.busy + r.memory;
-      }
-    }
-    res.memory_bound = top && (res.memory.transfer_cycles() >= bound || top->memory > top->busy) &&
-                       res.memory.transfer_cycles() > 0;
-  }
+  if constexpr (Mem) res.memory_bound = memory_limits(res.stages, res.memory);
   return res;
 }
 

@@ -462,18 +462,7 @@ TimingReport run_timing(const TimingConfig& cfg, const WorkTrace& trace, FrameRe
         (rep.bottleneck < 0 || rep.stages[s].busy > rep.stages[std::size_t(rep.bottleneck)].busy))
       rep.bottleneck = int(s);
   }
-  if (rep.memory.enabled) {
-    std::uint64_t bound = 0;
-    const StageResult* top = nullptr;
-    for (const StageResult& r : rep.stages) {
-      if (!top || r.busy + r.memory > bound) {
-        top = &r;
-        bound = r.busy + r.memory;
-      }
-    }
-    const std::uint64_t t = rep.memory.transfer_cycles();
-    rep.memory_bound = top && t > 0 && (t >= bound || top->memory > top->busy);
-  }
+  if (rep.memory.enabled) rep.memory_bound = memory_limits(rep.stages, rep.memory);
   return rep;
 }
 
@@ -535,6 +524,14 @@ ordered_json memory_json(const MemoryResult& m, std::uint64_t cycles) {
 }
 
 }  // namespace
+
+bool memory_limits(const std::vector<StageResult>& stages, const MemoryResult& memory) {
+  const std::uint64_t t = memory.transfer_cycles();
+  const StageResult* top = nullptr;  // the most busy + memory-stalled cycles, the first of equals
+  for (const StageResult& r : stages)
+    if (!top || r.busy + r.memory > top->busy + top->memory) top = &r;
+  return top && t > 0 && (t >= top->busy + top->memory || top->memory > top->busy);
+}
 
 std::string bottleneck_name(const TimingReport& r) {
   if (r.memory_bound) return "memory";

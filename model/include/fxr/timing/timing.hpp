@@ -165,6 +165,10 @@ struct ChainRecording {
 // stage's children leave the unit (no FIFO). With `rec`, also what every stage did in every cycle
 // (a separate instantiation of the loop: without it nothing is recorded and nothing is tested
 // per cycle); the result is the same either way.
+// The memory_bound rule of ChainResult over stages and the memory's counters (a pass's or a
+// frame's).
+bool memory_limits(const std::vector<StageResult>& stages, const MemoryResult& memory);
+
 // With `memory`, the stages' ports issue into it (without it a port is an error).
 ChainResult simulate_chain(const std::vector<StageSpec>& stages, ChainRecording* rec = nullptr,
                            const MemoryChannel* memory = nullptr);
