@@ -7,11 +7,22 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <random>
+#include <utility>
 #include <vector>
 
 #include "fxr/texture/texture.hpp"
 
 namespace fxr::test {
+
+// A w x h texture of random RGBA8 texels (with mipmaps when `mips`).
+inline Texture random_texture(std::mt19937_64& rng, int w, int h, bool mips) {
+  std::vector<Texel> px(std::size_t(w) * std::size_t(h));
+  for (auto& c : px)
+    for (auto& v : c)
+      v = std::uint8_t(rng() & 0xFF);
+  return Texture::from_rgba8(w, h, std::move(px), mips, "random");
+}
 
 // Unsigned big integer, little-endian 32-bit limbs.
 struct BigU {

@@ -16,13 +16,7 @@
 namespace fxr {
 namespace {
 
-Texture random_texture(std::mt19937_64& rng, int w, int h, bool mips) {
-  std::vector<Texel> px(std::size_t(w) * std::size_t(h));
-  for (auto& c : px)
-    for (auto& v : c)
-      v = std::uint8_t(rng() & 0xFF);
-  return Texture::from_rgba8(w, h, std::move(px), mips, "random");
-}
+using test::random_texture;
 
 TEST(TextureFilter, RandomSamplesMatchExactOracle) {
   std::mt19937_64 rng(test::test_seed(0x7E57F117E5ull));
