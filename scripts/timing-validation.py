@@ -53,8 +53,8 @@ CASES = [
      S256 + ["--set", 'scissor={"x":36,"y":21,"width":151,"height":179}'], 5),
     ("t8_scene_intersecting", "scene", "scenes/intersecting.json",
      S256 + ["--set", "precision.depth_format=d32f", "--set", "precision.tile_levels=[8]"], 5),
-    ("fifo1_slivers", "fifo1-walk", FR + "slivers.txt", F1, 15),
-    ("fifo1_needles", "fifo1-walk", FR + "needles.txt", F1, 20),
+    ("fifo1_slivers", "fifo1-walk", FR + "slivers.txt", F1, 4),
+    ("fifo1_needles", "fifo1-walk", FR + "needles.txt", F1, 5),
     ("fifo1_ties", "hard", FR + "ties.txt", F1, 5),
 ]
 

@@ -97,14 +97,16 @@ void RasterCore::walk(const SetupTriangle& tri, const back_end::Targets& targets
     timing::WorkRecorder* rec;
     std::size_t levels;
     int channels;
-  } sink{targets, depth, colour, rec_, levels, tri.num_attributes};
+    const std::vector<std::uint32_t>& emits;
+  } sink{targets, depth, colour, rec_, levels, tri.num_attributes, emits_};
   const TileCounts tail = rasterize_streamed(
       raster_cfg_, tri, quads_, stats_.raster,
       [s = &sink](const std::vector<Quad>& quads, const TileCounts& tiles) {
-        if (s->rec) s->rec->tile_group(tile_group_work(tiles, s->levels, quads.size()));
+        if (s->rec) s->rec->tile_group(tile_group_work(tiles, s->levels, quads.size()), s->emits);
         back_end::run_quads(quads, s->targets, s->depth, s->colour, s->rec, s->channels);
-      });
-  if (rec_ && tail.any()) rec_->tile_group(tile_group_work(tail, levels, 0));
+      },
+      rec_ ? &emits_ : nullptr);
+  if (rec_ && tail.any()) rec_->tile_group(tile_group_work(tail, levels, 0), emits_);
   stats_.depth.tested += depth.tested;
   stats_.depth.passed += depth.passed;
   stats_.depth.failed += depth.tested - depth.passed;

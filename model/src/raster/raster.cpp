@@ -59,7 +59,8 @@ template <class Probe>
 class Walker {
  public:
   Walker(const RasterConfig& cfg, const SetupTriangle& tri, std::vector<Quad>& out,
-         RasterStats& stats, Probe probe, const QuadSink* sink = nullptr)
+         RasterStats& stats, Probe probe, const QuadSink* sink = nullptr,
+         std::vector<std::uint32_t>* emits = nullptr)
       : S_(cfg.subpixel_bits),
         unit_(std::int64_t(1) << (S_ + 1)),
         half_(std::int64_t(1) << S_),
@@ -68,7 +69,8 @@ class Walker {
         out_(out),
         stats_(stats),
         probe_(probe),
-        sink_(sink) {
+        sink_(sink),
+        emits_(emits) {
     for (int i = 0; i < 3; ++i) {
       a_[i] = tri.edge[i].a;
       b_[i] = tri.edge[i].b;
@@ -105,6 +107,7 @@ class Walker {
           (*sink_)(out_, group_);
           out_.clear();
           clear_group();
+          if (emits_) emits_->clear();
         }
       }
     }
@@ -118,10 +121,17 @@ class Walker {
   void clear_group() {  // only the levels in use are ever counted
     for (int l = 0; l < levels_; ++l)
       group_.tested[l] = group_.rejected[l] = group_.accepted[l] = group_.partial[l] = 0;
+    group_tests_ = 0;
+  }
+
+  // A tile handed to quad coverage: where in the group the walk found it (rasterize_streamed).
+  void note_emit() {
+    if (emits_) emits_->push_back(group_tests_);
   }
 
   void tile(int level, int tx, int ty) {
     ++group_.tested[level];
+    ++group_tests_;
     const int T = size_[level];
     const std::int64_t sx = sample(tx), sy = sample(ty);
     std::array<std::int64_t, 3> e{};
@@ -142,6 +152,7 @@ class Walker {
     const bool inside = tx >= bb_.x0 && ty >= bb_.y0 && tx + T <= bb_.x1 && ty + T <= bb_.y1;
     if (test == TileTest::Accept && inside) {
       ++group_.accepted[level];
+      note_emit();
       emit_full(tx, ty, T);
       return;
     }
@@ -155,6 +166,7 @@ class Walker {
           tile(level + 1, cx, cy);
       }
     } else {
+      note_emit();
       quads(tx, ty, T, e, inside);
     }
   }
@@ -222,7 +234,9 @@ class Walker {
   RasterStats& stats_;
   Probe probe_;
   const QuadSink* sink_;
-  TileCounts group_;  // tile tests since the last hand-over to the sink
+  std::vector<std::uint32_t>* emits_;
+  TileCounts group_;               // tile tests since the last hand-over to the sink
+  std::uint32_t group_tests_ = 0;  // their number, all levels
   std::array<std::int64_t, 3> a_{}, b_{}, c_{}, dx_{}, dy_{};
   std::array<int, kMaxTileLevels> size_{};
   std::array<std::array<std::int64_t, 3>, kMaxTileLevels> hi_{}, lo_{};
@@ -236,10 +250,11 @@ void rasterize(const RasterConfig& cfg, const SetupTriangle& tri, std::vector<Qu
 }
 
 TileCounts rasterize_streamed(const RasterConfig& cfg, const SetupTriangle& tri,
-                              std::vector<Quad>& scratch, RasterStats& stats,
-                              const QuadSink& sink) {
+                              std::vector<Quad>& scratch, RasterStats& stats, const QuadSink& sink,
+                              std::vector<std::uint32_t>* emits) {
   scratch.clear();
-  return Walker<NoProbe>(cfg, tri, scratch, stats, NoProbe{}, &sink).run();
+  if (emits) emits->clear();
+  return Walker<NoProbe>(cfg, tri, scratch, stats, NoProbe{}, &sink, emits).run();
 }
 
 void rasterize_probed(const RasterConfig& cfg, const SetupTriangle& tri, std::vector<Quad>& out,

@@ -92,6 +92,33 @@ std::vector<Job> setup_jobs(const TimingConfig& c, const PassTrace& p, const Uni
   return jobs;
 }
 
+// A streaming walk hands each tile over as it finds it, and its tests stop while the tile waits
+// for room in the coverage FIFO: the group's job becomes one job per tile for coverage (the tests
+// up to and including the tile's, then the hand-over) and one for the tests after the last. The
+// group's work is shared in proportion to the tests (exact at one test per cycle); after a
+// descent (`descended`), whose job covered the first tests, the work is that of the last ones. A
+// tile's job takes at least one cycle (as the group's job took one cycle per hand-over).
+void split_at_emits(const PassTrace& p, const TileGroupWork& w, const Job& j, bool descended,
+                    std::vector<Job>& jobs) {
+  if (std::size_t(w.first_emit) + w.emit_count > p.emits.size())
+    bad_trace(p, "tile emits beyond the recorded ones");
+  std::uint64_t tests = 0;
+  for (const std::uint32_t t : w.tested)
+    tests += t;
+  std::uint64_t prev_pos = 0, prev_work = 0;
+  for (std::uint32_t k = 0; k < w.emit_count; ++k) {
+    const std::uint64_t pos = p.emits[w.first_emit + k];
+    if (pos <= prev_pos || pos > tests) bad_trace(p, "tile emits out of order");
+    const std::uint64_t share = descended ? (pos + j.work > tests ? pos + j.work - tests : 0)
+                                          : (pos * j.work + tests - 1) / tests;
+    const std::uint64_t work = std::max(prev_work + 1, share);
+    jobs.push_back(Job{std::uint32_t(work - prev_work), 1, k == 0 && j.pops});
+    prev_pos = pos;
+    prev_work = work;
+  }
+  if (prev_work < j.work) jobs.push_back(Job{std::uint32_t(j.work - prev_work), 0, false});
+}
+
 std::vector<Job> walk_jobs(const TimingConfig& c, const PassTrace& p) {
   std::vector<Job> jobs;
   std::size_t g = 0;
@@ -132,7 +159,11 @@ std::vector<Job> walk_jobs(const TimingConfig& c, const PassTrace& p) {
           j.children += w.accepted[l];
       }
       j.pops = i == 0 && !descent;
-      jobs.push_back(j);
+      if (c.tile_walk.tile_jobs && j.children > 0 && w.emit_count == j.children) {
+        split_at_emits(p, w, j, descent, jobs);
+      } else {
+        jobs.push_back(j);
+      }
     }
   }
   if (g != p.groups.size()) bad_trace(p, "tile-group records not claimed by a triangle");

@@ -99,11 +99,14 @@ void WorkRecorder::walk_begin() {
   pass().walk_groups.push_back(0);
 }
 
-void WorkRecorder::tile_group(const TileGroupWork& g) {
+void WorkRecorder::tile_group(const TileGroupWork& g, std::span<const std::uint32_t> emits) {
   PassTrace& p = pass();
   if (p.walk_groups.empty()) p.walk_groups.push_back(0);
   ++p.walk_groups.back();
   p.groups.push_back(g);
+  p.groups.back().first_emit = std::uint32_t(p.emits.size());
+  p.groups.back().emit_count = std::uint32_t(emits.size());
+  p.emits.insert(p.emits.end(), emits.begin(), emits.end());
 }
 
 void WorkRecorder::quad(int x, int y, std::uint8_t covered, std::uint8_t live, int interpolated,

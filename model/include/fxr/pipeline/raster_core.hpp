@@ -147,8 +147,9 @@ class RasterCore {
   const std::uint32_t clear_depth_;  // the stored clear depth
   Framebuffer fb_;
   PipelineStats stats_;
-  std::vector<Quad> quads_;   // scratch: one top-level tile's quads
-  DepthQuadEval depth_eval_;  // the current triangle's depth stepping
+  std::vector<Quad> quads_;           // scratch: one top-level tile's quads
+  std::vector<std::uint32_t> emits_;  // scratch: where the walk found them (with a recorder)
+  DepthQuadEval depth_eval_;          // the current triangle's depth stepping
   FragmentShader* shader_ = nullptr;
   timing::WorkRecorder* rec_ = nullptr;
 };

@@ -107,9 +107,15 @@ void rasterize(const RasterConfig& cfg, const SetupTriangle& tri, std::vector<Qu
 // the quads comes the tile group: the tile tests since the previous call (those of this
 // top-level tile, and of the tiles before it that produced no quads). Returns the tail: the
 // tests after the last tile that produced quads. The counts are also added to stats.
+// `emits` (optional, for the timing trace): where in the group the walk found the tiles it hands
+// to quad coverage (each trivially accepted tile and each partial tile of the last level), in walk
+// order, as the number of the group's tile tests up to and including that tile's test; it holds
+// the current group's during the sink's call and is cleared after it (what is left on return
+// belongs to the tail).
 using QuadSink = std::function<void(const std::vector<Quad>&, const TileCounts&)>;
 TileCounts rasterize_streamed(const RasterConfig& cfg, const SetupTriangle& tri,
-                              std::vector<Quad>& scratch, RasterStats& stats, const QuadSink& sink);
+                              std::vector<Quad>& scratch, RasterStats& stats, const QuadSink& sink,
+                              std::vector<std::uint32_t>* emits = nullptr);
 
 // One edge value the walk computed, for budget tests: edge index, the sample position in
 // internal units, and the value E(x, y) - bias as the int64 datapath produced it.

@@ -26,6 +26,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -65,6 +66,10 @@ struct TileGroupWork {
   std::array<std::uint32_t, kMaxTileLevels> accepted{};  // per level: trivially accepted
   std::uint32_t partial_last = 0;  // partial tiles of the last level (quads tested per pixel)
   std::uint32_t quads = 0;         // quads emitted: the QuadWork records that follow
+  // The tiles handed to quad coverage (accepted[] + partial_last of them), where the walk found
+  // each: PassTrace::emits[first_emit, first_emit + emit_count), the group's tile tests up to and
+  // including the tile's (emit_count 0 with tiles: not recorded; the model spreads them evenly).
+  std::uint32_t first_emit = 0, emit_count = 0;
 };
 
 // What one quad's fragment program did (counters of the fragment units, summed over the quad's
@@ -142,6 +147,7 @@ struct PassTrace {
   template <class T>
   using Buffer = std::vector<T, BigBufferAllocator<T>>;
   Buffer<TileGroupWork> groups;
+  Buffer<std::uint32_t> emits;  // TileGroupWork::first_emit
   Buffer<QuadWork> quads;
   Buffer<FragmentWork> fragments;
   Buffer<TexelTap> taps;  // every fragment's texel taps, in quad order
@@ -166,7 +172,8 @@ class WorkRecorder {
   void clip(ClipOutcome outcome, int outputs);
   void setup(SetupOutcome outcome, int attributes);
   void walk_begin();  // an accepted triangle's walk starts
-  void tile_group(const TileGroupWork& g);
+  // A tile group; `emits`: where its tiles for quad coverage were found (TileGroupWork).
+  void tile_group(const TileGroupWork& g, std::span<const std::uint32_t> emits = {});
   // A surface of the frame, registered once per key (the address of the buffer's storage, which
   // stays put while the frame is recorded): the same key gives the same index, so a shadow map
   // written by its depth pass and read by the main pass is one surface.
