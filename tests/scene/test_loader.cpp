@@ -355,6 +355,32 @@ constexpr const char* kSmall = R"({
   ]
 })";
 
+// A cube map's `seamless` is a boolean (default false); anything else is refused at its path.
+TEST(SceneErrors, CubeMapSeamlessIsABoolean) {
+  TempDir d;
+  expect_error(load_error(d, R"({
+  "materials": {"sky": {"skybox": true,
+    "environment_map": {"pattern": "sky", "size": 16,
+                        "seamless": "yes"}}},
+  "objects": [{"type": "cube", "material": "sky"}]
+})"),
+               "materials.sky.environment_map.seamless", 4, "expected true or false, got \"yes\"");
+  expect_error(load_error(d, R"({
+  "materials": {"sky": {"skybox": true,
+    "environment_map": {"pattern": "sky",
+      "seamles": true}}},
+  "objects": [{"type": "cube", "material": "sky"}]
+})"),
+               "materials.sky.environment_map.seamles", 4, "unknown key 'seamles'");
+  const std::string path = d.write("scene.json", R"({
+  "materials": {"sky": {"skybox": true, "environment_map": {"pattern": "sky", "size": 16}}},
+  "objects": [{"type": "cube", "material": "sky"}]})");
+  EXPECT_FALSE(load_scene(path).objects[0].material->environment_map->seamless);
+  EXPECT_TRUE(load_scene(path, {"materials.sky.environment_map.seamless=true"})
+                  .objects[0]
+                  .material->environment_map->seamless);
+}
+
 TEST(SceneOverrides, SetValuesOfEveryKind) {
   TempDir d;
   const std::string path = d.write("scene.json", kSmall);

@@ -46,7 +46,7 @@ struct Case {
 
 // Every scene of scenes/ with a fragment program, in the variants the gallery shows, and the
 // kitchen sink: nearest and trilinear 2D textures, bump (3 samples per pixel), normal map, cube
-// environment and skybox, shadows with and without PCF.
+// environment and skybox (per-face and seamless), shadows with and without PCF.
 std::vector<Case> effect_scenes() {
   std::vector<Case> c;
   c.push_back({"checker-floor", scene_file("fx-checker-floor.json")});
@@ -57,6 +57,9 @@ std::vector<Case> effect_scenes() {
                                              "objects[0].material.texture.min_filter=nearest"})});
   c.push_back({"bump", scene_file("fx-bump-displace.json")});
   c.push_back({"cubemap", scene_file("fx-cubemap.json")});
+  c.push_back({"cubemap-seamless",  // taps on the neighbouring faces, 3 at a cube corner
+               scene_file("fx-cubemap.json", {"materials.sky.environment_map.seamless=true",
+                                              "materials.chrome.environment_map.seamless=true"})});
   c.push_back({"shadow", scene_file("fx-shadow.json", {"lights[0].shadow.size=256"})});
   c.push_back({"shadow-pcf", scene_file("fx-shadow.json", {"lights[0].shadow.size=256",
                                                            "lights[0].shadow.pcf=true"})});

@@ -63,32 +63,38 @@ std::array<double, 4> filter_level(const Texture& t, int level, double u, double
   return r;
 }
 
-// lambda = log2(rho_max) from the level-0 texel-space derivatives; the Vulkan level selection.
-std::array<double, 4> sample2d(const Texture& t, TexFilter mag, TexFilter min, MipMode mip,
-                               TexWrap ws, TexWrap wt, double u, double v, double dudx, double dvdx,
-                               double dudy, double dvdy) {
-  const double W = t.width(), H = t.height();
+// lambda = log2(rho_max) from the level-0 texel-space derivatives (W x H); the Vulkan level
+// selection over `levels` levels, each filtered by level(d, filter).
+template <class Level>
+std::array<double, 4> sample_levels(int levels, double W, double H, TexFilter mag, TexFilter min,
+                                    MipMode mip, double dudx, double dvdx, double dudy, double dvdy,
+                                    const Level& level) {
   const double rx = std::hypot(dudx * W, dvdx * H), ry = std::hypot(dudy * W, dvdy * H);
   const double rho = std::max(rx, ry);
   const double lambda = rho > 0 ? std::log2(rho) : -1e9;
-  if (lambda <= 0 || mip == MipMode::None) {
-    return filter_level(t, 0, u, v, lambda <= 0 ? mag : min, ws, wt);
-  }
-  const int qmax = t.num_levels() - 1;
+  if (lambda <= 0 || mip == MipMode::None) return level(0, lambda <= 0 ? mag : min);
+  const int qmax = levels - 1;
   if (mip == MipMode::Nearest) {
     const int d = std::clamp(int(std::ceil(lambda + 0.5)) - 1, 0, qmax);
-    return filter_level(t, d, u, v, min, ws, wt);
+    return level(d, min);
   }
   const double lc = std::min(lambda, double(qmax));
   const int d0 = int(std::floor(lc));
   const double frac = lc - d0;
-  const auto c0 = filter_level(t, d0, u, v, min, ws, wt);
+  const auto c0 = level(d0, min);
   if (d0 >= qmax || frac == 0) return c0;
-  const auto c1 = filter_level(t, d0 + 1, u, v, min, ws, wt);
+  const auto c1 = level(d0 + 1, min);
   std::array<double, 4> r{};
   for (int k = 0; k < 4; ++k)
     r[k] = c0[k] + frac * (c1[k] - c0[k]);
   return r;
+}
+
+std::array<double, 4> sample2d(const Texture& t, TexFilter mag, TexFilter min, MipMode mip,
+                               TexWrap ws, TexWrap wt, double u, double v, double dudx, double dvdx,
+                               double dudy, double dvdy) {
+  return sample_levels(t.num_levels(), t.width(), t.height(), mag, min, mip, dudx, dvdx, dudy, dvdy,
+                       [&](int d, TexFilter f) { return filter_level(t, d, u, v, f, ws, wt); });
 }
 
 // The Vulkan major-axis table (ties: z, then y, then x), s and t in [0, 1], t measured from
@@ -145,13 +151,77 @@ Face cube_face(const dvec3& r, int force = -1) {
   return {f, 0.5 * (sc / ma + 1), 1 - 0.5 * (tc / ma + 1)};
 }
 
-std::array<double, 4> sample_cube(const CubeMap& c, const dvec3& r, const dvec3& rx,
+// The direction of face f's coordinates (sc, tc), |ma| = 1: the table above solved for r.
+dvec3 face_dir(int f, double sc, double tc) {
+  switch (f) {
+    case 0:
+      return {1, -tc, -sc};
+    case 1:
+      return {-1, -tc, sc};
+    case 2:
+      return {sc, 1, tc};
+    case 3:
+      return {sc, -1, -tc};
+    case 4:
+      return {sc, -tc, 1};
+    default:
+      return {-sc, -tc, -1};
+  }
+}
+
+// Seamless cube filtering in double (Vulkan §"Cube Map Edge Handling"), written from the
+// geometry rather than the model's integer fold: a texel beyond one edge is the texel of the
+// face its centre's direction selects; beyond a corner, the average of the three texels that
+// meet there (unrounded).
+std::array<double, 4> cube_texel(const CubeMap& c, int face, int level, int i, int j) {
+  const int n = c.faces[0].level(level).width;
+  const bool oi = i < 0 || i >= n, oj = j < 0 || j >= n;
+  auto across = [&](int ti, int tj) {
+    const Face g = cube_face(face_dir(face, 2.0 * (ti + 0.5) / n - 1, 1 - 2.0 * (tj + 0.5) / n));
+    return texel(c.faces[std::size_t(g.face)], level,
+                 std::clamp(int(std::floor(g.s * n)), 0, n - 1),
+                 std::clamp(int(std::floor(g.t * n)), 0, n - 1));
+  };
+  if (!oi && !oj) return texel(c.faces[std::size_t(face)], level, i, j);
+  if (oi != oj) return across(i, j);
+  const int ci = std::clamp(i, 0, n - 1), cj = std::clamp(j, 0, n - 1);
+  const auto a = texel(c.faces[std::size_t(face)], level, ci, cj), b = across(i, cj),
+             d = across(ci, j);
+  std::array<double, 4> r{};
+  for (int k = 0; k < 4; ++k)
+    r[k] = (a[k] + b[k] + d[k]) / 3;
+  return r;
+}
+
+std::array<double, 4> cube_bilinear_seamless(const CubeMap& c, int face, int level, double s,
+                                             double t) {
+  const int n = c.faces[0].level(level).width;
+  const double xs = s * n - 0.5, ys = t * n - 0.5;
+  const int i0 = int(std::floor(xs)), j0 = int(std::floor(ys));
+  const double a = xs - i0, b = ys - j0;
+  std::array<double, 4> r{};
+  for (int dj = 0; dj < 2; ++dj)
+    for (int di = 0; di < 2; ++di) {
+      const double w = (di ? a : 1 - a) * (dj ? b : 1 - b);
+      const auto v = cube_texel(c, face, level, i0 + di, j0 + dj);
+      for (int k = 0; k < 4; ++k)
+        r[k] += w * v[k];
+    }
+  return r;
+}
+
+std::array<double, 4> sample_cube(const CubeMap& c, bool seamless, const dvec3& r, const dvec3& rx,
                                   const dvec3& ry) {
   const Face f = cube_face(r);
   const Face fx = cube_face(rx, f.face), fy = cube_face(ry, f.face);
   const Texture& t = c.faces[std::size_t(f.face)];
-  return sample2d(t, TexFilter::Linear, TexFilter::Linear, MipMode::Linear, TexWrap::ClampToEdge,
-                  TexWrap::ClampToEdge, f.s, f.t, fx.s - f.s, fx.t - f.t, fy.s - f.s, fy.t - f.t);
+  if (!seamless)
+    return sample2d(t, TexFilter::Linear, TexFilter::Linear, MipMode::Linear, TexWrap::ClampToEdge,
+                    TexWrap::ClampToEdge, f.s, f.t, fx.s - f.s, fx.t - f.t, fy.s - f.s, fy.t - f.t);
+  return sample_levels(
+      t.num_levels(), t.width(), t.height(), TexFilter::Linear, TexFilter::Linear, MipMode::Linear,
+      fx.s - f.s, fx.t - f.t, fy.s - f.s, fy.t - f.t,
+      [&](int d, TexFilter) { return cube_bilinear_seamless(c, f.face, d, f.s, f.t); });
 }
 
 // Moller-Trumbore ray/triangle distance, or a negative value for a miss.
@@ -335,6 +405,7 @@ ObjectFx object_fx(const Scene& s, const Object& o, Resources& res) {
     }
     if (e.environment) {
       fx.cube = res.cube(*m.environment_map);
+      fx.cube_seamless = m.environment_map->seamless;
       fx.reflectivity = m.reflectivity;
     }
   }
@@ -373,7 +444,7 @@ std::array<double, 4> shade(const Env& env, const ObjectFx& fx, const Attrs& a, 
   const double dudx = ax[kU] - u, dvdx = ax[kV] - v, dudy = ay[kU] - u, dvdy = ay[kV] - v;
   if (fx.skybox) {
     auto dir = [&](const Attrs& q) { return dvec3(q[kPx], q[kPy], q[kPz]) - env.eye; };
-    return sample_cube(*fx.cube, dir(a), dir(ax), dir(ay));
+    return sample_cube(*fx.cube, fx.cube_seamless, dir(a), dir(ax), dir(ay));
   }
   std::array<double, 4> tc{1, 1, 1, 1};
   if (fx.texture) {
@@ -421,7 +492,8 @@ std::array<double, 4> shade(const Env& env, const ObjectFx& fx, const Attrs& a, 
       return 2 * glm::dot(n, V) * n - V;
     };
     auto nrm = [](const Attrs& q) { return unit({q[kNx], q[kNy], q[kNz]}); };
-    const auto e = sample_cube(*fx.cube, refl(a, N), refl(ax, nrm(ax)), refl(ay, nrm(ay)));
+    const auto e =
+        sample_cube(*fx.cube, fx.cube_seamless, refl(a, N), refl(ax, nrm(ax)), refl(ay, nrm(ay)));
     for (int k = 0; k < 3; ++k)
       c[k] = (1 - fx.reflectivity) * c[k] + fx.reflectivity * e[k];
   }

@@ -53,6 +53,7 @@ struct ObjectFx {
   const Texture* normal_map = nullptr;
   TextureDesc normal_desc;
   const CubeMap* cube = nullptr;
+  bool cube_seamless = false;  // CubeDesc::seamless: filter across face edges
   double reflectivity = 1;
 };
 

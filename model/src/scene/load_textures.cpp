@@ -1,7 +1,8 @@
 // The scene loader's textures and cube maps (docs/scene-format.md "materials.NAME", the texture
 // and cube map forms): an image file (relative to the scene file; it must exist) or a procedural
 // pattern, with the sampler's wrap, filter and mip modes; a cube map from six faces, a cross or
-// the procedural sky. The images themselves are read when the texture unit is built, not here.
+// the procedural sky, with its filter and seamless switch. The images themselves are read when the
+// texture unit is built, not here.
 #include <filesystem>
 #include <string>
 
@@ -123,6 +124,7 @@ CubeDesc parse_cube(const Ctx& c, const json& j, const std::string& path) {
       c.fail(o.at("size"), "must be a power of two, got " + std::to_string(d.size));
   }
   if (const json* v = o.opt("filter")) d.filter = tex_filter(c, *v, o.at("filter"));
+  if (const json* v = o.opt("seamless")) d.seamless = boolean(c, *v, o.at("seamless"));
   o.finish("a cube map");
   return d;
 }

@@ -260,6 +260,7 @@ EffectsResult render_effects(const Scene& scene, timing::WorkRecorder* rec) {
         ps.cube = cube(*m.environment_map);
         ps.cube_sampler.mag = ps.cube_sampler.min = filter_of(m.environment_map->filter);
         ps.cube_sampler.mip = MipFilter::Linear;
+        ps.cube_sampler.seamless = m.environment_map->seamless;
         ps.cube_sampler.precision = s.precision.texture;
         ps.reflectivity = float(m.reflectivity);
       }

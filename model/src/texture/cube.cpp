@@ -1,9 +1,13 @@
 // Cube maps (fxr/texture/texture.hpp): faces from six images or a horizontal cross, face
 // selection and (s, t) from an FP32 direction by the Vulkan table (§"Cube Map Face Selection"),
-// then the same fixed-point filter as 2D textures with clamp-to-edge on the selected face.
+// then the same fixed-point filter as 2D textures (filter.hpp) on the selected face: clamp-to-
+// edge within the face, or, with SamplerConfig::seamless, Vulkan's §"Cube Map Edge Handling"
+// (a bilinear footprint's texels beyond an edge from the neighbouring face, beyond a corner the
+// average of the three texels that meet there). Integer only after the FP32 front end.
 #include <cmath>
 #include <stdexcept>
 
+#include "filter.hpp"
 #include "fxr/texture/texture.hpp"
 
 namespace fxr {
@@ -57,7 +61,117 @@ CubeCoord project(CubeFace face, const std::array<float, 3>& r, const TexturePre
   return c;
 }
 
+// Seamless edge rule, integer only. The texel centres of an n x n level, in units of half a
+// texel with the cube's centre at the origin, are the points with one component ±n (the face's
+// axis) and the other two odd in (−n, n): texel (i, j) of face f is
+//   r[ma] = ma_sign·n, r[sc] = sc_sign·(2i + 1 − n), r[tc] = tc_sign·(n − 2j − 1)
+// (sc = 2s − 1 and tc = 1 − 2t, t measured from the bottom row). One texel beyond an edge the
+// sc (or tc) component has magnitude n + 1; folding it over the edge onto the neighbouring face
+// sets that component to ±n (it is now the neighbour's axis) and pulls the old axis in by one
+// texel, ±(n − 1); the neighbour's (i, j) then follow from its own row of the table. Components
+// stay within ±(n + 1) <= 2^15 + 1; the result is exact (every sum is even).
+CubeTexel fold(CubeFace f, int n, int i, int j) {
+  const FaceAxes& a = kAxes[std::size_t(f)];
+  std::array<int, 3> r{};
+  r[std::size_t(a.ma)] = int(a.ma_sign) * n;
+  r[std::size_t(a.sc)] = int(a.sc_sign) * (2 * i + 1 - n);
+  r[std::size_t(a.tc)] = int(a.tc_sign) * (n - 2 * j - 1);
+  const int e = (i < 0 || i >= n) ? a.sc : a.tc;  // the component beyond the edge
+  const bool negative = r[std::size_t(e)] < 0;
+  r[std::size_t(e)] = negative ? -n : n;
+  r[std::size_t(a.ma)] = int(a.ma_sign) * (n - 1);
+  const CubeFace g = CubeFace(2 * e + (negative ? 1 : 0));  // +X, −X, +Y, −Y, +Z, −Z
+  const FaceAxes& b = kAxes[std::size_t(g)];
+  const int sc = int(b.sc_sign) * r[std::size_t(b.sc)], tc = int(b.tc_sign) * r[std::size_t(b.tc)];
+  return {g, (sc + n - 1) / 2, (n - 1 - tc) / 2};
+}
+
+// A cube face's texels for the filter (filter.hpp's Texels policy). Nearest filtering clamps to
+// the face's edge (Vulkan: cube maps ignore the wrap modes, and nearest within a level is
+// clamp-to-edge, seamless or not). Bilinear clamps too unless `seamless`; then a tap beyond one
+// edge reads the neighbour's texel (fold), and a tap beyond a corner is not read: it is the
+// average of the other three taps, which are exactly the three texels meeting at that cube
+// corner (the face's own corner texel and its two neighbours'), rounded to nearest,
+// (a + b + c + 1) / 3 per channel (no ties: the fraction is 0, 1/3 or 2/3). The texels read are
+// reported to the sink in the filter's order, the corner skipped.
+class CubeTexels {
+ public:
+  CubeTexels(const CubeMap& cube, CubeFace face, bool seamless, TexelSink* sink)
+      : cube_(cube), face_(face), seamless_(seamless), sink_(sink) {}
+  int num_levels() const { return cube_.faces[0].num_levels(); }
+  const MipLevel& level(int k) const { return cube_.faces[0].level(k); }
+  Texel nearest(int k, std::int64_t i, std::int64_t j) const {
+    const int n = level(k).width;
+    return read({face_, clamp(i, 0, n - 1), clamp(j, 0, n - 1)}, k);
+  }
+  int bilinear(int k, std::int64_t i0, std::int64_t j0, std::array<Texel, 4>& c) const {
+    const int n = level(k).width;
+    if (!seamless_) {
+      const int x0 = clamp(i0, 0, n - 1), x1 = clamp(i0 + 1, 0, n - 1);
+      const int y0 = clamp(j0, 0, n - 1), y1 = clamp(j0 + 1, 0, n - 1);
+      c = {read({face_, x0, y0}, k), read({face_, x1, y0}, k), read({face_, x0, y1}, k),
+           read({face_, x1, y1}, k)};
+      return 4;
+    }
+    // From a selected face's (s, t) in [0, 1], i0 and j0 are in [−1, n − 1]: at most one tap
+    // column and one tap row lie beyond the face. Clamping keeps that for any (s, t).
+    const int x0 = clamp(i0, -1, n - 1), y0 = clamp(j0, -1, n - 1);
+    int corner = -1, reads = 0;
+    for (int q = 0; q < 4; ++q) {
+      const int x = x0 + (q & 1), y = y0 + (q >> 1);
+      const bool out_x = x < 0 || x >= n, out_y = y < 0 || y >= n;
+      if (out_x && out_y) {
+        corner = q;
+        continue;
+      }
+      c[std::size_t(q)] = read(out_x || out_y ? fold(face_, n, x, y) : CubeTexel{face_, x, y}, k);
+      ++reads;
+    }
+    if (corner >= 0) {
+      // The taps beside it: q^1 (across the row's edge), q^2 (across the column's), q^3 (own).
+      const Texel& a = c[std::size_t(corner ^ 1)];
+      const Texel& b = c[std::size_t(corner ^ 2)];
+      const Texel& d = c[std::size_t(corner ^ 3)];
+      Texel& avg = c[std::size_t(corner)];
+      for (std::size_t ch = 0; ch < 4; ++ch)
+        avg[ch] = std::uint8_t((int(a[ch]) + int(b[ch]) + int(d[ch]) + 1) / 3);
+    }
+    return reads;
+  }
+
+ private:
+  static int clamp(std::int64_t v, int lo, int hi) { return int(v < lo ? lo : (v > hi ? hi : v)); }
+  Texel read(const CubeTexel& t, int k) const {
+    const Texture& tex = cube_.faces[std::size_t(t.face)];
+    if (sink_) sink_->texel(tex, k, t.x, t.y);
+    return tex.texel(k, t.x, t.y);
+  }
+  const CubeMap& cube_;
+  CubeFace face_;
+  bool seamless_;
+  TexelSink* sink_;
+};
+
 }  // namespace
+
+CubeTexel cube_edge_texel(CubeFace f, int n, int i, int j) {
+  const bool out_i = i == -1 || i == n, out_j = j == -1 || j == n;
+  const bool in_i = i >= 0 && i < n, in_j = j >= 0 && j < n;
+  if (n < 1 || !((out_i && in_j) || (out_j && in_i)))
+    throw std::invalid_argument("cube_edge_texel: (" + std::to_string(i) + ", " +
+                                std::to_string(j) + ") is not one texel beyond one edge of a " +
+                                std::to_string(n) + "x" + std::to_string(n) + " face");
+  return fold(f, n, i, j);
+}
+
+std::array<CubeTexel, 3> cube_corner_texels(CubeFace f, int n, int i, int j) {
+  if (n < 1 || !((i == -1 || i == n) && (j == -1 || j == n)))
+    throw std::invalid_argument("cube_corner_texels: (" + std::to_string(i) + ", " +
+                                std::to_string(j) + ") is not one texel beyond a corner of a " +
+                                std::to_string(n) + "x" + std::to_string(n) + " face");
+  const int ci = i < 0 ? 0 : n - 1, cj = j < 0 ? 0 : n - 1;
+  return {CubeTexel{f, ci, cj}, fold(f, n, i, cj), fold(f, n, ci, j)};
+}
 
 CubeMap CubeMap::from_faces(std::array<Texture, 6> faces, const std::string& name) {
   for (std::size_t i = 0; i < 6; ++i) {
@@ -157,14 +271,21 @@ void sample_cube_quad(const CubeMap& cube, const SamplerConfig& cfg,
   const std::int32_t lod =
       ok ? quad_lod(ref_tex, cfg.precision, ps, pt)
          : std::int32_t((ref_tex.num_levels() - 1) << cfg.precision.lod_frac_bits);
-  SamplerConfig face_cfg = cfg;
-  face_cfg.wrap_s = face_cfg.wrap_t = Wrap::ClampToEdge;
   for (std::size_t i = 0; i < 4; ++i) {
     if (!(live_mask & (1u << i))) continue;
     const CubeCoord c = cube_face_coords(dir[i][0], dir[i][1], dir[i][2], cfg.precision);
     ++stats.cube_faces[std::size_t(c.face)];
-    rgba_out[i] = sample_lod(cube.faces[std::size_t(c.face)], face_cfg, c.s, c.t, lod, stats, sink);
+    rgba_out[i] = texture_detail::sample_one(CubeTexels(cube, c.face, cfg.seamless, sink), cfg, c.s,
+                                             c.t, lod, stats);
   }
+}
+
+Texel sample_cube_lod(const CubeMap& cube, const SamplerConfig& cfg, const CubeCoord& c,
+                      std::int32_t lod, TextureStats& stats, TexelSink* sink) {
+  if (cube.faces[0].empty()) return Texel{};
+  ++stats.cube_faces[std::size_t(c.face)];
+  return texture_detail::sample_one(CubeTexels(cube, c.face, cfg.seamless, sink), cfg, c.s, c.t,
+                                    lod, stats);
 }
 
 }  // namespace fxr

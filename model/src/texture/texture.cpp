@@ -1,11 +1,12 @@
 // The texture unit's fixed-function core (fxr/texture/texture.hpp): pyramid construction,
-// addressing and wrap, LOD, nearest / bilinear / trilinear filtering. Integer only.
+// addressing and wrap, LOD, and the 2D entry points of the filter (filter.hpp). Integer only.
 #include "fxr/texture/texture.hpp"
 
 #include <algorithm>
 #include <bit>
 #include <stdexcept>
 
+#include "filter.hpp"
 #include "fxr/common/precision.hpp"
 
 namespace fxr {
@@ -19,11 +20,6 @@ std::runtime_error tex_error(const std::string& name, const std::string& why) {
 
 bool is_pow2(int v) {
   return v > 0 && (v & (v - 1)) == 0;
-}
-
-// Round half up of x / 2^n (x >= 0), n >= 0.
-std::int64_t rnd_shift(std::int64_t x, int n) {
-  return n == 0 ? x : (x + (std::int64_t(1) << (n - 1))) >> n;
 }
 
 // i mod n in [0, n), n > 0: a mask where n is a power of two (every mipmapped level, and most
@@ -52,102 +48,41 @@ int wrap_coord(Wrap w, std::int64_t i, int size) {
   return 0;
 }
 
-// Per-channel filtered sum of one level with 2*SB fraction bits (nearest: texel << 2SB). The
-// texels read are reported to `sink` (when set) after the arithmetic, in the order read.
-using Sum = std::array<std::int64_t, 4>;
+// A 2D texture's texels with the sampler's wrap modes (the filter's Texels policy,
+// texture_detail in filter.hpp). The texels read are reported to `sink` (when set) in the order
+// read.
+class PlaneTexels {
+ public:
+  PlaneTexels(const Texture& tex, const SamplerConfig& cfg, TexelSink* sink)
+      : tex_(tex), ws_(cfg.wrap_s), wt_(cfg.wrap_t), sink_(sink) {}
+  int num_levels() const { return tex_.num_levels(); }
+  const MipLevel& level(int k) const { return tex_.level(k); }
+  Texel nearest(int k, std::int64_t i, std::int64_t j) const {
+    const MipLevel& l = tex_.level(k);
+    const int x = wrap_coord(ws_, i, l.width), y = wrap_coord(wt_, j, l.height);
+    if (sink_) sink_->texel(tex_, k, x, y);
+    return tex_.texel(k, x, y);
+  }
+  int bilinear(int k, std::int64_t i0, std::int64_t j0, std::array<Texel, 4>& c) const {
+    const MipLevel& l = tex_.level(k);
+    const int x0 = wrap_coord(ws_, i0, l.width), x1 = wrap_coord(ws_, i0 + 1, l.width);
+    const int y0 = wrap_coord(wt_, j0, l.height), y1 = wrap_coord(wt_, j0 + 1, l.height);
+    c = {tex_.texel(k, x0, y0), tex_.texel(k, x1, y0), tex_.texel(k, x0, y1),
+         tex_.texel(k, x1, y1)};
+    if (sink_) {
+      sink_->texel(tex_, k, x0, y0);
+      sink_->texel(tex_, k, x1, y0);
+      sink_->texel(tex_, k, x0, y1);
+      sink_->texel(tex_, k, x1, y1);
+    }
+    return 4;
+  }
 
-Sum filter_level(const Texture& tex, const SamplerConfig& cfg, Filter f, int level, std::int32_t s,
-                 std::int32_t t, TextureStats& stats, TexelSink* sink) {
-  const MipLevel& l = tex.level(level);
-  const int cf = cfg.precision.coord_frac_bits;
-  const int sb = cfg.precision.subtexel_bits;
-  // Texel-space coordinates with CF fraction bits: |u| < 2^31 * 2^15.
-  const std::int64_t u = std::int64_t(s) * l.width;
-  const std::int64_t v = std::int64_t(t) * l.height;
-  Sum out{};
-  ++stats.level_samples[std::size_t(level)];
-  if (f == Filter::Nearest) {
-    const int x = wrap_coord(cfg.wrap_s, u >> cf, l.width);
-    const int y = wrap_coord(cfg.wrap_t, v >> cf, l.height);
-    const Texel& c = tex.texel(level, x, y);
-    for (int ch = 0; ch < 4; ++ch)
-      out[std::size_t(ch)] = std::int64_t(c[std::size_t(ch)]) << (2 * sb);
-    stats.texel_fetches += 1;
-    if (sink) sink->texel(tex, level, x, y);
-    return out;
-  }
-  // Linear: i0 = floor(u - 1/2), alpha = frac(u - 1/2) quantized to u0.SB, round half up.
-  const std::int64_t half = std::int64_t(1) << (cf - 1);
-  const std::int64_t mask = (std::int64_t(1) << cf) - 1;
-  const std::int64_t us = u - half, vs = v - half;
-  auto quant = [&](std::int64_t frac) -> std::int64_t {
-    if (sb >= cf) return frac << (sb - cf);
-    return rnd_shift(frac, cf - sb);  // in [0, 2^SB]
-  };
-  const std::int64_t a = quant(us & mask), b = quant(vs & mask);
-  const std::int64_t one = std::int64_t(1) << sb;
-  const int x0 = wrap_coord(cfg.wrap_s, us >> cf, l.width);
-  const int x1 = wrap_coord(cfg.wrap_s, (us >> cf) + 1, l.width);
-  const int y0 = wrap_coord(cfg.wrap_t, vs >> cf, l.height);
-  const int y1 = wrap_coord(cfg.wrap_t, (vs >> cf) + 1, l.height);
-  const std::int64_t w00 = (one - a) * (one - b), w10 = a * (one - b);
-  const std::int64_t w01 = (one - a) * b, w11 = a * b;
-  const Texel& c00 = tex.texel(level, x0, y0);
-  const Texel& c10 = tex.texel(level, x1, y0);
-  const Texel& c01 = tex.texel(level, x0, y1);
-  const Texel& c11 = tex.texel(level, x1, y1);
-  for (std::size_t ch = 0; ch < 4; ++ch)
-    out[ch] = w00 * c00[ch] + w10 * c10[ch] + w01 * c01[ch] + w11 * c11[ch];
-  stats.texel_fetches += 4;
-  if (sink) {
-    sink->texel(tex, level, x0, y0);
-    sink->texel(tex, level, x1, y0);
-    sink->texel(tex, level, x0, y1);
-    sink->texel(tex, level, x1, y1);
-  }
-  return out;
-}
-
-Texel sample_one(const Texture& tex, const SamplerConfig& cfg, std::int32_t s, std::int32_t t,
-                 std::int32_t lod, TextureStats& stats, TexelSink* sink) {
-  const int sb = cfg.precision.subtexel_bits;
-  const int lf = cfg.precision.lod_frac_bits;
-  ++stats.samples;
-  Texel res{};
-  auto finish = [&](const Sum& sum, int shift) {
-    for (std::size_t ch = 0; ch < 4; ++ch)
-      res[ch] = std::uint8_t(std::min<std::int64_t>(rnd_shift(sum[ch], shift), 255));
-    return res;
-  };
-  if (lod <= 0) {  // magnification (Vulkan: λ <= 0)
-    ++stats.magnified;
-    return finish(filter_level(tex, cfg, cfg.mag, 0, s, t, stats, sink), 2 * sb);
-  }
-  ++stats.minified;
-  const int q = tex.num_levels() - 1;
-  const std::int64_t one = std::int64_t(1) << lf;
-  if (cfg.mip == MipFilter::None || q == 0)
-    return finish(filter_level(tex, cfg, cfg.min, 0, s, t, stats, sink), 2 * sb);
-  if (cfg.mip == MipFilter::Nearest) {
-    // d = ceil(λ + 1/2) − 1 = ceil((2λq + 2^LF) / 2^(LF+1)) − 1, clamped to q.
-    const std::int64_t num = 2 * std::int64_t(lod) + one, den = 2 * one;
-    const std::int64_t d = std::min<std::int64_t>((num + den - 1) / den - 1, q);
-    return finish(filter_level(tex, cfg, cfg.min, int(d), s, t, stats, sink), 2 * sb);
-  }
-  // Linear: d_lo = floor(λ), δ = frac(λ) as u0.LF; λ >= q uses level q alone.
-  if (std::int64_t(lod) >= std::int64_t(q) * one)
-    return finish(filter_level(tex, cfg, cfg.min, q, s, t, stats, sink), 2 * sb);
-  const int d = int(lod >> lf);
-  const std::int64_t delta = lod & (one - 1);
-  const Sum s0 = filter_level(tex, cfg, cfg.min, d, s, t, stats, sink);
-  if (delta == 0) return finish(s0, 2 * sb);
-  ++stats.trilinear;
-  const Sum s1 = filter_level(tex, cfg, cfg.min, d + 1, s, t, stats, sink);
-  Sum blend{};
-  for (std::size_t ch = 0; ch < 4; ++ch)
-    blend[ch] = (one - delta) * s0[ch] + delta * s1[ch];
-  return finish(blend, 2 * sb + lf);
-}
+ private:
+  const Texture& tex_;
+  Wrap ws_, wt_;
+  TexelSink* sink_;
+};
 
 }  // namespace
 
@@ -293,13 +228,15 @@ void sample_quad(const Texture& tex, const SamplerConfig& cfg, const std::array<
   ++stats.quads;
   const std::int32_t lod = quad_lod(tex, cfg.precision, s, t);
   for (std::size_t i = 0; i < 4; ++i)
-    if (live_mask & (1u << i)) rgba_out[i] = sample_one(tex, cfg, s[i], t[i], lod, stats, sink);
+    if (live_mask & (1u << i))
+      rgba_out[i] =
+          texture_detail::sample_one(PlaneTexels(tex, cfg, sink), cfg, s[i], t[i], lod, stats);
 }
 
 Texel sample_lod(const Texture& tex, const SamplerConfig& cfg, std::int32_t s, std::int32_t t,
                  std::int32_t lod, TextureStats& stats, TexelSink* sink) {
   if (tex.empty()) return Texel{};
-  return sample_one(tex, cfg, s, t, lod, stats, sink);
+  return texture_detail::sample_one(PlaneTexels(tex, cfg, sink), cfg, s, t, lod, stats);
 }
 
 }  // namespace fxr

@@ -95,6 +95,7 @@ struct CubeDesc {
   std::string cross;                 // resolved path
   int size = 128;                    // Sky: face size
   TexFilter filter = TexFilter::Linear;
+  bool seamless = false;  // filter across face edges (SamplerConfig::seamless)
 };
 
 struct Material {

@@ -115,7 +115,8 @@ class Texture {
 // when it is recording; docs/timing.md, "The work trace"): one call per texel, in the order the
 // filter reads them (nearest 1; bilinear 4: (i0, j0), (i1, j0), (i0, j1), (i1, j1); trilinear the
 // finer level's, then the coarser's), with the texture (a cube map's face), the level and the
-// coordinates after wrapping. Exactly as many calls as TextureStats::texel_fetches counts.
+// coordinates after wrapping (a seamless cube level whose footprint covers a cube corner reads
+// 3: sample_cube_quad). Exactly as many calls as TextureStats::texel_fetches counts.
 class TexelSink {
  public:
   virtual void texel(const Texture& tex, int level, int x, int y) = 0;
@@ -130,6 +131,10 @@ struct SamplerConfig {
   Filter min = Filter::Linear;        // used when λ > 0 (within the selected level(s))
   MipFilter mip = MipFilter::Linear;  // None: level 0 only; Nearest; Linear (trilinear)
   TexturePrecision precision;
+  // Cube maps only (2D textures ignore it): Vulkan's cube map edge handling for bilinear
+  // footprints (sample_cube_quad). False: each face is clamped to its edge, as OpenGL without
+  // GL_TEXTURE_CUBE_MAP_SEAMLESS and Vulkan with VK_SAMPLER_CREATE_NON_SEAMLESS_CUBE_MAP_BIT_EXT.
+  bool seamless = false;
 };
 
 // Counters of the texture unit (operator+= adds them up the hierarchy).
@@ -251,14 +256,38 @@ CubeCoord cube_face_coords(float rx, float ry, float rz, const TexturePrecision&
 CubeCoord cube_project(CubeFace face, float rx, float ry, float rz, const TexturePrecision& p);
 
 // A quad of cube-map samples from four FP32 directions (mask order as sample_quad). Each live
-// pixel samples its own face with wrap clamp-to-edge (no filtering across faces); λ comes from
-// the four directions projected on the face of the lowest live pixel (quad_lod on those
-// coordinates); where one of pixels 0, 1, 2 points away from that face, λ is the coarsest level
-// (num_levels − 1). cfg.wrap_* are ignored. `sink` (optional) is told every texel read, with the
-// face's Texture (one of cube.faces).
+// pixel samples its own face: λ comes from the four directions projected on the face of the
+// lowest live pixel (quad_lod on those coordinates); where one of pixels 0, 1, 2 points away
+// from that face, λ is the coarsest level (num_levels − 1). cfg.wrap_* are ignored (Vulkan:
+// cube maps ignore the sampler's address modes). Within a level, nearest filtering clamps to
+// the face's edge; bilinear clamps too unless cfg.seamless, when a footprint that crosses an
+// edge takes its texels from the neighbouring face (cube_edge_texel) and, beyond a corner, the
+// average of the three texels that meet there (cube_corner_texels) — Vulkan 1.3 §"Cube Map Edge
+// Handling". `sink` (optional) is told every texel read, with its face's Texture (one of
+// cube.faces): 4 per bilinear level, 3 where the footprint covers a cube corner (the fourth tap
+// is the average of the other three, not read).
 void sample_cube_quad(const CubeMap& cube, const SamplerConfig& cfg,
                       const std::array<std::array<float, 3>, 4>& dir, std::uint8_t live_mask,
                       std::array<Texel, 4>& rgba_out, TextureStats& stats,
                       TexelSink* sink = nullptr);
+
+// One cube sample on the face and at the (s, t) of `c` with an explicit λ (as sample_lod; for
+// shadow and environment look-ups with their own λ, and tests), filtered as sample_cube_quad.
+Texel sample_cube_lod(const CubeMap& cube, const SamplerConfig& cfg, const CubeCoord& c,
+                      std::int32_t lod, TextureStats& stats, TexelSink* sink = nullptr);
+
+// A texel of a cube face at some level: the face and (x, y), row 0 = bottom.
+struct CubeTexel {
+  CubeFace face = CubeFace::PosZ;
+  int x = 0, y = 0;
+};
+// Seamless filtering's edge rule on an n x n level: the texel (i, j) of face f that lies one
+// texel beyond exactly one of its edges (i = −1 or n with 0 <= j < n, or j = −1 or n with
+// 0 <= i < n) is the neighbouring face's texel that touches the same stretch of that edge.
+// Integer only (docs/texture.md, "Seamless filtering"); std::invalid_argument otherwise.
+CubeTexel cube_edge_texel(CubeFace f, int n, int i, int j);
+// Beyond a corner (i = −1 or n and j = −1 or n): the three texels meeting at that cube corner,
+// face f's own corner texel first, then the neighbours across its column and its row edge.
+std::array<CubeTexel, 3> cube_corner_texels(CubeFace f, int n, int i, int j);
 
 }  // namespace fxr
