@@ -3,8 +3,11 @@
 // by hand from the stated rules.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
 #include <stdexcept>
 
+#include "common/seed.hpp"
 #include "fxr/timing/memory.hpp"
 #include "fxr/timing/timing.hpp"
 
@@ -163,6 +166,76 @@ TEST(MemoryEngine, AnItemWaitsForItsFill) {
   const ChainResult r = simulate_chain({a, b}, nullptr, &mem);
   EXPECT_EQ(r.cycles, 42u);
   EXPECT_EQ(r.stages[1].starved, 41u);
+}
+
+// Random chains with memory ports (two ports sharing a narrow channel, one MSHR, reads queued
+// behind each other's transfers): simulated with a recording and without, the same cycles and
+// the same counters of every stage, cache and the channel; and none is taken for a chain that
+// makes no progress (a fill queued behind others returns long after its issue: the engine's
+// no-progress check once fired on such chains).
+TEST(MemoryEngine, RandomChainsWithPortsRecordedOrNot) {
+  std::mt19937_64 rng(fxr::test::test_seed(20261223));
+  const auto next = [&](std::uint64_t n) { return std::uint32_t(rng() % n); };
+  for (int trial = 0; trial < 300; ++trial) {
+    const std::size_t S = 2 + next(3);
+    std::vector<StageSpec> st(S);
+    std::uint64_t items = 1 + next(60);
+    for (std::size_t s = 0; s < S; ++s) {
+      st[s].name = std::string(1, char('a' + s));
+      st[s].latency = 1 + int(next(6));
+      st[s].fifo_depth = 1 + int(next(5));
+      std::uint64_t out = 0;
+      for (std::uint64_t j = 0; j < items; ++j) {
+        Job job{next(4), s + 1 < S ? next(3) : 0, true};
+        out += job.children;
+        st[s].jobs.push_back(job);
+      }
+      items = out;
+      if (next(2) == 0 && !st[s].jobs.empty()) {  // a port: 0-3 requests a job, some writes
+        MemPort port;
+        port.cache = "texture";
+        port.mshrs = 1 + int(next(4));
+        std::int64_t fills = 0;
+        for (std::size_t j = 0; j < st[s].jobs.size(); ++j) {
+          MemJob mj;
+          mj.first = std::uint32_t(port.requests.size());
+          mj.count = next(4);
+          for (std::uint32_t q = 0; q < mj.count; ++q) {
+            const bool write = next(3) == 0;
+            port.requests.push_back(MemRequest{write, 16u << next(3)});
+            if (!write) mj.needs = fills++;
+          }
+          port.jobs.push_back(mj);
+        }
+        port.stats.fills = std::uint64_t(fills);
+        port.flush_bytes = 64 * next(3);
+        st[s].memory = std::make_shared<const MemPort>(std::move(port));
+      }
+    }
+    const MemoryChannel mem{int(8u << next(3)), int(next(120))};
+    const bool ports = std::any_of(
+        st.begin(), st.end(), [](const StageSpec& x) { return x.memory && !x.memory->empty(); });
+    const ChainResult plain = simulate_chain(st, nullptr, ports ? &mem : nullptr);
+    ChainRecording rec;
+    const ChainResult full = simulate_chain(st, &rec, ports ? &mem : nullptr);
+    ASSERT_EQ(plain.cycles, full.cycles) << trial;
+    for (std::size_t s = 0; s < S; ++s) {
+      const StageResult &a = plain.stages[s], &b = full.stages[s];
+      EXPECT_EQ(a.busy, b.busy) << trial << " " << s;
+      EXPECT_EQ(a.stalled, b.stalled) << trial << " " << s;
+      EXPECT_EQ(a.starved, b.starved) << trial << " " << s;
+      EXPECT_EQ(a.idle, b.idle) << trial << " " << s;
+      EXPECT_EQ(a.memory, b.memory) << trial << " " << s;
+      EXPECT_EQ(a.fifo_high_water, b.fifo_high_water) << trial << " " << s;
+    }
+    EXPECT_EQ(plain.memory.bytes_read, full.memory.bytes_read) << trial;
+    EXPECT_EQ(plain.memory.bytes_written, full.memory.bytes_written) << trial;
+    ASSERT_EQ(plain.caches.size(), full.caches.size());
+    for (std::size_t c = 0; c < plain.caches.size(); ++c)
+      EXPECT_EQ(plain.caches[c].mshr_high_water, full.caches[c].mshr_high_water) << trial;
+    EXPECT_EQ(plain.bottleneck, full.bottleneck) << trial;
+    EXPECT_EQ(plain.memory_bound, full.memory_bound) << trial;
+  }
 }
 
 TEST(MemoryEngine, PortsWithoutAMemoryOrWithTheWrongJobsAreErrors) {

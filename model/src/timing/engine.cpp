@@ -157,6 +157,7 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
   }
 
   std::uint64_t now = 0, end = 0, last_progress = 0;
+  std::uint64_t last_fill = 0;  // the latest return of a fill issued so far
   while (finished < S) {
     for (std::size_t s = S; s-- > 0;) {
       const StageSpec& st = stages[s];
@@ -218,6 +219,7 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
               } else {
                 res.memory.bytes_read += q.bytes;
                 ps.fill_ready.push_back(t + channel->latency());
+                last_fill = std::max(last_fill, t + channel->latency());
                 ps.outstanding.push_back(t + channel->latency());
                 ps.high_water = std::max(ps.high_water, int(ps.in_flight(now)));
               }
@@ -280,12 +282,11 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
       }
     }
     ++now;
-    // No progress for longer than any latency: only a fill in flight can still unblock it.
-    std::uint64_t patience = std::uint64_t(max_latency) + 2;
-    if constexpr (Mem)
-      patience +=
-          channel->latency() + (channel->idle_from() > now ? channel->idle_from() - now : 0);
-    if (now - last_progress > patience)
+    // No progress for longer than any latency since the last progress and since the last fill
+    // in flight returned (an item, an MSHR or a result waits for it; a fill queued behind
+    // others' transfers returns long after it was issued).
+    const std::uint64_t since = std::max(last_progress, last_fill);
+    if (now > since && now - since > std::uint64_t(max_latency) + 2)
       throw std::logic_error("timing: the chain made no progress (a model bug)");
   }
   res.cycles = std::max(end, now == 0 ? 0 : now);
