@@ -146,6 +146,37 @@ TEST(Composition, UnitsAndPassesFollowTheObjects) {
       scene_of(std::string(caster) + R"("objects": [{"type": "cube", "shading": "phong"}])"));
   EXPECT_EQ(c.shadow_passes, 1);
   EXPECT_EQ(c.passes(), (std::vector<std::string>{"shadow_depth[0]", "main"}));
+  // A point light's cube: six passes, after the 2D maps, in the texture unit's face order.
+  c = compose(scene_of(
+      R"("lights": [{"type": "point", "casts_shadows": true},
+                    {"type": "spot", "direction": [0, -1, 0], "casts_shadows": true}],
+         "objects": [{"type": "cube", "shading": "phong"}])"));
+  EXPECT_EQ(c.shadow_passes, 1);
+  EXPECT_EQ(c.shadow_cubes, 1);
+  EXPECT_EQ(c.passes(),
+            (std::vector<std::string>{"shadow_depth[0]", "shadow_cube[0]+x", "shadow_cube[0]-x",
+                                      "shadow_cube[0]+y", "shadow_cube[0]-y", "shadow_cube[0]+z",
+                                      "shadow_cube[0]-z", "main"}));
+}
+
+// Only what is used: a point light that casts shadows on no receiver (Gouraud objects only)
+// builds no cube, and the frame is the frame without the shadow flag, counter for counter.
+TEST(Composition, UnusedCubeShadowCostsNothing) {
+  auto scene = [](bool casts) {
+    return scene_of(std::string(R"("lights": [{"type": "point", "position": [0, 3, 0],
+       "casts_shadows": )") +
+                    (casts ? "true" : "false") + R"(}],
+       "objects": [{"type": "cube"}, {"type": "grid", "transform": {"scale": 3}}])");
+  };
+  const EffectsResult a = render_effects(scene(true)), b = render_effects(scene(false));
+  EXPECT_EQ(a.composition.shadow_cubes, 0);
+  EXPECT_EQ(a.composition.passes(), std::vector<std::string>{"main"});
+  EXPECT_TRUE(a.effects.shadow_pass_stats.empty());
+  EXPECT_EQ(a.main.fb.color, b.main.fb.color);
+  EXPECT_EQ(a.main.stats.setup.triangles_in, b.main.stats.setup.triangles_in);
+  EXPECT_EQ(a.main.stats.raster.fragments, b.main.stats.raster.fragments);
+  EXPECT_EQ(a.main.stats.depth.passed, b.main.stats.depth.passed);
+  EXPECT_EQ(a.effects.programs, b.effects.programs);
 }
 
 TEST(Determinism, SameSceneSameImage) {
@@ -242,6 +273,49 @@ TEST(Shadows, ReferenceCastsTheExactShadow) {
   EXPECT_GT(*with.psnr_db, *without.psnr_db + 10.0);
 }
 
+// The point light's cube shadow map against the reference's exact visibility. Hand derivation as
+// above with the light at (0, 4, 0), no attenuation: the segment from the floor's origin to the
+// light crosses the box [-0.5, 0.5] x [1, 2] x [-0.5, 0.5], so the centre pixel is ambient only
+// (0.1) with shadows and 0.1 + N.L = 1.1 -> 1 without. The shadow lies under the -y face of the
+// cube, the floor's far parts on the four side faces (every face is looked up).
+TEST(Shadows, PointLightCubeMatchesTheExactShadow) {
+  auto scene = [](bool shadows, bool pcf) {
+    return parse_scene(std::string(R"({"camera": {"eye": [0, 4, 6], "target": [0, 0, 0]},
+    "projection": {"type": "perspective", "fovy_deg": 45, "near": 1, "far": 30},
+    "framebuffer": {"width": 96, "height": 72},
+    "ambient": [0.1, 0.1, 0.1],
+    "lights": [{"type": "point", "position": [0, 4, 0], "attenuation": "none", "casts_shadows": )") +
+                           (shadows ? std::string(R"(true, "shadow": {"size": 256, "pcf": )") +
+                                          (pcf ? "true" : "false") + "}"
+                                    : std::string("false")) +
+                           R"(}],
+    "objects": [
+      {"name": "floor", "type": "grid", "transform": {"scale": 6}, "shading": "phong"},
+      {"name": "box", "type": "cube", "transform": {"translate": [0, 1.5, 0], "scale": 0.5}, "shading": "phong"}]})",
+                       "point-shadow.json");
+  };
+  const Scene lit = scene(false, false);
+  const ReferenceImage ref_lit = render_reference(lit);
+  for (bool pcf : {false, true}) {
+    const Scene shadowed = scene(true, pcf);
+    const ReferenceImage ref_sh = render_reference(shadowed);
+    const std::size_t c = ref_sh.index(48, 36);
+    EXPECT_NEAR(ref_sh.rgba[c][0], 0.1, 1e-6);
+    EXPECT_NEAR(ref_lit.rgba[c][0], 1.0, 1e-6);
+    const EffectsResult r = render_effects(shadowed);
+    EXPECT_EQ(r.composition.shadow_cubes, 1);
+    EXPECT_EQ(r.effects.shadow_pass_stats.size(), 6u);
+    EXPECT_EQ(r.effects.shadow.outside, 0u);
+    EXPECT_GT(r.effects.shadow.shadowed, 0u);
+    const CompareReport with = compare(r.main.fb, ref_sh, shadowed);
+    const CompareReport without = compare(r.main.fb, ref_lit, shadowed);
+    ASSERT_TRUE(with.psnr_db.has_value());
+    ASSERT_TRUE(without.psnr_db.has_value());
+    EXPECT_GT(*with.psnr_db, 30.0) << "pcf " << pcf;
+    EXPECT_GT(*with.psnr_db, *without.psnr_db + 10.0) << "pcf " << pcf;
+  }
+}
+
 TEST(BadInput, MaterialsAndLightsNameTheKey) {
   auto err = [](const std::string& body) {
     try {
@@ -260,8 +334,19 @@ TEST(BadInput, MaterialsAndLightsNameTheKey) {
   EXPECT_NE(m2.find("nope.png"), std::string::npos) << m2;
   auto [p3, m3] = err(R"("lights": [{"type": "point", "colour": [1, 1, 1]}], "objects": [])");
   EXPECT_EQ(p3, "lights[0].colour");
-  auto [p4, m4] = err(R"("lights": [{"type": "point", "casts_shadows": true}], "objects": [])");
-  EXPECT_EQ(p4, "lights[0].casts_shadows");
+  auto [p4, m4] = err(
+      R"("lights": [{"type": "point", "casts_shadows": true, "shadow": {"near": 0.1}}], "objects": [])");
+  EXPECT_EQ(p4, "lights[0].shadow.near");
+  EXPECT_NE(m4.find("both 'near' and 'far'"), std::string::npos) << m4;
+  auto [p4b, m4b] = err(
+      R"("lights": [{"type": "spot", "casts_shadows": true, "shadow": {"near": 0.1}}], "objects": [])");
+  EXPECT_EQ(p4b, "lights[0].shadow.near");  // a spot light's map has no near/far key
+  auto [p4c, m4c] = err(
+      R"("lights": [{"type": "point", "casts_shadows": true, "shadow": {"size": 3}}], "objects": [])");
+  EXPECT_EQ(p4c, "lights[0].shadow.size");
+  auto [p4d, m4d] = err(
+      R"("lights": [{"type": "point", "casts_shadows": true, "shadow": {"near": 2, "far": 1}}], "objects": [])");
+  EXPECT_EQ(p4d, "lights[0].shadow.far");
   auto [p5, m5] = err(R"("objects": [{"type": "cube", "material": "missing"}])");
   EXPECT_EQ(p5, "objects[0].material");
   EXPECT_NE(m5.find("no material named 'missing'"), std::string::npos) << m5;

@@ -1,8 +1,8 @@
 // The scene loader's light sections (docs/scene-format.md "light" (legacy) and "lights[i]"): the
 // single directional light of the vertex stage, and one point, directional or spot light of the
-// `lights` array with its attenuation and shadow map. Keys that do not apply to a light's type
-// are refused. Whether a scene has `light` or `lights` (not both) is checked at the top level
-// (scene_loader.cpp).
+// `lights` array with its attenuation and shadow map (a cube shadow map for a point light). Keys
+// that do not apply to a light's type are refused. Whether a scene has `light` or `lights` (not
+// both) is checked at the top level (scene_loader.cpp).
 #include <string>
 #include <utility>
 
@@ -74,9 +74,6 @@ SceneLight parse_scene_light(const Ctx& c, const json& j, const std::string& pat
   }
   if (const json* v = o.opt("casts_shadows"))
     l.casts_shadows = boolean(c, *v, o.at("casts_shadows"));
-  if (l.casts_shadows && l.type == LightType::Point)
-    c.fail(o.at("casts_shadows"),
-           "a point light cannot cast shadows (no cube shadow maps); use a spot light");
   if (const json* v = o.opt("shadow")) {
     const std::string sp = o.at("shadow");
     if (!l.casts_shadows) c.fail(sp, "needs \"casts_shadows\": true");
@@ -93,7 +90,20 @@ SceneLight parse_scene_light(const Ctx& c, const json& j, const std::string& pat
       sh.bias_clamp = number_in(c, *x, so.at("bias_clamp"), 0, 1);
     if (const json* x = so.opt("pcf")) sh.pcf = boolean(c, *x, so.at("pcf"));
     if (const json* x = so.opt("cull")) sh.cull = enumeration<CullMode>(c, *x, so.at("cull"));
-    so.finish("a shadow map");
+    if (l.type == LightType::Point) {
+      // The cube shadow map: six faces of size x size with a guard band (cube_pass.hpp).
+      if (sh.size < 4) c.fail(so.at("size"), "a point light's cube faces need at least 4 texels");
+      const json* n = so.opt("near");
+      const json* f = so.opt("far");
+      if ((n == nullptr) != (f == nullptr))
+        c.fail(n ? so.at("near") : so.at("far"), "give both 'near' and 'far', or neither (fitted)");
+      if (n) {
+        sh.near = number_in(c, *n, so.at("near"), 0, 1e6, true, false);
+        sh.far = number_in(c, *f, so.at("far"), 0, 1e6, true, false);
+        if (!(sh.far > sh.near)) c.fail(so.at("far"), "must be greater than near");
+      }
+    }
+    so.finish(l.type == LightType::Point ? "a point light's cube shadow map" : "a shadow map");
   }
   o.finish(what);
   return l;

@@ -222,7 +222,8 @@ std::uint64_t buffer_bytes(const Scene& sc) {
       std::uint64_t(sc.width) * std::uint64_t(sc.height) * kFramebufferBytesPerPixel;
   for (const SceneLight& l : sc.lights) {
     const auto size = std::uint64_t(l.shadow.size);
-    if (l.casts_shadows) bytes += size * size * kFramebufferBytesPerPixel;
+    const std::uint64_t maps = l.type == LightType::Point ? 6 : 1;  // a cube: six faces
+    if (l.casts_shadows) bytes += maps * size * size * kFramebufferBytesPerPixel;
   }
   return bytes;
 }

@@ -234,6 +234,10 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
               vis[i] = float(s_.shadows[i]->visibility(P[p], N[p], st.shadow,
                                                        rec ? &shadow_taps_[i] : nullptr)) /
                        float(kShadowVisibilityOne);
+            else if (!s_.cube_shadows.empty() && s_.cube_shadows[i])
+              vis[i] = float(s_.cube_shadows[i]->visibility(P[p], N[p], st.shadow,
+                                                            rec ? &shadow_taps_[i] : nullptr)) /
+                       float(kShadowVisibilityOne);
           }
           v = vis.data();
         }

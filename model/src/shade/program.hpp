@@ -31,6 +31,8 @@ struct ProgramSetup {
   SamplerConfig cube_sampler;
   float reflectivity = 1;
   std::vector<const ShadowMap*> shadows;  // per light of env (nullptr: casts none); empty: none
+  // Per light of env, a point light's cube map (nullptr: none); empty when no light has one.
+  std::vector<const CubeShadowMap*> cube_shadows;
   EffectStats* stats = nullptr;
   timing::WorkRecorder* recorder = nullptr;  // set: each quad's FragmentWork is recorded
 };
@@ -66,15 +68,22 @@ class ShadowTaps final : public ShadowTexelSink {
  public:
   explicit ShadowTaps(timing::WorkRecorder* rec) : rec_(rec) {}
   void texel(const ShadowMap& map, int x, int y) override {
-    if (id_ == kUnregistered) id_ = register_surface(map);
-    rec_->tap(id_, 0, x, y);
+    std::size_t i = 0;  // the map: one, or one of a cube's six faces
+    while (i < maps_.size() && maps_[i] != &map && maps_[i] != nullptr)
+      ++i;
+    if (i == maps_.size()) i = maps_.size() - 1;  // unreachable: at most six maps per light
+    if (maps_[i] == nullptr) {
+      maps_[i] = &map;
+      ids_[i] = register_surface(map);
+    }
+    rec_->tap(ids_[i], 0, x, y);
   }
 
  private:
-  static constexpr std::uint32_t kUnregistered = 0xFFFFFFFFu;
   std::uint32_t register_surface(const ShadowMap& map);
   timing::WorkRecorder* rec_ = nullptr;
-  std::uint32_t id_ = kUnregistered;
+  std::array<const ShadowMap*, 6> maps_{};
+  std::array<std::uint32_t, 6> ids_{};
 };
 
 class ObjectProgram final : public FragmentShader {

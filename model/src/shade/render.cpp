@@ -165,20 +165,17 @@ EffectsResult render_effects(const Scene& scene, timing::WorkRecorder* rec) {
   const Scene& s = r.prepared;
   const LightingEnv env = lighting_env(s);
 
-  // Shadow passes: one per shadow-casting light, only when some object receives shadows.
+  // Shadow passes, only when some object receives shadows: one per shadow-casting directional or
+  // spot light ("shadow_depth[k]"), then six per shadow-casting point light (its cube,
+  // "shadow_cube[j]+x" ... "-z").
   std::vector<ShadowMap> maps;
+  std::vector<CubeShadowMap> cube_maps;
   std::vector<const ShadowMap*> per_light;
+  std::vector<const CubeShadowMap*> cube_per_light;
   if (r.composition.shadow_lookup) {
     maps.reserve(s.lights.size());
-    for (std::size_t i = 0; i < s.lights.size(); ++i) {
-      const SceneLight& l = s.lights[i];
-      if (!l.casts_shadows) continue;
-      ShadowLight sl;
-      sl.kind =
-          l.type == LightType::Spot ? ShadowLight::Kind::Spot : ShadowLight::Kind::Directional;
-      sl.direction = l.direction;
-      sl.position = l.position;
-      sl.cone_deg = 2 * l.spot_cutoff_deg;
+    cube_maps.reserve(s.lights.size());
+    auto shadow_config = [&](const SceneLight& l) {
       ShadowConfig sc;
       sc.size = l.shadow.size;
       sc.precision = s.precision;
@@ -189,18 +186,63 @@ EffectsResult render_effects(const Scene& scene, timing::WorkRecorder* rec) {
       sc.bias_clamp = l.shadow.bias_clamp;
       sc.pcf = l.shadow.pcf;
       sc.cull = l.shadow.cull;
+      return sc;
+    };
+    auto pass_done = [&](const ShadowMap& m) {
+      r.effects.shadow_pass_stats.push_back(m.render_stats());
+      r.effects.shadow_pass_pipeline.push_back(m.pass1_stats());
+    };
+    for (std::size_t i = 0; i < s.lights.size(); ++i) {
+      const SceneLight& l = s.lights[i];
+      if (!l.casts_shadows || l.type == LightType::Point) continue;
+      ShadowLight sl;
+      sl.kind =
+          l.type == LightType::Spot ? ShadowLight::Kind::Spot : ShadowLight::Kind::Directional;
+      sl.direction = l.direction;
+      sl.position = l.position;
+      sl.cone_deg = 2 * l.spot_cutoff_deg;
       if (rec) rec->begin_pass("shadow_depth[" + std::to_string(maps.size()) + "]", true);
       try {
-        maps.push_back(ShadowMap::render(s, sl, sc, rec));
+        maps.push_back(ShadowMap::render(s, sl, shadow_config(l), rec));
       } catch (const ConfigError& e) {
         throw ConfigError("lights[" + std::to_string(i) + "].shadow", e.what());
       }
-      r.effects.shadow_pass_stats.push_back(maps.back().render_stats());
-      r.effects.shadow_pass_pipeline.push_back(maps.back().pass1_stats());
+      pass_done(maps.back());
     }
-    std::size_t k = 0;
-    for (const SceneLight& l : s.lights)
-      per_light.push_back(l.casts_shadows ? &maps[k++] : nullptr);
+    for (std::size_t i = 0; i < s.lights.size(); ++i) {
+      const SceneLight& l = s.lights[i];
+      if (!l.casts_shadows || l.type != LightType::Point) continue;
+      const ShadowConfig sc = shadow_config(l);
+      CubeShadowLight cl;
+      cl.position = l.position;
+      cl.near = l.shadow.near;
+      cl.far = l.shadow.far;
+      const std::string name = "shadow_cube[" + std::to_string(cube_maps.size()) + "]";
+      std::vector<ShadowMap> faces;
+      faces.reserve(6);
+      try {
+        for (int f = 0; f < 6; ++f) {
+          CubeShadowLight fl = cl;
+          if (!(cl.near > 0))
+            cube_face_fit_range(s, cl.position, CubeFace(f), std::max(sc.size, 4), kCubeShadowGuard,
+                                fl.near, fl.far);
+          if (rec) rec->begin_pass(name + kCubeFaceNames[f], true);
+          faces.push_back(
+              ShadowMap::render(s, CubeShadowMap::face_light(fl, CubeFace(f), sc.size), sc, rec));
+          pass_done(faces.back());
+        }
+      } catch (const ConfigError& e) {
+        throw ConfigError("lights[" + std::to_string(i) + "].shadow", e.what());
+      }
+      cube_maps.emplace_back(std::move(faces), cl.position);
+    }
+    std::size_t k = 0, j = 0;
+    for (const SceneLight& l : s.lights) {
+      const bool cube = l.casts_shadows && l.type == LightType::Point;
+      per_light.push_back(l.casts_shadows && !cube ? &maps[k++] : nullptr);
+      cube_per_light.push_back(cube ? &cube_maps[j++] : nullptr);
+    }
+    if (j == 0) cube_per_light.clear();
   }
 
   // Resources, built once per description that some object uses.
@@ -264,7 +306,10 @@ EffectsResult render_effects(const Scene& scene, timing::WorkRecorder* rec) {
         ps.reflectivity = float(m.reflectivity);
       }
     }
-    if (e.shadows) ps.shadows = per_light;
+    if (e.shadows) {
+      ps.shadows = per_light;
+      ps.cube_shadows = cube_per_light;
+    }
     programs.push_back(std::make_unique<ObjectProgram>(ps));
     shaders[i] = programs.back().get();
   }

@@ -98,7 +98,7 @@ void shadow_light_frustum(const Scene& scene, const ShadowLight& light, Camera& 
     throw ConfigError("shadow.light.cone_deg", "must be in (0, 180)");
   cam.eye = light.position;
   cam.target = light.position + d;
-  cam.up = light_up(d);
+  cam.up = light.up == glm::dvec3(0) ? light_up(d) : light.up;
   proj.kind = Projection::Kind::Perspective;
   proj.fovy_deg = light.cone_deg;
   proj.aspect = 1.0;

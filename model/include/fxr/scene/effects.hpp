@@ -86,6 +86,9 @@ inline AttributeLayout attribute_layout(const ObjectEffects& e) {
   return l;  // at most 15 <= kMaxAttributes
 }
 
+// Cube faces in the texture unit's order (fxr/texture/texture.hpp CubeFace), as pass names end.
+inline constexpr const char* kCubeFaceNames[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+
 // The units and passes a scene instantiates (fxraster info; stats.json has a section for each
 // unit that ran).
 struct Composition {
@@ -94,7 +97,8 @@ struct Composition {
   bool fragment_lighting = false;  // Phong
   bool texture = false, bump = false, normal_map = false, environment = false, skybox = false;
   bool shadow_lookup = false;
-  int shadow_passes = 0;  // one depth pass per shadow-casting light
+  int shadow_passes = 0;  // one depth pass per shadow-casting directional or spot light
+  int shadow_cubes = 0;   // six depth passes (a cube) per shadow-casting point light
   bool displacement = false;
   std::vector<std::string> units() const {
     std::vector<std::string> u;
@@ -118,6 +122,9 @@ struct Composition {
     std::vector<std::string> p;
     for (int i = 0; i < shadow_passes; ++i)
       p.push_back("shadow_depth[" + std::to_string(i) + "]");
+    for (int i = 0; i < shadow_cubes; ++i)
+      for (const char* f : kCubeFaceNames)
+        p.push_back("shadow_cube[" + std::to_string(i) + "]" + f);
     p.push_back("main");
     return p;
   }
@@ -140,8 +147,10 @@ inline Composition compose(const Scene& s) {
   }
   // A shadow pass runs only when some light casts shadows and some object receives them.
   if (c.shadow_lookup)
-    for (const SceneLight& l : s.lights)
-      c.shadow_passes += l.casts_shadows ? 1 : 0;
+    for (const SceneLight& l : s.lights) {
+      if (!l.casts_shadows) continue;
+      ++(l.type == LightType::Point ? c.shadow_cubes : c.shadow_passes);
+    }
   return c;
 }
 

@@ -65,6 +65,8 @@ struct SceneLight {
     double bias_constant = 2.0, bias_slope = 1.5, bias_clamp = 0.0;
     bool pcf = false;
     CullMode cull = CullMode::None;
+    // Point lights only: near/far of the six cube faces (fxr/shadow/cube_pass.hpp); 0: fitted.
+    double near = 0, far = 0;
   } shadow;
 };
 

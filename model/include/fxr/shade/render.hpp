@@ -18,6 +18,7 @@
 #include "fxr/pipeline/pipeline.hpp"
 #include "fxr/scene/effects.hpp"
 #include "fxr/scene/scene.hpp"
+#include "fxr/shadow/cube_pass.hpp"
 #include "fxr/shadow/shadow.hpp"
 #include "fxr/texture/texture.hpp"
 
@@ -35,7 +36,7 @@ struct EffectStats {
   TextureStats skybox;
   std::uint64_t skybox_fragments = 0;
   ShadowStats shadow;                          // pass-2 lookups
-  std::vector<ShadowStats> shadow_pass_stats;  // pass 1 per map
+  std::vector<ShadowStats> shadow_pass_stats;  // pass 1 per map (a cube: per face)
   std::vector<PipelineStats> shadow_pass_pipeline;
   DisplaceStats displacement;
   std::uint64_t programs = 0;          // fragment programs constructed (objects)
@@ -64,7 +65,8 @@ Scene prepare_scene(const Scene& scene, DisplaceStats* stats = nullptr);
 
 // Render the scene through the composed pipeline. Throws ConfigError for a bad texture etc.
 // With a recorder, each pass's work is recorded for the timing model (fxr/timing/trace.hpp): one
-// pass per shadow map ("shadow_depth[i]", depth only), then "main"; the output is unchanged.
+// pass per shadow map ("shadow_depth[i]", depth only), six per point light's cube shadow map
+// ("shadow_cube[j]+x" ... "-z"), then "main"; the output is unchanged.
 EffectsResult render_effects(const Scene& scene, timing::WorkRecorder* rec = nullptr);
 
 // One section per unit that ran (fxr/pipeline/stats_json.hpp has the core's), keyed by the

@@ -42,6 +42,9 @@ struct ShadowLight {
   // Spot only: near/far of the perspective frustum; when near <= 0 both are fitted to the
   // scene's vertices in front of the light (docs/shadows.md).
   double near = 0, far = 0;
+  // Spot only: the frustum's up vector; zero: +y (or -z when the direction is nearly vertical).
+  // A point light's cube faces set it (fxr/shadow/cube_pass.hpp).
+  glm::dvec3 up{0, 0, 0};
 };
 
 struct ShadowConfig {
