@@ -400,3 +400,44 @@ TEST(TimingModel, ConfigurationsBuiltInCodeAreChecked) {
 
 }  // namespace
 }  // namespace fxr
+
+namespace fxr::timing {
+namespace {
+
+// The point light's cube shadow map: six depth passes ("shadow_cube[0]+x" ... "-z", in the
+// texture unit's face order), each recorded apart and agreeing with its own pass-1 counters; the
+// timing report prices each as a pass of the frame (its cycles add up to the frame's) and names
+// it in the summary.
+TEST(WorkTrace, CubeShadowPassesAreRecordedAndTimedAsPasses) {
+  const Scene s = scene_file("fx-point-shadow.json", {"lights[0].shadow.size=64"});
+  WorkRecorder rec;
+  const EffectsResult r = render_effects(s, &rec);
+  const std::vector<std::string> names = r.composition.passes();
+  ASSERT_EQ(names.size(), 7u);
+  const auto& passes = rec.trace().passes;
+  ASSERT_EQ(passes.size(), names.size());
+  ASSERT_EQ(r.effects.shadow_pass_pipeline.size(), 6u);
+  const char* faces[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(passes[i].name, std::string("shadow_cube[0]") + faces[i]);
+    EXPECT_EQ(passes[i].name, names[i]);
+    EXPECT_TRUE(passes[i].depth_only);
+    expect_trace_matches(passes[i], r.effects.shadow_pass_pipeline[i]);
+  }
+  EXPECT_EQ(passes.back().name, "main");
+  const TimingReport t = run_timing(TimingConfig{}, rec.trace());
+  ASSERT_EQ(t.passes.size(), 7u);
+  std::uint64_t sum = 0;
+  for (std::size_t i = 0; i < t.passes.size(); ++i) {
+    EXPECT_EQ(t.passes[i].name, names[i]);
+    EXPECT_GT(t.passes[i].chain.cycles, 0u) << names[i];
+    sum += t.passes[i].chain.cycles;
+  }
+  EXPECT_EQ(sum, t.cycles);
+  const std::string text = timing_summary(t);
+  for (const std::string& n : names)
+    EXPECT_NE(text.find(" " + n + " "), std::string::npos) << n;
+}
+
+}  // namespace
+}  // namespace fxr::timing
