@@ -30,7 +30,9 @@ shot mip-none fx-mipmap 'objects[0].material.texture.mip=none'
 shot mip-trilinear fx-mipmap
 shot bump-vs-displace fx-bump-displace
 shot cubemap fx-cubemap
+shot dynamic-env fx-dynamic-env
 shot shadow-bias-0 fx-shadow 'lights[0].shadow.bias_constant=0' 'lights[0].shadow.bias_slope=0'
 shot shadow-bias-default fx-shadow
 shot shadow-bias-large fx-shadow 'lights[0].shadow.bias_constant=2500000' 'lights[0].shadow.bias_slope=0'
 shot shadow-pcf fx-shadow 'lights[0].shadow.pcf=true' 'lights[0].shadow.size=256'
+shot point-shadow fx-point-shadow

@@ -304,8 +304,11 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
     std::string units;
     for (const std::string& u : er.composition.units())
       units += (units.empty() ? "" : " ") + u;
-    std::printf("  units: %s; passes: %zu shadow + main; fragment programs %llu\n", units.c_str(),
-                er.effects.shadow_pass_stats.size(), (unsigned long long)er.effects.programs);
+    const std::size_t env = er.effects.environment_pass_pipeline.size();
+    const std::string env_passes = env ? " + " + std::to_string(env) + " environment" : "";
+    std::printf("  units: %s; passes: %zu shadow%s + main; fragment programs %llu\n", units.c_str(),
+                er.effects.shadow_pass_stats.size(), env_passes.c_str(),
+                (unsigned long long)er.effects.programs);
   }
   if (rep) {
     std::printf(

@@ -301,6 +301,118 @@ const CubeMap* Resources::cube(const CubeDesc& d) {
   return cube_.back().second.get();
 }
 
+const Tracer* Resources::tracer(const Scene& s) {
+  if (tracer_) return tracer_.get();
+  tracer_ = std::make_unique<Tracer>();
+  Tracer& t = *tracer_;
+  t.clear = {s.clear_color[0], s.clear_color[1], s.clear_color[2], s.clear_color[3]};
+  dvec3 lo(std::numeric_limits<double>::max()), hi(-lo);
+  for (const Object& o : s.objects) {
+    Tracer::Object ob;
+    const ObjectEffects e = object_effects(s, o);
+    const glm::dmat3 nm = glm::transpose(glm::inverse(glm::dmat3(o.model)));
+    const Mesh& m = o.mesh;
+    ob.lo = dvec3(std::numeric_limits<double>::max());
+    ob.hi = -ob.lo;
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+      ob.pos.push_back(dvec3(o.model * glm::dvec4(m.positions[i], 1.0)));
+      ob.lo = glm::min(ob.lo, ob.pos.back());
+      ob.hi = glm::max(ob.hi, ob.pos.back());
+      ob.nrm.push_back(m.normals.empty() ? dvec3(0) : unit(nm * m.normals[i]));
+      ob.col.push_back(m.colors.empty() ? o.color : m.colors[i]);
+      ob.uv.push_back(m.uvs.empty()
+                          ? glm::dvec2(0)
+                          : m.uvs[i] * (o.material ? o.material->uv_scale : glm::dvec2(1)));
+    }
+    ob.tris = m.triangles;
+    ob.flat = o.shading == Shading::Flat;
+    ob.legacy = e.legacy;
+    ob.lit = e.lit;
+    ob.phong = e.fragment_lighting();
+    ob.vertex_colors = e.vertex_colors;
+    ob.ka = ob.kd = dvec3(o.color);
+    if (o.material) {
+      const Material& mt = *o.material;
+      ob.ka_set = mt.ka.has_value();
+      ob.kd_set = mt.kd.has_value();
+      if (mt.ka) ob.ka = *mt.ka;
+      if (mt.kd) ob.kd = *mt.kd;
+      ob.ks = mt.ks;
+      ob.shininess = mt.shininess;
+      ob.blinn = mt.specular == SpecularModel::Blinn;
+      if (e.texture) {
+        ob.texture = texture(*mt.texture);
+        ob.texture_desc = *mt.texture;
+      }
+    }
+    if (!ob.tris.empty()) {
+      lo = glm::min(lo, ob.lo);
+      hi = glm::max(hi, ob.hi);
+    }
+    t.objects.push_back(std::move(ob));
+  }
+  t.eps = 1e-7 * std::max(glm::length(hi - lo), 1e-300);
+  return tracer_.get();
+}
+
+std::array<double, 4> Tracer::trace(const Env& env, std::size_t self, const dvec3& P,
+                                    const dvec3& Rin) const {
+  const dvec3 R = unit(Rin);
+  double best = std::numeric_limits<double>::infinity();
+  const Object* hit = nullptr;
+  std::size_t hit_tri = 0;
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    if (k == self) continue;
+    const Object& o = objects[k];
+    if (o.tris.empty() || !ray_box(P, R, eps, best, o.lo - dvec3(eps), o.hi + dvec3(eps))) continue;
+    for (std::size_t i = 0; i < o.tris.size(); ++i) {
+      const auto& tr = o.tris[i];
+      const double d = ray_triangle(P, R, {o.pos[tr[0]], o.pos[tr[1]], o.pos[tr[2]]});
+      if (d > eps && d < best) {
+        best = d;
+        hit = &o;
+        hit_tri = i;
+      }
+    }
+  }
+  if (!hit) return clear;
+  const auto& tr = hit->tris[hit_tri];
+  const dvec3 a = hit->pos[tr[0]], b = hit->pos[tr[1]], c = hit->pos[tr[2]];
+  const dvec3 X = P + best * R;
+  // Barycentrics of X in the triangle (areas against the face normal).
+  const dvec3 fn = glm::cross(b - a, c - a);
+  const double den = glm::dot(fn, fn);
+  const double w1 = glm::dot(glm::cross(X - a, c - a), fn) / den;
+  const double w2 = glm::dot(glm::cross(b - a, X - a), fn) / den;
+  const double w0 = 1 - w1 - w2;
+  auto lerp3 = [&](const auto& v) { return w0 * v[tr[0]] + w1 * v[tr[1]] + w2 * v[tr[2]]; };
+  dvec3 N = unit(fn);
+  const dvec3 ni = lerp3(hit->nrm);
+  if (!hit->flat && glm::length(ni) > 0) N = unit(ni);
+  if (glm::dot(N, -R) < 0 && hit->flat) N = -N;
+  const glm::dvec4 base = lerp3(hit->col);
+  std::array<double, 4> tc{1, 1, 1, 1};
+  if (hit->texture) {
+    const glm::dvec2 uv = lerp3(hit->uv);
+    const TextureDesc& d = hit->texture_desc;
+    tc = sample2d(*hit->texture, d.mag, d.min, MipMode::None, d.wrap_s, d.wrap_t, uv.x, uv.y, 0, 0,
+                  0, 0);
+  }
+  if (!hit->lit) return {base.r * tc[0], base.g * tc[1], base.b * tc[2], base.a * tc[3]};
+  Env at = env;
+  at.eye = P;  // the viewer of the reflected point is the reflecting point
+  dvec3 ka = hit->ka, kd = hit->kd;
+  if (hit->legacy || hit->vertex_colors) {
+    if (!hit->ka_set) ka = dvec3(base);
+    if (!hit->kd_set) kd = dvec3(base);
+  }
+  const dvec3 t3(tc[0], tc[1], tc[2]);
+  const dvec3 I = illuminate(at, ka * t3, kd * t3, hit->legacy ? dvec3(0) : hit->ks, hit->shininess,
+                             hit->blinn, X, N, hit->phong);
+  return {std::clamp(I.x, 0.0, 1.0), std::clamp(I.y, 0.0, 1.0), std::clamp(I.z, 0.0, 1.0),
+          base.a * tc[3]};
+}
+
 ObjectFx object_fx(const Scene& s, const Object& o, Resources& res) {
   const ObjectEffects e = object_effects(s, o);
   ObjectFx fx;
@@ -334,7 +446,12 @@ ObjectFx object_fx(const Scene& s, const Object& o, Resources& res) {
       fx.normal_desc = *m.normal_map;
     }
     if (e.environment) {
-      fx.cube = res.cube(*m.environment_map);
+      if (m.environment_map->source == CubeDesc::Source::Dynamic) {
+        fx.tracer = res.tracer(s);
+        fx.self = std::size_t(&o - s.objects.data());
+      } else {
+        fx.cube = res.cube(*m.environment_map);
+      }
       fx.reflectivity = m.reflectivity;
     }
   }
@@ -413,6 +530,12 @@ std::array<double, 4> shade(const Env& env, const ObjectFx& fx, const Attrs& a, 
   } else {
     for (int k = 0; k < 4; ++k)
       c[k] = base[k] * tc[k];
+  }
+  if (fx.tracer) {
+    const dvec3 V = unit(env.eye - P);
+    const auto e = fx.tracer->trace(env, fx.self, P, 2 * glm::dot(N, V) * N - V);
+    for (int k = 0; k < 3; ++k)
+      c[k] = (1 - fx.reflectivity) * c[k] + fx.reflectivity * e[k];
   }
   if (fx.cube) {
     auto refl = [&](const Attrs& q, const dvec3& n) {

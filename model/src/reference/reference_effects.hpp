@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -37,6 +38,9 @@ enum Slot : int {
 };
 using Attrs = std::array<double, kSlots>;
 
+struct Tracer;
+struct Env;
+
 // What one object's fragments compute in the reference.
 struct ObjectFx {
   bool active = false;  // the effects path (else the legacy colour path)
@@ -54,6 +58,39 @@ struct ObjectFx {
   TextureDesc normal_desc;
   const CubeMap* cube = nullptr;
   double reflectivity = 1;
+  // A dynamic environment map: the reflection ray cast into the scene (the object `self`
+  // excluded), not a cube (docs/effects.md "Dynamic environment maps").
+  const Tracer* tracer = nullptr;
+  std::size_t self = 0;
+};
+
+// The scene's triangles with their world attributes, for the exact reflection of a dynamic
+// environment map: the nearest hit of the ray P + tR (t > eps) on another object is shaded in
+// double there — the lighting equation with the viewer at P (shadows for Phong objects, as the
+// model's receivers), the legacy vertex formula, vertex colours, a 2D texture at its base level;
+// a hit on another dynamic reflector shows its lit colour (one bounce, as the model); nothing
+// hit: the clear colour. Bump and normal maps at the hit are not applied (the interpolated
+// normal is used) and flat objects are lit at the hit point, not at the triangle's centroid.
+struct Tracer {
+  struct Object {
+    glm::dvec3 lo{0}, hi{0};
+    std::vector<glm::dvec3> pos, nrm;
+    std::vector<glm::dvec4> col;
+    std::vector<glm::dvec2> uv;
+    std::vector<std::array<std::uint32_t, 3>> tris;
+    bool flat = false, legacy = false, lit = false, phong = false;
+    glm::dvec3 ka{1}, kd{1}, ks{0};
+    bool ka_set = false, kd_set = false, vertex_colors = false;
+    double shininess = 32;
+    bool blinn = false;
+    const Texture* texture = nullptr;
+    TextureDesc texture_desc;
+  };
+  std::vector<Object> objects;  // one per scene object, in order
+  std::array<double, 4> clear{0, 0, 0, 1};
+  double eps = 1e-9;
+  std::array<double, 4> trace(const Env& env, std::size_t self, const glm::dvec3& P,
+                              const glm::dvec3& R) const;
 };
 
 // The scene's triangles in world space, for the reference's shadows: the exact geometric
@@ -91,8 +128,10 @@ class Resources {
  public:
   const Texture* texture(const TextureDesc& d);
   const CubeMap* cube(const CubeDesc& d);
+  const Tracer* tracer(const Scene& s);  // built on first use
 
  private:
+  std::unique_ptr<Tracer> tracer_;
   std::vector<std::pair<std::string, std::unique_ptr<Texture>>> tex_;
   std::vector<std::pair<std::string, std::unique_ptr<CubeMap>>> cube_;
 };

@@ -47,6 +47,8 @@ Material parse_material(const Ctx& c, const json& j, const std::string& path, st
     m.reflectivity = number_in(c, *v, o.at("reflectivity"), 0, 1);
   if (const json* v = o.opt("skybox")) m.skybox = boolean(c, *v, o.at("skybox"));
   if (m.skybox && !m.environment_map) c.fail(o.at("skybox"), "a skybox needs an environment_map");
+  if (m.skybox && m.environment_map->source == CubeDesc::Source::Dynamic)
+    c.fail(o.at("skybox"), "a skybox samples a static cube map, not a dynamic one");
   if (const json* v = o.opt("displacement_map"))
     m.displacement_map = parse_texture(c, *v, o.at("displacement_map"));
   if (const json* v = o.opt("displacement_level"))

@@ -98,8 +98,11 @@ CubeDesc parse_cube(const Ctx& c, const json& j, const std::string& path) {
   const json* faces = o.opt("faces");
   const json* cross = o.opt("cross");
   const json* pattern = o.opt("pattern");
-  if (int(faces != nullptr) + int(cross != nullptr) + int(pattern != nullptr) > 1)
-    c.fail(path, "give one of 'faces', 'cross' or 'pattern'");
+  const json* dynamic = o.opt("dynamic");
+  if (int(faces != nullptr) + int(cross != nullptr) + int(pattern != nullptr) +
+          int(dynamic != nullptr) >
+      1)
+    c.fail(path, "give one of 'faces', 'cross', 'pattern' or 'dynamic'");
   if (faces) {
     const std::string fp = o.at("faces");
     if (!faces->is_array() || faces->size() != 6)
@@ -111,13 +114,31 @@ CubeDesc parse_cube(const Ctx& c, const json& j, const std::string& path) {
   } else if (cross) {
     d.source = CubeDesc::Source::Cross;
     d.cross = existing_file(c, *cross, o.at("cross"));
+  } else if (dynamic) {
+    // Rendered from the scene (six passes): {"center": [x, y, z], "near": N, "far": F,
+    // "depth_format": "d24"}, every key optional; the face size is the cube's "size".
+    d.source = CubeDesc::Source::Dynamic;
+    Obj dy(c, *dynamic, o.at("dynamic"));
+    if (const json* v = dy.opt("center")) d.dynamic.center = vec3(c, *v, dy.at("center"));
+    const json* n = dy.opt("near");
+    const json* f = dy.opt("far");
+    if ((n == nullptr) != (f == nullptr))
+      c.fail(n ? dy.at("near") : dy.at("far"), "give both 'near' and 'far', or neither (fitted)");
+    if (n) {
+      d.dynamic.near = number_in(c, *n, dy.at("near"), 0, 1e6, true, false);
+      d.dynamic.far = number_in(c, *f, dy.at("far"), 0, 1e6, true, false);
+      if (!(d.dynamic.far > d.dynamic.near)) c.fail(dy.at("far"), "must be greater than near");
+    }
+    if (const json* v = dy.opt("depth_format"))
+      d.dynamic.format = enumeration<DepthFormat>(c, *v, dy.at("depth_format"));
+    dy.finish("a dynamic cube map");
   } else {
     if (pattern) choice(c, *pattern, o.at("pattern"), {"sky"});
     d.source = CubeDesc::Source::Sky;
   }
   if (const json* v = o.opt("size")) {
-    if (d.source != CubeDesc::Source::Sky)
-      c.fail(o.at("size"), "'size' applies to the procedural sky only");
+    if (d.source != CubeDesc::Source::Sky && d.source != CubeDesc::Source::Dynamic)
+      c.fail(o.at("size"), "'size' applies to the procedural sky and a dynamic cube only");
     d.size = integer(c, *v, o.at("size"), 1, 2048);
     if ((d.size & (d.size - 1)) != 0)
       c.fail(o.at("size"), "must be a power of two, got " + std::to_string(d.size));

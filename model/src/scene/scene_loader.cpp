@@ -225,6 +225,12 @@ std::uint64_t buffer_bytes(const Scene& sc) {
     const std::uint64_t maps = l.type == LightType::Point ? 6 : 1;  // a cube: six faces
     if (l.casts_shadows) bytes += maps * size * size * kFramebufferBytesPerPixel;
   }
+  for (const Object& o : sc.objects)  // a dynamic environment map: six face framebuffers
+    if (o.material && o.material->environment_map &&
+        o.material->environment_map->source == CubeDesc::Source::Dynamic) {
+      const auto size = std::uint64_t(o.material->environment_map->size);
+      bytes += 6 * size * size * kFramebufferBytesPerPixel;
+    }
   return bytes;
 }
 

@@ -2,6 +2,7 @@
 #include "fxr/shade/render.hpp"
 
 #include <chrono>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -68,6 +69,17 @@ CubeMap sky_cube(int size) {
 
 using Clock = std::chrono::steady_clock;
 
+// The centre of an object's world-space bounding box (a dynamic cube's default point).
+glm::dvec3 object_centre(const Object& o) {
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+  for (const glm::dvec3& p : o.mesh.positions) {
+    const glm::dvec3 w(o.model * glm::dvec4(p, 1.0));
+    lo = glm::min(lo, w);
+    hi = glm::max(hi, w);
+  }
+  return o.mesh.positions.empty() ? glm::dvec3(o.model[3]) : 0.5 * (lo + hi);
+}
+
 }  // namespace
 
 SamplerConfig sampler_for(const TextureDesc& d, const PrecisionConfig& p) {
@@ -111,6 +123,8 @@ CubeMap build_cube(const CubeDesc& d) {
         return CubeMap::from_files(d.faces, true);
       case CubeDesc::Source::Cross:
         return CubeMap::from_cross_file(d.cross, true);
+      case CubeDesc::Source::Dynamic:  // rendered by render_effects, never built from a file
+        throw std::logic_error("build_cube: a dynamic cube map is rendered, not built");
       default:
         return sky_cube(d.size);
     }
@@ -163,7 +177,6 @@ EffectsResult render_effects(const Scene& scene, timing::WorkRecorder* rec) {
   r.composition = compose(scene);
   r.prepared = r.composition.displacement ? prepare_scene(scene, &r.effects.displacement) : scene;
   const Scene& s = r.prepared;
-  const LightingEnv env = lighting_env(s);
 
   // Shadow passes, only when some object receives shadows: one per shadow-casting directional or
   // spot light ("shadow_depth[k]"), then six per shadow-casting point light (its cube,
@@ -265,54 +278,129 @@ EffectsResult render_effects(const Scene& scene, timing::WorkRecorder* rec) {
     return slot.get();
   };
 
-  std::vector<std::unique_ptr<ObjectProgram>> programs;
-  std::vector<FragmentShader*> shaders(s.objects.size(), nullptr);
+  // The fragment programs of a scene's objects (the main pass, or a dynamic cube's passes with
+  // their own scene), counting into `stats`; `dynamic[i]` is object i's rendered cube.
+  std::map<std::size_t, std::shared_ptr<const CubeMap>> dynamic;
+  auto make_programs = [&](const Scene& sc, EffectStats* stats,
+                           std::vector<std::unique_ptr<ObjectProgram>>& programs,
+                           std::vector<FragmentShader*>& shaders) {
+    const LightingEnv scene_env = lighting_env(sc);
+    shaders.assign(sc.objects.size(), nullptr);
+    for (std::size_t i = 0; i < sc.objects.size(); ++i) {
+      const Object& o = sc.objects[i];
+      const ObjectEffects e = object_effects(sc, o);
+      if (!e.fragment_program()) continue;
+      ProgramSetup ps;
+      ps.effects = e;
+      ps.layout = attribute_layout(e);
+      ps.precision = sc.precision;
+      ps.env = scene_env;
+      if (!e.lit) ps.effects.lit = false;
+      ps.object_color = glm::vec4(o.color);
+      ps.material = shade_material(o, glm::vec3(o.color));
+      ps.stats = stats;
+      ps.recorder = rec;
+      if (o.material) {
+        const Material& m = *o.material;
+        ps.material_ka_set = m.ka.has_value();
+        ps.material_kd_set = m.kd.has_value();
+        if (e.texture) {
+          ps.texture = texture(*m.texture);
+          ps.texture_sampler = sampler_for(*m.texture, sc.precision);
+        }
+        if (e.bump) {
+          ps.bump = texture(*m.bump_map);
+          ps.bump_sampler = sampler_for(*m.bump_map, sc.precision);
+          ps.bump_scale = float(m.bump_scale);
+        }
+        if (e.normal_map) {
+          ps.normal_map = texture(*m.normal_map);
+          ps.normal_sampler = sampler_for(*m.normal_map, sc.precision);
+        }
+        if (e.environment) {
+          ps.cube = m.environment_map->source == CubeDesc::Source::Dynamic
+                        ? dynamic.at(i).get()
+                        : cube(*m.environment_map);
+          ps.cube_sampler.mag = ps.cube_sampler.min = filter_of(m.environment_map->filter);
+          ps.cube_sampler.mip = MipFilter::Linear;
+          ps.cube_sampler.precision = sc.precision.texture;
+          ps.reflectivity = float(m.reflectivity);
+        }
+      }
+      if (e.shadows) {
+        ps.shadows = per_light;
+        ps.cube_shadows = cube_per_light;
+      }
+      programs.push_back(std::make_unique<ObjectProgram>(ps));
+      shaders[i] = programs.back().get();
+    }
+  };
+
+  // Dynamic environment maps: for each object that reflects one, six 90° colour passes from its
+  // centre (or the given point) of the scene without the object ("environment_cube[j]+x" ...),
+  // the faces copied into a CubeMap in the texture unit's orientation (cube_face_texel_x). In
+  // those passes another object's dynamic map is not rendered (one bounce: it shows its lit
+  // colour, its material's environment_map dropped).
+  int env_index = 0;
+  EffectStats cube_effects;  // the cube passes' fragment counters (kept apart from the main's)
   for (std::size_t i = 0; i < s.objects.size(); ++i) {
     const Object& o = s.objects[i];
     const ObjectEffects e = object_effects(s, o);
-    if (!e.fragment_program()) continue;
-    ProgramSetup ps;
-    ps.effects = e;
-    ps.layout = attribute_layout(e);
-    ps.precision = s.precision;
-    ps.env = env;
-    if (!e.lit) ps.effects.lit = false;
-    ps.object_color = glm::vec4(o.color);
-    ps.material = shade_material(o, glm::vec3(o.color));
-    ps.stats = &r.effects;
-    ps.recorder = rec;
-    if (o.material) {
-      const Material& m = *o.material;
-      ps.material_ka_set = m.ka.has_value();
-      ps.material_kd_set = m.kd.has_value();
-      if (e.texture) {
-        ps.texture = texture(*m.texture);
-        ps.texture_sampler = sampler_for(*m.texture, s.precision);
-      }
-      if (e.bump) {
-        ps.bump = texture(*m.bump_map);
-        ps.bump_sampler = sampler_for(*m.bump_map, s.precision);
-        ps.bump_scale = float(m.bump_scale);
-      }
-      if (e.normal_map) {
-        ps.normal_map = texture(*m.normal_map);
-        ps.normal_sampler = sampler_for(*m.normal_map, s.precision);
-      }
-      if (e.environment) {
-        ps.cube = cube(*m.environment_map);
-        ps.cube_sampler.mag = ps.cube_sampler.min = filter_of(m.environment_map->filter);
-        ps.cube_sampler.mip = MipFilter::Linear;
-        ps.cube_sampler.precision = s.precision.texture;
-        ps.reflectivity = float(m.reflectivity);
+    if (!e.environment || e.skybox ||
+        o.material->environment_map->source != CubeDesc::Source::Dynamic)
+      continue;
+    const CubeDesc& d = *o.material->environment_map;
+    Scene cs = s;
+    cs.objects.clear();
+    for (std::size_t k = 0; k < s.objects.size(); ++k) {
+      if (k == i) continue;
+      cs.objects.push_back(s.objects[k]);
+      Object& ob = cs.objects.back();
+      if (ob.material && ob.material->environment_map &&
+          ob.material->environment_map->source == CubeDesc::Source::Dynamic) {
+        ob.material->environment_map.reset();
+        ob.material->skybox = false;
       }
     }
-    if (e.shadows) {
-      ps.shadows = per_light;
-      ps.cube_shadows = cube_per_light;
+    const glm::dvec3 centre = d.dynamic.center.value_or(object_centre(o));
+    cs.width = cs.height = d.size;
+    cs.viewport = Rect{0, 0, d.size, d.size};
+    cs.scissor.reset();
+    cs.viewport_convention = ViewportConvention::GL;
+    cs.precision.depth_format = d.dynamic.format.value_or(s.precision.depth_format);
+    std::vector<std::unique_ptr<ObjectProgram>> cube_programs;
+    std::vector<FragmentShader*> cube_shaders;
+    std::array<Texture, 6> faces;
+    const std::string name = "environment_cube[" + std::to_string(env_index++) + "]";
+    for (int f = 0; f < 6; ++f) {
+      double near = d.dynamic.near, far = d.dynamic.far;
+      if (!(near > 0)) cube_face_fit_range(cs, centre, CubeFace(f), d.size, 0, near, far);
+      cube_face_view(centre, CubeFace(f), d.size, 0, near, far, cs.camera, cs.projection);
+      cube_programs.clear();
+      make_programs(cs, &cube_effects, cube_programs, cube_shaders);
+      if (rec) rec->begin_pass(name + kCubeFaceNames[f], false);
+      RenderResult fr;
+      try {
+        fr = render_scene(cs, cube_shaders, rec);
+      } catch (const ConfigError& e) {
+        throw ConfigError(d.key_path, e.what());
+      }
+      r.effects.environment_pass_pipeline.push_back(fr.stats);
+      std::vector<Texel> px(std::size_t(d.size) * std::size_t(d.size));
+      for (int y = 0; y < d.size; ++y)
+        for (int x = 0; x < d.size; ++x)
+          px[std::size_t(y) * std::size_t(d.size) + std::size_t(cube_face_texel_x(d.size, x))] =
+              fr.fb.color[std::size_t(y) * std::size_t(d.size) + std::size_t(x)];
+      faces[std::size_t(f)] =
+          Texture::from_rgba8(d.size, d.size, std::move(px), true, name + " " + kCubeFaceNames[f]);
     }
-    programs.push_back(std::make_unique<ObjectProgram>(ps));
-    shaders[i] = programs.back().get();
+    dynamic[i] = std::make_shared<const CubeMap>(CubeMap::from_faces(std::move(faces), name));
+    r.environment_cubes.push_back(dynamic[i]);
   }
+
+  std::vector<std::unique_ptr<ObjectProgram>> programs;
+  std::vector<FragmentShader*> shaders;
+  make_programs(s, &r.effects, programs, shaders);
   r.effects.programs = programs.size();
   if (rec) rec->begin_pass("main", false);
   r.main = render_scene(s, shaders, rec);
@@ -361,6 +449,14 @@ nlohmann::ordered_json effects_stats_to_json(const Composition& c, const EffectS
                         {"depth_passed", p.depth.passed}});
     }
     j["shadow_passes"] = passes;
+  }
+  if (!s.environment_pass_pipeline.empty()) {
+    nlohmann::ordered_json passes = nlohmann::ordered_json::array();
+    for (const PipelineStats& p : s.environment_pass_pipeline)
+      passes.push_back({{"triangles_in", p.setup.triangles_in},
+                        {"fragments", p.raster.fragments},
+                        {"depth_passed", p.depth.passed}});
+    j["environment_passes"] = passes;
   }
   if (c.environment) {
     j["environment"] = texture_json(s.environment);

@@ -97,8 +97,9 @@ struct Composition {
   bool fragment_lighting = false;  // Phong
   bool texture = false, bump = false, normal_map = false, environment = false, skybox = false;
   bool shadow_lookup = false;
-  int shadow_passes = 0;  // one depth pass per shadow-casting directional or spot light
-  int shadow_cubes = 0;   // six depth passes (a cube) per shadow-casting point light
+  int shadow_passes = 0;      // one depth pass per shadow-casting directional or spot light
+  int shadow_cubes = 0;       // six depth passes (a cube) per shadow-casting point light
+  int environment_cubes = 0;  // six colour passes per object with a dynamic environment map
   bool displacement = false;
   std::vector<std::string> units() const {
     std::vector<std::string> u;
@@ -125,6 +126,9 @@ struct Composition {
     for (int i = 0; i < shadow_cubes; ++i)
       for (const char* f : kCubeFaceNames)
         p.push_back("shadow_cube[" + std::to_string(i) + "]" + f);
+    for (int i = 0; i < environment_cubes; ++i)
+      for (const char* f : kCubeFaceNames)
+        p.push_back("environment_cube[" + std::to_string(i) + "]" + f);
     p.push_back("main");
     return p;
   }
@@ -144,6 +148,9 @@ inline Composition compose(const Scene& s) {
     c.skybox |= e.skybox;
     c.shadow_lookup |= e.shadows;
     c.displacement |= e.displacement;
+    if (e.environment && !e.skybox &&
+        o.material->environment_map->source == CubeDesc::Source::Dynamic)
+      ++c.environment_cubes;  // rendered from the scene around the object
   }
   // A shadow pass runs only when some light casts shadows and some object receives them.
   if (c.shadow_lookup)

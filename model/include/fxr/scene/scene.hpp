@@ -90,13 +90,20 @@ struct TextureDesc {
 
 // A cube map: six face images (+x, -x, +y, -y, +z, -z), one cross-layout image, or the
 // procedural sky (a gradient with a coloured mark per face, for demos and tests).
+// Dynamic: rendered from the scene around the object that samples it, six 90° passes from its
+// centre or a given point (fxr/shade/render.hpp, docs/effects.md "Dynamic environment maps").
 struct CubeDesc {
   std::string key_path;
-  enum class Source : std::uint8_t { Faces, Cross, Sky } source = Source::Sky;
+  enum class Source : std::uint8_t { Faces, Cross, Sky, Dynamic } source = Source::Sky;
   std::array<std::string, 6> faces;  // resolved paths
   std::string cross;                 // resolved path
-  int size = 128;                    // Sky: face size
+  int size = 128;                    // Sky, Dynamic: face size
   TexFilter filter = TexFilter::Linear;
+  struct Dynamic {
+    std::optional<glm::dvec3> center;   // world space; default: the object's centre
+    double near = 0, far = 0;           // 0: fitted per face (cube_face_fit_range)
+    std::optional<DepthFormat> format;  // default: the scene's precision.depth_format
+  } dynamic;
 };
 
 struct Material {

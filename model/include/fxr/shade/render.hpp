@@ -38,6 +38,9 @@ struct EffectStats {
   ShadowStats shadow;                          // pass-2 lookups
   std::vector<ShadowStats> shadow_pass_stats;  // pass 1 per map (a cube: per face)
   std::vector<PipelineStats> shadow_pass_pipeline;
+  // Dynamic environment maps: each colour pass's pipeline stats (six per cube, in pass order);
+  // the fragment units' counters above are the main pass's only.
+  std::vector<PipelineStats> environment_pass_pipeline;
   DisplaceStats displacement;
   std::uint64_t programs = 0;          // fragment programs constructed (objects)
   std::uint64_t textures_loaded = 0;   // 2D textures built (file or procedural)
@@ -49,6 +52,8 @@ struct EffectsResult {
   EffectStats effects;
   Composition composition;
   Scene prepared;  // the scene after displacement (what the reference must render too)
+  // The dynamic environment maps rendered for this frame, in pass order (environment_cube[j]).
+  std::vector<std::shared_ptr<const CubeMap>> environment_cubes;
 };
 
 // The sampler of a texture description with the scene's texture precision; the incoming

@@ -1,0 +1,189 @@
+// Dynamic environment maps (docs/effects.md "Dynamic environment maps"): the six colour passes
+// from the reflecting object's centre. Oracle: the scene's geometry itself — unlit coloured
+// quads placed on the six axes around the point, each filling the middle of one face, so the
+// texel the texture unit's own face table (cube_face_coords) reads for a direction towards a
+// quad must hold that quad's colour, and the reflecting object (which would cover every face
+// from inside) must not appear in its own cube.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "fxr/reference/compare.hpp"
+#include "fxr/reference/reference.hpp"
+#include "fxr/shade/render.hpp"
+
+namespace fxr {
+namespace {
+
+// Six unlit quads at distance 3 from `c` on the six axes (+x red, -x green, +y blue, -y yellow,
+// +z magenta, -z cyan), 2 x 2 each, and a sphere of radius 1 around c that reflects them.
+std::string six_quads(const std::string& center, const std::string& dyn_extra = "") {
+  const char* quads[6] = {
+      R"({"type": "plane", "transform": {"translate": [3, 0, 0], "rotate_deg": [0, -90, 0]}, "color": [1, 0, 0]})",
+      R"({"type": "plane", "transform": {"translate": [-3, 0, 0], "rotate_deg": [0, 90, 0]}, "color": [0, 1, 0]})",
+      R"({"type": "plane", "transform": {"translate": [0, 3, 0], "rotate_deg": [90, 0, 0]}, "color": [0, 0, 1]})",
+      R"({"type": "plane", "transform": {"translate": [0, -3, 0], "rotate_deg": [-90, 0, 0]}, "color": [1, 1, 0]})",
+      R"({"type": "plane", "transform": {"translate": [0, 0, 3], "rotate_deg": [0, 180, 0]}, "color": [1, 0, 1]})",
+      R"({"type": "plane", "transform": {"translate": [0, 0, -3]}, "color": [0, 1, 1]})"};
+  std::string objs;
+  for (const char* q : quads)
+    objs += std::string(q) + ",\n";
+  return R"({"camera": {"eye": [0, 0, 8], "target": [0, 0, 0]},
+    "framebuffer": {"width": 64, "height": 64},
+    "clear": {"color": [0, 0, 0, 1]},
+    "objects": [)" +
+         objs +
+         R"({"name": "ball", "type": "sphere", "shading": "phong", "transform": {"translate": )" +
+         center + R"(},
+       "material": {"reflectivity": 1, "environment_map": {"dynamic": {)" +
+         dyn_extra + R"(}, "size": 32, "filter": "nearest"}}}]})";
+}
+
+Texel at(const CubeMap& c, const glm::dvec3& d) {
+  const TexturePrecision tp;
+  const CubeCoord cc = cube_face_coords(float(d.x), float(d.y), float(d.z), tp);
+  const Texture& t = c.faces[std::size_t(cc.face)];
+  const int x = int(std::ldexp(double(cc.s), -tp.coord_frac_bits) * t.width());
+  const int y = int(std::ldexp(double(cc.t), -tp.coord_frac_bits) * t.height());
+  return t.texel(0, std::min(x, t.width() - 1), std::min(y, t.height() - 1));
+}
+
+TEST(DynamicEnvironment, FacesHoldWhatLiesInTheirDirection) {
+  const Scene s = parse_scene(six_quads("[0, 0, 0]"), "dyn.json");
+  const EffectsResult r = render_effects(s);
+  EXPECT_EQ(r.composition.environment_cubes, 1);
+  ASSERT_EQ(r.environment_cubes.size(), 1u);
+  ASSERT_EQ(r.effects.environment_pass_pipeline.size(), 6u);
+  const CubeMap& c = *r.environment_cubes[0];
+  EXPECT_EQ(c.faces[0].width(), 32);
+  const std::array<std::array<int, 3>, 6> want = {
+      {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {255, 255, 0}, {255, 0, 255}, {0, 255, 255}}};
+  const glm::dvec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int f = 0; f < 6; ++f) {
+    // The face centre and four off-centre directions (each within the quad: |offset| < 2/3 of
+    // the 45° half-angle, the quad spans tan = 1/3), so a mirrored or rotated face would fail
+    // only through the colours of the quads... hence also the corners below.
+    for (const glm::dvec3& off :
+         {glm::dvec3(0), glm::dvec3(0.2, 0.1, 0.15), glm::dvec3(-0.2, 0.1, -0.1)}) {
+      glm::dvec3 d = axes[f] + off - axes[f] * glm::dot(off, axes[f]);
+      const Texel t = at(c, d);
+      for (int k = 0; k < 3; ++k)
+        EXPECT_EQ(int(t[std::size_t(k)]), want[std::size_t(f)][std::size_t(k)]) << "face " << f;
+    }
+  }
+  // Towards a face's corner (tan 45°, beyond the 2 x 2 quads at distance 3): the clear colour,
+  // not the ball (excluded from its own cube) and not a quad.
+  const Texel corner = at(c, {0.9, 0.95, 1.0});
+  EXPECT_EQ(int(corner[0]) + int(corner[1]) + int(corner[2]), 0);
+}
+
+// The orientation within a face: a small white marker beside the +z quad's centre, towards +x
+// and +y, must be read back by the texture unit in that direction (a mirrored or flipped face
+// reads it at the opposite one).
+TEST(DynamicEnvironment, FaceOrientationMatchesTheTextureUnit) {
+  std::string text = six_quads("[0, 0, 0]");
+  const std::string marker =
+      R"({"type": "plane", "transform": {"translate": [0.5, 0.4, 2.9], "rotate_deg": [0, 180, 0], "scale": 0.15}, "color": [1, 1, 1]},
+)";
+  text.insert(text.find(R"({"name": "ball")"), marker);
+  const EffectsResult r = render_effects(parse_scene(text, "dyn.json"));
+  const CubeMap& c = *r.environment_cubes[0];
+  const Texel on = at(c, {0.5, 0.4, 2.9}), mirrored_x = at(c, {-0.5, 0.4, 2.9}),
+              mirrored_y = at(c, {0.5, -0.4, 2.9});
+  EXPECT_EQ(int(on[0]) + int(on[1]) + int(on[2]), 3 * 255);
+  EXPECT_EQ(int(mirrored_x[1]), 0);  // magenta: the +z quad
+  EXPECT_EQ(int(mirrored_y[1]), 0);
+}
+
+TEST(DynamicEnvironment, CentreIsTheObjectsOrTheGivenPoint) {
+  // Moved to (0, 0, 1) with its default centre, the cube is rendered from there: the +z quad at
+  // distance 2 subtends more of the face (tan = 1/2), so a direction at tan 0.45 still sees it.
+  const EffectsResult a = render_effects(parse_scene(six_quads("[0, 0, 1]"), "dyn.json"));
+  const Texel ta = at(*a.environment_cubes[0], {0.45, 0, 1});
+  EXPECT_EQ(int(ta[0]), 255);
+  EXPECT_EQ(int(ta[1]), 0);
+  // The same ball with "center": [0, 0, 0]: tan 0.45 is beyond the quad (tan 1/3): clear.
+  const EffectsResult b =
+      render_effects(parse_scene(six_quads("[0, 0, 1]", R"("center": [0, 0, 0])"), "dyn.json"));
+  const Texel tb = at(*b.environment_cubes[0], {0.45, 0, 1});
+  EXPECT_EQ(int(tb[0]) + int(tb[1]) + int(tb[2]), 0);
+}
+
+TEST(DynamicEnvironment, UnusedDynamicCubeCostsNothing) {
+  // Declared in a material nobody uses: no passes, no cube.
+  const Scene s = parse_scene(
+      R"({"materials": {"mirror": {"environment_map": {"dynamic": {}}}},
+          "objects": [{"type": "cube", "shading": "phong"}]})",
+      "dyn.json");
+  const EffectsResult r = render_effects(s);
+  EXPECT_EQ(r.composition.environment_cubes, 0);
+  EXPECT_EQ(r.composition.passes(), std::vector<std::string>{"main"});
+  EXPECT_TRUE(r.environment_cubes.empty());
+}
+
+TEST(DynamicEnvironment, PassesAreNamedAndBadKeysRefused) {
+  const Composition c = compose(parse_scene(six_quads("[0, 0, 0]"), "dyn.json"));
+  EXPECT_EQ(c.passes(),
+            (std::vector<std::string>{"environment_cube[0]+x", "environment_cube[0]-x",
+                                      "environment_cube[0]+y", "environment_cube[0]-y",
+                                      "environment_cube[0]+z", "environment_cube[0]-z", "main"}));
+  auto path = [](const std::string& text) {
+    try {
+      parse_scene(text, "bad.json");
+    } catch (const ConfigError& e) {
+      return e.path();
+    }
+    return std::string("<none>");
+  };
+  EXPECT_EQ(path(six_quads("[0, 0, 0]", R"("centre": [0, 0, 0])")),
+            "objects[6].material.environment_map.dynamic.centre");
+  EXPECT_EQ(path(six_quads("[0, 0, 0]", R"("near": 1)")),
+            "objects[6].material.environment_map.dynamic.near");
+  EXPECT_EQ(path(six_quads("[0, 0, 0]", R"("near": 2, "far": 1)")),
+            "objects[6].material.environment_map.dynamic.far");
+  EXPECT_EQ(path(R"({"objects": [{"type": "cube", "material": {"skybox": true,
+                "environment_map": {"dynamic": {}}}}]})"),
+            "objects[0].material.skybox");
+  EXPECT_EQ(path(R"({"objects": [{"type": "cube", "material":
+                {"environment_map": {"dynamic": {}, "size": 24}}}]})"),
+            "objects[0].material.environment_map.size");
+}
+
+}  // namespace
+}  // namespace fxr
+
+namespace fxr {
+namespace {
+
+// The float64 reference casts the reflection ray into the scene. Hand derivation: a unit mirror
+// ball at the origin seen from (0, 0, 3); the centre pixel sees its point (0, 0, 1) with N = V =
+// +z, so R = +z, which hits the red unlit quad at z = 5 (half side 3, behind the camera, facing
+// the ball): exactly red in the reference, and red in the model (the cube's +z face).
+TEST(DynamicEnvironment, ReferenceRayCastsTheReflection) {
+  const Scene s = parse_scene(R"({"camera": {"eye": [0, 0, 3], "target": [0, 0, 0]},
+    "projection": {"type": "perspective", "fovy_deg": 60, "near": 0.5, "far": 20},
+    "framebuffer": {"width": 64, "height": 64}, "clear": {"color": [0, 0, 0, 1]},
+    "objects": [
+      {"type": "plane", "transform": {"translate": [0, 0, 5], "rotate_deg": [0, 180, 0], "scale": 3}, "color": [1, 0, 0]},
+      {"type": "plane", "transform": {"translate": [0, -2, 0], "rotate_deg": [-90, 0, 0], "scale": 6}, "color": [0, 0.5, 1]},
+      {"name": "ball", "type": "sphere", "slices": 48, "stacks": 24, "shading": "phong",
+       "material": {"reflectivity": 1, "environment_map": {"dynamic": {}, "size": 64}}}]})",
+                              "dyn-ref.json");
+  const ReferenceImage ref = render_reference(s);
+  const std::size_t c = ref.index(32, 32);
+  EXPECT_NEAR(ref.rgba[c][0], 1.0, 1e-9);
+  EXPECT_NEAR(ref.rgba[c][1], 0.0, 1e-9);
+  EXPECT_NEAR(ref.rgba[c][2], 0.0, 1e-9);
+  const EffectsResult r = render_effects(s);
+  const auto& px = r.main.fb.color[std::size_t(32) * 64 + 32];
+  EXPECT_EQ(int(px[0]), 255);
+  EXPECT_EQ(int(px[1]), 0);
+  const CompareReport rep = compare(r.main.fb, ref, s);
+  ASSERT_TRUE(rep.psnr_db.has_value());
+  EXPECT_GT(*rep.psnr_db, 20.0);
+  std::printf("dynamic environment vs ray-cast reference: PSNR %.2f dB\n", *rep.psnr_db);
+}
+
+}  // namespace
+}  // namespace fxr
