@@ -13,10 +13,12 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "fxr/io/image_io.hpp"
+#include "fxr/shadow/cube_pass.hpp"
 #include "fxr/shadow/shadow.hpp"
 
 using namespace fxr;
@@ -133,23 +135,12 @@ std::vector<char> edge_band(const std::vector<char>& shadow, int radius) {
   return band;
 }
 
-Result run(const Scene& s, const ShadowLight& l, const ShadowConfig& cfg,
-           const std::vector<char>& shadow, const std::string& png) {
-  const ShadowMap map = ShadowMap::render(s, l, cfg);
-  // Border: 2 map texels, at most, on the floor (directional: texel / cos of the light's angle
-  // to the floor normal; spot: the texel footprint at the farthest floor corner, bounded alike).
-  double texel_floor;
-  if (l.kind == ShadowLight::Kind::Directional) {
-    const Projection& p = map.light_projection();
-    texel_floor = (p.right - p.left) / cfg.size / std::abs(glm::normalize(l.direction).y);
-  } else {
-    const double far = glm::length(l.position - glm::dvec3(2, 0, -2));
-    const double cosang = l.position.y / far;
-    texel_floor = 2 * far * std::tan(l.cone_deg * M_PI / 360) / cfg.size / cosang;
-  }
+// Classify every floor sample of `vis` against the exact shadow (acne, leak, edge band of 2
+// map texels = texel_floor world units) and write the image.
+Result classify(const std::function<unsigned(const glm::vec3&)>& vis, double texel_floor,
+                const std::vector<char>& shadow, const std::string& png) {
   const int radius = int(std::ceil(2 * texel_floor / (4.0 / kImg)));
   const std::vector<char> band = edge_band(shadow, radius);
-  ShadowStats st;
   Image8 img;
   img.width = img.height = kImg;
   img.rgba.resize(std::size_t(kImg) * kImg);
@@ -157,7 +148,7 @@ Result run(const Scene& s, const ShadowLight& l, const ShadowConfig& cfg,
   for (int y = 0; y < kImg; ++y)
     for (int x = 0; x < kImg; ++x) {
       const std::size_t i = std::size_t(y) * kImg + x;
-      const unsigned v = map.visibility(glm::vec3(floor_point(x, y)), glm::vec3(0, 1, 0), st);
+      const unsigned v = vis(glm::vec3(floor_point(x, y)));
       const bool model_shadow = v < kShadowVisibilityOne / 2;
       const bool want = shadow[i];
       std::array<std::uint8_t, 4> c;
@@ -186,6 +177,27 @@ Result run(const Scene& s, const ShadowLight& l, const ShadowConfig& cfg,
   r.acne = double(acne) / std::max(1L, lit_n);
   r.leak = double(leak) / std::max(1L, sh_n);
   r.edge = double(edge_err) / std::max(1L, edge_n);
+  return r;
+}
+
+Result run(const Scene& s, const ShadowLight& l, const ShadowConfig& cfg,
+           const std::vector<char>& shadow, const std::string& png) {
+  const ShadowMap map = ShadowMap::render(s, l, cfg);
+  // Border: 2 map texels, at most, on the floor (directional: texel / cos of the light's angle
+  // to the floor normal; spot: the texel footprint at the farthest floor corner, bounded alike).
+  double texel_floor;
+  if (l.kind == ShadowLight::Kind::Directional) {
+    const Projection& p = map.light_projection();
+    texel_floor = (p.right - p.left) / cfg.size / std::abs(glm::normalize(l.direction).y);
+  } else {
+    const double far = glm::length(l.position - glm::dvec3(2, 0, -2));
+    const double cosang = l.position.y / far;
+    texel_floor = 2 * far * std::tan(l.cone_deg * M_PI / 360) / cfg.size / cosang;
+  }
+  ShadowStats st;
+  Result r = classify(
+      [&](const glm::vec3& p) { return unsigned(map.visibility(p, glm::vec3(0, 1, 0), st)); },
+      texel_floor, shadow, png);
   // The wall's side x = 0.2 faces away from a light travelling +x: scan the floor outward
   // from its base (z in [-1.3, -0.9], where the exact shadow reaches 0.5 from the wall); the
   // first shadowed point gives the light-leak (peter-panning) width.
@@ -208,6 +220,25 @@ Result run(const Scene& s, const ShadowLight& l, const ShadowConfig& cfg,
     r.contact_leak = total / lines;
   }
   return r;
+}
+
+// A point light's cube shadow map (fxr/shadow/cube_pass.hpp) on the same floor. Border: 2
+// texels of the face that holds the farthest floor corner, at its incidence (as the spot).
+Result run_point(const Scene& s, const glm::dvec3& light, const ShadowConfig& cfg,
+                 const std::vector<char>& shadow, const std::string& png) {
+  CubeShadowLight cl;
+  cl.position = light;
+  const CubeShadowMap map = CubeShadowMap::render(s, cl, cfg);
+  double texel_floor = 0;
+  for (const glm::dvec3 c :
+       {glm::dvec3(2, 0, 2), glm::dvec3(2, 0, -2), glm::dvec3(-2, 0, 2), glm::dvec3(-2, 0, -2)}) {
+    const double far = glm::length(light - c);
+    texel_floor = std::max(texel_floor, 2 * far / (cfg.size - 2) / (light.y / far));
+  }
+  ShadowStats st;
+  return classify(
+      [&](const glm::vec3& p) { return unsigned(map.visibility(p, glm::vec3(0, 1, 0), st)); },
+      texel_floor, shadow, png);
 }
 
 const char* bias_name(ShadowConfig::Bias b) {
@@ -339,5 +370,43 @@ int study(const std::string& dir) {
                   100 * r2.edge, minb, minb * r, 100 * at.leak, n.c_str());
     }
   }
+
+  // The point light (a cube shadow map) among the same casters: shadows in every direction.
+  const glm::dvec3 point_pos{0.6, 1.3, 0.5};
+  ShadowLight point_as_spot;  // the oracle needs only the position
+  point_as_spot.kind = ShadowLight::Kind::Spot;
+  point_as_spot.position = point_pos;
+  const std::vector<char> point_shadow = oracle(scene, point_as_spot);
+  std::printf(
+      "\n## Point light (cube shadow map, 6 x 512^2 faces, polygon offset) at (0.6, 1.3, 0.5): "
+      "acne/leak at constant 2, slope 1.5; smallest constant (power of two, slope 0) without "
+      "acne\n\n");
+  std::printf(
+      "| format | filter | acne | leak | edge | min constant (r units) | leak there | image "
+      "|\n|---|---|---|---|---|---|---|---|\n");
+  for (DepthFormat f : {DepthFormat::D16, DepthFormat::D24, DepthFormat::D32F})
+    for (bool pcf : {false, true}) {
+      ShadowConfig cfg;
+      cfg.size = 512;
+      cfg.format = f;
+      cfg.pcf = pcf;
+      const std::string n = std::string("point_") + name(f) + (pcf ? "_pcf" : "") + ".png";
+      const Result r2 = run_point(scene, point_pos, cfg, point_shadow, dir + "/" + n);
+      double minb = -1;
+      Result at;
+      cfg.bias_slope = 0;
+      for (double b = 1; b <= double(1 << 24); b *= 2) {
+        cfg.bias_constant = b;
+        const Result r = run_point(scene, point_pos, cfg, point_shadow, "");
+        if (r.acne == 0) {
+          minb = b;
+          at = r;
+          break;
+        }
+      }
+      std::printf("| %s | %s | %.2f%% | %.2f%% | %.2f%% | %.0f | %.2f%% | %s |\n", name(f),
+                  pcf ? "PCF 2x2" : "nearest", 100 * r2.acne, 100 * r2.leak, 100 * r2.edge, minb,
+                  100 * at.leak, n.c_str());
+    }
   return 0;
 }
