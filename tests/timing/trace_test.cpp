@@ -441,3 +441,39 @@ TEST(WorkTrace, CubeShadowPassesAreRecordedAndTimedAsPasses) {
 
 }  // namespace
 }  // namespace fxr::timing
+
+namespace fxr::timing {
+namespace {
+
+// A dynamic environment map's six colour passes ("environment_cube[0]+x" ... "-z"): recorded as
+// passes with fragments (not depth only), each agreeing with its own pipeline counters, and
+// priced as passes of the frame.
+TEST(WorkTrace, EnvironmentCubePassesAreRecordedAndTimedAsPasses) {
+  const Scene s =
+      scene_file("fx-dynamic-env.json", {"objects[3].material.environment_map.size=16",
+                                         "framebuffer.width=64", "framebuffer.height=48"});
+  WorkRecorder rec;
+  const EffectsResult r = render_effects(s, &rec);
+  const std::vector<std::string> names = r.composition.passes();
+  ASSERT_EQ(names.size(), 7u);
+  const auto& passes = rec.trace().passes;
+  ASSERT_EQ(passes.size(), names.size());
+  ASSERT_EQ(r.effects.environment_pass_pipeline.size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(passes[i].name, names[i]);
+    EXPECT_EQ(passes[i].name.rfind("environment_cube[0]", 0), 0u) << passes[i].name;
+    EXPECT_FALSE(passes[i].depth_only);
+    expect_trace_matches(passes[i], r.effects.environment_pass_pipeline[i]);
+  }
+  const TimingReport t = run_timing(TimingConfig{}, rec.trace());
+  ASSERT_EQ(t.passes.size(), 7u);
+  std::uint64_t sum = 0;
+  for (std::size_t i = 0; i < t.passes.size(); ++i) {
+    EXPECT_EQ(t.passes[i].name, names[i]);
+    sum += t.passes[i].chain.cycles;
+  }
+  EXPECT_EQ(sum, t.cycles);
+}
+
+}  // namespace
+}  // namespace fxr::timing
