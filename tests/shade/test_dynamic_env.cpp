@@ -61,9 +61,9 @@ TEST(DynamicEnvironment, FacesHoldWhatLiesInTheirDirection) {
       {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {255, 255, 0}, {255, 0, 255}, {0, 255, 255}}};
   const glm::dvec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   for (int f = 0; f < 6; ++f) {
-    // The face centre and four off-centre directions (each within the quad: |offset| < 2/3 of
-    // the 45° half-angle, the quad spans tan = 1/3), so a mirrored or rotated face would fail
-    // only through the colours of the quads... hence also the corners below.
+    // The face centre and two off-centre directions, all inside the quad (offsets <= 0.2 of the
+    // axis, the quad spans tan 1/3): a face in the wrong slot reads another quad's colour (the
+    // orientation within a face is the next test's).
     for (const glm::dvec3& off :
          {glm::dvec3(0), glm::dvec3(0.2, 0.1, 0.15), glm::dvec3(-0.2, 0.1, -0.1)}) {
       glm::dvec3 d = axes[f] + off - axes[f] * glm::dot(off, axes[f]);
