@@ -18,6 +18,7 @@
 #include "fxr/pipeline/pipeline.hpp"
 #include "fxr/scene/effects.hpp"
 #include "fxr/scene/scene.hpp"
+#include "fxr/shadow/cube_pass.hpp"
 #include "fxr/shadow/shadow.hpp"
 #include "fxr/texture/texture.hpp"
 
@@ -35,8 +36,11 @@ struct EffectStats {
   TextureStats skybox;
   std::uint64_t skybox_fragments = 0;
   ShadowStats shadow;                          // pass-2 lookups
-  std::vector<ShadowStats> shadow_pass_stats;  // pass 1 per map
+  std::vector<ShadowStats> shadow_pass_stats;  // pass 1 per map (a cube: per face)
   std::vector<PipelineStats> shadow_pass_pipeline;
+  // Dynamic environment maps: each colour pass's pipeline stats (six per cube, in pass order);
+  // the fragment units' counters above are the main pass's only.
+  std::vector<PipelineStats> environment_pass_pipeline;
   DisplaceStats displacement;
   std::uint64_t programs = 0;          // fragment programs constructed (objects)
   std::uint64_t textures_loaded = 0;   // 2D textures built (file or procedural)
@@ -48,6 +52,8 @@ struct EffectsResult {
   EffectStats effects;
   Composition composition;
   Scene prepared;  // the scene after displacement (what the reference must render too)
+  // The dynamic environment maps rendered for this frame, in pass order (environment_cube[j]).
+  std::vector<std::shared_ptr<const CubeMap>> environment_cubes;
 };
 
 // The sampler of a texture description with the scene's texture precision; the incoming
@@ -64,7 +70,8 @@ Scene prepare_scene(const Scene& scene, DisplaceStats* stats = nullptr);
 
 // Render the scene through the composed pipeline. Throws ConfigError for a bad texture etc.
 // With a recorder, each pass's work is recorded for the timing model (fxr/timing/trace.hpp): one
-// pass per shadow map ("shadow_depth[i]", depth only), then "main"; the output is unchanged.
+// pass per shadow map ("shadow_depth[i]", depth only), six per point light's cube shadow map
+// ("shadow_cube[j]+x" ... "-z"), then "main"; the output is unchanged.
 EffectsResult render_effects(const Scene& scene, timing::WorkRecorder* rec = nullptr);
 
 // One section per unit that ran (fxr/pipeline/stats_json.hpp has the core's), keyed by the
