@@ -51,6 +51,9 @@ shot shadow-bias-0 fx-shadow 'lights[0].shadow.bias_constant=0' 'lights[0].shado
 shot shadow-bias-default fx-shadow
 shot shadow-bias-large fx-shadow 'lights[0].shadow.bias_constant=2500000' 'lights[0].shadow.bias_slope=0'
 shot shadow-pcf fx-shadow 'lights[0].shadow.pcf=true' 'lights[0].shadow.size=256'
+shot dynamic-env fx-dynamic-env
+shot point-shadow fx-point-shadow
+shot cubemap-seamless fx-cubemap 'materials.sky.environment_map.seamless=true' 'materials.chrome.environment_map.seamless=true'
 "$fx" render "$root/scenes/default.json" -o "$out/default" --compare-reference --timing > /dev/null
 
 # The depth study, quick form, with its vectors.

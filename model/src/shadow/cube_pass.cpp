@@ -59,8 +59,6 @@ void cube_face_fit_range(const Scene& scene, const glm::dvec3& centre, CubeFace 
   // 2^-(AF+1) rounding into many depth LSBs where the constant bias is a few (docs/shadows.md).
   far = 1.01 * zmax;
   near = std::max(std::min(0.9 * zmin, 1e-3 * far), 1e-6 * far);
-  return;
-  far = 1.01 * zmax;
 }
 
 CubeFaceFrame cube_face_frame(CubeFace f) {
