@@ -170,10 +170,10 @@ struct MemJob {
 struct MemPort {
   std::string cache;  // "depth", "color", "texture"
   int mshrs = 1;
-  std::vector<MemRequest> requests;
-  std::vector<MemJob> jobs;       // one per job of the stage (empty: the stage has no port)
-  std::uint64_t flush_bytes = 0;  // dirty lines written back when the pass ends
-  CacheStats stats;               // the cache simulation's counters, flush included
+  PassTrace::Buffer<MemRequest> requests;  // (huge-page buffers: fxr/common/big_buffer.hpp)
+  PassTrace::Buffer<MemJob> jobs;  // one per job of the stage (empty: the stage has no port)
+  std::uint64_t flush_bytes = 0;   // dirty lines written back when the pass ends
+  CacheStats stats;                // the cache simulation's counters, flush included
   bool empty() const { return jobs.empty(); }
 };
 
