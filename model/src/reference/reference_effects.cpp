@@ -371,6 +371,31 @@ const CubeMap* Resources::cube(const CubeDesc& d) {
   return cube_.back().second.get();
 }
 
+namespace {
+
+// The surface of object `o` with effects `e` (its material over the object colour, its texture).
+void fill_surface(Surface& sf, const Object& o, const ObjectEffects& e, Resources& res) {
+  sf.lit = e.lit;
+  sf.phong = e.fragment_lighting();
+  sf.vertex_colors = e.vertex_colors;
+  sf.ka = sf.kd = dvec3(o.color);
+  if (!o.material) return;
+  const Material& m = *o.material;
+  sf.ka_set = m.ka.has_value();
+  sf.kd_set = m.kd.has_value();
+  if (m.ka) sf.ka = *m.ka;
+  if (m.kd) sf.kd = *m.kd;
+  sf.ks = m.ks;
+  sf.shininess = m.shininess;
+  sf.blinn = m.specular == SpecularModel::Blinn;
+  if (e.texture) {
+    sf.texture = res.texture(*m.texture);
+    sf.texture_desc = *m.texture;
+  }
+}
+
+}  // namespace
+
 const Tracer* Resources::tracer(const Scene& s) {
   if (tracer_) return tracer_.get();
   tracer_ = std::make_unique<Tracer>();
@@ -397,24 +422,7 @@ const Tracer* Resources::tracer(const Scene& s) {
     ob.tris = m.triangles;
     ob.flat = o.shading == Shading::Flat;
     ob.legacy = e.legacy;
-    ob.lit = e.lit;
-    ob.phong = e.fragment_lighting();
-    ob.vertex_colors = e.vertex_colors;
-    ob.ka = ob.kd = dvec3(o.color);
-    if (o.material) {
-      const Material& mt = *o.material;
-      ob.ka_set = mt.ka.has_value();
-      ob.kd_set = mt.kd.has_value();
-      if (mt.ka) ob.ka = *mt.ka;
-      if (mt.kd) ob.kd = *mt.kd;
-      ob.ks = mt.ks;
-      ob.shininess = mt.shininess;
-      ob.blinn = mt.specular == SpecularModel::Blinn;
-      if (e.texture) {
-        ob.texture = texture(*mt.texture);
-        ob.texture_desc = *mt.texture;
-      }
-    }
+    fill_surface(ob.surface, o, e, *this);
     if (!ob.tris.empty()) {
       lo = glm::min(lo, ob.lo);
       hi = glm::max(hi, ob.hi);
@@ -462,23 +470,23 @@ std::array<double, 4> Tracer::trace(const Env& env, std::size_t self, const dvec
   if (glm::dot(N, -R) < 0 && hit->flat) N = -N;
   const glm::dvec4 base = lerp3(hit->col);
   std::array<double, 4> tc{1, 1, 1, 1};
-  if (hit->texture) {
+  if (hit->surface.texture) {
     const glm::dvec2 uv = lerp3(hit->uv);
-    const TextureDesc& d = hit->texture_desc;
-    tc = sample2d(*hit->texture, d.mag, d.min, MipMode::None, d.wrap_s, d.wrap_t, uv.x, uv.y, 0, 0,
-                  0, 0);
+    const TextureDesc& d = hit->surface.texture_desc;
+    tc = sample2d(*hit->surface.texture, d.mag, d.min, MipMode::None, d.wrap_s, d.wrap_t, uv.x,
+                  uv.y, 0, 0, 0, 0);
   }
-  if (!hit->lit) return {base.r * tc[0], base.g * tc[1], base.b * tc[2], base.a * tc[3]};
+  if (!hit->surface.lit) return {base.r * tc[0], base.g * tc[1], base.b * tc[2], base.a * tc[3]};
   Env at = env;
   at.eye = P;  // the viewer of the reflected point is the reflecting point
-  dvec3 ka = hit->ka, kd = hit->kd;
-  if (hit->legacy || hit->vertex_colors) {
-    if (!hit->ka_set) ka = dvec3(base);
-    if (!hit->kd_set) kd = dvec3(base);
+  dvec3 ka = hit->surface.ka, kd = hit->surface.kd;
+  if (hit->legacy || hit->surface.vertex_colors) {
+    if (!hit->surface.ka_set) ka = dvec3(base);
+    if (!hit->surface.kd_set) kd = dvec3(base);
   }
   const dvec3 t3(tc[0], tc[1], tc[2]);
-  const dvec3 I = illuminate(at, ka * t3, kd * t3, hit->legacy ? dvec3(0) : hit->ks, hit->shininess,
-                             hit->blinn, X, N, hit->phong);
+  const dvec3 I = illuminate(at, ka * t3, kd * t3, hit->legacy ? dvec3(0) : hit->surface.ks,
+                             hit->surface.shininess, hit->surface.blinn, X, N, hit->surface.phong);
   return {std::clamp(I.x, 0.0, 1.0), std::clamp(I.y, 0.0, 1.0), std::clamp(I.z, 0.0, 1.0),
           base.a * tc[3]};
 }
@@ -488,24 +496,10 @@ ObjectFx object_fx(const Scene& s, const Object& o, Resources& res) {
   ObjectFx fx;
   fx.active = e.fragment_program() || (e.lit && !e.legacy);
   if (!fx.active) return fx;
-  fx.lit = e.lit;
-  fx.phong = e.fragment_lighting();
+  fill_surface(fx, o, e, res);
   fx.skybox = e.skybox;
-  fx.vertex_colors = e.vertex_colors;
-  fx.ka = fx.kd = dvec3(o.color);
   if (o.material) {
     const Material& m = *o.material;
-    fx.ka_set = m.ka.has_value();
-    fx.kd_set = m.kd.has_value();
-    if (m.ka) fx.ka = *m.ka;
-    if (m.kd) fx.kd = *m.kd;
-    fx.ks = m.ks;
-    fx.shininess = m.shininess;
-    fx.blinn = m.specular == SpecularModel::Blinn;
-    if (e.texture) {
-      fx.texture = res.texture(*m.texture);
-      fx.texture_desc = *m.texture;
-    }
     if (e.bump) {
       fx.bump = res.texture(*m.bump_map);
       fx.bump_desc = *m.bump_map;

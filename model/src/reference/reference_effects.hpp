@@ -41,16 +41,22 @@ using Attrs = std::array<double, kSlots>;
 struct Tracer;
 struct Env;
 
-// What one object's fragments compute in the reference.
-struct ObjectFx {
-  bool active = false;  // the effects path (else the legacy colour path)
-  bool lit = false, phong = false, skybox = false;
+// An object's surface as the lighting sees it: its lighting switches, material and 2D texture
+// (shared by the fragments of ObjectFx and the reflection's hits of Tracer).
+struct Surface {
+  bool lit = false, phong = false;
   glm::dvec3 ka{1}, kd{1}, ks{0};
   bool ka_set = false, kd_set = false, vertex_colors = false;
   double shininess = 32;
   bool blinn = false;
   const Texture* texture = nullptr;
   TextureDesc texture_desc;
+};
+
+// What one object's fragments compute in the reference.
+struct ObjectFx : Surface {
+  bool active = false;  // the effects path (else the legacy colour path)
+  bool skybox = false;
   const Texture* bump = nullptr;
   TextureDesc bump_desc;
   double bump_scale = 1;
@@ -79,13 +85,8 @@ struct Tracer {
     std::vector<glm::dvec4> col;
     std::vector<glm::dvec2> uv;
     std::vector<std::array<std::uint32_t, 3>> tris;
-    bool flat = false, legacy = false, lit = false, phong = false;
-    glm::dvec3 ka{1}, kd{1}, ks{0};
-    bool ka_set = false, kd_set = false, vertex_colors = false;
-    double shininess = 32;
-    bool blinn = false;
-    const Texture* texture = nullptr;
-    TextureDesc texture_desc;
+    bool flat = false, legacy = false;
+    Surface surface;
   };
   std::vector<Object> objects;  // one per scene object, in order
   std::array<double, 4> clear{0, 0, 0, 1};
