@@ -207,4 +207,17 @@ inline Texel oracle_sample(const Texture& tex, const SamplerConfig& cfg, std::in
   return round_out(r);
 }
 
+// A texel sink that keeps every tap in the order the unit read it.
+struct Recorded {
+  const Texture* tex;
+  int level, x, y;
+};
+class RecordingSink final : public TexelSink {
+ public:
+  void texel(const Texture& tex, int level, int x, int y) override {
+    taps.push_back({&tex, level, x, y});
+  }
+  std::vector<Recorded> taps;
+};
+
 }  // namespace fxr::test

@@ -23,6 +23,7 @@ namespace fxr {
 namespace {
 
 using test::random_texture;
+using test::RecordingSink;
 
 // ---- the oracle: the spec's table, (sc, tc, ma) as signed components of (rx, ry, rz) ----
 
@@ -278,18 +279,6 @@ Texel oracle_cube_sample(const CubeMap& cube, const SamplerConfig& cfg, int f, s
   r.den_log2 = lo.den_log2 + p.lod_frac_bits;
   return round_out(r);
 }
-
-struct Recorded {
-  const Texture* tex;
-  int level, x, y;
-};
-class RecordingSink final : public TexelSink {
- public:
-  void texel(const Texture& tex, int level, int x, int y) override {
-    taps.push_back({&tex, level, x, y});
-  }
-  std::vector<Recorded> taps;
-};
 
 CubeMap random_cube(std::mt19937_64& rng, int n, bool mips) {
   std::array<Texture, 6> faces;

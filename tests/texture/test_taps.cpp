@@ -14,20 +14,8 @@
 namespace fxr {
 namespace {
 
-struct Recorded {
-  const Texture* tex;
-  int level, x, y;
-};
-
-class RecordingSink final : public TexelSink {
- public:
-  void texel(const Texture& tex, int level, int x, int y) override {
-    taps.push_back({&tex, level, x, y});
-  }
-  std::vector<Recorded> taps;
-};
-
 using test::random_texture;
+using test::RecordingSink;
 
 TEST(TextureTaps, EveryTexelReadIsReportedInOrder) {
   std::mt19937_64 rng(test::test_seed(0x7A95));
