@@ -180,6 +180,31 @@ Result classify(const std::function<unsigned(const glm::vec3&)>& vis, double tex
   return r;
 }
 
+// The light-leak (peter-panning) width at the thin wall's base: the wall's side x = 0.2 faces
+// away from a light on its −x side; scan the floor outward from its base along 16 lines (z in
+// [-1.3, -0.9], inside the wall's z extent) and average the distance to the first shadowed point
+// (0.5 when none is found within 0.5 of the wall).
+template <class Map>
+double wall_leak_width(const Map& map) {
+  ShadowStats st;
+  double total = 0;
+  const int lines = 16;
+  for (int k = 0; k < lines; ++k) {
+    const double z = -1.3 + 0.4 * k / (lines - 1);
+    double w = 0.5;
+    for (int i = 0; i <= 2000; ++i) {
+      const double x = 0.2 + 1e-4 + 0.5 * i / 2000;
+      if (map.visibility(glm::vec3(float(x), 0, float(z)), glm::vec3(0, 1, 0), st) <
+          kShadowVisibilityOne / 2) {
+        w = x - 0.2;
+        break;
+      }
+    }
+    total += w;
+  }
+  return total / lines;
+}
+
 Result run(const Scene& s, const ShadowLight& l, const ShadowConfig& cfg,
            const std::vector<char>& shadow, const std::string& png) {
   const ShadowMap map = ShadowMap::render(s, l, cfg);
@@ -198,28 +223,23 @@ Result run(const Scene& s, const ShadowLight& l, const ShadowConfig& cfg,
   Result r = classify(
       [&](const glm::vec3& p) { return unsigned(map.visibility(p, glm::vec3(0, 1, 0), st)); },
       texel_floor, shadow, png);
-  // The wall's side x = 0.2 faces away from a light travelling +x: scan the floor outward
-  // from its base (z in [-1.3, -0.9], where the exact shadow reaches 0.5 from the wall); the
-  // first shadowed point gives the light-leak (peter-panning) width.
-  if (l.kind == ShadowLight::Kind::Directional && l.direction.x > 0) {
-    double total = 0;
-    const int lines = 16;
-    for (int k = 0; k < lines; ++k) {
-      const double z = -1.3 + 0.4 * k / (lines - 1);
-      double w = 0.5;
-      for (int i = 0; i <= 2000; ++i) {
-        const double x = 0.2 + 1e-4 + 0.5 * i / 2000;
-        if (map.visibility(glm::vec3(float(x), 0, float(z)), glm::vec3(0, 1, 0), st) <
-            kShadowVisibilityOne / 2) {
-          w = x - 0.2;
-          break;
-        }
-      }
-      total += w;
-    }
-    r.contact_leak = total / lines;
-  }
+  // The wall's side x = 0.2 faces away from a light travelling +x (wall_leak_width).
+  if (l.kind == ShadowLight::Kind::Directional && l.direction.x > 0)
+    r.contact_leak = wall_leak_width(map);
   return r;
+}
+
+// Floor width of one texel of a point light's cube face, bounded over the floor: at the farthest
+// floor corner (distance d, the face's texel 2/(size − 2) of tan at its edge, times d) divided by
+// the incidence there (light height / d).
+double point_texel_floor(const glm::dvec3& light, int size) {
+  double t = 0;
+  for (const glm::dvec3 c :
+       {glm::dvec3(2, 0, 2), glm::dvec3(2, 0, -2), glm::dvec3(-2, 0, 2), glm::dvec3(-2, 0, -2)}) {
+    const double far = glm::length(light - c);
+    t = std::max(t, 2 * far / (size - 2) / (light.y / far));
+  }
+  return t;
 }
 
 // A point light's cube shadow map (fxr/shadow/cube_pass.hpp) on the same floor. Border: 2
@@ -229,16 +249,12 @@ Result run_point(const Scene& s, const glm::dvec3& light, const ShadowConfig& cf
   CubeShadowLight cl;
   cl.position = light;
   const CubeShadowMap map = CubeShadowMap::render(s, cl, cfg);
-  double texel_floor = 0;
-  for (const glm::dvec3 c :
-       {glm::dvec3(2, 0, 2), glm::dvec3(2, 0, -2), glm::dvec3(-2, 0, 2), glm::dvec3(-2, 0, -2)}) {
-    const double far = glm::length(light - c);
-    texel_floor = std::max(texel_floor, 2 * far / (cfg.size - 2) / (light.y / far));
-  }
   ShadowStats st;
-  return classify(
+  Result r = classify(
       [&](const glm::vec3& p) { return unsigned(map.visibility(p, glm::vec3(0, 1, 0), st)); },
-      texel_floor, shadow, png);
+      point_texel_floor(light, cfg.size), shadow, png);
+  if (light.x < 0.2) r.contact_leak = wall_leak_width(map);
+  return r;
 }
 
 const char* bias_name(ShadowConfig::Bias b) {
@@ -371,19 +387,99 @@ int study(const std::string& dir) {
     }
   }
 
-  // The point light (a cube shadow map) among the same casters: shadows in every direction.
-  const glm::dvec3 point_pos{0.6, 1.3, 0.5};
+  // The point light (a cube shadow map) among the same casters. Placed 1.8 above the floor on
+  // the −x side of the wall, beside the box (not over any caster), so that most of the floor is
+  // lit, each caster throws a shadow (the box and the wall towards +x / +z, the sphere far to
+  // +x +z) and the floor is seen through five faces (−y under the light, the four sides farther
+  // out); the wall's shadow along the leak-width lines is 0.5·D/(h − 0.5) long (D = 0.2 − x_L).
+  const glm::dvec3 point_pos{-0.84, 1.8, -1.1};
   ShadowLight point_as_spot;  // the oracle needs only the position
   point_as_spot.kind = ShadowLight::Kind::Spot;
   point_as_spot.position = point_pos;
   const std::vector<char> point_shadow = oracle(scene, point_as_spot);
+  long shadowed = 0;
+  for (char c : point_shadow)
+    shadowed += c;
   std::printf(
-      "\n## Point light (cube shadow map, 6 x 512^2 faces, polygon offset) at (0.6, 1.3, 0.5): "
-      "acne/leak at constant 2, slope 1.5; smallest constant (power of two, slope 0) without "
-      "acne\n\n");
+      "\n## Point light (cube shadow map) at (%g, %g, %g): %.1f%% of the floor in the exact "
+      "shadow; wall shadow %.4f long on the leak-width lines\n",
+      point_pos.x, point_pos.y, point_pos.z, 100.0 * shadowed / double(point_shadow.size()),
+      0.5 * (0.2 - point_pos.x) / (point_pos.y - 0.5));
+  auto link = [](const std::string& n) { return "[" + n + "](images/shadows/" + n + ")"; };
+  const double r16 = std::ldexp(1.0, -16), r24 = std::ldexp(1.0, -24);
+
   std::printf(
-      "| format | filter | acne | leak | edge | min constant (r units) | leak there | image "
-      "|\n|---|---|---|---|---|---|---|---|\n");
+      "\n### Point light: constant bias sweep (6 x 512^2 faces, polygon offset, slope factor 0)"
+      "\n\n| format | constant (r units) | = window depth | nearest: acne | leak | edge | wall "
+      "leak width | PCF 2x2: acne | leak | edge | wall leak width | image (nearest) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  // The same window depths for the three formats where they overlap (D16's c = D24's 256 c).
+  const std::vector<double> c16{0, 1, 2, 4, 8, 16, 64},
+      c24{0, 1, 4, 16, 32, 64, 256, 1024, 4096, 16384};
+  for (DepthFormat f : {DepthFormat::D16, DepthFormat::D24, DepthFormat::D32F})
+    for (double b : f == DepthFormat::D16 ? c16 : c24) {
+      ShadowConfig cfg;
+      cfg.size = 512;
+      cfg.format = f;
+      cfg.bias_constant = b;
+      cfg.bias_slope = 0;
+      const std::string n =
+          std::string("point_") + name(f) + "_c" + std::to_string(int(b)) + ".png";
+      const Result rn = run_point(scene, point_pos, cfg, point_shadow, dir + "/" + n);
+      cfg.pcf = true;
+      const Result rp = run_point(scene, point_pos, cfg, point_shadow, "");
+      std::printf(
+          "| %s | %.0f | %.2e | %.2f%% | %.2f%% | %.2f%% | %.4f | %.2f%% | %.2f%% | %.2f%% | "
+          "%.4f | %s |\n",
+          name(f), b, b * (f == DepthFormat::D16 ? r16 : r24), 100 * rn.acne, 100 * rn.leak,
+          100 * rn.edge, rn.contact_leak, 100 * rp.acne, 100 * rp.leak, 100 * rp.edge,
+          rp.contact_leak, link(n).c_str());
+    }
+
+  // D24 and constant 0 (not the 2D sweep's D16 and constant 2): 1 r of D16 already covers the
+  // faces' half-texel slope term (the constant sweep), so D16 would show no acne to remove.
+  std::printf("\n### Point light: slope-scaled bias sweep (6 x 512^2 faces, D24, constant 0)\n\n");
+  std::printf(head, "slope factor");
+  for (ShadowConfig::Bias mode : {ShadowConfig::Bias::PolygonOffset, ShadowConfig::Bias::Receiver})
+    for (double sl : {0.0, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0}) {
+      ShadowConfig cfg;
+      cfg.size = 512;
+      cfg.format = DepthFormat::D24;
+      cfg.bias_mode = mode;
+      cfg.bias_constant = 0;
+      cfg.bias_slope = sl;
+      char nb[64], vb[32];
+      std::snprintf(nb, sizeof nb, "point_slope_%g.png", sl);
+      std::snprintf(vb, sizeof vb, "%g", sl);
+      const bool img = mode == ShadowConfig::Bias::PolygonOffset;
+      row(bias_name(mode), vb,
+          run_point(scene, point_pos, cfg, point_shadow, img ? dir + "/" + nb : ""),
+          img ? link(nb) : "-");
+    }
+
+  std::printf("\n### Point light: resolution (D24, polygon offset, constant 2, slope 1.5)\n\n");
+  std::printf(head, "face size (floor texel bound, world)");
+  for (int size : {64, 128, 256, 512, 1024, 2048})
+    for (bool pcf : {false, true}) {
+      ShadowConfig cfg;
+      cfg.size = size;
+      cfg.format = DepthFormat::D24;
+      cfg.pcf = pcf;
+      const std::string n = "point_size_" + std::to_string(size) + (pcf ? "_pcf" : "") + ".png";
+      char vb[64];
+      std::snprintf(vb, sizeof vb, "%d (%.4f)", size, point_texel_floor(point_pos, size));
+      row(pcf ? "PCF 2x2" : "nearest", vb,
+          run_point(scene, point_pos, cfg, point_shadow, dir + "/" + n), link(n));
+    }
+
+  std::printf(
+      "\n### Point light: depth format (6 x 512^2 faces, polygon offset): acne/leak at the "
+      "default bias (constant 2, slope 1.5); smallest constant (0 or a power of two, slope 0) "
+      "without acne\n\n");
+  std::printf(
+      "| format | filter | acne | leak | edge | wall leak width | min constant (r units) | "
+      "= window depth | leak there | wall leak width there | image |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (DepthFormat f : {DepthFormat::D16, DepthFormat::D24, DepthFormat::D32F})
     for (bool pcf : {false, true}) {
       ShadowConfig cfg;
@@ -395,7 +491,7 @@ int study(const std::string& dir) {
       double minb = -1;
       Result at;
       cfg.bias_slope = 0;
-      for (double b = 1; b <= double(1 << 24); b *= 2) {
+      for (double b = 0; b <= double(1 << 24); b = b == 0 ? 1 : 2 * b) {
         cfg.bias_constant = b;
         const Result r = run_point(scene, point_pos, cfg, point_shadow, "");
         if (r.acne == 0) {
@@ -404,9 +500,11 @@ int study(const std::string& dir) {
           break;
         }
       }
-      std::printf("| %s | %s | %.2f%% | %.2f%% | %.2f%% | %.0f | %.2f%% | %s |\n", name(f),
-                  pcf ? "PCF 2x2" : "nearest", 100 * r2.acne, 100 * r2.leak, 100 * r2.edge, minb,
-                  100 * at.leak, n.c_str());
+      std::printf(
+          "| %s | %s | %.2f%% | %.2f%% | %.2f%% | %.4f | %.0f | %.2e | %.2f%% | %.4f | %s |\n",
+          name(f), pcf ? "PCF 2x2" : "nearest", 100 * r2.acne, 100 * r2.leak, 100 * r2.edge,
+          r2.contact_leak, minb, minb * (f == DepthFormat::D16 ? r16 : r24), 100 * at.leak,
+          at.contact_leak, link(n).c_str());
     }
   return 0;
 }
