@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "fxr/shadow/cube_pass.hpp"
@@ -122,6 +123,29 @@ void check_lookup(const CubeShadowMap& m, const Room& r, const glm::dvec3& p, co
   if (q.visibility != (want ? 0 : kShadowVisibilityOne)) ++c.wrong;
 }
 
+// The seam room's walls on an 81 x 81 grid each (points within 4 texels of the shadow's edge
+// skipped); counts the shadowed points checked per face.
+void seam_room_grid(const CubeShadowMap& m, const Room& r, Count& c, ShadowStats& st,
+                    std::array<int, 6>& shadowed_on) {
+  for (int a = 0; a < 3; ++a)
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      glm::dvec3 nrm(0);
+      nrm[a] = -sgn;
+      for (int i = 0; i < 81; ++i)
+        for (int j = 0; j < 81; ++j) {
+          glm::dvec3 p(0);
+          p[a] = 2.0 * sgn;
+          p[(a + 1) % 3] = -1.99 + 3.98 * i / 80;
+          p[(a + 2) % 3] = -1.99 + 3.98 * j / 80;
+          double edge = 0;
+          const int before = c.checked;
+          check_lookup(m, r, p, nrm, 4, c, st);
+          if (c.checked > before && occluded(r, p, edge))
+            ++shadowed_on[std::size_t(m.face_of(glm::vec3(p)))];
+        }
+    }
+}
+
 TEST(CubePass, FaceFramesFollowTheTextureUnitsTable) {
   // The direction through window pixel (x, y) of face f's 90° view must select face f and land
   // on texel (cube_face_texel_x(x), y) of the texture unit's table.
@@ -205,23 +229,7 @@ TEST_P(CubeShadowRoom, OccluderOnASeamMatchesFloat64Visibility) {
   Count c;
   ShadowStats st;
   std::array<int, 6> shadowed_on{};
-  for (int a = 0; a < 3; ++a)
-    for (int sgn = -1; sgn <= 1; sgn += 2) {
-      glm::dvec3 nrm(0);
-      nrm[a] = -sgn;
-      for (int i = 0; i < 81; ++i)
-        for (int j = 0; j < 81; ++j) {
-          glm::dvec3 p(0);
-          p[a] = 2.0 * sgn;
-          p[(a + 1) % 3] = -1.99 + 3.98 * i / 80;
-          p[(a + 2) % 3] = -1.99 + 3.98 * j / 80;
-          double edge = 0;
-          const int before = c.checked;
-          check_lookup(m, r, p, nrm, 4, c, st);
-          if (c.checked > before && occluded(r, p, edge))
-            ++shadowed_on[std::size_t(m.face_of(glm::vec3(p)))];
-        }
-    }
+  seam_room_grid(m, r, c, st, shadowed_on);
   EXPECT_EQ(c.wrong, 0) << "of " << c.checked << " (skipped " << c.skipped << ")";
   EXPECT_EQ(c.clamped, 0);
   // The shadow straddles the seam: both faces hold part of it, the others none.
@@ -242,6 +250,35 @@ TEST_P(CubeShadowRoom, OccluderOnASeamMatchesFloat64Visibility) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Pcf, CubeShadowRoom, ::testing::Bool());
+
+// Why the guard band (docs/shadows.md "Seams"): the seam room's lookups on six exact 90° faces
+// (no band, built here from the same 2D maps) do reach past a face's edge, where the texel
+// address is clamped to a texel that does not lie where the lookup asked; with the band
+// (OccluderOnASeamMatchesFloat64Visibility) none does.
+TEST(CubeShadow, WithoutTheGuardBandPcfFootprintsClampAtFaceEdges) {
+  const Room r = make_room(true);
+  const int size = 256;
+  ShadowConfig cfg;
+  cfg.size = size;
+  cfg.pcf = true;
+  std::vector<ShadowMap> faces;
+  for (int f = 0; f < 6; ++f) {
+    CubeShadowLight l;
+    l.position = kLight;
+    cube_face_fit_range(r.scene, kLight, CubeFace(f), size, 0, l.near, l.far);
+    ShadowLight sl = CubeShadowMap::face_light(l, CubeFace(f), size);
+    sl.cone_deg = 90;
+    faces.push_back(ShadowMap::render(r.scene, sl, cfg));
+  }
+  const CubeShadowMap m(std::move(faces), kLight);
+  Count c;
+  ShadowStats st;
+  std::array<int, 6> shadowed_on{};
+  seam_room_grid(m, r, c, st, shadowed_on);
+  std::printf("90-degree faces, no guard band: %d of %d PCF lookups clamped at a face edge\n",
+              c.clamped, c.checked);
+  EXPECT_GT(c.clamped, 0) << "of " << c.checked;
+}
 
 TEST(CubeShadow, FaceOfFollowsTheMajorAxis) {
   const Room r = make_room(false);
