@@ -31,7 +31,8 @@ int cmd_zfight(const ZfightOptions& o) {
   }
   std::printf(
       "%zu configurations, %.1f s host time; wrote %s/: zfight.csv, zfight_sweep.csv, "
-      "bias.csv, zfight.md, heat_*.png, plot_*.png, mask_*.png\n",
+      "bias.csv, zfight_analytic.csv, zfight.md, heat_*.png, plot_*.png, mask_*.png (full: and "
+      "zfight_masks.csv)\n",
       r.rows.size(), r.total_s, o.out.c_str());
   return 0;
 }

@@ -96,9 +96,36 @@ void heatmap(OutputSet& out, const ZfightResult& r, const std::string& setup,
   save_png(out, path, img);
 }
 
-// Fighting-pixel masks of the tilted pair at the middle distance, for d = analytic x 1/8 .. 2.
-void masks(OutputSet& out, const ZfightResult& r, const DepthSetup& s, const std::string& path) {
+// Fighting-pixel masks of the tilted pair at the middle distance, for d = analytic x 1/8 .. 2:
+// one per (ratio, multiple), ratios 10^2, 10^4, 10^6 (rows) and multiples (columns).
+struct MaskCell {
+  double ratio = 0, n = 0, f = 0, z = 0, mult = 0, d = 0;
+  bool rendered = false;  // false: the far plane would cross f
+  PairRender pr;
+};
+
+std::vector<MaskCell> mask_cells(const ZfightResult& r, const DepthSetup& s) {
   const double ratios[] = {1e2, 1e4, 1e6};
+  const double mult[] = {0.125, 0.25, 0.5, 1, 2};
+  std::vector<MaskCell> cells;
+  for (double ratio : ratios)
+    for (double m : mult) {
+      MaskCell c;
+      c.ratio = ratio;
+      c.n = r.cfg.near;
+      c.f = c.n * ratio;
+      c.z = c.n * std::sqrt(ratio);
+      c.mult = m;
+      c.d = m * analytic_resolution(s, c.n, c.f, c.z);
+      c.rendered = !((c.z + c.d) * 1.06 > c.f);
+      if (c.rendered) c.pr = render_pair(s, r.cfg.size, c.n, c.f, c.z, c.d, true);
+      cells.push_back(std::move(c));
+    }
+  return cells;
+}
+
+void masks(OutputSet& out, const ZfightResult& r, const DepthSetup& s,
+           const std::vector<MaskCell>& cells, const std::string& path) {
   const double mult[] = {0.125, 0.25, 0.5, 1, 2};
   const int sz = r.cfg.size, sc = 2, pad = 6, left = 64;
   const int W = left + 5 * (sz * sc + pad), H = 20 + 3 * (sz * sc + pad) + 16;
@@ -107,22 +134,20 @@ void masks(OutputSet& out, const ZfightResult& r, const DepthSetup& s, const std
   for (int j = 0; j < 5; ++j)
     text(img, left + j * (sz * sc + pad), 14, "d = " + num(mult[j]) + " dz", 11);
   for (int i = 0; i < 3; ++i) {
-    const double n = r.cfg.near, f = n * ratios[i], z = n * std::sqrt(ratios[i]);
-    text(img, 4, 20 + i * (sz * sc + pad) + sz, "f:n " + num(ratios[i], "%.0e"), 11);
+    text(img, 4, 20 + i * (sz * sc + pad) + sz, "f:n " + num(cells[i * 5].ratio, "%.0e"), 11);
     for (int j = 0; j < 5; ++j) {
-      const double d = mult[j] * analytic_resolution(s, n, f, z);
+      const MaskCell& c = cells[i * 5 + j];
       const int x0 = left + j * (sz * sc + pad), y0 = 20 + i * (sz * sc + pad);
-      if ((z + d) * 1.06 > f) {
+      if (!c.rendered) {
         fill(img, x0, y0, x0 + sz * sc, y0 + sz * sc, {0.35f, 0.35f, 0.38f});
         continue;
       }
-      const PairRender pr = render_pair(s, sz, n, f, z, d, true);
       for (int y = 0; y < sz; ++y)
         for (int x = 0; x < sz; ++x) {
-          const bool fight = pr.fight[std::size_t(y) * sz + x];
-          const RGB c = fight ? RGB{1.0f, 0.85f, 0.2f} : RGB{0.1f, 0.25f, 0.6f};
+          const bool fight = c.pr.fight[std::size_t(y) * sz + x];
+          const RGB col = fight ? RGB{1.0f, 0.85f, 0.2f} : RGB{0.1f, 0.25f, 0.6f};
           const int yy = y0 + (sz - 1 - y) * sc;  // row 0 = bottom
-          fill(img, x0 + x * sc, yy, x0 + (x + 1) * sc, yy + sc, c);
+          fill(img, x0 + x * sc, yy, x0 + (x + 1) * sc, yy + sc, col);
         }
     }
   }
@@ -130,6 +155,28 @@ void masks(OutputSet& out, const ZfightResult& r, const DepthSetup& s, const std
        s.name + ", tilted pair at z = sqrt(f n): yellow = far plane wins or ties; dz = analytic",
        11);
   save_png(out, path, img);
+}
+
+// The masks as CSV rows (zfight_masks.csv, for scripts/zfight-plots.py): mask_hex is the
+// size x size fighting mask, pixel index y * size + x (row 0 = bottom), four pixels per hex digit,
+// the first in the digit's highest bit; empty when not rendered.
+void mask_rows(std::ostream& os, const std::string& setup, int size,
+               const std::vector<MaskCell>& cells) {
+  static const char hex[] = "0123456789abcdef";
+  for (const MaskCell& c : cells) {
+    os << setup << ",tilted," << num(c.ratio) << ',' << num(c.n) << ',' << num(c.f) << ','
+       << num(c.z) << ',' << num(c.mult) << ',' << num(c.d) << ',' << num(c.d / c.z) << ','
+       << (c.rendered ? 1 : 0) << ',' << (c.rendered ? num(c.pr.fraction) : "") << ',' << size
+       << ',';
+    if (c.rendered)
+      for (std::size_t i = 0; i < c.pr.fight.size(); i += 4) {
+        int v = 0;
+        for (std::size_t b = 0; b < 4; ++b)
+          v = v << 1 | (i + b < c.pr.fight.size() && c.pr.fight[i + b] ? 1 : 0);
+        os << hex[v];
+      }
+    os << '\n';
+  }
 }
 
 // Log-log plot of the resolution relative to z against z/n: analytic lines per ratio, measured
@@ -298,13 +345,39 @@ void write_zfight_outputs(OutputSet& out, const ZfightResult& r, const std::stri
   }
   write_text(out, dir + "/zfight.md", md.str());
 
+  // The analytic resolution as curves (zfight_analytic.csv, the lines of plot_*.png for
+  // scripts/zfight-plots.py): per set-up and ratio, z = n (f/n)^(i/N), 24 points per decade;
+  // not where the window depth is 0 (reversed Z at z = f: no float step there).
+  std::ostringstream an;
+  an << "setup,ratio,z_over_n,analytic_over_z\n";
+  for (const DepthSetup& s : r.cfg.setups)
+    for (double ratio : r.cfg.ratios) {
+      const double n = r.cfg.near, f = n * ratio;
+      const int steps = std::max(1, int(std::lround(24 * std::log10(ratio))));
+      for (int i = 0; i <= steps; ++i) {
+        const double z = n * std::pow(ratio, double(i) / steps);
+        if (window_depth(s, n, f, z) <= 0) continue;
+        an << s.name << ',' << num(ratio) << ',' << num(z / n) << ','
+           << num(analytic_resolution(s, n, f, z) / z) << '\n';
+      }
+    }
+  write_text(out, dir + "/zfight_analytic.csv", an.str());
+
   // Images.
   const std::string& img = dir;  // images beside the tables
+  std::ostringstream mk;
+  mk << "setup,pair,ratio,n,f,z,d_over_analytic,d,d_over_z,rendered,fight_fraction,size,"
+        "mask_hex\n";
   for (const DepthSetup& s : r.cfg.setups) {
     heatmap(out, r, s.name, img + "/heat_" + s.name + ".png");
     plot(out, r, s.name, img + "/plot_" + s.name + ".png");
-    if (!r.cfg.quick) masks(out, r, s, img + "/mask_" + s.name + ".png");
+    if (!r.cfg.quick) {
+      const std::vector<MaskCell> cells = mask_cells(r, s);
+      masks(out, r, s, cells, img + "/mask_" + s.name + ".png");
+      mask_rows(mk, s.name, r.cfg.size, cells);
+    }
   }
+  if (!r.cfg.quick) write_text(out, dir + "/zfight_masks.csv", mk.str());
   write_zfight_vectors(out, r, vectors_dir.empty() ? dir + "/vectors" : vectors_dir);
 }
 

@@ -111,10 +111,12 @@ struct PairImage {
 PairRender render_pair(const PrecisionConfig& p, bool reversed, int size, double n, double f,
                        double z, double d, bool tilted, PairImage* image = nullptr);
 
-// Stages DIR/zfight.csv, zfight_sweep.csv, bias.csv, zfight.md, heat_*.png, plot_*.png and
-// (full study) mask_*.png, and the test vectors (DIR/vectors/ when vectors_dir is empty) in
-// `out`, creating the directories through it: nothing is in place before out.commit(), and
-// nothing is left if the set is not committed (fxr/io/output_set.hpp).
+// Stages DIR/zfight.csv, zfight_sweep.csv, bias.csv, zfight_analytic.csv (the analytic
+// resolution's curves), zfight.md, heat_*.png, plot_*.png and (full study) mask_*.png with
+// zfight_masks.csv (their pixels; scripts/zfight-plots.py draws all figures from the CSVs), and
+// the test vectors (DIR/vectors/ when vectors_dir is empty) in `out`, creating the directories
+// through it: nothing is in place before out.commit(), and nothing is left if the set is not
+// committed (fxr/io/output_set.hpp).
 void write_zfight_outputs(OutputSet& out, const ZfightResult& r, const std::string& dir,
                           const std::string& vectors_dir);
 
