@@ -122,6 +122,101 @@ TEST(DynamicEnvironment, UnusedDynamicCubeCostsNothing) {
   EXPECT_TRUE(r.environment_cubes.empty());
 }
 
+// Only what is sampled gets passes: an object that samples no environment map adds no
+// environment cube pass, whether the scene declares a dynamic material nobody uses or another
+// object reflects one. The frame with the unused declaration is the frame without it, counter
+// for counter, and what `fxraster info` lists (compose(...).passes()) agrees.
+TEST(DynamicEnvironment, ObjectsThatSampleNoEnvironmentMapAddNoCubePasses) {
+  const std::string objects =
+      R"("objects": [{"type": "grid", "transform": {"translate": [0, -1, 0], "scale": 3}},
+                     {"type": "cube", "shading": "phong", "material": {"ks": [0.5, 0.5, 0.5]}})";
+  const std::string camera =
+      R"("camera": {"eye": [0, 2, 5], "target": [0, 0, 0]}, "framebuffer": {"width": 64, "height": 48},
+         "lights": [{"type": "directional", "direction": [-0.3, -1, -0.5]}],)";
+  const Scene declared = parse_scene(
+      "{" + camera +
+          R"("materials": {"mirror": {"environment_map": {"dynamic": {}, "size": 16}}},)" +
+          objects + "]}",
+      "declared.json");
+  const Scene absent = parse_scene("{" + camera + objects + "]}", "absent.json");
+  for (const Scene* sc : {&declared, &absent})
+    EXPECT_EQ(compose(*sc).passes(), std::vector<std::string>{"main"});
+  const EffectsResult a = render_effects(declared), b = render_effects(absent);
+  EXPECT_EQ(a.composition.environment_cubes, 0);
+  EXPECT_TRUE(a.environment_cubes.empty());
+  EXPECT_TRUE(a.effects.environment_pass_pipeline.empty());
+  EXPECT_EQ(a.effects.environment_fragments, 0u);
+  EXPECT_EQ(a.effects.environment.samples, 0u);
+  EXPECT_EQ(a.effects.cube_maps_loaded, 0u);
+  EXPECT_EQ(a.main.fb.color, b.main.fb.color);
+  EXPECT_EQ(a.main.fb.depth.data(), b.main.fb.depth.data());
+  EXPECT_EQ(a.main.stats.setup.triangles_in, b.main.stats.setup.triangles_in);
+  EXPECT_EQ(a.main.stats.raster.fragments, b.main.stats.raster.fragments);
+  EXPECT_EQ(a.main.stats.depth.passed, b.main.stats.depth.passed);
+  EXPECT_EQ(a.effects.programs, b.effects.programs);
+  // A third object that does reflect a dynamic map: one cube, six passes, not one per object.
+  const Scene one =
+      parse_scene("{" + camera + objects +
+                      R"(, {"type": "sphere", "transform": {"translate": [1.5, 0, 0], "scale": 0.5},
+                "shading": "phong", "material": {"environment_map": {"dynamic": {}, "size": 16}}}]})",
+                  "one.json");
+  const EffectsResult c = render_effects(one);
+  EXPECT_EQ(c.composition.environment_cubes, 1);
+  EXPECT_EQ(c.environment_cubes.size(), 1u);
+  EXPECT_EQ(c.effects.environment_pass_pipeline.size(), 6u);
+  EXPECT_EQ(compose(one).passes().size(), 7u);
+  EXPECT_GT(c.effects.environment_fragments, 0u);
+}
+
+// `"seamless": true` reaches a dynamic map's sampler (render.cpp copies it for every cube
+// source). A mirror ball inside a closed room of six differently coloured unlit walls, each
+// wall exactly one face of the cube: bilinear footprints at a face edge read the neighbouring
+// wall's colour only when seamless, so the frame changes, and only at the pixels that reflect
+// directions near a face edge (a minority of the ball); "seamless": false is the default.
+TEST(DynamicEnvironment, SeamlessReachesDynamicMaps) {
+  auto scene = [](const std::string& seamless) {
+    const char* walls[6] = {
+        R"({"type": "plane", "transform": {"translate": [3, 0, 0], "rotate_deg": [0, -90, 0], "scale": 3}, "color": [1, 0, 0]})",
+        R"({"type": "plane", "transform": {"translate": [-3, 0, 0], "rotate_deg": [0, 90, 0], "scale": 3}, "color": [0, 1, 0]})",
+        R"({"type": "plane", "transform": {"translate": [0, 3, 0], "rotate_deg": [90, 0, 0], "scale": 3}, "color": [0, 0, 1]})",
+        R"({"type": "plane", "transform": {"translate": [0, -3, 0], "rotate_deg": [-90, 0, 0], "scale": 3}, "color": [1, 1, 0]})",
+        R"({"type": "plane", "transform": {"translate": [0, 0, 3], "rotate_deg": [0, 180, 0], "scale": 3}, "color": [1, 0, 1]})",
+        R"({"type": "plane", "transform": {"translate": [0, 0, -3], "scale": 3}, "color": [0, 1, 1]})"};
+    std::string objs;
+    for (const char* w : walls)
+      objs += std::string(w) + ",\n";
+    return parse_scene(
+        R"({"camera": {"eye": [0.3, 0.5, 2.5], "target": [0, 0, 0]},
+            "projection": {"type": "perspective", "fovy_deg": 60, "near": 0.5, "far": 20},
+            "framebuffer": {"width": 96, "height": 96}, "clear": {"color": [0, 0, 0, 1]},
+            "raster": {"cull": "none"}, "objects": [)" +
+            objs +
+            R"({"name": "ball", "type": "sphere", "slices": 48, "stacks": 24, "shading": "phong",
+                "material": {"reflectivity": 1, "environment_map": {"dynamic": {}, "size": 8)" +
+            seamless + "}}}]}",
+        "seamless.json");
+  };
+  const EffectsResult def = render_effects(scene("")),
+                      off = render_effects(scene(R"(, "seamless": false)")),
+                      on = render_effects(scene(R"(, "seamless": true)"));
+  EXPECT_EQ(def.main.fb.color, off.main.fb.color);
+  ASSERT_EQ(on.main.fb.color.size(), off.main.fb.color.size());
+  // The cubes themselves are the same (seamless is a sampling mode, not a rendering one).
+  for (int f = 0; f < 6; ++f)
+    for (int y = 0; y < 8; ++y)
+      for (int x = 0; x < 8; ++x)
+        ASSERT_EQ(on.environment_cubes[0]->faces[std::size_t(f)].texel(0, x, y),
+                  off.environment_cubes[0]->faces[std::size_t(f)].texel(0, x, y));
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < on.main.fb.color.size(); ++i)
+    if (on.main.fb.color[i] != off.main.fb.color[i]) ++differ;
+  const std::uint64_t ball = on.effects.environment_fragments;
+  EXPECT_GT(differ, 0u);
+  EXPECT_LT(double(differ), 0.5 * double(ball)) << differ << " of " << ball;
+  std::printf("seamless on vs off: %zu of %llu reflecting pixels differ\n", differ,
+              (unsigned long long)ball);
+}
+
 TEST(DynamicEnvironment, PassesAreNamedAndBadKeysRefused) {
   const Composition c = compose(parse_scene(six_quads("[0, 0, 0]"), "dyn.json"));
   EXPECT_EQ(c.passes(),
