@@ -137,20 +137,23 @@ module fxr_raster_top #(
   } tri_t;
 
   function automatic logic [3:0] level_log2(input int l);
-    return 4'((TL >> (4 * l)) & 15);
+    level_log2 = 4'((TL >> (4 * l)) & 15);
+  endfunction
+  // Whether a tile of level l has children (l < NL - 1).
+  function automatic logic has_children(input logic [1:0] l);
+    has_children = 32'(l) + 1 < NL;
   endfunction
 
   // ======================= in: set-up records into the tri FIFO =======================
   tri_t in_tri, tri_head;
-  assign in_tri = '{e: '{a: in_a, b: in_b, c: in_c, bias: in_bias,
-                         box: '{x0: in_x0, y0: in_y0, x1: in_x1, y1: in_y1}},
-                    p: '{z0: in_z0, dzdx: in_dzdx, dzdy: in_dzdy, x_ref: in_x_ref,
-                         y_ref: in_y_ref, zmin: in_zmin, zmax: in_zmax, color: in_color,
-                         id: in_id}};
+  // (Concatenations in the structs' field order, not assignment patterns: Yosys reads these.)
+  assign in_tri = {in_a, in_b, in_c, in_bias, in_x0, in_y0, in_x1, in_y1,  // e (box: x0 y0 x1 y1)
+                   in_z0, in_dzdx, in_dzdy, in_x_ref, in_y_ref, in_zmin, in_zmax, in_color,
+                   in_id};                                                 // p
   logic trif_in_ready, trif_valid, trif_pop;
   logic [$clog2(F_TRI+1)-1:0] trif_count;
   assign in_ready = in_drop || trif_in_ready;
-  fxr_fifo #(.W($bits(tri_t)), .D(F_TRI)) tri_fifo (
+  fxr_fifo #(.W($bits(in_tri)), .D(F_TRI)) tri_fifo (
       .clk, .rst_n, .in_valid(in_valid && !in_drop), .in_ready(trif_in_ready), .in_data(in_tri),
       .out_valid(trif_valid), .out_ready(trif_pop), .out_data(tri_head), .count(trif_count));
 
@@ -177,42 +180,6 @@ module fxr_raster_top #(
   tri_t cur;
   logic [4:0] descend_inflight;  // tile tests in flight above the last level
 
-  // The generator of a triangle's top-level tiles.
-  function automatic gen_t top_gen(input box_t t);
-    gen_t g;
-    logic [GW-1:0] m;
-    m = ~((GW'(1) << level_log2(0)) - 1'b1);
-    g.level = 2'd0;
-    g.x0 = GW'(t.x0) & m;
-    g.y0 = GW'(t.y0) & m;
-    g.x1 = GW'(t.x1);
-    g.y1 = GW'(t.y1);
-    g.cx = g.x0;
-    g.cy = g.y0;
-    return g;
-  endfunction
-
-  // The generator of a partial tile's children (fxr::rasterize's loop bounds).
-  function automatic gen_t child_gen(input box_t t, input logic [1:0] level,
-                                     input logic [PW-1:0] tx, input logic [PW-1:0] ty);
-    gen_t g;
-    logic [GW-1:0] m, size, bx, by, ex, ey;
-    size = GW'(1) << level_log2(int'(level));
-    m = ~((GW'(1) << level_log2(int'(level) + 1)) - 1'b1);
-    bx = GW'(t.x0) & m;
-    by = GW'(t.y0) & m;
-    ex = GW'(tx) + size;
-    ey = GW'(ty) + size;
-    g.level = level + 2'd1;
-    g.x0 = (GW'(tx) > bx) ? GW'(tx) : bx;
-    g.y0 = (GW'(ty) > by) ? GW'(ty) : by;
-    g.x1 = (ex < GW'(t.x1)) ? ex : GW'(t.x1);
-    g.y1 = (ey < GW'(t.y1)) ? ey : GW'(t.y1);
-    g.cx = g.x0;
-    g.cy = g.y0;
-    return g;
-  endfunction
-
   logic have_gen, head_empty, can_load, loading, issue, gen_done, walk_empty_tri;
   gen_t g, g_next;
   tri_t g_tri;
@@ -228,14 +195,28 @@ module fxr_raster_top #(
   assign head_empty = tri_head.e.box.x1 <= tri_head.e.box.x0 || tri_head.e.box.y1 <= tri_head.e.box.y0;
   assign can_load = !have_gen && descend_inflight == 0 && trif_valid;
   assign walk_empty_tri = can_load && head_empty;
-  assign g = have_gen ? stack[sp[3:0]-1'b1] : top_gen(tri_head.e.box);
+  // The generator of the head triangle's top-level tiles. (This and the children's generator
+  // below are blocks, not functions of the struct type: Yosys 0.23 reads no such functions.)
+  gen_t top_g;
+  logic [GW-1:0] top_m;
+  assign top_m = ~((GW'(1) << level_log2(0)) - 1'b1);
+  always_comb begin
+    top_g.level = 2'd0;
+    top_g.x0 = GW'(tri_head.e.box.x0) & top_m;
+    top_g.y0 = GW'(tri_head.e.box.y0) & top_m;
+    top_g.x1 = GW'(tri_head.e.box.x1);
+    top_g.y1 = GW'(tri_head.e.box.y1);
+    top_g.cx = top_g.x0;
+    top_g.cy = top_g.y0;
+  end
+  assign g = have_gen ? stack[sp[3:0]-1'b1] : top_g;
   assign g_tri = have_gen ? cur : tri_head;
   assign room = 5'(STACK - 1) - sp - 5'(wside_count);
   assign issue = (have_gen || (can_load && !head_empty)) && tile_in_ready && wside_in_ready &&
                  room[4] == 1'b0 && room != 0;
   assign loading = issue && !have_gen;
   assign trif_pop = loading || walk_empty_tri;
-  assign step = GW'(1) << level_log2(int'(g.level));
+  assign step = GW'(1) << level_log2(32'(g.level));
   always_comb begin
     g_next = g;
     gen_done = 1'b0;
@@ -247,35 +228,53 @@ module fxr_raster_top #(
       gen_done = g.cy + step >= g.y1;
     end
   end
-  assign wside_in = '{t: g_tri, level: g.level, tx: g.cx[PW-1:0], ty: g.cy[PW-1:0]};
+  assign wside_in = {g_tri, g.level, g.cx[PW-1:0], g.cy[PW-1:0]};  // t, level, tx, ty
 
   fxr_tile #(.S(S), .CW(CW), .EW(EW), .PW(PW), .LW(4)) tile_unit (
       .clk, .rst_n, .in_valid(issue), .in_ready(tile_in_ready), .in_a(g_tri.e.a),
       .in_b(g_tri.e.b), .in_c(g_tri.e.c), .in_bias(g_tri.e.bias), .in_tx(g.cx[PW-1:0]),
-      .in_ty(g.cy[PW-1:0]), .in_log2_size(level_log2(int'(g.level))),
+      .in_ty(g.cy[PW-1:0]), .in_log2_size(level_log2(32'(g.level))),
       .out_valid(tile_out_valid), .out_ready(tile_out_ready), .out_class(tile_class));
-  fxr_fifo #(.W($bits(wtile_t)), .D(4)) walk_side (
+  fxr_fifo #(.W($bits(wside_in)), .D(4)) walk_side (
       .clk, .rst_n, .in_valid(issue), .in_ready(wside_in_ready), .in_data(wside_in),
       .out_valid(wside_valid), .out_ready(tile_out_valid && tile_out_ready),
       .out_data(wside_head), .count(wside_count));
+
+  // The generator of a partial tile's children (fxr::rasterize's loop bounds).
+  gen_t child_g;
+  logic [GW-1:0] ch_m, ch_size, ch_bx, ch_by, ch_ex, ch_ey;
+  assign ch_size = GW'(1) << level_log2(32'(wside_head.level));
+  assign ch_m = ~((GW'(1) << level_log2(32'(wside_head.level) + 1)) - 1'b1);
+  assign ch_bx = GW'(wside_head.t.e.box.x0) & ch_m;
+  assign ch_by = GW'(wside_head.t.e.box.y0) & ch_m;
+  assign ch_ex = GW'(wside_head.tx) + ch_size;
+  assign ch_ey = GW'(wside_head.ty) + ch_size;
+  always_comb begin
+    child_g.level = wside_head.level + 2'd1;
+    child_g.x0 = (GW'(wside_head.tx) > ch_bx) ? GW'(wside_head.tx) : ch_bx;
+    child_g.y0 = (GW'(wside_head.ty) > ch_by) ? GW'(wside_head.ty) : ch_by;
+    child_g.x1 = (ch_ex < GW'(wside_head.t.e.box.x1)) ? ch_ex : GW'(wside_head.t.e.box.x1);
+    child_g.y1 = (ch_ey < GW'(wside_head.t.e.box.y1)) ? ch_ey : GW'(wside_head.t.e.box.y1);
+    child_g.cx = child_g.x0;
+    child_g.cy = child_g.y0;
+  end
 
   // A tile's result: rejected, descended (a child generator), or handed to the tile FIFO.
   logic r_inside, r_accept, r_descend, r_to_fifo, r_pop, tilef_in_ready;
   logic [GW-1:0] r_size;
   tile_t r_tile;
-  assign r_size = GW'(1) << level_log2(int'(wside_head.level));
+  assign r_size = GW'(1) << level_log2(32'(wside_head.level));
   assign r_inside = GW'(wside_head.tx) >= GW'(wside_head.t.e.box.x0) &&
                     GW'(wside_head.ty) >= GW'(wside_head.t.e.box.y0) &&
                     GW'(wside_head.tx) + r_size <= GW'(wside_head.t.e.box.x1) &&
                     GW'(wside_head.ty) + r_size <= GW'(wside_head.t.e.box.y1);
   assign r_accept = tile_class == 2'd2 && r_inside;
-  assign r_descend = tile_class != 2'd0 && !r_accept && int'(wside_head.level) < NL - 1;
+  assign r_descend = tile_class != 2'd0 && !r_accept && has_children(wside_head.level);
   assign r_to_fifo = tile_class != 2'd0 && !r_descend;
   assign tile_out_ready = !r_to_fifo || tilef_in_ready;
   assign r_pop = tile_out_valid && tile_out_ready;
-  assign r_tile = '{t: wside_head.t, tx: wside_head.tx, ty: wside_head.ty,
-                    log2_size: level_log2(int'(wside_head.level)), accepted: r_accept,
-                    in_box: r_inside};
+  assign r_tile = {wside_head.t, wside_head.tx, wside_head.ty,  // t, tx, ty, log2_size, accepted, in_box
+                   level_log2(32'(wside_head.level)), r_accept, r_inside};
 
   always_ff @(posedge clk or negedge rst_n) begin
     if (!rst_n) begin
@@ -294,13 +293,13 @@ module fxr_raster_top #(
         end
       end
       if (r_pop && r_descend) begin
-        stack[nsp[3:0]] <= child_gen(wside_head.t.e.box, wside_head.level, wside_head.tx, wside_head.ty);
+        stack[nsp[3:0]] <= child_g;
         nsp = nsp + 1'b1;
       end
       sp <= nsp;
       descend_inflight <= descend_inflight +
-                          5'(issue && int'(g.level) < NL - 1) -
-                          5'(r_pop && int'(wside_head.level) < NL - 1);
+                          5'(issue && has_children(g.level)) -
+                          5'(r_pop && has_children(wside_head.level));
     end
   end
   always_ff @(posedge clk) begin
@@ -310,7 +309,7 @@ module fxr_raster_top #(
   tile_t tile_head;
   logic tilef_valid, tilef_pop;
   logic [$clog2(F_TILE+1)-1:0] tilef_count;
-  fxr_fifo #(.W($bits(tile_t)), .D(F_TILE)) tile_fifo (
+  fxr_fifo #(.W($bits(r_tile)), .D(F_TILE)) tile_fifo (
       .clk, .rst_n, .in_valid(tile_out_valid && r_to_fifo), .in_ready(tilef_in_ready),
       .in_data(r_tile), .out_valid(tilef_valid), .out_ready(tilef_pop), .out_data(tile_head),
       .count(tilef_count));
@@ -357,8 +356,7 @@ module fxr_raster_top #(
   end
   assign c_qx = src.tx + PW'(ox);
   assign c_qy = src.ty + PW'(oy);
-  assign cside_in = '{p: src.t.p, box: src.t.e.box, accepted: src.accepted, in_box: src.in_box, qx: c_qx,
-                      qy: c_qy};
+  assign cside_in = {src.t.p, src.t.e.box, src.accepted, src.in_box, c_qx, c_qy};  // p, box, accepted, in_box, qx, qy
   always_ff @(posedge clk or negedge rst_n) begin
     if (!rst_n) begin
       ct_valid <= 1'b0;
@@ -378,36 +376,39 @@ module fxr_raster_top #(
       .clk, .rst_n, .in_valid(c_issue), .in_ready(cov_in_ready), .in_a(src.t.e.a),
       .in_b(src.t.e.b), .in_c(src.t.e.c), .in_bias(src.t.e.bias), .in_qx(c_qx), .in_qy(c_qy),
       .out_valid(cov_out_valid), .out_ready(cov_out_ready), .out_mask(cov_mask));
-  fxr_fifo #(.W($bits(cside_t)), .D(4)) cov_side (
+  fxr_fifo #(.W($bits(cside_in)), .D(4)) cov_side (
       .clk, .rst_n, .in_valid(c_issue), .in_ready(cside_in_ready), .in_data(cside_in),
       .out_valid(cside_valid), .out_ready(cov_out_valid && cov_out_ready),
       .out_data(cside_head), .count(cside_count));
 
   // The pixels of quad (qx, qy) inside the bounding box (mask bit order of fxr::Quad).
-  function automatic logic [3:0] box_mask(input box_t s, input logic [PW-1:0] qx,
-                                          input logic [PW-1:0] qy);
+  // (The box as its four bounds: Yosys 0.23 reads no struct-typed function arguments.)
+  function automatic logic [3:0] box_mask(input logic [PW:0] x0, input logic [PW:0] y0,
+                                          input logic [PW:0] x1, input logic [PW:0] y1,
+                                          input logic [PW-1:0] qx, input logic [PW-1:0] qy);
     logic [PW:0] x, y;
     logic inx0, inx1, iny0, iny1;
     x = {1'b0, qx};
     y = {1'b0, qy};
-    inx0 = x >= s.x0 && x < s.x1;
-    inx1 = x + 1'b1 >= s.x0 && x + 1'b1 < s.x1;
-    iny0 = y >= s.y0 && y < s.y1;
-    iny1 = y + 1'b1 >= s.y0 && y + 1'b1 < s.y1;
-    return {inx1 && iny1, inx0 && iny1, inx1 && iny0, inx0 && iny0};
+    inx0 = x >= x0 && x < x1;
+    inx1 = x + 1'b1 >= x0 && x + 1'b1 < x1;
+    iny0 = y >= y0 && y < y1;
+    iny1 = y + 1'b1 >= y0 && y + 1'b1 < y1;
+    box_mask = {inx1 && iny1, inx0 && iny1, inx1 && iny0, inx0 && iny0};
   endfunction
   wire unused_ok = &{1'b0, cside_count};
   logic [3:0] q_mask;
   logic quadf_in_ready;
   assign q_mask = cside_head.accepted ? 4'hF :
-                  cside_head.in_box ? cov_mask : (cov_mask & box_mask(cside_head.box, cside_head.qx, cside_head.qy));
+                  cside_head.in_box ? cov_mask : (cov_mask & box_mask(cside_head.box.x0, cside_head.box.y0, cside_head.box.x1,
+                                                          cside_head.box.y1, cside_head.qx, cside_head.qy));
   assign cov_out_ready = q_mask == 0 || quadf_in_ready;
 
   quad_t quad_head, quad_in;
-  assign quad_in = '{p: cside_head.p, qx: cside_head.qx, qy: cside_head.qy, mask: q_mask};
+  assign quad_in = {cside_head.p, cside_head.qx, cside_head.qy, q_mask};  // p, qx, qy, mask
   logic quadf_valid, quadf_pop;
   logic [$clog2(F_QUAD+1)-1:0] quadf_count;
-  fxr_fifo #(.W($bits(quad_t)), .D(F_QUAD)) quad_fifo (
+  fxr_fifo #(.W($bits(quad_in)), .D(F_QUAD)) quad_fifo (
       .clk, .rst_n, .in_valid(cov_out_valid && q_mask != 0), .in_ready(quadf_in_ready),
       .in_data(quad_in),
       .out_valid(quadf_valid), .out_ready(quadf_pop), .out_data(quad_head),
@@ -420,7 +421,7 @@ module fxr_raster_top #(
 
   /* verilator lint_off UNUSEDSIGNAL */  // the address keeps qx, qy's bits [FBL-1:1]
   function automatic logic [QAW-1:0] qaddr(input logic [PW-1:0] qx, input logic [PW-1:0] qy);
-    return {qy[FBL-1:1], qx[FBL-1:1]};
+    qaddr = {qy[FBL-1:1], qx[FBL-1:1]};
   endfunction
   /* verilator lint_on UNUSEDSIGNAL */
 
@@ -534,10 +535,10 @@ module fxr_raster_top #(
     logic [31:0]   color;
   } rop_t;
   rop_t rop_head, rop_in;
-  assign rop_in = '{qx: inf_qx[inf_rd], qy: inf_qy[inf_rd], live: d_live, color: inf_color[inf_rd]};
+  assign rop_in = {inf_qx[inf_rd], inf_qy[inf_rd], d_live, inf_color[inf_rd]};  // qx, qy, live, color
   logic ropf_valid;
   logic [$clog2(F_ROP+1)-1:0] ropf_count;
-  fxr_fifo #(.W($bits(rop_t)), .D(F_ROP)) rop_fifo (
+  fxr_fifo #(.W($bits(rop_in)), .D(F_ROP)) rop_fifo (
       .clk, .rst_n, .in_valid(d_out_valid && d_live != 0), .in_ready(ropf_in_ready),
       .in_data(rop_in),
       .out_valid(ropf_valid), .out_ready(1'b1), .out_data(rop_head), .count(ropf_count));
