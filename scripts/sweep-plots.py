@@ -16,6 +16,7 @@ import argparse
 import csv
 import math
 import os
+import textwrap
 import sys
 
 import matplotlib
@@ -57,43 +58,101 @@ def front_2d(points):
     return sorted(out, key=lambda i: points[i])
 
 
+ZFIGHT = "zfight_fraction"
+
+
+def is_zfight(scene):
+    return scene.startswith("zfight ")
+
+
+def pair_label(scene):
+    return short(scene)[len("zfight "):]
+
+
+def wrap(title, width=34):
+    return "\n".join(textwrap.wrap(title, width)) or title
+
+
 def grid(n):
     cols = min(n, 4)
     return (n + cols - 1) // cols, cols
 
 
-def scatter(rows, scenes, metric, xcol, xlabel, path):
-    r, c = grid(len(scenes))
-    fig, axs = plt.subplots(r, c, figsize=(4.2 * c, 3.4 * r), squeeze=False)
-    for k, scene in enumerate(scenes):
-        ax = axs[k // c][k % c]
-        pts = [(num(x[xcol]), num(x[metric]), x["point"]) for x in rows if x["scene"] == scene]
-        pts = [p for p in pts if not (math.isnan(p[0]) or math.isnan(p[1]))]
-        ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=14, color="0.6", label="points")
-        f = front_2d([(p[0], p[1]) for p in pts])
-        ax.plot([pts[i][0] for i in f], [pts[i][1] for i in f], "o-", color="tab:red", ms=5,
-                label="Pareto front")
-        base = [p for p in pts if p[2] == "0"]
-        if base:
-            ax.scatter([base[0][0]], [base[0][1]], marker="*", s=120, color="tab:blue",
-                       label="baseline", zorder=3)
-        ax.set_title(short(scene))
-        ax.set_xlabel(xlabel)
-        ax.set_ylabel(metric)
-        ax.grid(True, alpha=0.3)
-    for k in range(len(scenes), r * c):
+def layout(panels, path):
+    """A figure of the panels present (none: no figure), each drawn by a function of its axes."""
+    if not panels:
+        return False
+    r, c = grid(len(panels))
+    fig, axs = plt.subplots(r, c, figsize=(4.2 * c, 3.6 * r), squeeze=False, layout="constrained")
+    for k, draw in enumerate(panels):
+        draw(axs[k // c][k % c], k == 0)
+    for k in range(len(panels), r * c):
         axs[k // c][k % c].axis("off")
-    axs[0][0].legend(fontsize=8)
-    fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+    return True
+
+
+def series(rows, scene, xcol, ycol):
+    pts = [(num(x[xcol]), num(x[ycol]), x["point"]) for x in rows if x["scene"] == scene]
+    return [p for p in pts if not (math.isnan(p[0]) or math.isnan(p[1]))]
+
+
+def scatter(rows, scenes, metric, xcol, xlabel, path):
+    """One panel per scene with data on both columns, and one for the z-fight pairs' zfight_fraction
+    where the CSV has it (each pair a colour, its front joined)."""
+    panels = []
+
+    def scene_panel(scene, pts):
+        def draw(ax, first):
+            ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=14, color="0.6", label="points")
+            f = front_2d([(p[0], p[1]) for p in pts])
+            ax.plot([pts[i][0] for i in f], [pts[i][1] for i in f], "o-", color="tab:red", ms=5,
+                    label="Pareto front")
+            base = [p for p in pts if p[2] == "0"]
+            if base:
+                ax.scatter([base[0][0]], [base[0][1]], marker="*", s=120, color="tab:blue",
+                           label="baseline", zorder=3)
+            ax.set_title(wrap(short(scene)), fontsize=10)
+            ax.set_xlabel(xlabel)
+            ax.set_ylabel(metric)
+            ax.grid(True, alpha=0.3)
+            if first:
+                ax.legend(fontsize=8)
+        return draw
+
+    for scene in scenes:
+        if not is_zfight(scene):
+            pts = series(rows, scene, xcol, metric)
+            if pts:
+                panels.append(scene_panel(scene, pts))
+    pairs = [(s, series(rows, s, xcol, ZFIGHT)) for s in scenes if is_zfight(s) and ZFIGHT in rows[0]]
+    pairs = [(s, p) for s, p in pairs if p]
+    if pairs:
+        def draw_zfight(ax, first):
+            for k, (scene, pts) in enumerate(pairs):
+                colour = f"C{k % 10}"
+                ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=12, color=colour,
+                           alpha=0.5, label=pair_label(scene))
+                f = front_2d([(p[0], p[1]) for p in pts])
+                ax.plot([pts[i][0] for i in f], [pts[i][1] for i in f], "-", color=colour, lw=1)
+            ax.set_title("z-fight pairs (each pair's front joined)", fontsize=10)
+            ax.set_xlabel(xlabel)
+            ax.set_ylabel(f"{ZFIGHT} (fraction of pixels)")
+            ax.set_ylim(-0.05, 1.05)
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=6)
+        panels.append(draw_zfight)
+    return layout(panels, path)
 
 
 def knobs(rows, axes, scenes, metric, path):
-    r, c = grid(len(axes))
-    fig, axs = plt.subplots(r, c, figsize=(4.2 * c, 3.4 * r), squeeze=False)
-    for k, axis in enumerate(axes):
-        ax = axs[k // c][k % c]
+    """One panel per axis with data: the metric of each scene that has it (each scene's baseline
+    dashed); then, where the CSV has z-fight pairs, one panel per axis that changes a pair's
+    zfight_fraction (the axes that change none are named on stdout)."""
+    panels, unchanged = [], []
+
+    def lines(axis, ycol, which):
         others = [a for a in axes if a != axis]
         alone = [x for x in rows if x[axis] != "" and all(x[o] == "" for o in others)]
         values = []
@@ -104,25 +163,55 @@ def knobs(rows, axes, scenes, metric, path):
         if numeric:
             values.sort(key=num)
         pos = {v: (num(v) if numeric else i) for i, v in enumerate(values)}
-        for scene in scenes:
-            pts = sorted((pos[x[axis]], num(x[metric])) for x in alone if x["scene"] == scene)
-            line, = ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", ms=4, label=short(scene))
-            base = [num(x[metric]) for x in rows if x["point"] == "0" and x["scene"] == scene]
-            if base and not math.isnan(base[0]):
-                ax.axhline(base[0], color=line.get_color(), ls="--", lw=0.8)
-        if not numeric:
-            ax.set_xticks(list(range(len(values))))
-            ax.set_xticklabels(values, rotation=20, fontsize=8)
-        ax.set_xlabel(axis)
-        ax.set_ylabel(metric)
-        ax.grid(True, alpha=0.3)
-    for k in range(len(axes), r * c):
-        axs[k // c][k % c].axis("off")
-    if axes:
-        axs[0][0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+        data = []
+        for scene in which:
+            pts = sorted((pos[x[axis]], num(x[ycol])) for x in alone if x["scene"] == scene)
+            pts = [p for p in pts if not math.isnan(p[1])]
+            base = [num(x[ycol]) for x in rows if x["point"] == "0" and x["scene"] == scene]
+            base = base[0] if base and not math.isnan(base[0]) else None
+            if pts:
+                data.append((scene, pts, base))
+        return values, numeric, data
+
+    def panel(axis, ylabel, title, values, numeric, data, label):
+        def draw(ax, first):
+            for scene, pts, base in data:
+                line, = ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", ms=4,
+                                label=label(scene))
+                if base is not None:
+                    ax.axhline(base, color=line.get_color(), ls="--", lw=0.8)
+            if not numeric:
+                ax.set_xticks(list(range(len(values))))
+                ax.set_xticklabels(values, rotation=20, fontsize=8)
+            ax.set_xlabel(axis)
+            ax.set_ylabel(ylabel)
+            if title:
+                ax.set_title(title, fontsize=10)
+            ax.grid(True, alpha=0.3)
+            if first or title:
+                ax.legend(fontsize=6)
+        return draw
+
+    for axis in axes:
+        values, numeric, data = lines(axis, metric, [s for s in scenes if not is_zfight(s)])
+        if data:
+            panels.append(panel(axis, metric, "", values, numeric, data, short))
+    pairs = [s for s in scenes if is_zfight(s)]
+    if pairs and ZFIGHT in rows[0]:
+        for axis in axes:
+            values, numeric, data = lines(axis, ZFIGHT, pairs)
+            if not data:
+                continue
+            if all(p[1] == (pts[0][1] if base is None else base) for _, pts, base in data
+                   for p in pts):
+                unchanged.append(axis)
+                continue
+            panels.append(panel(axis, f"{ZFIGHT} (fraction of pixels)", "z-fight pairs", values,
+                                numeric, data, pair_label))
+    if unchanged:
+        print(f"sweep-plots: {ZFIGHT} of every z-fight pair unchanged by {', '.join(unchanged)} "
+              "(no panel)")
+    return layout(panels, path)
 
 
 def main():
@@ -143,15 +232,14 @@ def main():
     out = a.out or os.path.dirname(os.path.abspath(path))
     os.makedirs(out, exist_ok=True)
     written = []
-    if "cycles" in rows[0]:
-        scatter(ok, scenes, a.metric, "cycles", "cycles (timing model)",
-                os.path.join(out, "error_vs_cycles.png"))
+    if "cycles" in rows[0] and scatter(ok, scenes, a.metric, "cycles", "cycles (timing model)",
+                                       os.path.join(out, "error_vs_cycles.png")):
         written.append("error_vs_cycles.png")
-    scatter(ok, scenes, a.metric, "cost_total_fa", "datapath cost (full-adder equivalents)",
-            os.path.join(out, "error_vs_cost.png"))
-    written.append("error_vs_cost.png")
-    knobs(ok, axes, scenes, a.metric, os.path.join(out, "knobs.png"))
-    written.append("knobs.png")
+    if scatter(ok, scenes, a.metric, "cost_total_fa", "datapath cost (full-adder equivalents)",
+               os.path.join(out, "error_vs_cost.png")):
+        written.append("error_vs_cost.png")
+    if knobs(ok, axes, scenes, a.metric, os.path.join(out, "knobs.png")):
+        written.append("knobs.png")
     print(f"sweep-plots: {len(ok)} rows of {path}; wrote {out}/: {' '.join(written)}")
 
 
