@@ -56,3 +56,10 @@ fxr_test(cli nlohmann_json::nlohmann_json)
 if(TARGET test_cli)
   add_dependencies(test_cli fxraster)  # runs the built command
 endif()
+# scripts/zfight-plots.py and scripts/sweep-plots.py on committed CSVs; skipped without matplotlib.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME plots COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plots/run.sh ${Python3_EXECUTABLE}
+           ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plots)
+  set_tests_properties(plots PROPERTIES LABELS plots SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
