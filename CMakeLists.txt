@@ -41,13 +41,17 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 
-# The model's version string (git hash when available), stamped into stats and vector sidecars.
-execute_process(COMMAND git describe --always --dirty --abbrev=12
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE FXR_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT FXR_GIT_VERSION)
-  set(FXR_GIT_VERSION "unknown")
-endif()
+# The model's revision (git describe when available) and version, stamped into stats, vector
+# sidecars and sweep.json: regenerated at every build by cmake/fxr_version.cmake, which rewrites
+# the header only when the text changes (so the build stays incremental and the stamp is the
+# revision of the build, not of the last configure).
+set(FXR_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/fxr_version.h)
+add_custom_target(fxr_version
+                  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${FXR_VERSION_HEADER}
+                          -DMODEL_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/fxr_version.cmake
+                  BYPRODUCTS ${FXR_VERSION_HEADER}
+                  COMMENT "fxraster revision stamp"
+                  VERBATIM)
 
 add_subdirectory(fixedpoint)
 add_subdirectory(model)

@@ -30,7 +30,8 @@ foreach(line IN LISTS fxr_layer_lines)
   list(TRANSFORM uses PREPEND fxr_)
   fxr_block(${block} ${uses} ${libs})
 endforeach()
-target_compile_definitions(fxr_common PRIVATE FXR_GIT_VERSION="${FXR_GIT_VERSION}")
+add_dependencies(fxr_common fxr_version)  # the revision stamp (CMakeLists.txt)
+target_include_directories(fxr_common PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 add_library(fxr_model INTERFACE)
 target_link_libraries(fxr_model INTERFACE fxr_vectors fxr_shade fxr_study fxr_io fxr_reference fxr_shadow fxr_displace fxr_pipeline
