@@ -23,6 +23,7 @@
 
 #include "cli.hpp"
 #include "fxr/common/input_file.hpp"
+#include "fxr/common/version.hpp"
 #include "fxr/io/json_io.hpp"
 #include "fxr/io/output_set.hpp"
 #include "fxr/json/reader.hpp"
@@ -43,8 +44,23 @@ inline constexpr fxr::InputKind kSweepRecord{"a sweep point record", 64 * fxr::k
 struct SweepOptions {
   std::string spec, out;
   bool dry_run = false;
-  std::string jobs = "1", shard;
+  std::string jobs = "1", shard, host_repeats;
 };
+
+// What the records of a run depend on besides the spec: the input files' digests, the binary's
+// revision and model version, host_repeats; their hash is the run key (sweep_run_key).
+struct RunId {
+  ordered_json inputs;
+  std::string revision = fxr::version(), model_version = fxr::model_version();
+  std::uint64_t key = 0;
+};
+
+RunId run_id(const SweepSpec& spec) {
+  RunId id;
+  id.inputs = sweep_input_files(spec);
+  id.key = sweep_run_key(spec, id.inputs, id.revision, id.model_version);
+  return id;
+}
 
 struct MergeOptions {
   std::string out;
@@ -64,21 +80,28 @@ json read_json_input(const std::string& path, const fxr::InputKind& kind) {
 
 // The record of `p` in `dir`, if there is one. A record of another spec or point is refused.
 std::optional<PointRecord> find_record(const std::string& dir, const SweepSpec& spec,
-                                       const SweepPoint& p) {
+                                       std::uint64_t key, const SweepPoint& p) {
   const std::string path = path_in(dir, record_name(p));
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return std::nullopt;
   PointRecord r = record_from_json(read_json_input(path, kSweepRecord), path);
-  if (r.spec_hash != spec.hash || r.point != p.index || r.point_hash != p.hash)
-    throw InputError(path + ": the record of another spec or point (remove it, or use a new -o)");
+  if (r.key != key || r.point != p.index || r.point_hash != p.hash)
+    throw InputError(path +
+                     ": the record of another sweep (spec, input files, fxraster version or "
+                     "host_repeats) or point (remove it, or use a new -o)");
   if (r.scenes.size() != spec.scenes.size())
     throw InputError(path + ": a record with " + std::to_string(r.scenes.size()) +
                      " scenes, the spec has " + std::to_string(spec.scenes.size()));
   return r;
 }
 
-ordered_json sweep_json(const SweepSpec& spec, const std::string& spec_path, std::size_t points) {
+ordered_json sweep_json(const SweepSpec& spec, const RunId& id, const std::string& spec_path,
+                        std::size_t points) {
   ordered_json j = run_header("sweep", spec_path);
+  j["model_version"] = id.model_version;
+  j["run_key"] = hex64(id.key);
+  j["host_repeats"] = spec.host_repeats;
+  j["inputs"] = id.inputs;
   j["spec_hash"] = hex64(spec.hash);
   j["spec"] = spec.canonical;
   j["points"] = points;
@@ -87,19 +110,54 @@ ordered_json sweep_json(const SweepSpec& spec, const std::string& spec_path, std
   return j;
 }
 
-// sweep.json of `dir` exists: it must be of this spec. Returns false when there is none.
-bool check_dir_spec(const std::string& dir, const SweepSpec& spec) {
+// What differs between a sweep.json and this run, in words ("" when they are the same sweep).
+std::string run_difference(const json& j, const SweepSpec& spec, const RunId& id) {
+  auto str = [&](const char* key) {
+    return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>()
+                                                                  : std::string();
+  };
+  if (str("spec_hash") != hex64(spec.hash))
+    return "the sweep of another spec (spec_hash '" + fxr::printable(str("spec_hash")) + "', " +
+           spec.source + " has " + hex64(spec.hash) + ")";
+  if (str("fxraster") != id.revision || str("model_version") != id.model_version)
+    return "a sweep made by another fxraster (revision '" + fxr::printable(str("fxraster")) +
+           "', model version '" + fxr::printable(str("model_version")) + "'; this one is '" +
+           id.revision + "', '" + id.model_version + "')";
+  const json inputs = j.is_object() && j.contains("inputs") ? j["inputs"] : json();
+  for (std::size_t s = 0; s < id.inputs.size(); ++s) {
+    const json& mine = id.inputs[s]["files"];
+    const json theirs = inputs.is_array() && s < inputs.size() && inputs[s].is_object() &&
+                                inputs[s].contains("files")
+                            ? inputs[s]["files"]
+                            : json();
+    for (std::size_t f = 0; f < mine.size(); ++f)
+      if (!theirs.is_array() || f >= theirs.size() || !theirs[f].is_object() ||
+          theirs[f].value("fnv1a64", "") != mine[f]["fnv1a64"].get<std::string>())
+        return "a sweep of other input files (" + mine[f]["file"].get<std::string>() +
+               " changed since it was made)";
+    if (!theirs.is_array() || theirs.size() != mine.size())
+      return "a sweep of other input files (" + spec.scenes[s] + " names other files)";
+  }
+  if (!j.contains("host_repeats") || j["host_repeats"] != spec.host_repeats)
+    return "a sweep with another host_repeats (" +
+           (j.contains("host_repeats") ? j["host_repeats"].dump() : std::string("none")) +
+           ", this run " + std::to_string(spec.host_repeats) + ")";
+  if (str("run_key") != hex64(id.key))
+    return "a sweep with another run key ('" + fxr::printable(str("run_key")) + "', this run " +
+           hex64(id.key) + ")";
+  return "";
+}
+
+// sweep.json of `dir` exists: it must be of this spec, these input files, this binary and
+// host_repeats (the run key). Returns false when there is none.
+bool check_dir_spec(const std::string& dir, const SweepSpec& spec, const RunId& id) {
   const std::string path = path_in(dir, "sweep.json");
   std::error_code ec;
   if (!fs::exists(path, ec)) return false;
   const json j = read_json_input(path, kSweepJson);
-  const std::string h = j.is_object() && j.contains("spec_hash") && j["spec_hash"].is_string()
-                            ? j["spec_hash"].get<std::string>()
-                            : std::string();
-  if (h != hex64(spec.hash))
-    throw InputError(dir + ": holds the sweep of another spec (sweep.json spec_hash '" +
-                     fxr::printable(h) + "', " + spec.source + " has " + hex64(spec.hash) +
-                     "); rerun into a new -o DIR, or remove this one");
+  if (const std::string why = run_difference(j, spec, id); !why.empty())
+    throw InputError(dir + ": holds " + why + "; its points cannot be resumed: rerun into a new " +
+                     "-o DIR, or remove this one");
   return true;
 }
 
@@ -139,12 +197,12 @@ class Progress {
 // The points `todo` (indices into `pts`) run here, their records written to dir as each ends;
 // `progress` is called with the number done. The baseline's images are rendered first (for the
 // pixels each point changes), its record written only when it is in `todo`.
-void run_points(const SweepSpec& spec, const std::vector<SweepPoint>& pts,
+void run_points(const SweepSpec& spec, std::uint64_t key, const std::vector<SweepPoint>& pts,
                 const std::vector<std::size_t>& todo, const std::string& dir,
                 const std::function<void(std::size_t)>& progress) {
   if (todo.empty()) return;
   std::vector<SweepBaseline> base(spec.scenes.size());
-  PointRecord base_rec{spec.hash, 0, pts[0].hash, {}};
+  PointRecord base_rec{key, 0, pts[0].hash, {}};
   for (std::size_t s = 0; s < spec.scenes.size(); ++s)
     base_rec.scenes.push_back(run_sweep_scene(spec, pts[0], int(s), nullptr, &base[s]));
   std::size_t done = 0;
@@ -152,7 +210,7 @@ void run_points(const SweepSpec& spec, const std::vector<SweepPoint>& pts,
     if (i == 0) {
       write_record(dir, pts[0], base_rec);
     } else {
-      PointRecord r{spec.hash, pts[i].index, pts[i].hash, {}};
+      PointRecord r{key, pts[i].index, pts[i].hash, {}};
       for (std::size_t s = 0; s < spec.scenes.size(); ++s)
         r.scenes.push_back(run_sweep_scene(spec, pts[i], int(s), &base[s], nullptr));
       write_record(dir, pts[i], r);
@@ -190,11 +248,11 @@ std::pair<int, int> parse_shard(const std::string& text) {
   return {k, n};
 }
 
-std::vector<PointRecord> collect(const SweepSpec& spec, const std::vector<SweepPoint>& pts,
-                                 const std::string& dir) {
+std::vector<PointRecord> collect(const SweepSpec& spec, std::uint64_t key,
+                                 const std::vector<SweepPoint>& pts, const std::string& dir) {
   std::vector<PointRecord> recs;
   for (const SweepPoint& p : pts) {
-    std::optional<PointRecord> r = find_record(dir, spec, p);
+    std::optional<PointRecord> r = find_record(dir, spec, key, p);
     if (!r) throw fxr::InternalError("sweep: point " + std::to_string(p.index) + " has no record");
     recs.push_back(std::move(*r));
   }
@@ -217,21 +275,24 @@ std::size_t invalid_rows(const SweepSpec& spec, const std::vector<PointRecord>& 
 }
 
 int cmd_sweep(const SweepOptions& o) {
-  const SweepSpec spec = load_sweep_spec(o.spec);
+  SweepSpec spec = load_sweep_spec(o.spec);
+  if (!o.host_repeats.empty())
+    spec.host_repeats = int(parse_uint("--host-repeats", o.host_repeats, 1, kMaxHostRepeats));
   const std::vector<SweepPoint> pts = sweep_points(spec);
   const int jobs = int(parse_uint("--jobs", o.jobs, 1, 256));
   const auto [shard_k, shard_n] =
       o.shard.empty() ? std::pair<int, int>{0, 1} : parse_shard(o.shard);
   if (o.out.empty()) throw InputError("-o DIR: the sweep's output directory is required");
   check_sweep_values(spec);  // each value alone: an error of the spec, before anything runs
+  const RunId id = run_id(spec);
   std::vector<std::size_t> mine;
   for (std::size_t i = 0; i < pts.size(); ++i)
     if (int(i % std::size_t(shard_n)) == shard_k) mine.push_back(i);
 
-  const bool have_dir = check_dir_spec(o.out, spec);
+  const bool have_dir = check_dir_spec(o.out, spec, id);
   std::vector<std::size_t> todo;
   for (const std::size_t i : mine)
-    if (!have_dir || !find_record(o.out, spec, pts[i])) todo.push_back(i);
+    if (!have_dir || !find_record(o.out, spec, id.key, pts[i])) todo.push_back(i);
 
   if (o.dry_run) {
     std::printf(
@@ -262,7 +323,7 @@ int cmd_sweep(const SweepOptions& o) {
   if (!have_dir) {
     fxr::OutputSet out;
     out.make_directories(path_in(o.out, "points"));
-    fxr::write_json(out, path_in(o.out, "sweep.json"), sweep_json(spec, o.spec, pts.size()));
+    fxr::write_json(out, path_in(o.out, "sweep.json"), sweep_json(spec, id, o.spec, pts.size()));
     out.commit();
   }
   fs::create_directories(path_in(o.out, "points"));
@@ -270,7 +331,7 @@ int cmd_sweep(const SweepOptions& o) {
   Progress progress(mine.size(), mine.size() - todo.size());
   const int workers = std::max(1, std::min<int>(jobs, int(todo.size())));
   if (workers == 1) {
-    run_points(spec, pts, todo, o.out, [&](std::size_t n) { progress.update(n); });
+    run_points(spec, id.key, pts, todo, o.out, [&](std::size_t n) { progress.update(n); });
   } else {
     std::fflush(stdout);
     std::fflush(stderr);
@@ -284,7 +345,7 @@ int cmd_sweep(const SweepOptions& o) {
       if (pid == 0) {
         int status = 0;
         try {
-          run_points(spec, pts, share, o.out, [](std::size_t) {});
+          run_points(spec, id.key, pts, share, o.out, [](std::size_t) {});
         } catch (...) {
           status = report_worker_error();
         }
@@ -329,7 +390,7 @@ int cmd_sweep(const SweepOptions& o) {
         o.spec.c_str(), shard_k, shard_n, mine.size(), o.out.c_str(), mine.size() - todo.size());
     return 0;
   }
-  const std::vector<PointRecord> recs = collect(spec, pts, o.out);
+  const std::vector<PointRecord> recs = collect(spec, id.key, pts, o.out);
   fxr::OutputSet out;
   write_tables(out, o.out, spec, recs);
   out.commit();
@@ -349,21 +410,50 @@ int cmd_merge(const MergeOptions& o) {
     if (fxr::same_file(d, o.out))
       throw InputError("sweep-merge: -o " + o.out + " is one of the shard directories");
     const json j = read_json_input(path_in(d, "sweep.json"), kSweepJson);
-    if (!j.is_object() || !j.contains("spec_hash") || !j.contains("spec"))
-      throw InputError(path_in(d, "sweep.json") + ": not a sweep directory's sweep.json");
+    if (!j.is_object() || !j.contains("spec_hash") || !j.contains("spec") ||
+        !j.contains("run_key") || !j["run_key"].is_string() || !j.contains("inputs") ||
+        !j["inputs"].is_array() || !j.contains("host_repeats") ||
+        !j["host_repeats"].is_number_integer() || !j.contains("model_version") ||
+        !j["model_version"].is_string() || !j.contains("fxraster") || !j["fxraster"].is_string())
+      throw InputError(path_in(d, "sweep.json") +
+                       ": not a sweep directory's sweep.json (or one of an older fxraster, "
+                       "without a run key)");
     if (!first) {
       first = j;
-    } else if (j["spec_hash"] != (*first)["spec_hash"]) {
-      throw InputError("sweep-merge: " + d + " holds the sweep of another spec (spec_hash " +
-                       j["spec_hash"].dump() + ", " + o.dirs[0] + " has " +
-                       (*first)["spec_hash"].dump() + ")");
+      continue;
     }
+    const json& f = *first;
+    std::string why;
+    if (j["spec_hash"] != f["spec_hash"]) {
+      why = "the sweep of another spec (spec_hash " + j["spec_hash"].dump() + ", " + o.dirs[0] +
+            " has " + f["spec_hash"].dump() + ")";
+    } else if (j["fxraster"] != f["fxraster"] || j["model_version"] != f["model_version"]) {
+      why = "a shard made by another fxraster (revision " + j["fxraster"].dump() +
+            ", model version " + j["model_version"].dump() + "; " + o.dirs[0] + ": " +
+            f["fxraster"].dump() + ", " + f["model_version"].dump() + ")";
+    } else if (j["inputs"] != f["inputs"]) {
+      why = "a shard of other input files (their digests in sweep.json's inputs differ from " +
+            o.dirs[0] + "'s)";
+    } else if (j["host_repeats"] != f["host_repeats"]) {
+      why = "a shard with another host_repeats (" + j["host_repeats"].dump() + ", " + o.dirs[0] +
+            " has " + f["host_repeats"].dump() + ")";
+    } else if (j["run_key"] != f["run_key"]) {
+      why = "a shard with another run key (" + j["run_key"].dump() + ", " + o.dirs[0] + " has " +
+            f["run_key"].dump() + ")";
+    }
+    if (!why.empty()) throw InputError("sweep-merge: " + d + " holds " + why);
   }
-  const SweepSpec spec = sweep_spec_from_canonical(ordered_json::parse((*first)["spec"].dump()),
-                                                   path_in(o.dirs[0], "sweep.json"));
+  SweepSpec spec = sweep_spec_from_canonical(ordered_json::parse((*first)["spec"].dump()),
+                                             path_in(o.dirs[0], "sweep.json"));
   if (hex64(spec.hash) != (*first)["spec_hash"].get<std::string>())
     throw InputError(path_in(o.dirs[0], "sweep.json") +
                      ": its spec does not hash to its spec_hash");
+  spec.host_repeats = (*first)["host_repeats"].get<int>();
+  const std::uint64_t key = sweep_run_key(spec, ordered_json::parse((*first)["inputs"].dump()),
+                                          (*first)["fxraster"].get<std::string>(),
+                                          (*first)["model_version"].get<std::string>());
+  if (hex64(key) != (*first)["run_key"].get<std::string>())
+    throw InputError(path_in(o.dirs[0], "sweep.json") + ": its fields do not hash to its run_key");
   const std::vector<SweepPoint> pts = sweep_points(spec);
   std::vector<PointRecord> recs;
   std::vector<int> missing;
@@ -371,7 +461,7 @@ int cmd_merge(const MergeOptions& o) {
     std::optional<PointRecord> found;
     std::string where;
     for (const std::string& d : o.dirs) {
-      std::optional<PointRecord> r = find_record(d, spec, p);
+      std::optional<PointRecord> r = find_record(d, spec, key, p);
       if (!r) continue;
       if (found)
         throw InputError("sweep-merge: point " + std::to_string(p.index) + " is in both " + where +
@@ -422,6 +512,9 @@ Command add_sweep(CLI::App& app) {
   sub->add_flag("--dry-run", opt->dry_run, "print the points and an estimate of the time");
   sub->add_option("--jobs", opt->jobs,
                   "worker processes (default 1); the CSVs do not depend on it");
+  sub->add_option("--host-repeats", opt->host_repeats,
+                  "host.csv: each time the minimum of N runs (default: the spec's "
+                  "host_repeats, else 3)");
   sub->add_option("--shard", opt->shard,
                   "K/N: run shard K of N (the points whose index is K mod N); combine with "
                   "sweep-merge");

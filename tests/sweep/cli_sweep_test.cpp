@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -174,6 +175,102 @@ TEST_F(CliSweep, JobsShardsAndResumeGiveTheSameBytes) {
       << changed.output;
 }
 
+// Host time is the minimum of host_repeats runs, in host.csv only: sweep.csv is the same bytes
+// for any host_repeats; a rerun with another host_repeats is refused (it is in the run key).
+TEST_F(CliSweep, HostRepeatsChangeHostCsvOnly) {
+  const std::string s = spec("grid.json", kGrid);
+  sweep(s, "r1", "--host-repeats 1");
+  sweep(s, "r3", "--host-repeats 3 --jobs 2");
+  EXPECT_EQ(csv("r3"), csv("r1"));
+  const std::string host = file_bytes(dir_ / "r3" / "host.csv");
+  EXPECT_EQ(host.substr(0, host.find('\n')),
+            "point,point_hash,scene,precision.depth_format,precision.subpixel_bits,"
+            "timing.interp.reciprocal_units,status,host_render_s,host_back_end_s,host_timing_s,"
+            "host_reference_s");
+  EXPECT_EQ(lines(host), 1 + 9 * 2);
+  const nlohmann::json j1 = nlohmann::json::parse(file_bytes(dir_ / "r1" / "sweep.json"));
+  const nlohmann::json j3 = nlohmann::json::parse(file_bytes(dir_ / "r3" / "sweep.json"));
+  EXPECT_EQ(j1["host_repeats"], 1);
+  EXPECT_EQ(j3["host_repeats"], 3);
+  EXPECT_EQ(j1["spec_hash"], j3["spec_hash"]);  // the spec is the same,
+  EXPECT_NE(j1["run_key"], j3["run_key"]);      // the run is not
+  // The default, then the spec's key.
+  sweep(s, "rd");
+  EXPECT_EQ(nlohmann::json::parse(file_bytes(dir_ / "rd" / "sweep.json"))["host_repeats"], 3);
+  const std::string s2 = spec("grid2.json", kGrid, R"(, "host_repeats": 2)");
+  sweep(s2, "r2");
+  EXPECT_EQ(nlohmann::json::parse(file_bytes(dir_ / "r2" / "sweep.json"))["host_repeats"], 2);
+  EXPECT_EQ(csv("r2"), csv("r1"));
+  const auto other = run_fxraster("sweep " + s + " -o " + path("r1") + " --host-repeats 2");
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.output.find("another host_repeats (1, this run 2)"), std::string::npos)
+      << other.output;
+  for (const char* bad : {"--host-repeats 0", "--host-repeats x", "--host-repeats 1001"}) {
+    const auto e = run_fxraster("sweep " + s + " -o " + path("bad") + " " + bad);
+    EXPECT_EQ(e.status, 2) << bad << ": " << e.output;
+  }
+  const auto e = run_fxraster("sweep " + spec("bad.json", kGrid, R"(, "host_repeats": 0)") +
+                              " -o " + path("bad"));
+  EXPECT_EQ(e.status, 2) << e.output;
+  EXPECT_NE(e.output.find("host_repeats"), std::string::npos) << e.output;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
+// The run key covers the input files' contents and the binary's version: after a scene file
+// changes, a rerun into the same directory is refused (naming the file), not resumed with stale
+// points; a merge refuses shards of another fxraster version or other input files.
+TEST_F(CliSweep, ChangedInputFileOrVersionIsRefused) {
+  const std::string s = spec("grid.json", kGrid);
+  sweep(s, "one", "--host-repeats 1");
+  const nlohmann::json j = nlohmann::json::parse(file_bytes(dir_ / "one" / "sweep.json"));
+  ASSERT_EQ(j["inputs"].size(), 2u);
+  EXPECT_EQ(j["inputs"][0]["files"][0]["file"], "quad.json");
+  EXPECT_EQ(j["model_version"].get<std::string>().empty(), false);
+  const std::string again = sweep(s, "one", "--host-repeats 1");
+  EXPECT_NE(again.find("9 resumed"), std::string::npos) << again;
+  // The same spec and scenes, the sphere's colour changed.
+  std::string sphere = file_bytes(dir_ / "sphere.json");
+  sphere.replace(sphere.find("0.8, 0.5, 0.2"), 13, "0.2, 0.5, 0.8");
+  write("sphere.json", sphere);
+  const auto r = run_fxraster("sweep " + s + " -o " + path("one") + " --host-repeats 1");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("other input files (sphere.json changed since it was made)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(fxr::test::lines_naming(r.output, "fxraster: error"), 1) << r.output;
+  // Into a new directory the changed scene gives other rows.
+  sweep(s, "new", "--host-repeats 1");
+  EXPECT_NE(csv("new"), csv("one"));
+
+  // Merge: two shards of the same run merge; a shard stamped by another revision, or made from
+  // other input files, is refused.
+  sweep(s, "s0", "--host-repeats 1 --shard 0/2");
+  sweep(s, "s1", "--host-repeats 1 --shard 1/2");
+  const auto ok = run_fxraster("sweep-merge -o " + path("m") + " " + path("s0") + " " + path("s1"));
+  ASSERT_EQ(ok.status, 0) << ok.output;
+  EXPECT_EQ(csv("m"), csv("new"));
+  auto tamper = [&](const std::string& key, const nlohmann::json& value) {
+    fs::remove_all(dir_ / "t1");
+    fs::copy(dir_ / "s1", dir_ / "t1", fs::copy_options::recursive);
+    nlohmann::ordered_json t =
+        nlohmann::ordered_json::parse(file_bytes(dir_ / "t1" / "sweep.json"));
+    t[key] = value;
+    write("t1/sweep.json", t.dump(2));
+    return run_fxraster("sweep-merge -o " + path("m2") + " " + path("s0") + " " + path("t1"));
+  };
+  const auto rev = tamper("fxraster", "0123456789ab");
+  EXPECT_EQ(rev.status, 2);
+  EXPECT_NE(rev.output.find("a shard made by another fxraster"), std::string::npos) << rev.output;
+  const auto ver = tamper("model_version", "99.0.0");
+  EXPECT_EQ(ver.status, 2);
+  EXPECT_NE(ver.output.find("a shard made by another fxraster"), std::string::npos) << ver.output;
+  nlohmann::json inputs = j["inputs"];
+  const auto inp = tamper("inputs", inputs);  // the shard of the first sphere.json
+  EXPECT_EQ(inp.status, 2);
+  EXPECT_NE(inp.output.find("a shard of other input files"), std::string::npos) << inp.output;
+  EXPECT_FALSE(fs::exists(dir_ / "m2"));
+}
+
 TEST_F(CliSweep, KilledHalfwayAndResumed) {
   // 1 + 48 points: long enough to be killed while it runs.
   std::string bits = "[";
@@ -308,11 +405,20 @@ class CliSweepScripts : public CliSweep {
     return std::string(FXR_SOURCE_DIR) + "/scripts/" + name;
   }
   std::string env() const { return "FXRASTER=" + std::string(FXR_BINARY_DIR) + "/model/fxraster "; }
+  // An environment variable set to 1: the tool is required, its absence a failure, not a skip.
+  static bool required(const char* var) {
+    const char* v = std::getenv(var);
+    return v != nullptr && std::string(v) == "1";
+  }
 };
 
 TEST_F(CliSweepScripts, GnuParallelShardsMergeToTheSameBytes) {
-  if (run_command("command -v parallel").status != 0)
+  if (run_command("command -v parallel").status != 0) {
+    // FXR_REQUIRE_PARALLEL=1 (CI's host steps, .ci/run): a missing GNU parallel fails.
+    if (required("FXR_REQUIRE_PARALLEL"))
+      FAIL() << "GNU parallel is not installed and FXR_REQUIRE_PARALLEL=1";
     GTEST_SKIP() << "GNU parallel is not installed (scripts/install-deps.sh installs it)";
+  }
   const std::string s = spec("grid.json", kGrid);
   sweep(s, "one");
   const auto r = run_command(env() + script("sweep-parallel.sh") + " " + s + " 2 " + path("par"));
@@ -330,11 +436,16 @@ TEST_F(CliSweepScripts, SlurmJobArrayMergesToTheSameBytes) {
   const auto up = run_command(script("slurm-single-node.sh") + " start " + cluster);
   if (up.status != 0) {
     run_command(script("slurm-single-node.sh") + " stop " + cluster);
-    // 3: no root or no slurm-wlm / munge; otherwise the daemons did not come up here (a chroot
-    // without /sys, say). Either way this machine cannot run the cluster: reported, not failed.
-    GTEST_SKIP() << "no single-node Slurm cluster on this machine (status " << up.status
-                 << "): " << up.output
-                 << fxr::test::file_bytes(fs::path(cluster) / "log" / "slurmd.log").substr(0, 2000);
+    const std::string why =
+        "no single-node Slurm cluster on this machine (status " + std::to_string(up.status) +
+        "): " + up.output +
+        fxr::test::file_bytes(fs::path(cluster) / "log" / "slurmd.log").substr(0, 2000);
+    // Only status 3 is "this machine cannot run one" (not root, slurm-wlm or munge missing:
+    // scripts/slurm-single-node.sh), a skip — unless FXR_REQUIRE_SLURM=1 (CI's host steps,
+    // .ci/run, which install them). Anything else (the daemons did not come up, the node never
+    // went idle) is a failure.
+    if (up.status == 3 && !required("FXR_REQUIRE_SLURM")) GTEST_SKIP() << why;
+    FAIL() << why << (up.status == 3 ? " (FXR_REQUIRE_SLURM=1: the cluster is required here)" : "");
   }
   struct Stop {
     std::string cmd;

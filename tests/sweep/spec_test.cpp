@@ -369,15 +369,15 @@ TEST(SweepRecord, RoundTripAndRefusals) {
   r.scenes.push_back({{"5", "x", "b.json", "invalid: w, \"q\"", ""}, {"5", "x", "b.json", "", ""}});
   const nlohmann::json j = nlohmann::json::parse(record_to_json(r).dump());
   const PointRecord back = record_from_json(j, "r.json");
-  EXPECT_EQ(back.spec_hash, r.spec_hash);
+  EXPECT_EQ(back.key, r.key);
   EXPECT_EQ(back.point, 5);
   EXPECT_EQ(back.point_hash, r.point_hash);
   ASSERT_EQ(back.scenes.size(), 2u);
   EXPECT_EQ(back.scenes[1].cells, r.scenes[1].cells);
   EXPECT_EQ(back.scenes[0].host, r.scenes[0].host);
-  for (const char* bad : {"[]", "{}", R"({"spec_hash": "12", "point": 1, "point_hash":
+  for (const char* bad : {"[]", "{}", R"({"run_key": "12", "point": 1, "point_hash":
        "0000000000000000", "scenes": []})",
-                          R"({"spec_hash": "0000000000000000", "point": 1, "point_hash":
+                          R"({"run_key": "0000000000000000", "point": 1, "point_hash":
        "0000000000000000", "scenes": [{"cells": [1], "host": []}]})"}) {
     EXPECT_THROW(record_from_json(nlohmann::json::parse(bad), "r.json"), ConfigError) << bad;
   }

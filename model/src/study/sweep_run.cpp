@@ -233,11 +233,31 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
   std::optional<PairImage> pair;
   Rendered m;
   m.precision = *prec;
+  // Host times: the minimum over host_repeats runs of the same work (the first run's results
+  // are kept; the others are timed and dropped). A noisy machine slows runs, never speeds them.
+  const int reps = std::max(1, spec.host_repeats);
+  auto fastest = [&](auto&& work) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int r = 0; r < reps; ++r) {
+      const auto t = Clock::now();
+      work(r);
+      best = std::min(best, seconds(t));
+    }
+    return best;
+  };
   try {
-    const auto t0 = Clock::now();
+    double back_end = std::numeric_limits<double>::infinity();
     if (in.kind == SweepInputKind::Scene) {
-      er.emplace(render_effects(*sc, tcfg ? &recorder : nullptr));
-      m.render_s = num(seconds(t0));
+      m.render_s = num(fastest([&](int r) {
+        if (r == 0) {
+          er.emplace(render_effects(*sc, tcfg ? &recorder : nullptr));
+          back_end = std::min(back_end, er->main.stats.host.setup + er->main.stats.host.raster);
+          return;
+        }
+        timing::WorkRecorder again;
+        const EffectsResult e = render_effects(*sc, tcfg ? &again : nullptr);
+        back_end = std::min(back_end, e.main.stats.host.setup + e.main.stats.host.raster);
+      }));
       m.fb = &er->main.fb;
       m.stats = &er->main.stats;
       m.budgets = er->main.budgets;
@@ -250,9 +270,16 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
       cfg.precision = *prec;
       cfg.depth_func = in.depth_func;
       cfg.cull = in.cull;
-      timing::WorkRecorder* rec = tcfg ? &recorder : nullptr;
-      rr.emplace(render_triangle_file(path, in.window, cfg, rec));
-      m.render_s = num(seconds(t0));
+      m.render_s = num(fastest([&](int r) {
+        if (r == 0) {
+          rr.emplace(render_triangle_file(path, in.window, cfg, tcfg ? &recorder : nullptr));
+          back_end = std::min(back_end, rr->stats.host.setup + rr->stats.host.raster);
+          return;
+        }
+        timing::WorkRecorder again;
+        const RenderResult e = render_triangle_file(path, in.window, cfg, tcfg ? &again : nullptr);
+        back_end = std::min(back_end, e.stats.host.setup + e.stats.host.raster);
+      }));
       m.fb = &rr->fb;
       m.stats = &rr->stats;
       m.budgets = rr->budgets;
@@ -261,39 +288,48 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
       const auto it = std::find_if(setups.begin(), setups.end(),
                                    [&](const DepthSetup& d) { return d.name == in.setup; });
       pair.emplace();
-      const PairRender pr = render_pair(*prec, it->reversed, in.size, 1.0, in.ratio, in.z,
-                                        in.d_rel * in.z, in.tilted, &*pair);
-      m.render_s = num(seconds(t0));
-      m.zfight = pr.fraction;
+      m.render_s = num(fastest([&](int r) {
+        PairImage again;
+        PairImage* img = r == 0 ? &*pair : &again;
+        const PairRender pr = render_pair(*prec, it->reversed, in.size, 1.0, in.ratio, in.z,
+                                          in.d_rel * in.z, in.tilted, img);
+        if (r == 0) m.zfight = pr.fraction;
+        back_end = std::min(back_end, img->stats.host.setup + img->stats.host.raster);
+      }));
       m.fb = &pair->fb;
       m.stats = &pair->stats;
       m.budgets = derive_budgets(*prec);
     }
-    const HostTimes& h = m.stats->host;
-    m.back_end_s = num(h.setup + h.raster);
+    m.back_end_s = num(back_end);
     if (tcfg) {
-      const auto t1 = Clock::now();
-      m.trep = timing::run_timing(*tcfg, recorder.trace());
-      m.timing_s = num(seconds(t1));
+      m.timing_s = num(fastest([&](int r) {
+        timing::TimingReport t = timing::run_timing(*tcfg, recorder.trace());
+        if (r == 0) m.trep = std::move(t);
+      }));
     } else if (in.kind == SweepInputKind::Scene) {
       m.timing_s = num(0.0);
     }
     if (spec.reference && in.kind == SweepInputKind::Scene) {
       // Only scenes have a float64 reference (the raster command and the z-fight study have
       // none): the accuracy columns of the other inputs are empty.
-      const auto t2 = Clock::now();
-      const ReferenceImage ref = render_reference(er->prepared);
-      m.rep = compare(er->main.fb, ref, er->prepared);
-      if (scene_casts_shadows(*sc)) {
-        // The shadow classification (compare_shadows): both renderers once more with no light
-        // casting shadows (timed with the reference).
-        Scene unshadowed = *sc;
-        for (SceneLight& l : unshadowed.lights)
-          l.casts_shadows = false;
-        const EffectsResult eu = render_effects(unshadowed, nullptr);
-        m.shadows = compare_shadows(er->main.fb, eu.main.fb, ref, render_reference(eu.prepared));
-      }
-      m.reference_s = num(seconds(t2));
+      m.reference_s = num(fastest([&](int r) {
+        const ReferenceImage ref = render_reference(er->prepared);
+        CompareReport rep = compare(er->main.fb, ref, er->prepared);
+        std::optional<ShadowReport> shadows;
+        if (scene_casts_shadows(*sc)) {
+          // The shadow classification (compare_shadows): both renderers once more with no light
+          // casting shadows (timed with the reference).
+          Scene unshadowed = *sc;
+          for (SceneLight& l : unshadowed.lights)
+            l.casts_shadows = false;
+          const EffectsResult eu = render_effects(unshadowed, nullptr);
+          shadows = compare_shadows(er->main.fb, eu.main.fb, ref, render_reference(eu.prepared));
+        }
+        if (r == 0) {
+          m.rep = std::move(rep);
+          m.shadows = std::move(shadows);
+        }
+      }));
     } else if (in.kind == SweepInputKind::Scene) {
       m.reference_s = num(0.0);
     }
@@ -389,7 +425,7 @@ ordered_json record_to_json(const PointRecord& r) {
   ordered_json scenes = ordered_json::array();
   for (const SceneResult& s : r.scenes)
     scenes.push_back({{"cells", s.cells}, {"host", s.host}});
-  return {{"spec_hash", hex64(r.spec_hash)},
+  return {{"run_key", hex64(r.key)},
           {"point", r.point},
           {"point_hash", hex64(r.point_hash)},
           {"scenes", scenes}};
@@ -409,7 +445,7 @@ PointRecord record_from_json(const json& j, const std::string& source) {
     }
     out = std::stoull(it->get<std::string>(), nullptr, 16);
   };
-  hex("spec_hash", r.spec_hash);
+  hex("run_key", r.key);
   hex("point_hash", r.point_hash);
   const auto p = j.find("point");
   if (p == j.end() || !p->is_number_integer()) return bad("no point");

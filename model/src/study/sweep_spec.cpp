@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <numeric>
 #include <set>
@@ -347,6 +348,9 @@ SweepSpec build(const json& root, const jsonr::Ctx& c, const std::string& source
   if (const json* t = top.opt("timing")) s.timing = jsonr::boolean(c, *t, "timing");
   canon["reference"] = s.reference;
   canon["timing"] = s.timing;
+  // Host time only: not in the canonical spec (sweep.csv does not depend on it), in the run key.
+  if (const json* h = top.opt("host_repeats"))
+    s.host_repeats = int(jsonr::integer(c, *h, "host_repeats", 1, kMaxHostRepeats));
 
   // Objectives: numeric columns of sweep.csv, each minimized.
   std::vector<std::string> allowed = {"cost_total_fa", "changed_color_px", "changed_depth_px"};
@@ -607,6 +611,98 @@ std::vector<SweepPoint> sweep_points(const SweepSpec& spec) {
     pts.push_back(std::move(p));
   }
   return pts;
+}
+
+namespace {
+
+// FNV-1a 64 of a file's bytes (any size: read in blocks).
+std::string file_digest(const std::string& path, const std::string& what) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw ConfigError("", what + ": cannot read " + printable(path) + " (for the run key)");
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  std::vector<char> buf(1 << 16);
+  while (f) {
+    f.read(buf.data(), std::streamsize(buf.size()));
+    for (std::streamsize i = 0; i < f.gcount(); ++i) {
+      h ^= std::uint8_t(buf[std::size_t(i)]);
+      h *= 0x100000001b3ull;
+    }
+  }
+  if (f.bad()) throw ConfigError("", what + ": error reading " + printable(path));
+  return hex64(h);
+}
+
+// The files a scene names: OBJ meshes, image textures, cube-map faces and crosses (resolved
+// paths, in the scene's order, without repeats).
+std::vector<std::string> scene_files(const Scene& sc) {
+  std::vector<std::string> v;
+  auto add = [&](const std::string& f) {
+    if (!f.empty() && std::find(v.begin(), v.end(), f) == v.end()) v.push_back(f);
+  };
+  auto tex = [&](const std::optional<TextureDesc>& t) {
+    if (t && t->source == TextureDesc::Source::File) add(t->file);
+  };
+  auto material = [&](const Material& m) {
+    tex(m.texture);
+    tex(m.bump_map);
+    tex(m.normal_map);
+    tex(m.displacement_map);
+    if (const auto& e = m.environment_map) {
+      if (e->source == CubeDesc::Source::Faces)
+        for (const std::string& f : e->faces)
+          add(f);
+      if (e->source == CubeDesc::Source::Cross) add(e->cross);
+    }
+  };
+  for (const Object& o : sc.objects) {
+    add(o.file);
+    if (o.material) material(*o.material);
+  }
+  for (const Material& m : sc.materials)
+    material(m);
+  return v;
+}
+
+}  // namespace
+
+ordered_json sweep_input_files(const SweepSpec& spec) {
+  const fs::path base = fs::path(spec.source).parent_path().lexically_normal();
+  auto shown = [&](const std::string& p) {
+    const fs::path rel = fs::path(p).lexically_normal().lexically_relative(base);
+    return rel.empty() ? p : rel.generic_string();
+  };
+  ordered_json out = ordered_json::array();
+  for (std::size_t s = 0; s < spec.scenes.size(); ++s) {
+    const std::string what = jsonr::index_path("scenes", s);
+    std::vector<std::string> files;
+    if (spec.inputs[s].kind == SweepInputKind::Scene) {
+      files.push_back(spec.scene_paths[s]);
+      for (const std::string& f : scene_files(load_scene(spec.scene_paths[s])))
+        files.push_back(f);
+    } else if (spec.inputs[s].kind == SweepInputKind::Triangles) {
+      files.push_back(spec.scene_paths[s]);
+    }
+    ordered_json list = ordered_json::array();
+    for (const std::string& f : files)
+      list.push_back({{"file", shown(f)}, {"fnv1a64", file_digest(f, what)}});
+    out.push_back({{"scene", spec.scenes[s]}, {"files", list}});
+  }
+  return out;
+}
+
+std::uint64_t sweep_run_key(const SweepSpec& spec, const ordered_json& inputs,
+                            const std::string& revision, const std::string& model_version) {
+  // The contents only (a file's digest, not its path: the same inputs under another working
+  // directory give the same key).
+  std::string text = spec.canonical.dump() + "\ninputs:";
+  for (const auto& in : inputs) {
+    text += "\n";
+    for (const auto& f : in.at("files"))
+      text += f.at("fnv1a64").get<std::string>() + " ";
+  }
+  text += "\nrevision:" + revision + "\nmodel_version:" + model_version +
+          "\nhost_repeats:" + std::to_string(spec.host_repeats);
+  return fnv1a64(text);
 }
 
 std::string record_name(const SweepPoint& p) {

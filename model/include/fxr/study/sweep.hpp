@@ -33,6 +33,9 @@ struct SweepAxis {
   std::vector<std::string> where;  // per value: "SPEC, line N" (for messages)
 };
 
+inline constexpr int kDefaultHostRepeats = 3;
+inline constexpr int kMaxHostRepeats = 1000;
+
 enum class SweepDesign { Grid, Random, Lhs, OneAtATime, List };
 // A value index meaning "this axis is not overridden at this point".
 inline constexpr std::size_t kNotSet = ~std::size_t(0);
@@ -73,8 +76,12 @@ struct SweepSpec {
   int samples = 0;                               // random / lhs: points besides the baseline
   std::vector<std::vector<std::size_t>> listed;  // list: per point, per axis, a value index
   std::uint64_t seed = 1;
-  bool reference = true;                // compare against the float64 reference
-  bool timing = true;                   // run the timing model
+  bool reference = true;  // compare against the float64 reference
+  bool timing = true;     // run the timing model
+  // host.csv: each host time is the minimum over this many runs of the same work (the spec's
+  // "host_repeats", or --host-repeats). Not in `canonical` (sweep.csv does not depend on it); in
+  // the run key.
+  int host_repeats = kDefaultHostRepeats;
   std::vector<std::string> objectives;  // pareto.csv: sweep.csv columns, each minimized
   nlohmann::ordered_json canonical;     // the spec normalized: what the hash covers
   std::uint64_t hash = 0;               // FNV-1a 64 of canonical.dump()
@@ -121,7 +128,7 @@ struct SceneResult {
   std::vector<std::string> host;
 };
 struct PointRecord {
-  std::uint64_t spec_hash = 0;
+  std::uint64_t key = 0;  // the run key (sweep_run_key) of the sweep that wrote it
   int point = 0;
   std::uint64_t point_hash = 0;
   std::vector<SceneResult> scenes;
@@ -160,6 +167,19 @@ std::string pareto_csv(const SweepSpec& spec, const std::vector<PointRecord>& re
 // The indices of the non-dominated vectors (every objective minimized): v is dominated when
 // some w is <= in every objective and < in one. Equal vectors do not dominate each other.
 std::vector<std::size_t> pareto_front(const std::vector<std::vector<double>>& objectives);
+
+// The files an input reads, each with the FNV-1a 64 of its bytes (sweep.json's "inputs"): per
+// entry of `scenes`, {"scene": LABEL, "files": [{"file": PATH, "fnv1a64": HEX}, ...]}: a scene
+// file, then the OBJ meshes, image textures and cube-map faces it names (as the scene loads
+// without overrides); a triangle list's file; a z-fight pair none. PATH is relative to the spec's
+// directory. Throws ConfigError for a file that cannot be read.
+nlohmann::ordered_json sweep_input_files(const SweepSpec& spec);
+// The run key: what a point's record depends on besides the point: FNV-1a 64 of the canonical
+// spec, the inputs' digests (their contents only, not their paths), the fxraster revision, the
+// model version and host_repeats. Records and sweep.json carry it; a resumed run or a merge
+// refuses another key.
+std::uint64_t sweep_run_key(const SweepSpec& spec, const nlohmann::ordered_json& inputs,
+                            const std::string& revision, const std::string& model_version);
 
 // FNV-1a, 64 bits (the hashes of specs and points), and its 16-digit hex form.
 std::uint64_t fnv1a64(const std::string& text);
