@@ -5,6 +5,11 @@
 #   scripts/slurm-single-node.sh start DIR   # config, state and logs under DIR; waits for idle
 #   scripts/slurm-single-node.sh stop DIR    # stops what `start DIR` started (by its pid files)
 #
+# Exit status of start: 0 the node is up and idle; 3 this machine cannot run one (not root, or
+# slurm-wlm / munge not installed) — the only status tests/sweep reports as a skip (and not even
+# that under FXR_REQUIRE_SLURM=1); 1 the daemons did not come up (logs in DIR/log); 2 usage; any
+# other a failed command.
+#
 # Needs root and the Debian packages slurm-wlm and munge (scripts/install-deps.sh). Every wait is
 # bounded. The daemons are stopped by the PIDs this script recorded, after checking each one's
 # process name; never by name.
