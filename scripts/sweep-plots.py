@@ -10,7 +10,12 @@ Writes, into OUT_DIR (default: the CSV's directory):
   knobs.png            one panel per axis: the metric against the axis's value at the points
                        that set that axis alone (the others at the baseline), one line per scene,
                        the baseline dashed.
-Rows whose status is not "ok" are left out. Needs python3-matplotlib (scripts/install-deps.sh).
+Only scenes and axes with data get a panel (a figure without any is not written). z-fight pairs
+(scenes "zfight ...": no colour error, no cycles) share one panel of zfight_fraction against the
+cost in error_vs_cost.png (and against cycles where they have any), and knobs.png gets a
+zfight_fraction panel for each axis that changes some pair's fraction (the others are named on
+stdout). Rows whose status is not "ok" are left out. Needs python3-matplotlib
+(scripts/install-deps.sh); ctest `plots` runs it on the committed sweeps.
 """
 import argparse
 import csv
