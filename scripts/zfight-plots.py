@@ -157,7 +157,8 @@ def resolution(setup, summary, curves, out):
                        Line2D([], [], ls="", marker="o", mfc="none", color="0.3",
                               label="measured, facing pair")],
               fontsize=8, loc="lower right")
-    note = f" ({unresolved} unresolved within the sweep not shown)" if unresolved else ""
+    note = f"\n({unresolved} configurations unresolved within the sweep not shown)" \
+        if unresolved else ""
     ax.set_title(f"{setup}: depth resolution against distance, lines analytic, "
                  f"marks measured{note}", fontsize=10)
     name = f"resolution_{setup}.png"
