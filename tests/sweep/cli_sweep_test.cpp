@@ -381,6 +381,49 @@ TEST_F(CliSweep, ShadowColumnsSeeAcne) {
   EXPECT_GT(acne, 10 * base + 1000) << "baseline " << base << ", no bias " << acne;
 }
 
+// The texture columns: the tiny quad (64 pixels, tests/common/tiny_scene.hpp) with a black and
+// white checker texture has all its 64 pixels textured (each changes colour when the texture is
+// made constant); the untextured quad has empty texture cells.
+TEST_F(CliSweep, TextureColumnsCoverTheTexturedPixels) {
+  write("tex.json", fxr::test::tiny_scene("gouraud", R"({"texture": {"pattern": "checker",
+      "size": 8, "cells": 2, "color0": [1, 1, 1], "color1": [0, 0, 0], "mip": "none"}})"));
+  const std::string s = write(
+      "tex_spec.json",
+      R"({"scenes": ["tex.json", "quad.json"], "axes": {"precision.texture.subtexel_bits": [2]}})");
+  sweep(s, "out", "--host-repeats 1");
+  std::istringstream in(csv("out"));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> head;
+  for (std::stringstream h(line); std::getline(h, line, ',');)
+    head.push_back(line);
+  const auto col = [&](const std::string& n) {
+    return std::size_t(std::find(head.begin(), head.end(), n) - head.begin());
+  };
+  ASSERT_LT(col("texture_color_max"), head.size());
+  EXPECT_EQ(col("texture_px"), col("shadow_mismatch_px") + 1);
+  int rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> c;
+    for (std::stringstream r(line); std::getline(r, line, ',');)
+      c.push_back(line);
+    c.resize(head.size());
+    if (c[col("scene")] == "tex.json") {
+      EXPECT_EQ(c[col("texture_px")], "64");
+      const double mean = std::stod(c[col("texture_color_mean")]);
+      const double max = std::stod(c[col("texture_color_max")]);
+      EXPECT_GE(mean, 0);
+      EXPECT_GE(max, mean);
+      EXPECT_LE(max, 255);
+    } else {
+      EXPECT_EQ(c[col("texture_px")], "");
+      EXPECT_EQ(c[col("texture_color_mean")], "");
+    }
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4);
+}
+
 TEST_F(CliSweep, DryRunPrintsThePointsAndWritesNothing) {
   const std::string s =
       spec("grid.json", kGrid, R"(, "design": {"type": "lhs", "points": 5, "seed": 3})");

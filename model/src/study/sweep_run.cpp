@@ -39,7 +39,8 @@ std::vector<std::string> metric_columns(const SweepSpec& s) {
     for (const char* c :
          {"coverage_mismatch", "fragment_count_mismatch", "depth_unit", "depth_p50", "depth_p99",
           "depth_max", "depth_mean", "eye_max", "eye_rel_max", "color_max", "color_mean", "psnr_db",
-          "color_pixels_off", "shadow_px", "shadow_mismatch_px"})
+          "color_pixels_off", "shadow_px", "shadow_mismatch_px", "texture_px", "texture_color_mean",
+          "texture_color_max"})
       v.push_back(c);
   }
   v.push_back("changed_color_px");
@@ -177,6 +178,60 @@ PrecisionConfig sweep_input_precision(const SweepSpec& spec, int scene,
 
 namespace {
 
+// The texture error (docs/sweep.md, texture_px ...): the colour error of the pixels whose
+// reference colour comes from a 2D colour texture (material.texture), found as the shadowed
+// pixels are: the pixels the reference writes whose RGBA8 colour changes when every colour
+// texture is replaced by a constant one. Over them, |model - ref * 255| per R, G, B channel (as
+// color_mean and color_max are over every pixel, docs/reference.md).
+struct TextureError {
+  std::uint64_t pixels = 0;
+  double mean = 0, max = 0;
+};
+
+bool scene_has_textures(const Scene& sc) {
+  return std::any_of(sc.objects.begin(), sc.objects.end(),
+                     [](const Object& o) { return o.material && o.material->texture; });
+}
+
+// The scene with every object's colour texture a 1 x 1 procedural texture of one colour (an
+// unlikely one, so that a texel equal to it is rare), the sampler state kept.
+Scene constant_textures(Scene sc) {
+  for (Object& o : sc.objects)
+    if (o.material && o.material->texture) {
+      TextureDesc& t = *o.material->texture;
+      t.source = TextureDesc::Source::Checker;
+      t.file.clear();
+      t.size = 1;
+      t.cells = 1;
+      t.color0 = t.color1 = {0.51, 0.27, 0.13, 1};
+    }
+  return sc;
+}
+
+TextureError texture_error(const Framebuffer& fb, const ReferenceImage& ref,
+                           const ReferenceImage& flat) {
+  TextureError t;
+  double sum = 0;
+  auto rgba8 = [](double v) { return std::nearbyint(std::clamp(v, 0.0, 1.0) * 255.0); };
+  for (std::size_t i = 0; i < fb.color.size(); ++i) {
+    if (!ref.written[i]) continue;
+    bool textured = false;
+    for (int c = 0; c < 4; ++c)
+      textured =
+          textured || rgba8(ref.rgba[i][std::size_t(c)]) != rgba8(flat.rgba[i][std::size_t(c)]);
+    if (!textured) continue;
+    ++t.pixels;
+    for (int c = 0; c < 3; ++c) {
+      const double e =
+          std::fabs(double(fb.color[i][std::size_t(c)]) - ref.rgba[i][std::size_t(c)] * 255.0);
+      t.max = std::max(t.max, e);
+      sum += e;
+    }
+  }
+  if (t.pixels) t.mean = sum / (3.0 * double(t.pixels));
+  return t;
+}
+
 // What one render gives the measurements.
 struct Rendered {
   const Framebuffer* fb = nullptr;
@@ -186,6 +241,7 @@ struct Rendered {
   std::optional<timing::TimingReport> trep;
   std::optional<CompareReport> rep;
   std::optional<ShadowReport> shadows;  // scenes with a light casting shadows
+  std::optional<TextureError> texture;  // scenes with a 2D colour texture
   std::optional<double> zfight;
   std::string render_s, back_end_s, timing_s, reference_s;  // host.csv's cells
 };
@@ -325,9 +381,16 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
           const EffectsResult eu = render_effects(unshadowed, nullptr);
           shadows = compare_shadows(er->main.fb, eu.main.fb, ref, render_reference(eu.prepared));
         }
+        std::optional<TextureError> texture;
+        if (scene_has_textures(er->prepared)) {
+          // The textured pixels: the reference once more with every colour texture constant.
+          const ReferenceImage flat = render_reference(constant_textures(er->prepared));
+          texture = texture_error(er->main.fb, ref, flat);
+        }
         if (r == 0) {
           m.rep = std::move(rep);
           m.shadows = std::move(shadows);
+          m.texture = texture;
         }
       }));
     } else if (in.kind == SweepInputKind::Scene) {
@@ -362,8 +425,11 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
     c.push_back(num(rep->color_pixels_off));
     c.push_back(m.shadows ? num(m.shadows->reference_shadowed) : "");
     c.push_back(m.shadows ? num(m.shadows->mismatch) : "");
+    c.push_back(m.texture ? num(m.texture->pixels) : "");
+    c.push_back(m.texture && m.texture->pixels ? num(m.texture->mean) : "");
+    c.push_back(m.texture && m.texture->pixels ? num(m.texture->max) : "");
   } else if (spec.reference) {
-    c.resize(c.size() + 15);  // no reference for this input
+    c.resize(c.size() + 18);  // no reference for this input
   }
   // Pixels that differ from the baseline's render of the scene (0 for the baseline itself; every
   // pixel when the framebuffer size differs).

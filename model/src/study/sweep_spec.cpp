@@ -34,12 +34,19 @@ inline constexpr int kMaxValues = 10000;    // values of one axis
 // The metric columns an objective may name (sweep_columns() has them when the spec measures
 // them: reference metrics need "reference", cycles need "timing").
 const std::vector<std::string>& reference_metrics() {
-  static const std::vector<std::string> v = {"coverage_mismatch", "fragment_count_mismatch",
-                                             "depth_p50",         "depth_p99",
-                                             "depth_max",         "depth_mean",
-                                             "eye_max",           "color_max",
-                                             "color_mean",        "color_pixels_off",
-                                             "shadow_mismatch_px"};
+  static const std::vector<std::string> v = {"coverage_mismatch",
+                                             "fragment_count_mismatch",
+                                             "depth_p50",
+                                             "depth_p99",
+                                             "depth_max",
+                                             "depth_mean",
+                                             "eye_max",
+                                             "color_max",
+                                             "color_mean",
+                                             "color_pixels_off",
+                                             "shadow_mismatch_px",
+                                             "texture_color_mean",
+                                             "texture_color_max"};
   return v;
 }
 
