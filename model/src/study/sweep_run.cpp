@@ -1,10 +1,10 @@
 // One sweep point on one scene, its record, and the CSVs assembled from the records
 // (fxr/study/sweep.hpp, docs/sweep.md).
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <limits>
 #include <sstream>
 
@@ -28,7 +28,6 @@ namespace fxr::study {
 
 using nlohmann::json;
 using nlohmann::ordered_json;
-using Clock = std::chrono::steady_clock;
 
 namespace {
 
@@ -97,8 +96,13 @@ std::string csv_line(const std::vector<std::string>& cells) {
   return line.append("\n");
 }
 
-double seconds(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
+// The process's CPU time in seconds. Host times are CPU time, not wall time: on a shared
+// machine a run that waits for a core (another worker, someone's build) is not charged for the
+// wait, which wall time doubles on two busy cores.
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
 std::vector<std::string> identity(const SweepSpec& spec, const SweepPoint& p, int scene) {
@@ -289,15 +293,17 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
   std::optional<PairImage> pair;
   Rendered m;
   m.precision = *prec;
-  // Host times: the minimum over host_repeats runs of the same work (the first run's results
-  // are kept; the others are timed and dropped). A noisy machine slows runs, never speeds them.
+  // Host times: the CPU time of the work, the minimum over host_repeats runs of it (the first
+  // run's results are kept; the others are timed and dropped): a noisy machine slows runs, never
+  // speeds them. host_back_end_s is the pipeline's own (wall-clock) setup + raster time, the
+  // minimum over the same runs.
   const int reps = std::max(1, spec.host_repeats);
   auto fastest = [&](auto&& work) {
     double best = std::numeric_limits<double>::infinity();
     for (int r = 0; r < reps; ++r) {
-      const auto t = Clock::now();
+      const double t = cpu_seconds();
       work(r);
-      best = std::min(best, seconds(t));
+      best = std::min(best, cpu_seconds() - t);
     }
     return best;
   };
