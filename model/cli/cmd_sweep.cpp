@@ -8,6 +8,7 @@
 // DIR/pareto.csv from the records; the shards of a sharded run are assembled by sweep-merge.
 // --jobs N forks N worker processes (each a share of the points); the records, and so the CSVs,
 // do not depend on N.
+#include <malloc.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -201,6 +202,14 @@ void run_points(const SweepSpec& spec, std::uint64_t key, const std::vector<Swee
                 const std::vector<std::size_t>& todo, const std::string& dir,
                 const std::function<void(std::size_t)>& progress) {
   if (todo.empty()) return;
+  // A warm-up pass over the scenes, untimed and discarded: a process's first renders pay for its
+  // allocator's first touches (page faults of new memory), which would otherwise fall on the
+  // baseline's host times alone (2.3x the default scene's on a worker's first point). The
+  // records do not depend on it.
+  SweepSpec once = spec;
+  once.host_repeats = 1;
+  for (std::size_t s = 0; s < spec.scenes.size(); ++s)
+    (void)run_sweep_scene(once, pts[0], int(s), nullptr, nullptr);
   std::vector<SweepBaseline> base(spec.scenes.size());
   PointRecord base_rec{key, 0, pts[0].hash, {}};
   for (std::size_t s = 0; s < spec.scenes.size(); ++s)
@@ -275,6 +284,12 @@ std::size_t invalid_rows(const SweepSpec& spec, const std::vector<PointRecord>& 
 }
 
 int cmd_sweep(const SweepOptions& o) {
+  // Host times depend on the allocator: glibc raises its mmap threshold as large blocks are
+  // freed, so the first points of a process page-fault fresh memory that later points reuse. A
+  // fixed threshold (the largest, 32 MiB) and no trimming give every point the same allocator
+  // (set before the workers fork; the records do not depend on it).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   SweepSpec spec = load_sweep_spec(o.spec);
   if (!o.host_repeats.empty())
     spec.host_repeats = int(parse_uint("--host-repeats", o.host_repeats, 1, kMaxHostRepeats));
