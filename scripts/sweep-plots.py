@@ -2,6 +2,7 @@
 """Plots of an `fxraster sweep` from its sweep.csv alone (docs/sweep.md, "Plots").
 
     python3 scripts/sweep-plots.py DIR_OR_SWEEP_CSV [-o OUT_DIR] [--metric COLUMN]
+    python3 scripts/sweep-plots.py DIR --host-table   # the host-cost table, from DIR/host.csv
 
 Writes, into OUT_DIR (default: the CSV's directory):
   error_vs_cycles.png  the metric against the timing model's cycles, one panel per scene, the
@@ -14,7 +15,14 @@ Only scenes and axes with data get a panel (a figure without any is not written)
 (scenes "zfight ...": no colour error, no cycles) share one panel of zfight_fraction against the
 cost in error_vs_cost.png (and against cycles where they have any), and knobs.png gets a
 zfight_fraction panel for each axis that changes some pair's fraction (the others are named on
-stdout). Rows whose status is not "ok" are left out. Needs python3-matplotlib
+stdout). Rows whose status is not "ok" are left out.
+
+--host-table prints, from DIR/host.csv alone (no plot), a Markdown table of what each knob costs
+the simulation: per axis value, at the points that set that axis alone, the functional render's
+(host_render_s) and the timing run's (host_timing_s) host time relative to the baseline's on the
+same scene, the geometric mean over the scene files (z-fight pairs and triangle lists left out)
+and the range; each time is already the minimum of host_repeats runs (docs/sweep.md).
+Needs python3-matplotlib
 (scripts/install-deps.sh); ctest `plots` runs it on the committed sweeps.
 """
 import argparse
@@ -219,12 +227,54 @@ def knobs(rows, axes, scenes, metric, path):
     return layout(panels, path)
 
 
+def host_table(directory):
+    path = os.path.join(directory, "host.csv")
+    rows, axes = read(path)
+    for col in ("host_render_s", "host_timing_s"):
+        if col not in rows[0]:
+            sys.exit(f"sweep-plots: {path} has no column '{col}'")
+    ok = [x for x in rows if x["status"] == "ok" and not is_zfight(x["scene"])
+          and x["host_reference_s"] != ""]  # scene files only (lists have no reference time)
+    base = {x["scene"]: x for x in ok if x["point"] == "0"}
+    scenes = list(base)
+
+    def ratios(sel, col):
+        r = [num(x[col]) / num(base[x["scene"]][col]) for x in sel
+             if num(base[x["scene"]][col]) > 0 and not math.isnan(num(x[col]))]
+        if not r:
+            return "—"
+        g = math.exp(sum(math.log(v) for v in r) / len(r))
+        return f"{g:.2f} ({min(r):.2f}–{max(r):.2f})"
+
+    total = {c: sum(num(base[s][c]) for s in scenes) for c in ("host_render_s", "host_timing_s")}
+    print(f"Host time per knob value relative to the baseline on the same scene: geometric mean "
+          f"over {len(scenes)} scenes (range); from {path}. Baseline totals over the scenes: "
+          f"render {total['host_render_s']:.3f} s, timing {total['host_timing_s']:.3f} s.\n")
+    print("| knob | value | functional render | timing run |")
+    print("|---|---|---|---|")
+    for axis in axes:
+        values = []
+        for x in ok:
+            if x["point"] != "0" and x[axis] != "" and all(x[a] == "" for a in axes if a != axis):
+                if x[axis] not in values:
+                    values.append(x[axis])
+        for v in values:
+            sel = [x for x in ok if x[axis] == v and all(x[a] == "" for a in axes if a != axis)]
+            print(f"| `{axis}` | {v} | {ratios(sel, 'host_render_s')} | "
+                  f"{ratios(sel, 'host_timing_s')} |")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("input", help="a sweep directory or its sweep.csv")
     ap.add_argument("-o", "--out", help="output directory (default: the CSV's directory)")
     ap.add_argument("--metric", default="color_mean", help="the error column (default color_mean)")
+    ap.add_argument("--host-table", action="store_true",
+                    help="print the per-knob host-cost table from DIR/host.csv (no plots)")
     a = ap.parse_args()
+    if a.host_table:
+        host_table(a.input if os.path.isdir(a.input) else os.path.dirname(a.input))
+        return
     path = os.path.join(a.input, "sweep.csv") if os.path.isdir(a.input) else a.input
     rows, axes = read(path)
     if a.metric not in rows[0]:
