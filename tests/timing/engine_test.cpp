@@ -36,6 +36,48 @@ TEST(TimingEngine, OneStageNItemsAtRatePlusLatency) {
   }
 }
 
+// A dependency on a job further down (StageSpec::wait_for), by hand: a producer A of three
+// one-cycle jobs (latency 2) into B (FIFO 4, latency 1) of one-cycle jobs; A's third job waits
+// for B's first. Without it A hands over in cycles 0, 1, 2, B takes the items in 2, 3, 4 and the
+// frame is 5 cycles. With it: B's first job runs in cycle 2; A, visited after B in that cycle,
+// sees it finished in this cycle, not an earlier one, and waits (starved) until 3; its item is
+// usable from 5, B runs it in 5 (starved in 0, 1 and 4): 6 cycles. A's idle cycles: 4, 5.
+TEST(TimingEngine, AJobWaitsForADownstreamJobByHand) {
+  std::vector<StageSpec> st{StageSpec{"a", 2, 0, jobs(3, 1, 1)},
+                            StageSpec{"b", 1, 4, jobs(3, 1, 0)}};
+  ChainResult r = simulate_chain(st);
+  EXPECT_EQ(r.cycles, 5u);
+  st[0].wait_stage = 1;
+  st[0].wait_for = {0, 0, 1};
+  fxr::timing::ChainRecording rec;
+  r = simulate_chain(st, &rec);
+  EXPECT_EQ(r.cycles, 6u);
+  EXPECT_EQ(r.stages[0].busy, 3u);
+  EXPECT_EQ(r.stages[0].starved, 1u);
+  EXPECT_EQ(r.stages[0].stalled, 0u);
+  EXPECT_EQ(r.stages[0].idle, 2u);
+  EXPECT_EQ(r.stages[1].starved, 3u);
+  EXPECT_EQ(rec.stages[0].jobs[2].first, 3u);
+  EXPECT_EQ(rec.stages[1].jobs[2].first, 5u);
+  const ChainResult plain = simulate_chain(st);  // the recording changes nothing
+  EXPECT_EQ(plain.cycles, r.cycles);
+  EXPECT_EQ(plain.stages[0].starved, r.stages[0].starved);
+  EXPECT_EQ(plain.stages[1].starved, r.stages[1].starved);
+  // Waiting for B's last job: A's third job starts after B's second ran (cycle 3): cycle 4,
+  // its item usable from 6, B runs it in 6: 7 cycles.
+  st[0].wait_for = {0, 0, 2};
+  EXPECT_EQ(simulate_chain(st).cycles, 7u);
+  // Refused: a dependency on no stage further down, on a job that does not exist, or not one
+  // entry per job.
+  st[0].wait_for = {0, 0, 4};
+  EXPECT_THROW(simulate_chain(st), std::invalid_argument);
+  st[0].wait_for = {0, 1};
+  EXPECT_THROW(simulate_chain(st), std::invalid_argument);
+  st[0].wait_for = {0, 0, 1};
+  st[0].wait_stage = 0;
+  EXPECT_THROW(simulate_chain(st), std::invalid_argument);
+}
+
 TEST(TimingEngine, EmptyChainTakesNoCycles) {
   const ChainResult r = simulate_chain({StageSpec{"a", 3, 0, {}}, StageSpec{"b", 2, 4, {}}});
   EXPECT_EQ(r.cycles, 0u);

@@ -91,6 +91,19 @@ void check(const std::vector<StageSpec>& stages) {
       throw std::invalid_argument("timing: stage " + st.name + ": latency must be >= 1");
     if (s > 0 && st.fifo_depth < 1)
       throw std::invalid_argument("timing: stage " + st.name + ": FIFO depth must be >= 1");
+    if (!st.wait_for.empty()) {
+      if (st.wait_stage <= int(s) || std::size_t(st.wait_stage) >= stages.size() ||
+          st.wait_for.size() != st.jobs.size())
+        throw std::invalid_argument("timing: stage " + st.name +
+                                    ": dependencies on no stage further down, or not one per job");
+      const std::size_t n = stages[std::size_t(st.wait_stage)].jobs.size();
+      for (const std::uint32_t w : st.wait_for)
+        if (w > n)
+          throw std::invalid_argument("timing: stage " + st.name + ": a dependency on job " +
+                                      std::to_string(w - 1) + " of " +
+                                      stages[std::size_t(st.wait_stage)].name + " (" +
+                                      std::to_string(n) + " jobs)");
+    }
     if (s + 1 < stages.size()) {
       std::uint64_t out = 0, in = 0;
       for (const Job& j : st.jobs)
@@ -106,9 +119,9 @@ void check(const std::vector<StageSpec>& stages) {
   }
 }
 
-// Record, Mem: separate instantiations, so that the loop without a recording or a memory is the
-// one it always was (no per-cycle test of a recorder or a port).
-template <bool Record, bool Mem>
+// Record, Mem, Deps: separate instantiations, so that the loop without a recording, a memory or
+// dependencies is the one it always was (no per-cycle test of a recorder, a port or a wait).
+template <bool Record, bool Mem, bool Deps>
 ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
                      const MemoryChannel* memory) {
   check(stages);
@@ -118,6 +131,8 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
   std::vector<Fifo> fifo;
   fifo.reserve(S);
   std::vector<Runtime> rt(S);
+  std::vector<std::uint64_t> last_finish;  // per stage: the cycle its latest job finished
+  if constexpr (Deps) last_finish.assign(S, 0);
   std::size_t finished = 0;
   int max_latency = 1;
   for (std::size_t s = 0; s < S; ++s) {
@@ -156,11 +171,26 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
     last_count.assign(S, 0);
   }
 
+  // What the loop reads of each stage, side by side.
+  struct Hot {
+    const Job* jobs;
+    std::size_t n;
+    std::uint64_t latency;
+    const std::uint32_t* wait_for;  // null: no dependencies
+    std::size_t wait_stage;
+  };
+  std::vector<Hot> hot(S);
+  for (std::size_t s = 0; s < S; ++s) {
+    const StageSpec& st = stages[s];
+    hot[s] = Hot{st.jobs.data(), st.jobs.size(), std::uint64_t(st.latency),
+                 st.wait_for.empty() ? nullptr : st.wait_for.data(),
+                 st.wait_for.empty() ? 0 : std::size_t(st.wait_stage)};
+  }
   std::uint64_t now = 0, end = 0, last_progress = 0;
   std::uint64_t last_fill = 0;  // the latest return of a fill issued so far
   while (finished < S) {
     for (std::size_t s = S; s-- > 0;) {
-      const StageSpec& st = stages[s];
+      const Hot& st = hot[s];
       Runtime& r = rt[s];
       StageResult& out = res.stages[s];
       bool progress = false;
@@ -168,18 +198,39 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
       const MemPort* port = nullptr;
       if constexpr (Mem) port = ports[s].port;
       if (!r.active) {
-        if (r.next == st.jobs.size()) {
+        if (r.next == st.n) {
           ++out.idle;
           if constexpr (Record) note(rec->stages[s], StageState::Idle, now);
           continue;
         }
-        if (s > 0 && st.jobs[r.next].pops) {
-          if (!fifo[s].ready(now)) {
+        if constexpr (!Deps) {
+          if (s > 0 && st.jobs[r.next].pops) {
+            if (!fifo[s].ready(now)) {
+              ++out.starved;
+              if constexpr (Record) note(rec->stages[s], StageState::Starved, now);
+              continue;
+            }
+            fifo[s].pop();
+          }
+        } else {
+          const bool pops = s > 0 && st.jobs[r.next].pops;
+          if (pops && !fifo[s].ready(now)) {
             ++out.starved;
             if constexpr (Record) note(rec->stages[s], StageState::Starved, now);
             continue;
           }
-          fifo[s].pop();
+          if (st.wait_for && st.wait_for[r.next] != 0) {
+            // The job it waits for (jobs finish in order, at most one per cycle) must have
+            // finished before this cycle.
+            const std::size_t ws = st.wait_stage;
+            const std::size_t w = st.wait_for[r.next] - 1, next = rt[ws].next;
+            if (!(next > w && (next - 1 > w || last_finish[ws] < now))) {
+              ++out.starved;
+              if constexpr (Record) note(rec->stages[s], StageState::Starved, now);
+              continue;
+            }
+          }
+          if (pops) fifo[s].pop();
         }
         r.active = true;
         r.done = r.emitted = r.issued = 0;
@@ -235,7 +286,7 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
       const bool requests_done = !Mem || !port || r.issued == port->jobs[r.next].count;
       if (r.emitted < j.children && requests_done &&
           std::uint64_t(r.done) * j.children >= std::uint64_t(r.emitted + 1) * j.work) {
-        const std::uint64_t ready = std::max(now + std::uint64_t(st.latency), ready_from);
+        const std::uint64_t ready = std::max(now + st.latency, ready_from);
         if (s + 1 == S) {  // leaves the unit
           ++r.emitted;
           progress = true;
@@ -268,9 +319,10 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
         if (port) need = std::max<std::uint64_t>(need, port->jobs[r.next].count);
         out.busy += need;
         r.active = false;
+        if constexpr (Deps) last_finish[s] = now;
         if constexpr (Record) rec->stages[s].jobs[r.next].last = now;
-        end = std::max({end, now + std::uint64_t(st.latency), ready_from});
-        if (++r.next == st.jobs.size()) ++finished;
+        end = std::max({end, now + st.latency, ready_from});
+        if (++r.next == st.n) ++finished;
       }
     }
     if constexpr (Record) {
@@ -362,12 +414,23 @@ ChainResult simulate_chain(const std::vector<StageSpec>& stages, ChainRecording*
     throw std::invalid_argument("timing: stages with memory ports but no memory");
   if (memory && (memory->bytes_per_cycle < 1 || memory->latency < 0))
     throw std::invalid_argument("timing: memory bandwidth below 1 or latency below 0");
-  if (ports) {
-    return rec ? simulate<true, true>(stages, rec, memory)
-               : simulate<false, true>(stages, nullptr, memory);
+  bool deps = false;
+  for (const StageSpec& st : stages)
+    deps |= !st.wait_for.empty();
+  if (deps) {
+    if (ports) {
+      return rec ? simulate<true, true, true>(stages, rec, memory)
+                 : simulate<false, true, true>(stages, nullptr, memory);
+    }
+    return rec ? simulate<true, false, true>(stages, rec, nullptr)
+               : simulate<false, false, true>(stages, nullptr, nullptr);
   }
-  return rec ? simulate<true, false>(stages, rec, nullptr)
-             : simulate<false, false>(stages, nullptr, nullptr);
+  if (ports) {
+    return rec ? simulate<true, true, false>(stages, rec, memory)
+               : simulate<false, true, false>(stages, nullptr, memory);
+  }
+  return rec ? simulate<true, false, false>(stages, rec, nullptr)
+             : simulate<false, false, false>(stages, nullptr, nullptr);
 }
 
 }  // namespace fxr::timing

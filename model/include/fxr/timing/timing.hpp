@@ -16,6 +16,10 @@
 //     be taken from cycle c + latency on; a full FIFO stalls the producer (backpressure);
 //   - within a cycle the stages are visited from the last to the first, so a slot freed by a pop
 //     is usable by the producer in the same cycle;
+//   - a stage's job may wait for a job of a stage further down (StageSpec::wait_stage /
+//     wait_for): it starts only once that job has finished in an earlier cycle (a result fed
+//     back, e.g. the tile classifier's verdict on a parent tile before its children are tested);
+//     the cycles it waits count as starved;
 //   - the frame ends when the last job's result is valid: its last cycle + its stage's latency.
 // N one-cycle jobs through one stage of latency L take L + N - 1 cycles (unit_timing.hpp's
 // definition). Every cycle of every stage is busy (a job made progress), stalled (its job could
@@ -65,6 +69,11 @@ struct StageSpec {
   // port's MSHRs are outstanding; it hands over its items only after its last request, and an
   // item (or, in the last stage, the result) is valid no earlier than the fill it needs returns.
   std::shared_ptr<const MemPort> memory;
+  // Dependencies on a stage further down the chain (wait_stage > this stage's index): job j
+  // starts only once job wait_for[j] - 1 of that stage has finished in an earlier cycle
+  // (wait_for[j] == 0: no dependency). Empty: none at all.
+  int wait_stage = -1;
+  std::vector<std::uint32_t> wait_for;
 };
 
 // The one memory behind every port: requests are served in issue order, each taking bytes /
