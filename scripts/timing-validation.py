@@ -37,12 +37,13 @@ CASES = [
     ("fifo1_big", "micro", FR + "big.txt", F1, 2),
     ("fifo1_fullscreen", "micro", FR + "fullscreen.txt", F1, 2),
     ("fifo1_tiny", "micro", FR + "tiny.txt", F1, 2),
-    ("needles", "hard", FR + "needles.txt", LIST, 5),
-    ("ties", "hard", FR + "ties.txt", LIST, 5),
-    ("overlap", "hard", FR + "overlap.txt", LIST, 5),
-    ("fifo1_overlap", "hard", FR + "overlap.txt", F1, 5),
-    ("clusters", "hard", FR + "clusters.txt", LIST, 5),
-    ("fifo1_clusters", "hard", FR + "clusters.txt", F1, 5),
+    ("fifo1_slivers", "micro", FR + "slivers.txt", F1, 2),
+    ("needles", "hard", FR + "needles.txt", LIST, 1),
+    ("ties", "hard", FR + "ties.txt", LIST, 1),
+    ("overlap", "hard", FR + "overlap.txt", LIST, 1),
+    ("fifo1_overlap", "hard", FR + "overlap.txt", F1, 1),
+    ("clusters", "hard", FR + "clusters.txt", LIST, 1),
+    ("fifo1_clusters", "hard", FR + "clusters.txt", F1, 1),
     ("mixed", "random", FR + "mixed.txt", LIST, 5),
     ("t8_mixed", "random", FR + "mixed.txt", T8, 5),
     ("fifo1_mixed", "random", FR + "mixed.txt", F1, 5),
@@ -53,9 +54,8 @@ CASES = [
      S256 + ["--set", 'scissor={"x":36,"y":21,"width":151,"height":179}'], 5),
     ("t8_scene_intersecting", "scene", "scenes/intersecting.json",
      S256 + ["--set", "precision.depth_format=d32f", "--set", "precision.tile_levels=[8]"], 5),
-    ("fifo1_slivers", "fifo1-walk", FR + "slivers.txt", F1, 4),
-    ("fifo1_needles", "fifo1-walk", FR + "needles.txt", F1, 5),
-    ("fifo1_ties", "hard", FR + "ties.txt", F1, 5),
+    ("fifo1_needles", "hard", FR + "needles.txt", F1, 1),
+    ("fifo1_ties", "hard", FR + "ties.txt", F1, 1),
 ]
 
 
@@ -77,8 +77,8 @@ def main():
     ap.add_argument("--timing-set", action="append", default=[],
                     help="KEY=VALUE passed to every run (a study of the configuration)")
     ap.add_argument("--coverage-fifo-offset", type=int, default=None,
-                    help="run the model with coverage.fifo = the RTL's tile FIFO + K (the "
-                         "calibration of docs/timing-validation.md; default: the checked-in + 1)")
+                    help="run the model with coverage.fifo = the RTL's tile FIFO + K (a study; "
+                         "default: the checked-in coverage.fifo, the tile FIFO itself)")
     a = ap.parse_args()
     os.chdir(ROOT)
     os.makedirs(a.out, exist_ok=True)
@@ -118,7 +118,7 @@ def main():
             "match" if j["mismatched_pixels"] == 0 else "%d MISMATCH" % j["mismatched_pixels"]))
     errs = [abs(r[5]["error_pct"]) for r in rows]
     print()
-    for cls in ["micro", "hard", "random", "scene", "fifo1-walk", None]:
+    for cls in ["micro", "hard", "random", "scene", None]:
         sel = [r for r in rows if cls is None or r[1] == cls]
         e = [abs(r[5]["error_pct"]) for r in sel]
         print("- %s: %d cases, MAE %.2f %%, max %.2f %%" % (cls or "all", len(sel), sum(e) / len(e), max(e)))
@@ -141,7 +141,7 @@ def main():
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         fig, ax = plt.subplots(figsize=(6.4, 6.0))
-        marks = {"micro": "o", "hard": "s", "random": "^", "scene": "D", "fifo1-walk": "x"}
+        marks = {"micro": "o", "hard": "s", "random": "^", "scene": "D"}
         for cls, m in marks.items():
             sel = [r for r in rows if r[1] == cls]
             if sel:

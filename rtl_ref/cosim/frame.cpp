@@ -514,14 +514,15 @@ int run_frame(const Options& o, bool fifo1) {
   // The model's FIFO in front of a stage, from the RTL's (docs/timing-validation.md, "The
   // configuration"): the coverage and depth units' pipeline stages hold a quad each (valid/ready
   // per stage), so the FIFO behind a unit of latency L is the RTL's FIFO + L slots; the tile
-  // classifier's stages hold tiles under test, most of them rejected, and a tile that cannot
-  // enter the tile FIFO stops it: the coverage FIFO is the RTL's tile FIFO + 1 (calibrated).
+  // classifier's stages are a stage of the model's own (tile_class, with tile_walk.tile_jobs:
+  // a test per stage, the head's hand-over refused by a full tile FIFO holding those behind it),
+  // so the coverage FIFO is the RTL's tile FIFO.
   const int lc = timing::coverage_quad_timing().latency, ld = timing::depth_unit_timing().latency;
-  if (tc.tile_walk.fifo != var->v.F_TRI || tc.coverage.fifo != var->v.F_TILE + 1 ||
+  if (tc.tile_walk.fifo != var->v.F_TRI || tc.coverage.fifo != var->v.F_TILE ||
       tc.depth.fifo != var->v.F_QUAD + lc || tc.rop.fifo != var->v.F_ROP + ld)
     throw InputError(tpath + ": the FIFO depths differ from the RTL's (" + var->v.name +
                      ": tile_walk.fifo = F_TRI = " + std::to_string(var->v.F_TRI) +
-                     ", coverage.fifo = F_TILE + 1 = " + std::to_string(var->v.F_TILE + 1) +
+                     ", coverage.fifo = F_TILE = " + std::to_string(var->v.F_TILE) +
                      ", depth.fifo = F_QUAD + " + std::to_string(lc) + " = " +
                      std::to_string(var->v.F_QUAD + lc) + ", rop.fifo = F_ROP + " +
                      std::to_string(ld) + " = " + std::to_string(var->v.F_ROP + ld) + ")");
@@ -581,7 +582,13 @@ int run_frame(const Options& o, bool fifo1) {
   for (const BlockCounts& bc : r.blocks) {
     const auto it = std::find_if(rep.stages.begin(), rep.stages.end(),
                                  [&](const timing::StageResult& s) { return s.name == bc.name; });
-    const timing::StageResult m = it != rep.stages.end() ? *it : timing::StageResult{};
+    timing::StageResult m = it != rep.stages.end() ? *it : timing::StageResult{};
+    // The RTL counts the walk stalled while the classifier's head is refused: with the model's
+    // classifier a stage of its own (tile_walk.tile_jobs), that stage's stalled cycles.
+    const auto cls =
+        std::find_if(rep.stages.begin(), rep.stages.end(),
+                     [](const timing::StageResult& s) { return s.name == "tile_class"; });
+    if (bc.name == "tile_walk" && cls != rep.stages.end()) m.stalled = cls->stalled;
     std::printf("    %-10s %10llu %10llu %10llu %10llu %10llu %10llu\n", bc.name.c_str(),
                 (unsigned long long)bc.busy, (unsigned long long)m.busy,
                 (unsigned long long)bc.stalled, (unsigned long long)m.stalled,

@@ -94,7 +94,7 @@ TEST_F(FrameCosim, BadInputIsExit2NamingIt) {
 
 TEST_F(FrameCosim, ACycleErrorOverTheBoundFails) {
   // The default configuration of the timing model (not the RTL's) is far off this RTL.
-  std::ofstream(path("t.json")) << "{\"tile_walk\": {\"fifo\": 4}, \"coverage\": {\"fifo\": 5}, "
+  std::ofstream(path("t.json")) << "{\"tile_walk\": {\"fifo\": 4}, \"coverage\": {\"fifo\": 4}, "
                                    "\"depth\": {\"fifo\": 11}, \"rop\": {\"fifo\": 14}, "
                                    "\"memory\": {\"enabled\": false}}\n";
   const Proc r = frame(kFrames + "tiny.txt --size 256x256 --window --timing-config " +
@@ -106,7 +106,7 @@ TEST_F(FrameCosim, ACycleErrorOverTheBoundFails) {
 
 TEST_F(FrameCosim, TheMemorySystemIsRefused) {  // the RTL's memories are ideal
   std::ofstream(path("m.json")) << "{\"tile_walk\": {\"tiles_per_cycle\": [1], \"fifo\": 4}, "
-                                   "\"coverage\": {\"fifo\": 5}, \"depth\": {\"fifo\": 11}, "
+                                   "\"coverage\": {\"fifo\": 4}, \"depth\": {\"fifo\": 11}, "
                                    "\"rop\": {\"fifo\": 14}}\n";
   const Proc r =
       frame(kFrames + "big.txt --size 256x256 --window --timing-config " + path("m.json"));

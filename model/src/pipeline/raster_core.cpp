@@ -105,8 +105,9 @@ void RasterCore::walk(const SetupTriangle& tri, const back_end::Targets& targets
         if (s->rec) s->rec->tile_group(tile_group_work(tiles, s->levels, quads.size()), s->emits);
         back_end::run_quads(quads, s->targets, s->depth, s->colour, s->rec, s->channels);
       },
-      rec_ ? &emits_ : nullptr);
+      rec_ ? &emits_ : nullptr, rec_ ? &tests_ : nullptr);
   if (rec_ && tail.any()) rec_->tile_group(tile_group_work(tail, levels, 0), emits_);
+  if (rec_) rec_->tile_tests(tests_);
   stats_.depth.tested += depth.tested;
   stats_.depth.passed += depth.passed;
   stats_.depth.failed += depth.tested - depth.passed;

@@ -60,7 +60,7 @@ class Walker {
  public:
   Walker(const RasterConfig& cfg, const SetupTriangle& tri, std::vector<Quad>& out,
          RasterStats& stats, Probe probe, const QuadSink* sink = nullptr,
-         std::vector<std::uint32_t>* emits = nullptr)
+         std::vector<std::uint32_t>* emits = nullptr, std::vector<WalkTest>* tests = nullptr)
       : S_(cfg.subpixel_bits),
         unit_(std::int64_t(1) << (S_ + 1)),
         half_(std::int64_t(1) << S_),
@@ -70,7 +70,8 @@ class Walker {
         stats_(stats),
         probe_(probe),
         sink_(sink),
-        emits_(emits) {
+        emits_(emits),
+        tests_(tests) {
     for (int i = 0; i < 3; ++i) {
       a_[i] = tri.edge[i].a;
       b_[i] = tri.edge[i].b;
@@ -128,6 +129,10 @@ class Walker {
   void note_emit() {
     if (emits_) emits_->push_back(group_tests_);
   }
+  // A tile test and its outcome, in walk order (rasterize_streamed's `tests`).
+  void note_test(int level, WalkOutcome o, std::uint32_t quads = 0) {
+    if (tests_) tests_->push_back(WalkTest{quads, std::uint8_t(level), o});
+  }
 
   void tile(int level, int tx, int ty) {
     ++group_.tested[level];
@@ -147,17 +152,20 @@ class Walker {
     const TileTest test = tile_test(e, hi_[level], lo_[level]);  // fxr/raster/raster.hpp
     if (test == TileTest::Reject) {  // some edge is outside at all four corners
       ++group_.rejected[level];
+      note_test(level, WalkOutcome::Reject);
       return;
     }
     const bool inside = tx >= bb_.x0 && ty >= bb_.y0 && tx + T <= bb_.x1 && ty + T <= bb_.y1;
     if (test == TileTest::Accept && inside) {
       ++group_.accepted[level];
       note_emit();
+      note_test(level, WalkOutcome::Accept, std::uint32_t(T / 2) * std::uint32_t(T / 2));
       emit_full(tx, ty, T);
       return;
     }
     ++group_.partial[level];
     if (level + 1 < levels_) {
+      note_test(level, WalkOutcome::Descend);
       const int C = size_[level + 1];
       const int x0 = std::max(tx, bb_.x0 & ~(C - 1)), x1 = std::min(tx + T, bb_.x1);
       const int y0 = std::max(ty, bb_.y0 & ~(C - 1)), y1 = std::min(ty + T, bb_.y1);
@@ -167,7 +175,10 @@ class Walker {
       }
     } else {
       note_emit();
+      note_test(level, WalkOutcome::Partial);
+      const std::size_t before = out_.size();
       quads(tx, ty, T, e, inside);
+      if (tests_) tests_->back().quads = std::uint32_t(out_.size() - before);
     }
   }
 
@@ -235,6 +246,7 @@ class Walker {
   Probe probe_;
   const QuadSink* sink_;
   std::vector<std::uint32_t>* emits_;
+  std::vector<WalkTest>* tests_;
   TileCounts group_;               // tile tests since the last hand-over to the sink
   std::uint32_t group_tests_ = 0;  // their number, all levels
   std::array<std::int64_t, 3> a_{}, b_{}, c_{}, dx_{}, dy_{};
@@ -251,10 +263,11 @@ void rasterize(const RasterConfig& cfg, const SetupTriangle& tri, std::vector<Qu
 
 TileCounts rasterize_streamed(const RasterConfig& cfg, const SetupTriangle& tri,
                               std::vector<Quad>& scratch, RasterStats& stats, const QuadSink& sink,
-                              std::vector<std::uint32_t>* emits) {
+                              std::vector<std::uint32_t>* emits, std::vector<WalkTest>* tests) {
   scratch.clear();
   if (emits) emits->clear();
-  return Walker<NoProbe>(cfg, tri, scratch, stats, NoProbe{}, &sink, emits).run();
+  if (tests) tests->clear();
+  return Walker<NoProbe>(cfg, tri, scratch, stats, NoProbe{}, &sink, emits, tests).run();
 }
 
 void rasterize_probed(const RasterConfig& cfg, const SetupTriangle& tri, std::vector<Quad>& out,

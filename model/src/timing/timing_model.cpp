@@ -1,6 +1,7 @@
 // The raster unit's stages built from a traced pass (fxr/timing/timing.hpp, docs/timing.md
 // "Stages"), the frame report and its JSON / text forms.
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -170,6 +171,75 @@ std::vector<Job> walk_jobs(const TimingConfig& c, const PassTrace& p) {
   return jobs;
 }
 
+// The tile sequencer's jobs (tile_walk.tile_jobs with the walk's tests recorded; docs/timing.md,
+// "The tile sequencer"): the tile classifier is an in-order pipeline of K = tile_walk latency - 1
+// stages (at least 1), each holding one test, followed by one cycle into the tile FIFO. The walk
+// issues one test per cycle in the sequencer's order, each a job handing the test to the
+// classifier (latency K, its FIFO the K stages); the classifier takes one test per cycle and
+// hands an accepted tile or a partial last-level tile to the coverage FIFO (latency 1), a refused
+// hand-over holding the tests behind it. A test of a descended tile's children waits for its
+// parent's classifier job; a triangle's first test (or an empty triangle) waits for the previous
+// triangle's last test above the last level (the sequencer loads a triangle only with no
+// descending test in flight). The coverage unit takes the tiles in that order.
+struct SequencerStages {
+  std::vector<Job> walk, classify, coverage;
+  std::vector<std::uint32_t> wait_for;  // per walk job: 1 + the classifier job it waits for
+};
+
+int classifier_stages(int walk_latency) {
+  return std::max(1, walk_latency - 1);
+}
+
+// Not inlined: build_stages' loop over the quads stays as compact as without it.
+[[gnu::noinline]] SequencerStages sequencer_stages(const TimingConfig& c, const PassTrace& p,
+                                                   int walk_latency) {
+  SequencerStages out;
+  const std::size_t levels = std::min<std::size_t>(p.tile_levels.size(), kMaxTileLevels);
+  const int delay = classifier_stages(walk_latency) + 1;
+  const std::uint64_t units = std::uint64_t(c.coverage.units);
+  const auto cycles_of = [&](std::uint64_t slots) {
+    return std::uint32_t((slots * std::uint64_t(c.coverage.initiation_interval) + units - 1) /
+                         units);
+  };
+  out.walk.reserve(p.tests.size() + p.walk_tests.size());
+  out.wait_for.reserve(p.tests.size() + p.walk_tests.size());
+  out.classify.reserve(p.tests.size());
+  std::vector<SequencedTest> seq;
+  std::size_t first = 0;
+  std::uint32_t last_upper = 0;  // 1 + the classifier job of the latest test above the last level
+  for (const std::uint32_t n : p.walk_tests) {
+    if (first + n > p.tests.size()) bad_trace(p, "tile tests beyond the recorded ones");
+    if (n == 0) {  // an empty bounding box: nothing tested
+      out.walk.push_back(Job{0, 0, true});
+      out.wait_for.push_back(last_upper);
+      continue;
+    }
+    try {
+      sequencer_order(std::span<const WalkTest>(p.tests.data() + first, n), delay, seq);
+    } catch (const std::invalid_argument& e) {
+      bad_trace(p, e.what());
+    }
+    const auto base = std::uint32_t(out.classify.size());
+    for (std::size_t k = 0; k < seq.size(); ++k) {
+      const WalkTest& t = p.tests[first + seq[k].test];
+      if (t.level >= levels) bad_trace(p, "a tile test below the last level");
+      out.walk.push_back(Job{1, 1, k == 0});
+      out.wait_for.push_back(seq[k].parent ? base + seq[k].parent : k == 0 ? last_upper : 0);
+      const bool to_coverage =
+          t.outcome == WalkOutcome::Accept || t.outcome == WalkOutcome::Partial;
+      out.classify.push_back(Job{1, to_coverage ? 1u : 0u, true});
+      if (to_coverage) {
+        const std::uint64_t q = std::uint64_t(p.tile_levels[t.level] / 2);
+        out.coverage.push_back(Job{cycles_of(q * q), t.quads, true});
+      }
+      if (std::size_t(t.level) + 1 < levels) last_upper = base + std::uint32_t(k) + 1;
+    }
+    first += n;
+  }
+  if (first != p.tests.size()) bad_trace(p, "tile tests not claimed by a triangle");
+  return out;
+}
+
 // The coverage unit takes one tile job per group with quads: it tests every quad of the group's
 // partial last-level tiles and passes the quads of its accepted tiles through, one quad per
 // initiation interval per quad evaluator (coverage.units of them side by side).
@@ -212,6 +282,63 @@ std::vector<Job> coverage_jobs(const TimingConfig& c, const PassTrace& p) {
 }
 
 }  // namespace
+
+void sequencer_order(std::span<const WalkTest> tests, int delay, std::vector<SequencedTest>& out) {
+  out.clear();
+  const std::size_t n = tests.size();
+  if (n == 0) return;
+  if (delay < 1) throw std::invalid_argument("sequencer_order: a delay below 1");
+  constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  // The tree of the depth-first walk: per test its parent, first child and next sibling.
+  std::vector<std::uint32_t> parent(n, kNone), first_child(n, kNone), next(n, kNone);
+  std::array<std::uint32_t, kMaxTileLevels> path{}, last_child{};  // per level
+  std::uint32_t last_top = kNone;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t l = tests[i].level;
+    if (l >= std::size_t(kMaxTileLevels)) throw std::invalid_argument("a tile test's level");
+    std::uint32_t& prev = l == 0 ? last_top : last_child[l - 1];
+    if (l > 0) {
+      const std::uint32_t p = path[l - 1];
+      if (i == 0 || p == kNone || tests[p].outcome != WalkOutcome::Descend)
+        throw std::invalid_argument("tile tests not in depth-first order");
+      parent[i] = p;
+      if (first_child[p] == kNone) prev = kNone;  // the first child of a new parent
+      if (prev == kNone) first_child[p] = std::uint32_t(i);
+    }
+    if (prev != kNone) next[prev] = std::uint32_t(i);
+    prev = std::uint32_t(i);
+    path[l] = std::uint32_t(i);
+    for (std::size_t d = l + 1; d < path.size(); ++d)
+      path[d] = kNone;  // deeper levels belong to earlier subtrees
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (tests[i].outcome == WalkOutcome::Descend && first_child[i] == kNone)
+      throw std::invalid_argument("a descended tile without children");
+  // The sequencer, one slot at a time: the generators' stack (each the next test of its
+  // siblings) and the descending tests in flight (results return in issue order).
+  std::vector<std::uint32_t> stack{0}, position(n, 0);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> pending;  // (slot of the result, test)
+  std::size_t head = 0;
+  out.reserve(n);
+  for (std::uint64_t slot = 0; !stack.empty() || head < pending.size(); ++slot) {
+    if (!stack.empty()) {
+      const std::uint32_t i = stack.back();
+      position[i] = std::uint32_t(out.size());
+      out.push_back(SequencedTest{i, parent[i] == kNone ? 0u : position[parent[i]] + 1u});
+      if (next[i] != kNone) {
+        stack.back() = next[i];
+      } else {
+        stack.pop_back();
+      }
+      if (tests[i].outcome == WalkOutcome::Descend)
+        pending.emplace_back(slot + std::uint64_t(delay) - 1, i);
+    }
+    // A result at the end of this slot pushes the children's generator for the next one.
+    if (head < pending.size() && pending[head].first == slot)
+      stack.push_back(first_child[pending[head++].second]);
+  }
+  if (out.size() != n) throw std::invalid_argument("tile tests outside the walk's tree");
+}
 
 UnitTiming TimingConfig::reciprocal(int iterations) const {
   const UnitTiming unit = reciprocal_timing(iterations);
@@ -325,26 +452,55 @@ std::vector<StageSpec> build_stages(const TimingConfig& c, const PassTrace& p,
   const bool any_program = !p.fragments.empty();
 
   std::vector<StageSpec> st;
+  st.reserve(11);  // every stage (one allocation, before the jobs' large ones)
   if (p.has_front_end) {
     st.push_back({"vertex", c.vertex.latency, 0, vertex_jobs(c, p)});
     st.push_back({"clip", c.clip.latency, c.clip.fifo, clip_jobs(c, p)});
   }
   const int setup_latency = c.setup.latency + (!p.perspective && any_attr ? recip.latency : 0);
   st.push_back({"setup", setup_latency, c.setup.fifo, setup_jobs(c, p, recip)});
-  st.push_back({"tile_walk", lat.tile_walk, c.tile_walk.fifo, walk_jobs(c, p)});
-  st.push_back({"coverage", lat.coverage, c.coverage.fifo, coverage_jobs(c, p)});
+  if (c.tile_walk.tile_jobs && !p.walk_groups.empty() &&
+      p.walk_tests.size() == p.walk_groups.size()) {
+    // The tile sequencer and its classifier pipeline, from the walk's tests.
+    const int k = classifier_stages(lat.tile_walk);
+    SequencerStages q = sequencer_stages(c, p, lat.tile_walk);
+    StageSpec walk{"tile_walk", k, c.tile_walk.fifo, std::move(q.walk)};
+    walk.wait_stage = int(st.size()) + 1;
+    walk.wait_for = std::move(q.wait_for);
+    st.push_back(std::move(walk));
+    st.push_back({"tile_class", std::max(1, lat.tile_walk - k), k, std::move(q.classify)});
+    st.push_back({"coverage", lat.coverage, c.coverage.fifo, std::move(q.coverage)});
+  } else {
+    if (!p.walk_tests.empty() && p.walk_tests.size() != p.walk_groups.size())
+      bad_trace(p, "tile tests recorded for some triangles only");
+    st.push_back({"tile_walk", lat.tile_walk, c.tile_walk.fifo, walk_jobs(c, p)});
+    st.push_back({"coverage", lat.coverage, c.coverage.fifo, coverage_jobs(c, p)});
+  }
 
   StageSpec depth{"depth", lat.depth, c.depth.fifo, {}};
   StageSpec interp{"interp", lat.interp + (p.perspective ? recip.latency : 0), c.interp.fifo, {}};
   StageSpec texture{"texture", lat.texture, c.texture.fifo, {}};
   StageSpec shade{"shade", c.shade.latency, c.shade.fifo, {}};
   StageSpec rop{"rop", c.rop.latency, c.rop.fifo, {}};
-  depth.jobs.reserve(p.quads.size());
+  // One job per quad (depth) or per live quad (the rest), written in place (sized once).
+  std::size_t live_quads = 0;
+  for (const QuadWork& q : p.quads)
+    live_quads += q.live ? 1 : 0;
+  depth.jobs.resize(p.quads.size());
+  if (any_interp) interp.jobs.resize(live_quads);
+  if (any_taps) texture.jobs.resize(live_quads);
+  if (any_program) shade.jobs.resize(live_quads);
+  if (!p.depth_only) rop.jobs.resize(live_quads);
+  Job* dj = depth.jobs.data();
+  Job* ij = interp.jobs.data();
+  Job* tj = texture.jobs.data();
+  Job* sj = shade.jobs.data();
+  Job* rj = rop.jobs.data();
   const std::uint64_t depth_rate = std::uint64_t(c.depth.units);
   for (const QuadWork& q : p.quads) {
     const std::uint64_t px = std::uint64_t(popcount4(q.covered));
     const std::uint32_t w = ceil_div(px * std::uint64_t(c.depth.initiation_interval), depth_rate);
-    depth.jobs.push_back(Job{w, q.live ? 1u : 0u, true});
+    *dj++ = Job{w, q.live ? 1u : 0u, true};
     if (!q.live) continue;
     const std::uint64_t live = std::uint64_t(popcount4(q.live));
     if (any_interp) {
@@ -357,12 +513,12 @@ std::vector<StageSpec> build_stages(const TimingConfig& c, const PassTrace& p,
           iw = std::max(iw, ceil_div(n * std::uint64_t(recip.initiation_interval),
                                      std::uint64_t(c.interp.reciprocal_units)));
       }
-      interp.jobs.push_back(Job{iw, 1, true});
+      *ij++ = Job{iw, 1, true};
     }
     const FragmentWork* f = q.fragment != kNoFragment ? &p.fragments.at(q.fragment) : nullptr;
     if (any_taps) {
       const std::uint32_t tw = f ? ceil_div(f->taps(), std::uint64_t(c.texture.taps_per_cycle)) : 0;
-      texture.jobs.push_back(Job{tw, 1, true});
+      *tj++ = Job{tw, 1, true};
     }
     if (any_program) {
       std::uint32_t sw = 0;
@@ -373,10 +529,9 @@ std::vector<StageSpec> build_stages(const TimingConfig& c, const PassTrace& p,
             std::uint64_t(f->reflections) * std::uint64_t(c.shade.cycles_per_reflection);
         sw = ceil_div(ops, std::uint64_t(c.shade.lanes));
       }
-      shade.jobs.push_back(Job{sw, 1, true});
+      *sj++ = Job{sw, 1, true};
     }
-    if (!p.depth_only)
-      rop.jobs.push_back(Job{ceil_div(live, std::uint64_t(c.rop.pixels_per_cycle)), 0, true});
+    if (!p.depth_only) *rj++ = Job{ceil_div(live, std::uint64_t(c.rop.pixels_per_cycle)), 0, true};
   }
   if (map && c.memory.enabled) {
     auto port = [](MemPort p) -> std::shared_ptr<const MemPort> {
@@ -461,8 +616,9 @@ TimingReport run_timing(const TimingConfig& cfg, const WorkTrace& trace, FrameRe
       if (c.name == n) ordered.push_back(c);
   rep.caches = std::move(ordered);
   // Summed by stage name in chain order; a stage a pass does not build is idle for that pass.
-  static const char* kOrder[] = {"vertex", "clip",   "setup",   "tile_walk", "coverage",
-                                 "depth",  "interp", "texture", "shade",     "rop"};
+  static const char* kOrder[] = {"vertex",     "clip",     "setup", "tile_walk",
+                                 "tile_class", "coverage", "depth", "interp",
+                                 "texture",    "shade",    "rop"};
   for (const char* name : kOrder) {
     StageResult sum;
     sum.name = name;

@@ -109,6 +109,12 @@ void WorkRecorder::tile_group(const TileGroupWork& g, std::span<const std::uint3
   p.emits.insert(p.emits.end(), emits.begin(), emits.end());
 }
 
+void WorkRecorder::tile_tests(std::span<const WalkTest> tests) {
+  PassTrace& p = pass();
+  p.walk_tests.push_back(std::uint32_t(tests.size()));
+  p.tests.insert(p.tests.end(), tests.begin(), tests.end());
+}
+
 void WorkRecorder::quad(int x, int y, std::uint8_t covered, std::uint8_t live, int interpolated,
                         int channels) {
   PassTrace& p = pass();

@@ -149,6 +149,7 @@ class RasterCore {
   PipelineStats stats_;
   std::vector<Quad> quads_;           // scratch: one top-level tile's quads
   std::vector<std::uint32_t> emits_;  // scratch: where the walk found them (with a recorder)
+  std::vector<WalkTest> tests_;       // scratch: the triangle's tile tests (with a recorder)
   DepthQuadEval depth_eval_;          // the current triangle's depth stepping
   FragmentShader* shader_ = nullptr;
   timing::WorkRecorder* rec_ = nullptr;

@@ -30,6 +30,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -182,6 +183,26 @@ bool memory_limits(const std::vector<StageResult>& stages, const MemoryResult& m
 ChainResult simulate_chain(const std::vector<StageSpec>& stages, ChainRecording* rec = nullptr,
                            const MemoryChannel* memory = nullptr);
 
+// ---- the tile sequencer ------------------------------------------------------------------
+
+// A test in the order a pipelined tile sequencer issues a triangle's tile tests (docs/timing.md,
+// "The tile sequencer"): `test` indexes the walk-order (depth-first) tests, `parent` is 1 + the
+// position in this order of the partial tile whose children the test belongs to (0: a top-level
+// tile).
+struct SequencedTest {
+  std::uint32_t test = 0;
+  std::uint32_t parent = 0;
+};
+
+// The sequencer issues one test per slot from the generator on top of its stack (the top-level
+// tiles first); a test of a partial tile above the last level (WalkOutcome::Descend) pushes its
+// children's generator on top `delay` slots after its own issue (its classifier result), so the
+// children interrupt the siblings issued meanwhile; with the stack empty and a result pending
+// the slot passes unused. delay 1 gives the walk's depth-first order. `tests`: one triangle's
+// tests in walk order (fxr::rasterize's depth-first recursion); throws std::invalid_argument
+// when they are not a depth-first walk (a level below the first that follows no Descend).
+void sequencer_order(std::span<const WalkTest> tests, int delay, std::vector<SequencedTest>& out);
+
 // ---- the configuration -------------------------------------------------------------------
 
 // Every default is argued in docs/timing.md ("Configuration"). Rates are integers: work is
@@ -213,11 +234,17 @@ struct TimingConfig {
     int fifo = 4;
     // Cycles from a partial tile's test to its children's first test (a pipelined tile
     // evaluator: its latency + 1); a triangle's first tile group takes at least this per level it
-    // descends. 0: not modelled (the children are tested at once).
+    // descends. 0: not modelled (the children are tested at once). Not used by the tile
+    // sequencer (tile_jobs with the walk's tests in the trace), whose dependencies replace it.
     int descend_latency = 0;
-    // true: the walk hands the coverage unit one job per tile (each accepted tile and each
-    // partial tile of the last level, the coverage FIFO holding tiles), as a streaming tile
-    // sequencer does; false: one job per top-level tile group.
+    // true: a streaming tile sequencer (docs/timing.md, "The tile sequencer"): one walk job per
+    // tile test in the sequencer's order (a descended tile's children after its result, the
+    // latency's cycles later), through a tile classifier of latency - 1 pipeline stages (stage
+    // tile_class, one test each), which hands the coverage unit one job per tile (each accepted
+    // tile and each partial tile of the last level, the coverage FIFO holding tiles); one test per
+    // cycle (tiles_per_cycle is not used). A trace without the walk's tests (built by hand) falls
+    // back to one walk job per tile cut at TileGroupWork::first_emit. false: one job per
+    // top-level tile group.
     bool tile_jobs = false;
   } tile_walk;
   struct Coverage {

@@ -34,7 +34,8 @@
 #include "fxr/clip/clip.hpp"  // ClipOutcome
 #include "fxr/common/big_buffer.hpp"
 #include "fxr/common/precision.hpp"
-#include "fxr/setup/setup.hpp"  // SetupOutcome
+#include "fxr/raster/raster.hpp"  // WalkTest
+#include "fxr/setup/setup.hpp"    // SetupOutcome
 
 namespace fxr::timing {
 
@@ -43,6 +44,8 @@ inline constexpr std::uint32_t kNoFragment = 0xFFFFFFFFu;
 
 using fxr::ClipOutcome;   // the clip block's returned outcome
 using fxr::SetupOutcome;  // the setup block's returned outcome
+using fxr::WalkOutcome;   // a tile test's outcome (fxr/raster/raster.hpp)
+using fxr::WalkTest;      // a tile test: level, outcome, quads
 
 struct ObjectWork {
   std::uint64_t vertices = 0;   // vertices transformed (each mesh vertex once)
@@ -148,6 +151,11 @@ struct PassTrace {
   using Buffer = std::vector<T, BigBufferAllocator<T>>;
   Buffer<TileGroupWork> groups;
   Buffer<std::uint32_t> emits;  // TileGroupWork::first_emit
+  // Per accepted triangle (walk_groups' order) the number of its tile tests, which follow one
+  // another in `tests` in walk order; empty when the walk's tests were not recorded (a trace
+  // built by hand), then the model's streaming walk falls back to the groups' emits.
+  std::vector<std::uint32_t> walk_tests;
+  Buffer<WalkTest> tests;
   Buffer<QuadWork> quads;
   Buffer<FragmentWork> fragments;
   Buffer<TexelTap> taps;  // every fragment's texel taps, in quad order
@@ -174,6 +182,8 @@ class WorkRecorder {
   void walk_begin();  // an accepted triangle's walk starts
   // A tile group; `emits`: where its tiles for quad coverage were found (TileGroupWork).
   void tile_group(const TileGroupWork& g, std::span<const std::uint32_t> emits = {});
+  // The accepted triangle's tile tests in walk order, once after its walk (none: an empty box).
+  void tile_tests(std::span<const WalkTest> tests);
   // A surface of the frame, registered once per key (the address of the buffer's storage, which
   // stays put while the frame is recorded): the same key gives the same index, so a shadow map
   // written by its depth pass and read by the main pass is one surface.

@@ -1,0 +1,252 @@
+// The tile sequencer's order (fxr::timing::sequencer_order) and the walk's test recording it is
+// built from (rasterize_streamed's `tests`, the trace's PassTrace::tests), against independent
+// implementations written here: a depth-first walk from the walk's documented order and the tile
+// test's definition (as tests/raster/emits_test.cpp, evaluated in 128 bits), and a sequencer
+// written as the RTL's (rtl_ref/rtl/fxr_raster_top.sv: a stack of generators, each stepping over
+// a tile range in row-major order; a descending tile's result pushes its children's generator on
+// top `delay` cycles after its issue; the generators carry tile coordinates, not test indices).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <deque>
+#include <map>
+#include <random>
+#include <tuple>
+
+#include "fixedpoint/core.hpp"
+#include "fxr/timing/timing.hpp"
+#include "setup/setup_test_util.hpp"
+
+namespace fxr::test {
+namespace {
+
+using fxp::i128;
+using timing::SequencedTest;
+using Key = std::tuple<int, int, int>;  // level, tx, ty
+
+struct Oracle {
+  const SetupTriangle& tri;
+  const std::vector<int>& levels;
+  int S;
+  std::vector<Key> where;             // per test in depth-first order
+  std::vector<WalkTest> tests;        // the same: level, outcome, quads
+  std::map<Key, WalkOutcome> class_;  // the outcome of each tile
+
+  i128 edge(int i, int px, int py) const {
+    const i128 unit = i128(1) << (S + 1), half = i128(1) << S;
+    const EdgeEq& e = tri.edge[i];
+    return i128(e.a) * (i128(px) * unit + half) + i128(e.b) * (i128(py) * unit + half) + e.c -
+           e.bias;
+  }
+  bool covered(int px, int py) const {
+    const Rect& bb = tri.bbox;
+    if (px < bb.x0 || py < bb.y0 || px >= bb.x1 || py >= bb.y1) return false;
+    for (int i = 0; i < 3; ++i)
+      if (edge(i, px, py) < 0) return false;
+    return true;
+  }
+  void tile(std::size_t l, int tx, int ty) {
+    const int T = levels[l];
+    const Rect& bb = tri.bbox;
+    where.emplace_back(int(l), tx, ty);
+    tests.push_back(WalkTest{0, std::uint8_t(l), WalkOutcome::Reject});
+    WalkTest& t = tests.back();
+    bool all_in = true;
+    for (int i = 0; i < 3; ++i) {
+      int out = 0;
+      for (int c = 0; c < 4; ++c)
+        out += edge(i, tx + (c & 1) * (T - 1), ty + (c >> 1) * (T - 1)) < 0;
+      if (out == 4) {
+        class_[where.back()] = WalkOutcome::Reject;
+        return;
+      }
+      all_in = all_in && out == 0;
+    }
+    const bool inside = tx >= bb.x0 && ty >= bb.y0 && tx + T <= bb.x1 && ty + T <= bb.y1;
+    if (all_in && inside) {
+      t.outcome = WalkOutcome::Accept;
+      t.quads = std::uint32_t(T / 2) * std::uint32_t(T / 2);
+    } else if (l + 1 == levels.size()) {
+      t.outcome = WalkOutcome::Partial;
+      for (int qy = std::max(ty, bb.y0 & ~1); qy < std::min(ty + T, bb.y1); qy += 2)
+        for (int qx = std::max(tx, bb.x0 & ~1); qx < std::min(tx + T, bb.x1); qx += 2)
+          t.quads += covered(qx, qy) || covered(qx + 1, qy) || covered(qx, qy + 1) ||
+                     covered(qx + 1, qy + 1);
+    } else {
+      t.outcome = WalkOutcome::Descend;
+    }
+    class_[where.back()] = t.outcome;
+    if (t.outcome != WalkOutcome::Descend) return;
+    const int C = levels[l + 1];
+    for (int cy = std::max(ty, bb.y0 & ~(C - 1)); cy < std::min(ty + T, bb.y1); cy += C)
+      for (int cx = std::max(tx, bb.x0 & ~(C - 1)); cx < std::min(tx + T, bb.x1); cx += C)
+        tile(l + 1, cx, cy);
+  }
+  void run() {
+    const int T = levels[0];
+    const Rect& bb = tri.bbox;
+    if (bb.empty()) return;
+    for (int ty = bb.y0 & ~(T - 1); ty < bb.y1; ty += T)
+      for (int tx = bb.x0 & ~(T - 1); tx < bb.x1; tx += T)
+        tile(0, tx, ty);
+  }
+};
+
+// The RTL's sequencer, stall-free: per cycle one test from the generator on top of the stack;
+// a tile above the last level is classified `delay` - 1 cycles later, at the end of that cycle
+// a descending one pushes its children's generator. Returns (tile, the parent's position + 1).
+std::vector<std::pair<Key, std::uint32_t>> rtl_order(const Oracle& o, int delay) {
+  struct Gen {
+    int level, x0, x1, y0, y1, cx, cy;
+    std::uint32_t parent;
+  };
+  const Rect& bb = o.tri.bbox;
+  const int L = int(o.levels.size());
+  std::vector<std::pair<Key, std::uint32_t>> out;
+  if (bb.empty()) return out;
+  const int m0 = ~(o.levels[0] - 1);
+  std::vector<Gen> stack{{0, bb.x0 & m0, bb.x1, bb.y0 & m0, bb.y1, bb.x0 & m0, bb.y0 & m0, 0}};
+  std::deque<std::pair<int, std::size_t>> results;  // (cycles left, position)
+  while (!stack.empty() || !results.empty()) {
+    if (!stack.empty()) {
+      Gen& g = stack.back();
+      const Key k{g.level, g.cx, g.cy};
+      out.emplace_back(k, g.parent);
+      if (g.level + 1 < L) results.emplace_back(delay, out.size() - 1);
+      const int step = o.levels[std::size_t(g.level)];
+      if (g.cx + step < g.x1) {
+        g.cx += step;
+      } else {
+        g.cx = g.x0;
+        g.cy += step;
+        if (g.cy >= g.y1) stack.pop_back();
+      }
+    }
+    for (auto& r : results)
+      --r.first;
+    if (!results.empty() && results.front().first == 0) {
+      const std::size_t p = results.front().second;
+      results.pop_front();
+      const auto [l, tx, ty] = out[p].first;
+      if (o.class_.at(out[p].first) == WalkOutcome::Descend) {
+        const int T = o.levels[std::size_t(l)], C = o.levels[std::size_t(l) + 1];
+        const int x0 = std::max(tx, bb.x0 & ~(C - 1)), y0 = std::max(ty, bb.y0 & ~(C - 1));
+        stack.push_back(Gen{l + 1, x0, std::min(tx + T, bb.x1), y0, std::min(ty + T, bb.y1), x0, y0,
+                            std::uint32_t(p + 1)});
+      }
+    }
+  }
+  return out;
+}
+
+void expect_same(const std::vector<WalkTest>& got, const std::vector<WalkTest>& want, int n) {
+  ASSERT_EQ(got.size(), want.size()) << "triangle " << n;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(got[i].level, want[i].level) << "triangle " << n << " test " << i;
+    ASSERT_EQ(int(got[i].outcome), int(want[i].outcome)) << "triangle " << n << " test " << i;
+    ASSERT_EQ(got[i].quads, want[i].quads) << "triangle " << n << " test " << i;
+  }
+}
+
+TEST(Sequencer, RecordedTestsAndOrderEqualIndependentOnes) {
+  std::mt19937_64 rng(test_seed(20261224));
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const std::vector<std::vector<int>> level_sets = {{8}, {16, 4}, {64, 16, 4}, {32, 8, 2}};
+  const double scales[] = {0.5, 4.0, 20.0, 90.0, 300.0};
+  long triangles = 0, tests = 0, reordered = 0;
+  std::vector<SequencedTest> seq;
+  for (int n = 0; n < 1200; ++n) {
+    const std::vector<int>& levels = level_sets[rng() % level_sets.size()];
+    const int S = std::array<int, 3>{2, 4, 8}[rng() % 3];
+    const Ctx ctx = make_ctx(ctx_precision(S, TieRule::TopLeft, levels), Rect{0, 0, 512, 512});
+    const double scale = scales[rng() % std::size(scales)];
+    const double cx = u(rng) * 512, cy = u(rng) * 512;
+    WindowTriangle w;
+    for (int i = 0; i < 3; ++i) {
+      w.v[i].x = float(cx + scale * (u(rng) - 0.5));
+      w.v[i].y = float(cy + scale * (u(rng) - 0.5));
+    }
+    if (rng() % 3 == 0) {  // a sliver along the first edge
+      w.v[2].x = float(0.5 * (w.v[0].x + w.v[1].x) + (u(rng) - 0.5));
+      w.v[2].y = float(0.5 * (w.v[0].y + w.v[1].y) + (u(rng) - 0.5));
+    }
+    SetupStats ss;
+    const auto st = setup_triangle(ctx.setup, w, ss);
+    if (!st) continue;
+    ++triangles;
+    Oracle o{*st, levels, S, {}, {}, {}};
+    o.run();
+
+    // The recording: the walk's tests, levels, outcomes and quads.
+    std::vector<WalkTest> got;
+    std::vector<Quad> scratch;
+    RasterStats rs;
+    rasterize_streamed(
+        ctx.raster, *st, scratch, rs, [](const std::vector<Quad>&, const TileCounts&) {}, nullptr,
+        &got);
+    expect_same(got, o.tests, n);
+    tests += long(got.size());
+
+    // delay 1: the walk's own depth-first order.
+    timing::sequencer_order(got, 1, seq);
+    ASSERT_EQ(seq.size(), got.size());
+    for (std::size_t i = 0; i < seq.size(); ++i)
+      ASSERT_EQ(seq[i].test, i) << "triangle " << n;
+    // The RTL's delay (a 3-stage classifier: children tested 4 cycles after their parent) and
+    // others: the same tiles in the order of the independent sequencer, with its parents.
+    for (const int delay : {2, 4, 7}) {
+      timing::sequencer_order(got, delay, seq);
+      const auto want = rtl_order(o, delay);
+      ASSERT_EQ(seq.size(), want.size()) << "triangle " << n << " delay " << delay;
+      for (std::size_t i = 0; i < seq.size(); ++i) {
+        ASSERT_EQ(o.where[seq[i].test], want[i].first)
+            << "triangle " << n << " delay " << delay << " position " << i;
+        ASSERT_EQ(seq[i].parent, want[i].second)
+            << "triangle " << n << " delay " << delay << " position " << i;
+        if (delay == 4 && seq[i].test != i) ++reordered;
+      }
+    }
+  }
+  std::printf("%ld triangles, %ld tile tests, %ld out of depth-first order at delay 4\n", triangles,
+              tests, reordered);
+  EXPECT_GT(triangles, 800);
+  EXPECT_GT(reordered, 1000);  // the orders differ: the comparison has something to compare
+}
+
+// By hand: a 32x32 box at 16, 4 (4 top tiles, the first partial with 2 children tested).
+TEST(Sequencer, ChildrenInterruptTheSiblings) {
+  using O = WalkOutcome;
+  // Depth-first: A (descends: children a1, a2), B, C (descends: c1), D.
+  const std::vector<WalkTest> t = {{0, 0, O::Descend}, {0, 1, O::Reject},  {4, 1, O::Partial},
+                                   {0, 0, O::Reject},  {0, 0, O::Descend}, {0, 1, O::Partial},
+                                   {0, 0, O::Accept}};
+  std::vector<SequencedTest> seq;
+  // delay 2: A in slot 0, its children from slot 2 (after B): A B a1 a2; C in slot 4, D in 5,
+  // C's child in 6.
+  timing::sequencer_order(t, 2, seq);
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>> want2 = {
+      {0, 0}, {3, 0}, {1, 1}, {2, 1}, {4, 0}, {6, 0}, {5, 5}};
+  ASSERT_EQ(seq.size(), want2.size());
+  for (std::size_t i = 0; i < seq.size(); ++i) {
+    EXPECT_EQ(seq[i].test, want2[i].first) << i;
+    EXPECT_EQ(seq[i].parent, want2[i].second) << i;
+  }
+  // delay 4: A B C D in slots 0-3; A's children are pushed at the end of slot 3 (a1, a2 in 4,
+  // 5); C's (tested in 2) at the end of slot 5: c1 in 6.
+  timing::sequencer_order(t, 4, seq);
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>> want4 = {
+      {0, 0}, {3, 0}, {4, 0}, {6, 0}, {1, 1}, {2, 1}, {5, 3}};
+  ASSERT_EQ(seq.size(), want4.size());
+  for (std::size_t i = 0; i < seq.size(); ++i) {
+    EXPECT_EQ(seq[i].test, want4[i].first) << i;
+    EXPECT_EQ(seq[i].parent, want4[i].second) << i;
+  }
+  // Not a depth-first walk: a child after a rejected tile.
+  const std::vector<WalkTest> bad = {{0, 0, O::Reject}, {0, 1, O::Reject}};
+  EXPECT_THROW(timing::sequencer_order(bad, 4, seq), std::invalid_argument);
+  const std::vector<WalkTest> childless = {{0, 0, O::Descend}, {0, 0, O::Reject}};
+  EXPECT_THROW(timing::sequencer_order(childless, 4, seq), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace fxr::test
