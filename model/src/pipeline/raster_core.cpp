@@ -65,17 +65,18 @@ void RasterCore::record(timing::WorkRecorder* rec) {
   if (rec_) {
     rec_->raster_config(cfg_.precision);  // its tile_levels are raster_cfg_'s
     // The framebuffer's surfaces for the memory system: depth in its stored width (D24 in a
-    // 32-bit word), colour RGBA8; a shadow depth pass writes no colour.
+    // 32-bit word), colour RGBA8; a shadow depth pass writes no colour. New surfaces: this
+    // core's buffers may sit where an earlier pass's freed ones were (trace.hpp, surface()).
     const timing::PassTrace& pass = rec_->current_pass();
     using timing::Surface;
     using timing::SurfaceKind;
     const int depth_bytes = fb_.depth_format == DepthFormat::D16 ? 2 : 4;
-    const std::uint32_t depth = rec_->surface(
+    const std::uint32_t depth = rec_->new_surface(
         fb_.depth.data_ptr(),
         Surface{pass.name + " depth", SurfaceKind::Depth, depth_bytes, {{fb_.width, fb_.height}}});
     std::int32_t color = -1;
     if (!pass.depth_only) {
-      color = std::int32_t(rec_->surface(
+      color = std::int32_t(rec_->new_surface(
           fb_.color.data(),
           Surface{pass.name + " color", SurfaceKind::Color, 4, {{fb_.width, fb_.height}}}));
     }

@@ -31,11 +31,34 @@ void WorkRecorder::begin_pass(const std::string& name, bool depth_only) {
   tap_mark_ = 0;
 }
 
+namespace {
+
+bool same_shape(const Surface& a, const Surface& b) {
+  if (a.kind != b.kind || a.bytes_per_element != b.bytes_per_element ||
+      a.levels.size() != b.levels.size())
+    return false;
+  for (std::size_t i = 0; i < a.levels.size(); ++i)
+    if (a.levels[i].width != b.levels[i].width || a.levels[i].height != b.levels[i].height)
+      return false;
+  return true;
+}
+
+}  // namespace
+
 std::uint32_t WorkRecorder::surface(const void* key, Surface s) {
   for (const auto& [k, id] : surface_keys_)
-    if (k == key) return id;
+    if (k == key && same_shape(trace_.surfaces[id], s)) return id;
+  return new_surface(key, std::move(s));
+}
+
+std::uint32_t WorkRecorder::new_surface(const void* key, Surface s) {
   const auto id = std::uint32_t(trace_.surfaces.size());
   trace_.surfaces.push_back(std::move(s));
+  for (auto& [k, old] : surface_keys_)
+    if (k == key) {
+      old = id;  // the earlier buffer at this address is gone
+      return id;
+    }
   surface_keys_.emplace_back(key, id);
   return id;
 }

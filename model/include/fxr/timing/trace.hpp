@@ -184,10 +184,16 @@ class WorkRecorder {
   void tile_group(const TileGroupWork& g, std::span<const std::uint32_t> emits = {});
   // The accepted triangle's tile tests in walk order, once after its walk (none: an empty box).
   void tile_tests(std::span<const WalkTest> tests);
-  // A surface of the frame, registered once per key (the address of the buffer's storage, which
-  // stays put while the frame is recorded): the same key gives the same index, so a shadow map
-  // written by its depth pass and read by the main pass is one surface.
+  // A surface of the frame, registered once per key (the address of the buffer's storage): the
+  // same key gives the same index, so a shadow map written by its depth pass and read by the
+  // main pass is one surface. An address names a buffer only while it lives: a pass's
+  // framebuffer is freed when the pass ends and the allocator may hand its storage to the next
+  // pass's framebuffer or to a texture, so a key already taken by a surface of another kind or
+  // another size gets a new surface (and names that one from then on).
   std::uint32_t surface(const void* key, Surface s);
+  // A surface for a buffer allocated for the current pass (its framebuffer): always a new one,
+  // never a surface of an earlier pass at the same address; the key names it from then on.
+  std::uint32_t new_surface(const void* key, Surface s);
   // The framebuffer of the current pass (color_surface -1: no colour writes).
   void framebuffer(int width, int height, std::uint32_t depth_surface, bool depth_write,
                    std::int32_t color_surface);
