@@ -12,6 +12,7 @@
 #include "fxr/reference/compare.hpp"
 #include "fxr/reference/reference.hpp"
 #include "fxr/shade/render.hpp"
+#include "fxr/timing/trace.hpp"
 
 namespace fxr {
 namespace {
@@ -215,6 +216,38 @@ TEST(DynamicEnvironment, SeamlessReachesDynamicMaps) {
   EXPECT_LT(double(differ), 0.5 * double(ball)) << differ << " of " << ball;
   std::printf("seamless on vs off: %zu of %llu reflecting pixels differ\n", differ,
               (unsigned long long)ball);
+}
+
+// Every pass of a recorded frame has its own framebuffer surfaces, and a texture tap never lands
+// on another pass's framebuffer. The recorder keys surfaces by their storage's address, and the
+// six faces render into framebuffers that are freed between faces, so the allocator may hand
+// the next face the same address: before the fix, the second face's depth and colour were
+// recorded as the first face's surfaces, and a frame's cycles depended on what the process had
+// allocated before (fx-dynamic-env at D16: 168 730 cycles alone, 168 709 as the third of three
+// renders). Oracle: the names the passes give their surfaces.
+TEST(DynamicEnvironment, EveryPassRecordsItsOwnFramebufferSurfaces) {
+  for (const char* format : {"d16", "d24"}) {
+    std::string text = six_quads("[0, 0, 0]");
+    text.insert(1, std::string(R"("precision": {"depth_format": ")") + format + R"("}, )");
+    const Scene s = parse_scene(text, "dyn.json");
+    for (int run = 0; run < 3; ++run) {
+      timing::WorkRecorder rec;
+      render_effects(s, &rec);
+      const timing::WorkTrace& t = rec.trace();
+      ASSERT_EQ(t.passes.size(), 7u);
+      for (const timing::PassTrace& p : t.passes) {
+        ASSERT_GE(p.depth_surface, 0) << p.name;
+        EXPECT_EQ(t.surfaces[std::size_t(p.depth_surface)].name, p.name + " depth")
+            << format << " run " << run;
+        ASSERT_GE(p.color_surface, 0) << p.name;
+        EXPECT_EQ(t.surfaces[std::size_t(p.color_surface)].name, p.name + " color")
+            << format << " run " << run;
+        for (const timing::TexelTap& tap : p.taps)
+          ASSERT_EQ(t.surfaces[tap.surface].kind, timing::SurfaceKind::Texture)
+              << p.name << ": a tap on '" << t.surfaces[tap.surface].name << "'";
+      }
+    }
+  }
 }
 
 TEST(DynamicEnvironment, PassesAreNamedAndBadKeysRefused) {
