@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The plot scripts on committed CSVs (ctest -L plots): scripts/zfight-plots.py on the depth study's
 # (docs/images/zfight, one set-up) and scripts/sweep-plots.py on the two committed sweeps; each must
-# exit 0 and write non-empty PNGs. Exit 77 (ctest: skipped) without matplotlib.
+# exit 0 and write non-empty PNGs. sweep-plots.py --host-table on the main study's host.csv must
+# exit 0 and print a non-empty Markdown table. Exit 77 (ctest: skipped) without matplotlib.
 #   tests/plots/run.sh PYTHON SOURCE_DIR WORK_DIR
 set -euo pipefail
 src="$2" work="$3"
@@ -27,6 +28,11 @@ expect() {  # DIR FILE...: each a non-empty PNG
 expect "$work/zfight" heatmap_d24.png resolution_d24.png fightmask_d24.png
 "$py" "$src/scripts/sweep-plots.py" "$src/docs/sweeps/accuracy-vs-cost" -o "$work/sweep"
 expect "$work/sweep" error_vs_cycles.png error_vs_cost.png knobs.png
+"$py" "$src/scripts/sweep-plots.py" "$src/docs/sweeps/accuracy-vs-cost" --host-table > "$work/host-table.md"
+[ -s "$work/host-table.md" ] &&
+  grep -q '^| knob | value | functional render | timing run |$' "$work/host-table.md" &&
+  grep -q '^| `precision.subpixel_bits` | ' "$work/host-table.md" ||
+  { echo "plots: --host-table printed no table ($work/host-table.md)" >&2; exit 1; }
 "$py" "$src/scripts/sweep-plots.py" "$src/docs/sweeps/budgets/sweep.csv" -o "$work/budgets"
 expect "$work/budgets" error_vs_cycles.png error_vs_cost.png
 echo "plots: ok"
