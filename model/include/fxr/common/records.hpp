@@ -82,4 +82,19 @@ inline std::int64_t sample_coord(int p, int subpixel_bits) {
   return (std::int64_t(p) << (subpixel_bits + 1)) + (std::int64_t(1) << subpixel_bits);
 }
 
+// One tile test of the hierarchical walk, as the walk reports it for the timing trace
+// (rasterize_streamed's `tests`, fxr/timing/trace.hpp): its level, its outcome and, for a tile
+// handed to quad coverage, the quads it emitted.
+enum class WalkOutcome : std::uint8_t {
+  Reject,   // trivially rejected
+  Accept,   // trivially accepted inside the bounding box: handed to quad coverage
+  Descend,  // partial above the last level: its children are tested next
+  Partial,  // partial at the last level: handed to quad coverage (quads tested per pixel)
+};
+struct WalkTest {
+  std::uint32_t quads = 0;  // Accept, Partial: the quads the tile emitted; else 0
+  std::uint8_t level = 0;
+  WalkOutcome outcome = WalkOutcome::Reject;
+};
+
 }  // namespace fxr

@@ -113,18 +113,8 @@ void rasterize(const RasterConfig& cfg, const SetupTriangle& tri, std::vector<Qu
 // the current group's during the sink's call and is cleared after it (what is left on return
 // belongs to the tail).
 // `tests` (optional, for the timing trace): every tile test of the triangle in walk (depth-first)
-// order, with its level, its outcome and, for a tile handed to quad coverage, the quads it gave.
-enum class WalkOutcome : std::uint8_t {
-  Reject,   // trivially rejected
-  Accept,   // trivially accepted inside the bounding box: handed to quad coverage
-  Descend,  // partial above the last level: its children are tested next
-  Partial,  // partial at the last level: handed to quad coverage (quads tested per pixel)
-};
-struct WalkTest {
-  std::uint32_t quads = 0;  // Accept, Partial: the quads the tile emitted; else 0
-  std::uint8_t level = 0;
-  WalkOutcome outcome = WalkOutcome::Reject;
-};
+// order, with its level, its outcome and, for a tile handed to quad coverage, the quads it gave
+// (WalkTest, fxr/common/records.hpp).
 using QuadSink = std::function<void(const std::vector<Quad>&, const TileCounts&)>;
 TileCounts rasterize_streamed(const RasterConfig& cfg, const SetupTriangle& tri,
                               std::vector<Quad>& scratch, RasterStats& stats, const QuadSink& sink,

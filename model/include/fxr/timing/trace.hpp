@@ -34,8 +34,8 @@
 #include "fxr/clip/clip.hpp"  // ClipOutcome
 #include "fxr/common/big_buffer.hpp"
 #include "fxr/common/precision.hpp"
-#include "fxr/raster/raster.hpp"  // WalkTest
-#include "fxr/setup/setup.hpp"    // SetupOutcome
+#include "fxr/common/records.hpp"  // WalkTest
+#include "fxr/setup/setup.hpp"     // SetupOutcome
 
 namespace fxr::timing {
 
@@ -44,7 +44,7 @@ inline constexpr std::uint32_t kNoFragment = 0xFFFFFFFFu;
 
 using fxr::ClipOutcome;   // the clip block's returned outcome
 using fxr::SetupOutcome;  // the setup block's returned outcome
-using fxr::WalkOutcome;   // a tile test's outcome (fxr/raster/raster.hpp)
+using fxr::WalkOutcome;   // a tile test's outcome (fxr/common/records.hpp)
 using fxr::WalkTest;      // a tile test: level, outcome, quads
 
 struct ObjectWork {
