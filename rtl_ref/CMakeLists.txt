@@ -197,6 +197,13 @@ if(FXR_BUILD_TESTS)
                        "read_verilog -sv ${FXR_RTL_DIR}/${_u}.sv ${FXR_RTL_COMMON}; hierarchy -check -top ${_u}; proc")
       set_tests_properties(rtl_yosys_${_u} PROPERTIES LABELS rtl)
     endforeach()
+    # The whole pipeline with the units it instantiates, read and elaborated at its default
+    # parameters (scripts/synth.sh --pipelines synthesizes the cosim's configurations).
+    string(REPLACE ";" " " _pipe_units "${FXR_RTL_PIPE}")
+    add_test(NAME rtl_yosys_fxr_raster_top
+             COMMAND ${FXR_YOSYS} -q -p
+                     "read_verilog -sv ${FXR_RTL_DIR}/fxr_raster_top.sv ${_pipe_units} ${FXR_RTL_COMMON}; hierarchy -check -top fxr_raster_top; proc")
+    set_tests_properties(rtl_yosys_fxr_raster_top PROPERTIES LABELS rtl)
   else()
     message(STATUS "rtl_ref: yosys not found: the rtl_yosys_* tests are skipped")
   endif()
