@@ -173,6 +173,10 @@ if(FXR_BUILD_TESTS)
       "scene_flat_vs_gouraud|${CMAKE_SOURCE_DIR}/scenes/flat-vs-gouraud.json|${_scene256}|5"
       "scene_intersecting_scissor|${CMAKE_SOURCE_DIR}/scenes/intersecting.json|${_scene256},--set,scissor={\"x\":36%C\"y\":21%C\"width\":151%C\"height\":179}|5"
       "t8_scene_intersecting|${CMAKE_SOURCE_DIR}/scenes/intersecting.json|${_scene256},--set,precision.depth_format=d32f,--set,precision.tile_levels=[8]|5")
+  # And every block's busy and stalled cycles (the model against the RTL's counters) within this
+  # percentage of the frame's RTL cycles (docs/timing-validation.md, the per-block table; the
+  # largest difference measured is 0.17 %). Starved differs by definition and is not bounded.
+  set(FXR_FRAME_COUNTER_BOUND 0.5)
   foreach(_c ${FXR_FRAME_CASES})
     string(REPLACE "|" ";" _f "${_c}")
     list(GET _f 0 _name)
@@ -182,7 +186,8 @@ if(FXR_BUILD_TESTS)
     string(REPLACE "," ";" _args "${_args}")
     string(REPLACE "%C" "," _args "${_args}")  # a comma inside an argument
     add_test(NAME frame_${_name}
-             COMMAND fxraster-cosim --frame ${_input} ${_args} --max-cycle-error ${_bound})
+             COMMAND fxraster-cosim --frame ${_input} ${_args} --max-cycle-error ${_bound}
+                     --max-counter-error ${FXR_FRAME_COUNTER_BOUND})
     set_tests_properties(frame_${_name} PROPERTIES LABELS "cosim;frame")
   endforeach()
 

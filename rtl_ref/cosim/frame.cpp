@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <tuple>
 
 #include "Vfxr_frame.h"
 #include "Vfxr_frame_d32f_t8.h"
@@ -48,7 +49,9 @@ struct Options {
   bool window = false, scene = false;
   int fst_window = 16;
   double max_cycle_error = -1;  // percent; < 0: not checked
-  std::vector<int> corrupt;     // X,Y: the model's depth there changed by one LSB (a self-test)
+  // percent of the RTL's frame cycles, every block's busy and stalled counts; < 0: not checked
+  double max_counter_error = -1;
+  std::vector<int> corrupt;  // X,Y: the model's depth there changed by one LSB (a self-test)
 };
 
 // What the harness feeds the RTL: a set-up record, or a triangle setup dropped.
@@ -579,6 +582,9 @@ int run_frame(const Options& o, bool fifo1) {
   std::printf("    %-10s %10s %10s %10s %10s %10s %10s\n", "block", "busy", "model", "stalled",
               "model", "starved", "model");
   nlohmann::ordered_json blocks = nlohmann::ordered_json::array();
+  // The largest |model - RTL| of a block's busy or stalled cycles, in percent of the RTL's frame.
+  double worst_counter = 0;
+  std::string worst_block;
   for (const BlockCounts& bc : r.blocks) {
     const auto it = std::find_if(rep.stages.begin(), rep.stages.end(),
                                  [&](const timing::StageResult& s) { return s.name == bc.name; });
@@ -593,6 +599,15 @@ int run_frame(const Options& o, bool fifo1) {
                 (unsigned long long)bc.busy, (unsigned long long)m.busy,
                 (unsigned long long)bc.stalled, (unsigned long long)m.stalled,
                 (unsigned long long)bc.starved, (unsigned long long)m.starved);
+    for (const auto& [what, rtl_n, model_n] :
+         {std::tuple{"busy", bc.busy, m.busy}, std::tuple{"stalled", bc.stalled, m.stalled}}) {
+      const double e = 100.0 * std::fabs(double(model_n) - double(rtl_n)) /
+                       double(std::max<std::uint64_t>(r.cycles, 1));
+      if (e > worst_counter || worst_block.empty()) {
+        worst_counter = e;
+        worst_block = bc.name + " " + what;
+      }
+    }
     blocks.push_back(
         {{"name", bc.name},
          {"rtl", {{"busy", bc.busy}, {"stalled", bc.stalled}, {"starved", bc.starved}}},
@@ -612,6 +627,11 @@ int run_frame(const Options& o, bool fifo1) {
   if (o.max_cycle_error >= 0 && std::fabs(err) > o.max_cycle_error) {
     std::printf("timing: |error| %.2f %% exceeds the bound %.2f %%\n", std::fabs(err),
                 o.max_cycle_error);
+    ok = false;
+  }
+  if (o.max_counter_error >= 0 && worst_counter > o.max_counter_error) {
+    std::printf("timing: %s cycles differ by %.2f %% of the frame, over the bound %.2f %%\n",
+                worst_block.c_str(), worst_counter, o.max_counter_error);
     ok = false;
   }
   std::printf("%s\n", ok ? "PASS" : "FAIL");
@@ -655,6 +675,10 @@ int frame_main(int argc, char** argv) {
       ->delimiter(',');
   app.add_option("--max-cycle-error", o.max_cycle_error,
                  "fail (exit 1) when |model - RTL| / RTL exceeds PCT percent")
+      ->check(CLI::Range(0.0, 1000.0));
+  app.add_option("--max-counter-error", o.max_counter_error,
+                 "fail (exit 1) when a block's busy or stalled cycles differ from the RTL's "
+                 "counter by more than PCT percent of the RTL's frame cycles")
       ->check(CLI::Range(0.0, 1000.0));
   try {
     app.parse(argc, argv);

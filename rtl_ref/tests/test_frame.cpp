@@ -104,6 +104,18 @@ TEST_F(FrameCosim, ACycleErrorOverTheBoundFails) {
   EXPECT_NE(r.output.find("pixels: 0 of 65536 mismatch"), std::string::npos) << r.output;
 }
 
+TEST_F(FrameCosim, ACounterErrorOverTheBoundFails) {
+  // Without the tile sequencer the model's total is 7.6 % off on the depth-1 pipeline, and the
+  // set-up's stalled cycles by about as much of the frame; with it, both are within 0.5 %.
+  const std::string list = kFrames + "slivers.txt --size 256x256 --window --fifo1";
+  const Proc bad = frame(list + " --timing-set tile_walk.tile_jobs=false --max-counter-error 0.5");
+  EXPECT_EQ(bad.status, 1) << bad.output;
+  EXPECT_NE(bad.output.find("setup stalled cycles differ by"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("pixels: 0 of 65536 mismatch"), std::string::npos) << bad.output;
+  const Proc good = frame(list + " --max-counter-error 0.5");
+  EXPECT_EQ(good.status, 0) << good.output;
+}
+
 TEST_F(FrameCosim, TheMemorySystemIsRefused) {  // the RTL's memories are ideal
   std::ofstream(path("m.json")) << "{\"tile_walk\": {\"tiles_per_cycle\": [1], \"fifo\": 4}, "
                                    "\"coverage\": {\"fifo\": 4}, \"depth\": {\"fifo\": 11}, "
