@@ -518,7 +518,9 @@ TEST(Shadow, LookupReportsTheTexelsItCompares) {
 }
 
 // The map is pass 1's depth buffer itself (moved, not copied): its storage is the key pass 1
-// registered its depth surface under, so the lookups' taps name that surface.
+// registered its depth surface under, so the lookups' taps (which register the map as the
+// shadow-tap sink does: a depth surface of the map's format and size) name that surface; a key
+// registered with another shape is a new surface (the storage of a freed buffer reused).
 TEST(Shadow, MapStorageIsThePassDepthSurface) {
   const Scene s = square_over_floor();
   ShadowLight l;
@@ -532,7 +534,9 @@ TEST(Shadow, MapStorageIsThePassDepthSurface) {
   const timing::PassTrace& p = rec.trace().passes[0];
   ASSERT_GE(p.depth_surface, 0);
   const std::size_t surfaces = rec.trace().surfaces.size();
-  const std::uint32_t id = rec.surface(map.depth().data().data(), timing::Surface{});
+  const std::uint32_t id =
+      rec.surface(map.depth().data().data(),
+                  timing::Surface{"shadow map", timing::SurfaceKind::Depth, 2, {{64, 64}}});
   EXPECT_EQ(id, std::uint32_t(p.depth_surface));
   EXPECT_EQ(rec.trace().surfaces.size(), surfaces);  // found, not added
   const timing::Surface& d = rec.trace().surfaces[id];
@@ -542,6 +546,11 @@ TEST(Shadow, MapStorageIsThePassDepthSurface) {
   ASSERT_EQ(d.levels.size(), 1u);
   EXPECT_EQ(d.levels[0].width, 64);
   EXPECT_EQ(d.levels[0].height, 64);
+  // The same key as a texture (another kind) is another surface.
+  const std::uint32_t other = rec.surface(
+      map.depth().data().data(), timing::Surface{"t", timing::SurfaceKind::Texture, 2, {{64, 64}}});
+  EXPECT_NE(other, id);
+  EXPECT_EQ(rec.trace().surfaces.size(), surfaces + 1);
   // A copy has storage of its own: it would be a different surface.
   const ShadowMap copy = map;
   EXPECT_NE(copy.depth().data().data(), map.depth().data().data());
