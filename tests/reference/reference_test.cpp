@@ -2,7 +2,8 @@
 // under every tie rule (pixel sets derived as integer inequalities), depth against the plane
 // formula, a perspective quad whose colour and depth are known in closed form, lighting by the
 // formula, near/far clipping, the depth test, scissor and culling; and random perspective
-// triangles against an independent ray-casting oracle in eye space.
+// triangles against an independent ray-casting oracle in eye space; raw triangle lists
+// (render_reference_triangles) in window and clip space.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -524,6 +525,79 @@ TEST(ReferenceScene, SceneMatricesInClosedForm) {
     EXPECT_NEAR(img.depth[k], 8.0 / 9.0, 1e-12);
     EXPECT_NEAR(img.eye_depth[k], 5.0, 1e-12);
   }
+}
+
+// A window-space right triangle (0,0) (4,0) (0,4) with z = 0.25 + x / 8 + y / 16: the centres
+// (px + 1/2, py + 1/2) with px + py <= 2 are inside (6 pixels), those with px + py = 3 lie on the
+// hypotenuse, a right edge under top_left (dy > 0: excluded) and included by all_inclusive (10).
+TEST(ReferenceTriangles, WindowRightTriangleCoverageAndDepthByHand) {
+  ReferenceTriangle t;
+  t.pos = {glm::dvec4(0, 0, 0.25, 1), glm::dvec4(4, 0, 0.75, 1), glm::dvec4(0, 4, 0.5, 1)};
+  t.rgba.fill(glm::dvec4(0.2, 0.4, 0.6, 1));
+  for (const auto& [rule, want] : {std::pair{TieRule::TopLeft, 6}, {TieRule::AllInclusive, 10}}) {
+    Scene s = base_scene(8, 8);
+    s.precision.tie_rule = rule;
+    const ReferenceImage img = render_reference_triangles(s, {&t, 1}, true);
+    int covered = 0;
+    for (int y = 0; y < 8; ++y)
+      for (int x = 0; x < 8; ++x) {
+        const std::size_t i = img.index(x, y);
+        const bool in = rule == TieRule::TopLeft ? x + y <= 2 : x + y <= 3;
+        EXPECT_EQ(img.written[i], in) << x << "," << y;
+        EXPECT_EQ(img.fragments[i], in ? 1u : 0u);
+        covered += img.written[i];
+        if (!in) continue;
+        EXPECT_EQ(img.depth[i], 0.25 + (x + 0.5) / 8 + (y + 0.5) / 16);
+        EXPECT_EQ(img.rgba[i][0], 0.2);
+        EXPECT_EQ(img.rgba[i][2], 0.6);
+        EXPECT_EQ(img.rgba[i][3], 1.0);
+      }
+    EXPECT_EQ(covered, want);
+    EXPECT_EQ(img.stats.triangles_drawn, 1u);
+    // No projection: no eye space.
+    EXPECT_FALSE(
+        EyeDepthMap::make(img.matrices.projection, s.depth_near, s.depth_far, s.clip_depth));
+  }
+  // Pixel (1, 0) by hand: z = 0.25 + 1.5 / 8 + 0.5 / 16.
+  const ReferenceImage img = render_reference_triangles(base_scene(8, 8), {&t, 1}, true);
+  EXPECT_EQ(img.depth[img.index(1, 0)], 0.46875);
+}
+
+// A clip-space triangle (w = 1) with NDC z = x + y, from -2 at (-1, -1) to 0: the near plane
+// z = -w keeps x + y >= -1, in window space (8 x 8) 4 <= wx + wy < 8 (the hypotenuse excluded,
+// the clipped edge wx + wy = 4 a left edge: included). Its centres: px + py in 3 .. 6, 4 + 5 + 6 +
+// 7 = 22 pixels; window z = (z + 1) / 2.
+TEST(ReferenceTriangles, ClipTriangleCrossingTheNearPlane) {
+  ReferenceTriangle t;
+  t.pos = {glm::dvec4(-1, -1, -2, 1), glm::dvec4(1, -1, 0, 1), glm::dvec4(-1, 1, 0, 1)};
+  t.rgba = {glm::dvec4(1, 0, 0, 1), glm::dvec4(0, 1, 0, 1), glm::dvec4(0, 0, 1, 1)};
+  t.flat = false;
+  const ReferenceImage img = render_reference_triangles(base_scene(8, 8), {&t, 1}, false);
+  EXPECT_EQ(img.stats.clipped, 1u);
+  int covered = 0;
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      const std::size_t i = img.index(x, y);
+      const bool in = x + y >= 3 && x + y <= 6;
+      EXPECT_EQ(img.written[i], in) << x << "," << y;
+      EXPECT_EQ(img.fragments[i], in ? 1u : 0u) << x << "," << y;
+      covered += img.written[i];
+      if (!in) continue;
+      const double nx = (x + 0.5) / 4 - 1, ny = (y + 0.5) / 4 - 1;
+      EXPECT_NEAR(img.depth[i], (nx + ny + 1) / 2, 1e-15);
+      // Per-vertex colours, affine (w = 1): barycentrics of (nx, ny) in the unclipped triangle.
+      EXPECT_NEAR(img.rgba[i][1], (nx + 1) / 2, 1e-15);
+      EXPECT_NEAR(img.rgba[i][2], (ny + 1) / 2, 1e-15);
+      EXPECT_NEAR(img.eye_depth[i], 1.0, 1e-15);  // the interpolated w
+    }
+  EXPECT_EQ(covered, 22);
+  EXPECT_EQ(img.depth[img.index(2, 2)], 0.125);
+  // A non-finite position is rejected.
+  ReferenceTriangle bad = t;
+  bad.pos[1].x = std::nan("");
+  const ReferenceImage none = render_reference_triangles(base_scene(8, 8), {&bad, 1}, false);
+  EXPECT_EQ(none.stats.rejected_nonfinite, 1u);
+  EXPECT_EQ(none.stats.fragments, 0u);
 }
 
 }  // namespace

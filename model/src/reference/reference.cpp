@@ -199,6 +199,43 @@ class Renderer {
     return std::move(img_);
   }
 
+  // A raw triangle list (render_reference_triangles).
+  ReferenceImage run_triangles(std::span<const ReferenceTriangle> tris, bool window) {
+    for (const ReferenceTriangle& t : tris) {
+      ++img_.stats.triangles_in;
+      std::optional<Rgba> flat;
+      if (t.flat) flat = clamp01({t.rgba[0].r, t.rgba[0].g, t.rgba[0].b, t.rgba[0].a});
+      if (window) {
+        std::array<WinVert, 3> win{};
+        for (int j = 0; j < 3; ++j) {
+          win[j].x = t.pos[j].x;
+          win[j].y = t.pos[j].y;
+          win[j].z = t.pos[j].z;
+          win[j].q = 1;
+          win[j].rgba = {t.rgba[j].r, t.rgba[j].g, t.rgba[j].b, t.rgba[j].a};
+          win[j].eye = 1;
+        }
+        draw_window_triangle(win, flat);
+        continue;
+      }
+      std::vector<ClipVert> poly(3);
+      bool finite = true;
+      for (int j = 0; j < 3; ++j) {
+        poly[j].clip = t.pos[j];
+        poly[j].rgba = {t.rgba[j].r, t.rgba[j].g, t.rgba[j].b, t.rgba[j].a};
+        poly[j].eye = t.pos[j].w;
+        for (int c = 0; c < 4; ++c)
+          finite = finite && std::isfinite(poly[j].clip[c]);
+      }
+      if (!finite) {
+        ++img_.stats.rejected_nonfinite;
+        continue;
+      }
+      draw_clip_triangle(std::move(poly), flat);
+    }
+    return std::move(img_);
+  }
+
  private:
   Rgba shade(const glm::dvec4& k, const glm::dvec3& n_obj, const glm::dmat3& normal_mat) const {
     if (!s_.light) return {k.r, k.g, k.b, k.a};
@@ -507,6 +544,17 @@ class Renderer {
 
 ReferenceImage render_reference(const Scene& scene, const ReferenceMatrices& matrices) {
   return Renderer(scene, matrices).run();
+}
+
+ReferenceImage render_reference_triangles(const Scene& settings,
+                                          std::span<const ReferenceTriangle> tris, bool window) {
+  ReferenceMatrices none;
+  none.projection = glm::dmat4(0.0);  // no projection: no eye space (EyeDepthMap::make fails)
+  Scene s = settings;
+  s.objects.clear();
+  s.light.reset();
+  s.lights.clear();
+  return Renderer(s, none).run_triangles(tris, window);
 }
 
 std::optional<EyeDepthMap> EyeDepthMap::make(const glm::dmat4& p, double depth_near,

@@ -25,6 +25,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -100,6 +101,29 @@ ReferenceImage render_reference(const Scene& scene);
 // that need hand-made matrices). Throws std::invalid_argument for a malformed mesh (index out of
 // range, normals or colours not one per position).
 ReferenceImage render_reference(const Scene& scene, const ReferenceMatrices& matrices);
+
+// One triangle of a raw triangle list (fxr/io/triangles.hpp, `fxraster raster`) for the
+// reference: the numbers of its line as the doubles they read as. pos: clip x y z w, or window
+// x y z (pixels, window depth; w unused, 1 / w = 1). rgba: each vertex's colour (r g b, alpha
+// 1); a flat line (15 or 12 numbers) has the line's colour at all three and flat = true.
+struct ReferenceTriangle {
+  std::array<glm::dvec4, 3> pos{};
+  std::array<glm::dvec4, 3> rgba{};
+  bool flat = true;
+};
+
+// A raw triangle list rendered as the reference renders a scene's triangles, in list order
+// (docs/reference.md, "Triangle lists"). settings gives the framebuffer (width, height), the
+// viewport and its convention, the clip-depth convention, the depth range, clear colour and
+// depth, scissor, cull mode and front face, depth function and write, and the tie rule
+// (precision.tie_rule); its camera, projection, lights and objects are not used. Clip-space
+// triangles (window = false) are clipped and mapped as a scene's; window-space ones go straight
+// to coverage with 1 / w = 1. Colour: a flat triangle's is its line's, constant; per-vertex
+// colours are interpolated perspective-correctly. There is no projection: the image's
+// matrices.projection is the zero matrix, so that EyeDepthMap (and with it compare()'s eye-space
+// depth) does not exist; eye_depth holds the interpolated w (1 in window space).
+ReferenceImage render_reference_triangles(const Scene& settings,
+                                          std::span<const ReferenceTriangle> tris, bool window);
 
 // Eye-space depth (-z_eye, the distance along the view axis) from window depth, by inverting the
 // viewport depth mapping and the projection's z and w rows: with z_c = A z_e + B and
