@@ -112,8 +112,10 @@ struct ListOf<WindowTriangleT<R>> {
   using Real = R;
 };
 
+// values (when given) receives each accepted line's numbers as the doubles they read as.
 template <class Tri>
-std::vector<Tri> parse(std::istream& in, const std::string& source, Space space) {
+std::vector<Tri> parse(std::istream& in, const std::string& source, Space space,
+                       std::vector<std::vector<double>>* values = nullptr) {
   const int pos_fields = space == Space::Clip ? 4 : 3;
   const Layout flat =
       space == Space::Clip ? Layout{15, kClipFields, false} : Layout{12, kWindowFields, false};
@@ -187,6 +189,7 @@ std::vector<Tri> parse(std::istream& in, const std::string& source, Space space)
       t.flat_rgba[3] = 255;
     }
     tris.push_back(t);
+    if (values) values->push_back(v);
   }
   if (in.bad()) throw ConfigError(source, "read error");
   return tris;
@@ -227,6 +230,35 @@ std::vector<ClipTriangle64> load_clip_triangles64(const std::string& path) {
 std::vector<WindowTriangle64> load_window_triangles64(const std::string& path) {
   std::istringstream in = open(path);
   return guard_input(path, [&] { return parse<WindowTriangle64>(in, path, Space::Window); });
+}
+
+std::vector<ReferenceTriangle> load_reference_triangles(const std::string& path, bool window) {
+  std::istringstream in = open(path);
+  std::vector<std::vector<double>> values;
+  guard_input(path, [&] {
+    if (window)
+      parse<WindowTriangle64>(in, path, Space::Window, &values);
+    else
+      parse<ClipTriangle64>(in, path, Space::Clip, &values);
+  });
+  const std::size_t pos = window ? 3 : 4;
+  std::vector<ReferenceTriangle> out;
+  out.reserve(values.size());
+  for (const std::vector<double>& v : values) {
+    ReferenceTriangle t;
+    t.flat = v.size() == 3 * pos + 3;
+    const std::size_t stride = t.flat ? pos : pos + 3;
+    for (std::size_t k = 0; k < 3; ++k) {
+      glm::dvec4 p(0, 0, 0, 1);
+      for (std::size_t c = 0; c < pos; ++c)
+        p[int(c)] = v[k * stride + c];
+      t.pos[k] = p;
+      const std::size_t ci = t.flat ? 3 * pos : k * stride + pos;
+      t.rgba[k] = glm::dvec4(v[ci], v[ci + 1], v[ci + 2], 1.0);
+    }
+    out.push_back(t);
+  }
+  return out;
 }
 
 RenderResult render_triangle_file(const std::string& path, bool window, const RasterCoreConfig& cfg,

@@ -27,6 +27,7 @@
 #include "fxr/common/precision.hpp"  // ConfigError
 #include "fxr/common/records.hpp"
 #include "fxr/pipeline/pipeline.hpp"
+#include "fxr/reference/reference.hpp"
 
 namespace fxr {
 
@@ -40,6 +41,10 @@ std::vector<WindowTriangle> load_window_triangles(const std::string& path);
 // as the double it reads as (and must still be a finite FP32 value, as above).
 std::vector<ClipTriangle64> load_clip_triangles64(const std::string& path);
 std::vector<WindowTriangle64> load_window_triangles64(const std::string& path);
+
+// The list for the float64 reference (render_reference_triangles): each line's numbers as the
+// doubles they read as, accepted and refused as the loaders above accept and refuse them.
+std::vector<ReferenceTriangle> load_reference_triangles(const std::string& path, bool window);
 
 // A list file as `fxraster raster` renders it: read in the arithmetic of
 // cfg.precision.vertex_arithmetic, window-space lines straight into the raster core, clip-space
