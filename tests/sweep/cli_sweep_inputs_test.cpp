@@ -122,10 +122,12 @@ TEST_F(CliSweepInputs, TriangleListRowsAreWhatRasterGives) {
     EXPECT_EQ(t.at(i, "status"), "ok");
     EXPECT_EQ(t.at(i, "fragments"), want.fragments) << opts;
     EXPECT_EQ(t.at(i, "pixels_written"), want.written) << opts;
-    // No float64 reference for a raw list (raster has none): the accuracy columns are empty; the
-    // timing model runs on the list's work.
-    EXPECT_EQ(t.at(i, "color_mean"), "");
-    EXPECT_EQ(t.at(i, "depth_max"), "");
+    // The list's float64 reference (render_reference_triangles) fills the accuracy columns but
+    // the eye-space ones (no projection); the timing model runs on the list's work.
+    EXPECT_NE(t.at(i, "color_mean"), "");
+    EXPECT_NE(t.at(i, "depth_max"), "");
+    EXPECT_NE(t.at(i, "coverage_mismatch"), "");
+    EXPECT_EQ(t.at(i, "eye_max"), "");
     EXPECT_NE(t.at(i, "cycles"), "");
     // changed_depth_px against the baseline's depth.raw, where the format is the baseline's
     // (stored values compared): counted here from raster's dumps.
@@ -140,6 +142,60 @@ TEST_F(CliSweepInputs, TriangleListRowsAreWhatRasterGives) {
     }
   }
   EXPECT_EQ(t.names.end(), std::find(t.names.begin(), t.names.end(), "zfight_fraction"));
+}
+
+// A triangle list's accuracy against its float64 reference: with 16 subpixel bits the model's
+// coverage is the reference's and its depth within about an LSB (D24) or two ulps (D32F at 12
+// bits: 16 needs a depth plane wider than 127 bits); with fewer bits the snapped vertices move
+// coverage, more the fewer bits (subpixel bits 0 the most).
+TEST_F(CliSweepInputs, TriangleListAccuracyAgainstTheReference) {
+  const std::string list = std::string(FXR_SOURCE_DIR) + "/docs/sweeps/quick-triangles.txt";
+  write("q.txt", file_bytes(list));
+  const std::string s = write("t.json", R"({"scenes": [
+      {"triangles": "q.txt", "size": [96, 72]},
+      {"triangles": "win.txt", "window": true, "size": [16, 16], "cull": "back"}],
+    "design": {"type": "list", "points": [
+      {"precision.subpixel_bits": 16}, {"precision.subpixel_bits": 8},
+      {"precision.subpixel_bits": 4}, {"precision.subpixel_bits": 2},
+      {"precision.subpixel_bits": 0},
+      {"precision.subpixel_bits": 12, "precision.depth_format": "d32f"}]}})");
+  const auto r = sweep(s, "out");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Table t = table("out");
+  ASSERT_EQ(t.rows.size(), 7u * 2u);  // the baseline, then the six configurations
+  std::map<std::string, long> previous;
+  for (std::size_t i = 2; i < t.rows.size(); ++i) {
+    ASSERT_EQ(t.at(i, "status"), "ok") << i;
+    const std::string& scene = t.at(i, "scene");
+    const long cov = std::stol(t.at(i, "coverage_mismatch"));
+    const long frag = std::stol(t.at(i, "fragment_count_mismatch"));
+    const std::string sub = t.at(i, "precision.subpixel_bits");
+    EXPECT_NE(t.at(i, "psnr_db"), "");
+    if (sub == "16" || sub == "12") {
+      EXPECT_EQ(cov, 0) << scene << " S=" << sub;
+      EXPECT_EQ(frag, 0) << scene << " S=" << sub;
+      EXPECT_LE(std::stod(t.at(i, "color_max")), 0.51) << scene;  // 8-bit rounding alone
+      if (sub == "16") {
+        EXPECT_EQ(t.at(i, "depth_unit"), "lsb");
+        EXPECT_LE(std::stod(t.at(i, "depth_max")), 4.0) << scene;
+        if (scene == "q.txt") {
+          EXPECT_LE(std::stod(t.at(i, "depth_p99")), 1.5);
+        }
+      } else {
+        EXPECT_EQ(t.at(i, "depth_unit"), "ulp");
+      }
+    }
+    if (sub != "12") {
+      // Coverage mismatches never fall as the subpixel bits fall (16, 8, 4, 2, 0 in order).
+      if (previous.count(scene)) {
+        EXPECT_GE(cov, previous[scene]) << scene << " S=" << sub;
+      }
+      previous[scene] = cov;
+    }
+    if (sub == "0") {
+      EXPECT_GT(cov, 0) << scene;
+    }
+  }
 }
 
 TEST_F(CliSweepInputs, ZfightFractionFollowsTheAnalyticResolution) {
@@ -318,7 +374,7 @@ TEST_F(CliSweepInputs, QuickStudy) {
                                      : "zfight tilted d24"),
               kind == 0 ? scene.size() - 12 : 0)
         << scene;
-    EXPECT_EQ(t.at(i, "color_mean").empty(), kind != 0);
+    EXPECT_EQ(t.at(i, "color_mean").empty(), kind == 2);
     EXPECT_EQ(t.at(i, "cycles").empty(), kind == 2);
     EXPECT_EQ(t.at(i, "zfight_fraction").empty(), kind != 2);
   }

@@ -291,6 +291,7 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
   std::optional<EffectsResult> er;
   std::optional<RenderResult> rr;
   std::optional<PairImage> pair;
+  std::optional<Scene> list_settings;  // a triangle list's render, as its reference's settings
   Rendered m;
   m.precision = *prec;
   // Host times: the CPU time of the work, the minimum over host_repeats runs of it (the first
@@ -345,6 +346,27 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
       m.fb = &rr->fb;
       m.stats = &rr->stats;
       m.budgets = rr->budgets;
+      // What the list's render uses, for its float64 reference: the raster core's framebuffer,
+      // viewport, clear values, depth test and cull, the clipper's conventions and depth range,
+      // and the point's tie rule and depth format.
+      const ClipConfig clip;
+      Scene& ls = list_settings.emplace();
+      ls.width = cfg.width;
+      ls.height = cfg.height;
+      ls.viewport = cfg.viewport;
+      ls.scissor = cfg.scissor;
+      for (int c = 0; c < 4; ++c)
+        ls.clear_color[std::size_t(c)] = cfg.clear_rgba[std::size_t(c)] / 255.0;
+      ls.clear_depth = cfg.clear_depth;
+      ls.depth_near = clip.depth_near;
+      ls.depth_far = clip.depth_far;
+      ls.viewport_convention = clip.convention;
+      ls.clip_depth = clip.clip_depth;
+      ls.depth_func = cfg.depth_func;
+      ls.depth_write = cfg.depth_write;
+      ls.cull = cfg.cull;
+      ls.front_ccw = cfg.front_ccw;
+      ls.precision = cfg.precision;
     } else {
       const std::vector<DepthSetup> setups = zfight_config(false).setups;
       const auto it = std::find_if(setups.begin(), setups.end(),
@@ -371,9 +393,19 @@ SceneResult run_sweep_scene(const SweepSpec& spec, const SweepPoint& point, int 
     } else if (in.kind == SweepInputKind::Scene) {
       m.timing_s = num(0.0);
     }
+    if (spec.reference && in.kind == SweepInputKind::Triangles) {
+      // The list's float64 reference (render_reference_triangles), rendered at every point: the
+      // tie rule and the depth format it is compared in are the point's.
+      m.reference_s = num(fastest([&](int r) {
+        const ReferenceImage ref = render_reference_triangles(
+            *list_settings, load_reference_triangles(path, in.window), in.window);
+        CompareReport rep = compare(rr->fb, ref, *list_settings);
+        if (r == 0) m.rep = std::move(rep);
+      }));
+    }
     if (spec.reference && in.kind == SweepInputKind::Scene) {
-      // Only scenes have a float64 reference (the raster command and the z-fight study have
-      // none): the accuracy columns of the other inputs are empty.
+      // Scenes and triangle lists have a float64 reference (the z-fight study has none: its
+      // accuracy columns are empty).
       m.reference_s = num(fastest([&](int r) {
         const ReferenceImage ref = render_reference(er->prepared);
         CompareReport rep = compare(er->main.fb, ref, er->prepared);
