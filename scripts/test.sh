@@ -1,11 +1,21 @@
 #!/usr/bin/env bash
 # Build and run the whole test suite. `scripts/test.sh --sanitize` does the same in a separate
-# ASan+UBSan build (build-asan/).
+# ASan+UBSan build (build-asan/). `--require-cluster` (on a machine set up with
+# `scripts/install-deps.sh --cluster`, as CI's is): the Slurm and GNU parallel tests fail instead
+# of skipping when they cannot run (FXR_REQUIRE_SLURM, FXR_REQUIRE_PARALLEL: docs/sweep.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=build
 flags=(-DCMAKE_BUILD_TYPE=Release)
-if [ "${1:-}" = "--sanitize" ]; then
+sanitize=""
+for arg in "$@"; do
+  case "$arg" in
+    --sanitize) sanitize=1 ;;
+    --require-cluster) export FXR_REQUIRE_SLURM=1 FXR_REQUIRE_PARALLEL=1 ;;
+    *) echo "test.sh: unknown argument '$arg' (--sanitize, --require-cluster)" >&2; exit 2 ;;
+  esac
+done
+if [ -n "$sanitize" ]; then
   build=build-asan
   # -O1 -g1: less compile time than -O2 -g, the sanitizers' checks unchanged (the
   # tests run a little slower; docs/performance.md has both times).
