@@ -1,7 +1,7 @@
 // The tile sequencer's order (fxr::timing::sequencer_order) and the walk's test recording it is
 // built from (rasterize_streamed's `tests`, the trace's PassTrace::tests), against independent
 // implementations written here: a depth-first walk from the walk's documented order and the tile
-// test's definition (as tests/raster/emits_test.cpp, evaluated in 128 bits), and a sequencer
+// test's definition (tests/common/walk_oracle.hpp, evaluated in 128 bits), and a sequencer
 // written as the RTL's (rtl_ref/rtl/fxr_raster_top.sv: a stack of generators, each stepping over
 // a tile range in row-major order; a descending tile's result pushes its children's generator on
 // top `delay` cycles after its issue; the generators carry tile coordinates, not test indices).
@@ -13,89 +13,20 @@
 #include <random>
 #include <tuple>
 
-#include "fixedpoint/core.hpp"
+#include "common/walk_oracle.hpp"
 #include "fxr/timing/timing.hpp"
 #include "setup/setup_test_util.hpp"
 
 namespace fxr::test {
 namespace {
 
-using fxp::i128;
 using timing::SequencedTest;
-using Key = std::tuple<int, int, int>;  // level, tx, ty
-
-struct Oracle {
-  const SetupTriangle& tri;
-  const std::vector<int>& levels;
-  int S;
-  std::vector<Key> where;             // per test in depth-first order
-  std::vector<WalkTest> tests;        // the same: level, outcome, quads
-  std::map<Key, WalkOutcome> class_;  // the outcome of each tile
-
-  i128 edge(int i, int px, int py) const {
-    const i128 unit = i128(1) << (S + 1), half = i128(1) << S;
-    const EdgeEq& e = tri.edge[i];
-    return i128(e.a) * (i128(px) * unit + half) + i128(e.b) * (i128(py) * unit + half) + e.c -
-           e.bias;
-  }
-  bool covered(int px, int py) const {
-    const Rect& bb = tri.bbox;
-    if (px < bb.x0 || py < bb.y0 || px >= bb.x1 || py >= bb.y1) return false;
-    for (int i = 0; i < 3; ++i)
-      if (edge(i, px, py) < 0) return false;
-    return true;
-  }
-  void tile(std::size_t l, int tx, int ty) {
-    const int T = levels[l];
-    const Rect& bb = tri.bbox;
-    where.emplace_back(int(l), tx, ty);
-    tests.push_back(WalkTest{0, std::uint8_t(l), WalkOutcome::Reject});
-    WalkTest& t = tests.back();
-    bool all_in = true;
-    for (int i = 0; i < 3; ++i) {
-      int out = 0;
-      for (int c = 0; c < 4; ++c)
-        out += edge(i, tx + (c & 1) * (T - 1), ty + (c >> 1) * (T - 1)) < 0;
-      if (out == 4) {
-        class_[where.back()] = WalkOutcome::Reject;
-        return;
-      }
-      all_in = all_in && out == 0;
-    }
-    const bool inside = tx >= bb.x0 && ty >= bb.y0 && tx + T <= bb.x1 && ty + T <= bb.y1;
-    if (all_in && inside) {
-      t.outcome = WalkOutcome::Accept;
-      t.quads = std::uint32_t(T / 2) * std::uint32_t(T / 2);
-    } else if (l + 1 == levels.size()) {
-      t.outcome = WalkOutcome::Partial;
-      for (int qy = std::max(ty, bb.y0 & ~1); qy < std::min(ty + T, bb.y1); qy += 2)
-        for (int qx = std::max(tx, bb.x0 & ~1); qx < std::min(tx + T, bb.x1); qx += 2)
-          t.quads += covered(qx, qy) || covered(qx + 1, qy) || covered(qx, qy + 1) ||
-                     covered(qx + 1, qy + 1);
-    } else {
-      t.outcome = WalkOutcome::Descend;
-    }
-    class_[where.back()] = t.outcome;
-    if (t.outcome != WalkOutcome::Descend) return;
-    const int C = levels[l + 1];
-    for (int cy = std::max(ty, bb.y0 & ~(C - 1)); cy < std::min(ty + T, bb.y1); cy += C)
-      for (int cx = std::max(tx, bb.x0 & ~(C - 1)); cx < std::min(tx + T, bb.x1); cx += C)
-        tile(l + 1, cx, cy);
-  }
-  void run() {
-    const int T = levels[0];
-    const Rect& bb = tri.bbox;
-    if (bb.empty()) return;
-    for (int ty = bb.y0 & ~(T - 1); ty < bb.y1; ty += T)
-      for (int tx = bb.x0 & ~(T - 1); tx < bb.x1; tx += T)
-        tile(0, tx, ty);
-  }
-};
+using Key = WalkOracle::Key;
 
 // The RTL's sequencer, stall-free: per cycle one test from the generator on top of the stack;
 // a tile above the last level is classified `delay` - 1 cycles later, at the end of that cycle
 // a descending one pushes its children's generator. Returns (tile, the parent's position + 1).
-std::vector<std::pair<Key, std::uint32_t>> rtl_order(const Oracle& o, int delay) {
+std::vector<std::pair<Key, std::uint32_t>> rtl_order(const WalkOracle& o, int delay) {
   struct Gen {
     int level, x0, x1, y0, y1, cx, cy;
     std::uint32_t parent;
@@ -150,31 +81,20 @@ void expect_same(const std::vector<WalkTest>& got, const std::vector<WalkTest>& 
 
 TEST(Sequencer, RecordedTestsAndOrderEqualIndependentOnes) {
   std::mt19937_64 rng(test_seed(20261224));
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   const std::vector<std::vector<int>> level_sets = {{8}, {16, 4}, {64, 16, 4}, {32, 8, 2}};
-  const double scales[] = {0.5, 4.0, 20.0, 90.0, 300.0};
   long triangles = 0, tests = 0, reordered = 0;
   std::vector<SequencedTest> seq;
   for (int n = 0; n < 1200; ++n) {
-    const std::vector<int>& levels = level_sets[rng() % level_sets.size()];
-    const int S = std::array<int, 3>{2, 4, 8}[rng() % 3];
+    const RandomWalkTriangle rt = random_walk_triangle(rng, level_sets);
+    const std::vector<int>& levels = rt.levels;
+    const int S = rt.S;
     const Ctx ctx = make_ctx(ctx_precision(S, TieRule::TopLeft, levels), Rect{0, 0, 512, 512});
-    const double scale = scales[rng() % std::size(scales)];
-    const double cx = u(rng) * 512, cy = u(rng) * 512;
-    WindowTriangle w;
-    for (int i = 0; i < 3; ++i) {
-      w.v[i].x = float(cx + scale * (u(rng) - 0.5));
-      w.v[i].y = float(cy + scale * (u(rng) - 0.5));
-    }
-    if (rng() % 3 == 0) {  // a sliver along the first edge
-      w.v[2].x = float(0.5 * (w.v[0].x + w.v[1].x) + (u(rng) - 0.5));
-      w.v[2].y = float(0.5 * (w.v[0].y + w.v[1].y) + (u(rng) - 0.5));
-    }
+    const WindowTriangle& w = rt.w;
     SetupStats ss;
     const auto st = setup_triangle(ctx.setup, w, ss);
     if (!st) continue;
     ++triangles;
-    Oracle o{*st, levels, S, {}, {}, {}};
+    WalkOracle o{*st, levels, S, {}, {}, {}};
     o.run();
 
     // The recording: the walk's tests, levels, outcomes and quads.
