@@ -404,6 +404,23 @@ TEST(TimingModel, ConfigurationsBuiltInCodeAreChecked) {
 namespace fxr::timing {
 namespace {
 
+// The timing report prices every recorded pass as a pass of the frame: one per name, in order,
+// each with cycles, adding up to the frame's, each named in the summary.
+void expect_priced_as_passes(const WorkTrace& trace, const std::vector<std::string>& names) {
+  const TimingReport t = run_timing(TimingConfig{}, trace);
+  ASSERT_EQ(t.passes.size(), names.size());
+  std::uint64_t sum = 0;
+  for (std::size_t i = 0; i < t.passes.size(); ++i) {
+    EXPECT_EQ(t.passes[i].name, names[i]);
+    EXPECT_GT(t.passes[i].chain.cycles, 0u) << names[i];
+    sum += t.passes[i].chain.cycles;
+  }
+  EXPECT_EQ(sum, t.cycles);
+  const std::string text = timing_summary(t);
+  for (const std::string& n : names)
+    EXPECT_NE(text.find(" " + n + " "), std::string::npos) << n;
+}
+
 // The point light's cube shadow map: six depth passes ("shadow_cube[0]+x" ... "-z", in the
 // texture unit's face order), each recorded apart and agreeing with its own pass-1 counters; the
 // timing report prices each as a pass of the frame (its cycles add up to the frame's) and names
@@ -425,25 +442,8 @@ TEST(WorkTrace, CubeShadowPassesAreRecordedAndTimedAsPasses) {
     expect_trace_matches(passes[i], r.effects.shadow_pass_pipeline[i]);
   }
   EXPECT_EQ(passes.back().name, "main");
-  const TimingReport t = run_timing(TimingConfig{}, rec.trace());
-  ASSERT_EQ(t.passes.size(), 7u);
-  std::uint64_t sum = 0;
-  for (std::size_t i = 0; i < t.passes.size(); ++i) {
-    EXPECT_EQ(t.passes[i].name, names[i]);
-    EXPECT_GT(t.passes[i].chain.cycles, 0u) << names[i];
-    sum += t.passes[i].chain.cycles;
-  }
-  EXPECT_EQ(sum, t.cycles);
-  const std::string text = timing_summary(t);
-  for (const std::string& n : names)
-    EXPECT_NE(text.find(" " + n + " "), std::string::npos) << n;
+  expect_priced_as_passes(rec.trace(), names);
 }
-
-}  // namespace
-}  // namespace fxr::timing
-
-namespace fxr::timing {
-namespace {
 
 // A dynamic environment map's six colour passes ("environment_cube[0]+x" ... "-z"): recorded as
 // passes with fragments (not depth only), each agreeing with its own pipeline counters, and
@@ -465,14 +465,7 @@ TEST(WorkTrace, EnvironmentCubePassesAreRecordedAndTimedAsPasses) {
     EXPECT_FALSE(passes[i].depth_only);
     expect_trace_matches(passes[i], r.effects.environment_pass_pipeline[i]);
   }
-  const TimingReport t = run_timing(TimingConfig{}, rec.trace());
-  ASSERT_EQ(t.passes.size(), 7u);
-  std::uint64_t sum = 0;
-  for (std::size_t i = 0; i < t.passes.size(); ++i) {
-    EXPECT_EQ(t.passes[i].name, names[i]);
-    sum += t.passes[i].chain.cycles;
-  }
-  EXPECT_EQ(sum, t.cycles);
+  expect_priced_as_passes(rec.trace(), names);
 }
 
 }  // namespace
