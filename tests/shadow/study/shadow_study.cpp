@@ -300,6 +300,52 @@ int study(const std::string& dir) {
       "| bias | %s | acne | leak | edge disagreement | wall leak width (world) | image |\n"
       "|---|---|---|---|---|---|---|\n";
 
+  // The slope-scaled bias sweep and the resolution sweep, for the directional and the point
+  // light: `render(cfg, image path or "")` runs one configuration, `prefix` names its images,
+  // `cell(name)` is the table's image cell, `texel_of(size)` the texel size the row names.
+  using Render = std::function<Result(const ShadowConfig&, const std::string&)>;
+  using Cell = std::function<std::string(const std::string&)>;
+  auto slope_sweep = [&](DepthFormat format, double constant, const std::string& prefix,
+                         const Render& render, const Cell& cell) {
+    std::printf(head, "slope factor");
+    for (ShadowConfig::Bias mode :
+         {ShadowConfig::Bias::PolygonOffset, ShadowConfig::Bias::Receiver})
+      for (double sl : {0.0, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0}) {
+        ShadowConfig cfg;
+        cfg.size = 512;
+        cfg.format = format;
+        cfg.bias_mode = mode;
+        cfg.bias_constant = constant;
+        cfg.bias_slope = sl;
+        char nb[64], vb[32];
+        std::snprintf(nb, sizeof nb, "%sslope_%g.png", prefix.c_str(), sl);
+        std::snprintf(vb, sizeof vb, "%g", sl);
+        const bool img = mode == ShadowConfig::Bias::PolygonOffset;
+        row(bias_name(mode), vb, render(cfg, img ? dir + "/" + nb : ""), img ? cell(nb) : "-");
+      }
+  };
+  auto resolution_sweep = [&](const char* column, const std::string& prefix,
+                              const std::function<double(int)>& texel_of, const Render& render,
+                              const Cell& cell) {
+    std::printf(head, column);
+    for (int size : {64, 128, 256, 512, 1024, 2048})
+      for (bool pcf : {false, true}) {
+        ShadowConfig cfg;
+        cfg.size = size;
+        cfg.format = DepthFormat::D24;
+        cfg.pcf = pcf;
+        const std::string n =
+            prefix + "size_" + std::to_string(size) + (pcf ? "_pcf" : "") + ".png";
+        char vb[64];
+        std::snprintf(vb, sizeof vb, "%d (%.4f)", size, texel_of(size));
+        row(pcf ? "PCF 2x2" : "nearest", vb, render(cfg, dir + "/" + n), cell(n));
+      }
+  };
+  const Render sun_run = [&](const ShadowConfig& cfg, const std::string& img) {
+    return run(scene, sun, cfg, sun_shadow, img);
+  };
+  const Cell plain = [](const std::string& n) { return n; };
+
   std::printf("## Constant bias sweep (directional, 512^2, D16, slope factor 0)\n\n");
   std::printf(head, "constant (r units)");
   for (ShadowConfig::Bias mode : {ShadowConfig::Bias::PolygonOffset, ShadowConfig::Bias::Receiver})
@@ -318,36 +364,10 @@ int study(const std::string& dir) {
   std::printf("\nmap texel: %.5f world units (512^2)\n", texel(512));
 
   std::printf("\n## Slope-scaled bias sweep (directional, 512^2, D16, constant 2)\n\n");
-  std::printf(head, "slope factor");
-  for (ShadowConfig::Bias mode : {ShadowConfig::Bias::PolygonOffset, ShadowConfig::Bias::Receiver})
-    for (double sl : {0.0, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0}) {
-      ShadowConfig cfg;
-      cfg.size = 512;
-      cfg.format = DepthFormat::D16;
-      cfg.bias_mode = mode;
-      cfg.bias_constant = 2;
-      cfg.bias_slope = sl;
-      char nb[64], vb[32];
-      std::snprintf(nb, sizeof nb, "slope_%g.png", sl);
-      std::snprintf(vb, sizeof vb, "%g", sl);
-      const bool img = mode == ShadowConfig::Bias::PolygonOffset;
-      row(bias_name(mode), vb, run(scene, sun, cfg, sun_shadow, img ? dir + "/" + nb : ""),
-          img ? nb : "-");
-    }
+  slope_sweep(DepthFormat::D16, 2, "", sun_run, plain);
 
   std::printf("\n## Resolution (directional, D24, polygon offset, constant 2, slope 1.5)\n\n");
-  std::printf(head, "size (texel, world)");
-  for (int size : {64, 128, 256, 512, 1024, 2048})
-    for (bool pcf : {false, true}) {
-      ShadowConfig cfg;
-      cfg.size = size;
-      cfg.format = DepthFormat::D24;
-      cfg.pcf = pcf;
-      const std::string n = "size_" + std::to_string(size) + (pcf ? "_pcf" : "") + ".png";
-      char vb[64];
-      std::snprintf(vb, sizeof vb, "%d (%.4f)", size, texel(size));
-      row(pcf ? "PCF 2x2" : "nearest", vb, run(scene, sun, cfg, sun_shadow, dir + "/" + n), n);
-    }
+  resolution_sweep("size (texel, world)", "", texel, sun_run, plain);
 
   std::printf(
       "\n## Depth format (512^2, polygon offset): acne/leak at constant 2, slope 1.5; "
@@ -438,39 +458,16 @@ int study(const std::string& dir) {
 
   // D24 and constant 0 (not the 2D sweep's D16 and constant 2): 1 r of D16 already covers the
   // faces' half-texel slope term (the constant sweep), so D16 would show no acne to remove.
+  const Render point_run = [&](const ShadowConfig& cfg, const std::string& img) {
+    return run_point(scene, point_pos, cfg, point_shadow, img);
+  };
   std::printf("\n### Point light: slope-scaled bias sweep (6 x 512^2 faces, D24, constant 0)\n\n");
-  std::printf(head, "slope factor");
-  for (ShadowConfig::Bias mode : {ShadowConfig::Bias::PolygonOffset, ShadowConfig::Bias::Receiver})
-    for (double sl : {0.0, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0}) {
-      ShadowConfig cfg;
-      cfg.size = 512;
-      cfg.format = DepthFormat::D24;
-      cfg.bias_mode = mode;
-      cfg.bias_constant = 0;
-      cfg.bias_slope = sl;
-      char nb[64], vb[32];
-      std::snprintf(nb, sizeof nb, "point_slope_%g.png", sl);
-      std::snprintf(vb, sizeof vb, "%g", sl);
-      const bool img = mode == ShadowConfig::Bias::PolygonOffset;
-      row(bias_name(mode), vb,
-          run_point(scene, point_pos, cfg, point_shadow, img ? dir + "/" + nb : ""),
-          img ? link(nb) : "-");
-    }
+  slope_sweep(DepthFormat::D24, 0, "point_", point_run, link);
 
   std::printf("\n### Point light: resolution (D24, polygon offset, constant 2, slope 1.5)\n\n");
-  std::printf(head, "face size (floor texel bound, world)");
-  for (int size : {64, 128, 256, 512, 1024, 2048})
-    for (bool pcf : {false, true}) {
-      ShadowConfig cfg;
-      cfg.size = size;
-      cfg.format = DepthFormat::D24;
-      cfg.pcf = pcf;
-      const std::string n = "point_size_" + std::to_string(size) + (pcf ? "_pcf" : "") + ".png";
-      char vb[64];
-      std::snprintf(vb, sizeof vb, "%d (%.4f)", size, point_texel_floor(point_pos, size));
-      row(pcf ? "PCF 2x2" : "nearest", vb,
-          run_point(scene, point_pos, cfg, point_shadow, dir + "/" + n), link(n));
-    }
+  resolution_sweep(
+      "face size (floor texel bound, world)", "point_",
+      [&](int size) { return point_texel_floor(point_pos, size); }, point_run, link);
 
   std::printf(
       "\n### Point light: depth format (6 x 512^2 faces, polygon offset): acne/leak at the "
