@@ -184,6 +184,19 @@ TEST(FrontEnd64, PlanesOneD24StepApartDoNotFight) {
 
 // -- fp32: the front end of today, bit for bit, against a plain-float oracle --
 
+// An object of n random vertices in [-1, 1]^3, consecutive triples its triangles.
+Object random_soup(std::mt19937_64& rng, int n) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  Object o;
+  o.name = "random";
+  o.type = "grid";
+  for (int v = 0; v < n; ++v)
+    o.mesh.positions.push_back({u(rng), u(rng), u(rng)});
+  for (std::uint32_t i = 0; i + 2 < std::uint32_t(n); i += 3)
+    o.mesh.triangles.push_back({i, i + 1, i + 2});
+  return o;
+}
+
 bool same_bits(float a, float b) {
   std::uint32_t x = 0, y = 0;
   std::memcpy(&x, &a, 4);
@@ -297,13 +310,7 @@ TEST(FrontEnd32, VertexStageAndViewportAreThePlainFloatOracle) {
     s.camera.target = {0.5 * u(rng), 0.5 * u(rng), 0.5 * u(rng)};
     s.projection.fovy_deg = 40 + 30 * (u(rng) + 1);
     for (int ob = 0; ob < 3; ++ob) {
-      Object o;
-      o.name = "random";
-      o.type = "grid";
-      for (int v = 0; v < 300; ++v)
-        o.mesh.positions.push_back({u(rng), u(rng), u(rng)});
-      for (std::uint32_t i = 0; i + 2 < 300; i += 3)
-        o.mesh.triangles.push_back({i, i + 1, i + 2});
+      Object o = random_soup(rng, 300);
       const glm::dvec3 axis = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)) + 0.01);
       o.model = glm::translate(glm::dmat4(1), {u(rng), u(rng), u(rng)}) *
                 glm::rotate(glm::dmat4(1), 3.14159 * u(rng), axis) *
@@ -382,13 +389,7 @@ TEST(FrontEnd32, DefaultAndExplicitFp32AreTheSameBitsFp64IsNot) {
   Scene s;
   s.width = s.height = 512;
   s.viewport = {0, 0, 512, 512};
-  Object o;
-  o.name = "random";
-  o.type = "grid";
-  for (int v = 0; v < 3000; ++v)
-    o.mesh.positions.push_back({u(rng), u(rng), u(rng)});
-  for (std::uint32_t i = 0; i + 2 < 3000; i += 3)
-    o.mesh.triangles.push_back({i, i + 1, i + 2});
+  Object o = random_soup(rng, 3000);
   o.model = glm::rotate(glm::dmat4(1), 0.7, glm::dvec3(0.3, 0.8, 0.5));
   s.objects.push_back(o);
   VertexStats vs32, vs64;
