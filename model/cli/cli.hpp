@@ -60,6 +60,12 @@ nlohmann::ordered_json run_header(const std::string& command, const std::string&
 // The few lines every rendering command prints.
 void print_summary(const fxr::PipelineStats& s);
 
+// Host times depend on the allocator: glibc raises its mmap threshold as large blocks are
+// freed, so the first renders of a process page-fault fresh memory that later renders may or may
+// not reuse. A fixed threshold (the largest, 32 MiB) and no trimming give every repeated render
+// the same allocator (sweep, and render / raster with --repeat; no output depends on it).
+void steady_allocator();
+
 // stats.json host.repeat of `raster --repeat` / `render --repeat`: the passes' back-end and
 // whole-pass times, min and median, and the covered pixels per second they give (`fragments`:
 // one pass's, the same in every pass); print_repeat() prints it as one line.

@@ -1,3 +1,4 @@
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -39,6 +40,11 @@ double median(std::vector<double> v) {
 }
 
 }  // namespace
+
+void steady_allocator() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+}
 
 nlohmann::ordered_json repeat_json(const std::vector<fxr::PassTime>& passes,
                                    std::uint64_t fragments) {

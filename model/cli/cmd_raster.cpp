@@ -64,6 +64,7 @@ int cmd_raster(const RasterOptions& o) {
                        std::to_string(cfg.precision.guard_band_bits) + " pixels)");
   }
   const int passes = int(parse_uint("--repeat", o.repeat, 1, 10000));
+  if (passes > 1) steady_allocator();
   fxr::derive_budgets(cfg.precision);  // refuse a configuration with no fitting width
   const fxr::OutputPaths paths = fxr::output_paths(o.prefix);
   // The triangle list is never overwritten by an output (exit status 2, before anything runs).

@@ -157,27 +157,45 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
   fxr::timing::WorkRecorder recorder;
   fxr::timing::FrameRecording frame_rec;
   // The pipeline composed from what the scene's objects use (docs/effects.md); with --repeat N,
-  // N whole renders, the outputs (and the timing trace) those of the last, which every pass
-  // equals (tests/cli).
+  // N whole renders, the outputs those of the last, which every pass equals (tests/cli). With
+  // --timing and N >= 2, N renders without the recorder (host.repeat's figures), then N recorded
+  // renders each followed by the model, the trace and the report those of the last: the cost of
+  // timing mode compares the fastest of each kind, every one measured after the same warm-up
+  // (docs/timing.md, "The cost of timing mode").
+  if (passes > 1) steady_allocator();
   std::optional<fxr::EffectsResult> last;
   std::vector<fxr::PassTime> times;
-  for (int pass = 0; pass < passes; ++pass) {
+  auto seconds_since = [](std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  const int plain_passes = tcfg && passes == 1 ? 0 : passes;  // one run: the recorded render
+  for (int pass = 0; pass < plain_passes; ++pass) {
     const auto t0 = std::chrono::steady_clock::now();
-    last.emplace(fxr::render_effects(scene, tcfg && pass == passes - 1 ? &recorder : nullptr));
+    last.emplace(fxr::render_effects(scene, nullptr));
     const fxr::HostTimes& h = last->main.stats.host;
-    times.push_back({h.setup + h.raster,
-                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
+    times.push_back({h.setup + h.raster, seconds_since(t0)});
+  }
+  std::optional<fxr::timing::TimingReport> trep;
+  double timing_host_s = 0, recorded_s = 0;  // the fastest of the timed runs
+  for (int pass = 0; tcfg && pass < passes; ++pass) {
+    recorder = fxr::timing::WorkRecorder();
+    frame_rec = fxr::timing::FrameRecording();
+    auto t0 = std::chrono::steady_clock::now();
+    last.emplace(fxr::render_effects(scene, &recorder));
+    const double rs = seconds_since(t0);
+    if (passes == 1) {
+      const fxr::HostTimes& h = last->main.stats.host;
+      times.push_back({h.setup + h.raster, rs});
+    }
+    t0 = std::chrono::steady_clock::now();
+    trep =
+        fxr::timing::run_timing(*tcfg, recorder.trace(), timing.recording() ? &frame_rec : nullptr);
+    const double ms = seconds_since(t0);
+    recorded_s = pass == 0 ? rs : std::min(recorded_s, rs);
+    timing_host_s = pass == 0 ? ms : std::min(timing_host_s, ms);
   }
   const fxr::EffectsResult& er = *last;
   const fxr::RenderResult& r = er.main;
-  std::optional<fxr::timing::TimingReport> trep;
-  double timing_host_s = 0;
-  if (tcfg) {
-    const auto t0 = std::chrono::steady_clock::now();
-    trep =
-        fxr::timing::run_timing(*tcfg, recorder.trace(), timing.recording() ? &frame_rec : nullptr);
-    timing_host_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
   // The trace files, built and sized before anything is staged (docs/timing.md, "Traces").
   std::optional<fxr::timing::ChromeTrace> chrome;
   std::optional<fxr::timing::Pipeview> pipeview;
@@ -285,19 +303,18 @@ int cmd_render(const std::string& scene_path, const std::string& out_dir,
   if (trep) {
     std::printf("%s", fxr::timing::timing_summary(*trep).c_str());
     std::printf("  timing model: %.3f s host\n", timing_host_s);
-    if (times.size() >= 2) {
+    if (passes >= 2) {
       // The cost of timing mode in this run (docs/timing.md, "The cost of timing mode"): the
-      // recorded render (the last) and the model against the fastest render without the
-      // recorder.
+      // fastest recorded render and the fastest model against the fastest render without the
+      // recorder, N of each.
       double plain = times[0].total_s;
-      for (std::size_t i = 0; i + 1 < times.size(); ++i)
-        plain = std::min(plain, times[i].total_s);
-      const double recorded = times.back().total_s;
+      for (const fxr::PassTime& t : times)
+        plain = std::min(plain, t.total_s);
       std::printf(
           "  timing mode: recorded render %.4f s + model %.4f s against %.4f s without the "
-          "recorder (fastest of %zu): %.2fx\n",
-          recorded, timing_host_s, plain, times.size() - 1,
-          plain > 0 ? (recorded + timing_host_s) / plain : 0.0);
+          "recorder (fastest of %d each): %.2fx\n",
+          recorded_s, timing_host_s, plain, passes,
+          plain > 0 ? (recorded_s + timing_host_s) / plain : 0.0);
     }
   }
   {

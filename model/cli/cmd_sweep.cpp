@@ -8,7 +8,6 @@
 // DIR/pareto.csv from the records; the shards of a sharded run are assembled by sweep-merge.
 // --jobs N forks N worker processes (each a share of the points); the records, and so the CSVs,
 // do not depend on N.
-#include <malloc.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -284,12 +283,9 @@ std::size_t invalid_rows(const SweepSpec& spec, const std::vector<PointRecord>& 
 }
 
 int cmd_sweep(const SweepOptions& o) {
-  // Host times depend on the allocator: glibc raises its mmap threshold as large blocks are
-  // freed, so the first points of a process page-fault fresh memory that later points reuse. A
-  // fixed threshold (the largest, 32 MiB) and no trimming give every point the same allocator
-  // (set before the workers fork; the records do not depend on it).
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  // Every point's host times with the same allocator (steady_allocator(); set before the
+  // workers fork).
+  steady_allocator();
   SweepSpec spec = load_sweep_spec(o.spec);
   if (!o.host_repeats.empty())
     spec.host_repeats = int(parse_uint("--host-repeats", o.host_repeats, 1, kMaxHostRepeats));

@@ -179,6 +179,21 @@ TEST_F(Cli, RenderRepeatWritesTheOutputsOfOneRender) {
   const RunResult r = run("render " + scene + " --timing --repeat 3 -o " + path("three"));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("3 passes: back end min"), std::string::npos) << r.output;
+  // The cost of timing mode: 3 renders of each kind and 3 model runs, the fastest of each, and
+  // the ratio printed is (R + M) / F of the printed figures (to their rounding).
+  double rs = 0, ms = 0, fs = 0, x = 0;
+  const auto at = r.output.find("timing mode: recorded render");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  ASSERT_EQ(std::sscanf(r.output.c_str() + at,
+                        "timing mode: recorded render %lf s + model %lf s against %lf s without "
+                        "the recorder (fastest of 3 each): %lfx",
+                        &rs, &ms, &fs, &x),
+            4)
+      << r.output.substr(at);
+  EXPECT_GT(rs, 0);
+  EXPECT_GT(ms, 0);
+  EXPECT_GT(fs, 0);
+  EXPECT_NEAR(x, (rs + ms) / fs, 0.01 + 0.0002 * (1 + x) / fs);
   auto bytes = [&](const std::string& name) {
     std::ifstream f(path(name), std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(f), {});
