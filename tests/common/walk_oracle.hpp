@@ -16,9 +16,12 @@
 #include <tuple>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "fixedpoint/core.hpp"
 #include "fxr/common/records.hpp"
 #include "fxr/setup/setup.hpp"
+#include "setup/setup_test_util.hpp"
 
 namespace fxr::test {
 
@@ -128,6 +131,29 @@ inline RandomWalkTriangle random_walk_triangle(std::mt19937_64& rng,
     r.w.v[2].y = float(0.5 * (r.w.v[0].y + r.w.v[1].y) + (u(rng) - 0.5));
   }
   return r;
+}
+
+// `draws` random walk triangles (random_walk_triangle) set up in a 512 x 512 viewport (top-left
+// rule, the triangle's S and tile levels); for each that sets up, the oracle's walk is run and
+// f(n, ctx, st, oracle) called, n the draw. Stops at a fatal failure; returns how many set up.
+template <class F>
+long for_each_walked_triangle(std::mt19937_64& rng, const std::vector<std::vector<int>>& level_sets,
+                              int draws, F&& f) {
+  long triangles = 0;
+  for (int n = 0; n < draws; ++n) {
+    const RandomWalkTriangle rt = random_walk_triangle(rng, level_sets);
+    const Ctx ctx =
+        make_ctx(ctx_precision(rt.S, TieRule::TopLeft, rt.levels), Rect{0, 0, 512, 512});
+    SetupStats ss;
+    const auto st = setup_triangle(ctx.setup, rt.w, ss);
+    if (!st) continue;
+    ++triangles;
+    WalkOracle o{*st, rt.levels, rt.S, {}, {}, {}};
+    o.run();
+    f(n, ctx, *st, o);
+    if (::testing::Test::HasFatalFailure()) break;
+  }
+  return triangles;
 }
 
 }  // namespace fxr::test

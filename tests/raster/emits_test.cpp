@@ -16,20 +16,9 @@ namespace {
 TEST(Walk, EmitPositionsEqualAnIndependentWalk) {
   std::mt19937_64 rng(test_seed(20261223));
   const std::vector<std::vector<int>> level_sets = {{4}, {8}, {16, 4}, {64, 16, 4}, {32, 8, 2}};
-  long triangles = 0, emitted = 0, groups = 0;
-  for (int n = 0; n < 1500; ++n) {
-    const RandomWalkTriangle rt = random_walk_triangle(rng, level_sets);
-    const std::vector<int>& levels = rt.levels;
-    const int S = rt.S;
-    const Ctx ctx = make_ctx(ctx_precision(S, TieRule::TopLeft, levels), Rect{0, 0, 512, 512});
-    const WindowTriangle& w = rt.w;
-    SetupStats ss;
-    const auto st = setup_triangle(ctx.setup, w, ss);
-    if (!st) continue;
-    ++triangles;
-    WalkOracle o{*st, levels, S, {}, {}, {}};
-    o.run();
-
+  long emitted = 0, groups = 0;
+  const auto walk = [&](int n, const Ctx& ctx, const SetupTriangle& st, const WalkOracle& o) {
+    const std::vector<int>& levels = o.levels;
     std::vector<std::uint32_t> got, emits;
     std::vector<Quad> scratch;
     RasterStats rs;
@@ -49,13 +38,14 @@ TEST(Walk, EmitPositionsEqualAnIndependentWalk) {
       ++groups;
     };
     const TileCounts tail = rasterize_streamed(
-        ctx.raster, *st, scratch, rs,
-        [&](const std::vector<Quad>&, const TileCounts& t) { add(t); }, &emits);
+        ctx.raster, st, scratch, rs, [&](const std::vector<Quad>&, const TileCounts& t) { add(t); },
+        &emits);
     add(tail);
     ASSERT_EQ(before, o.tests.size()) << "triangle " << n;
     ASSERT_EQ(got, o.emits()) << "triangle " << n;
     emitted += long(got.size());
-  }
+  };
+  const long triangles = for_each_walked_triangle(rng, level_sets, 1500, walk);
   std::printf("%ld triangles, %ld tile groups, %ld tiles for coverage\n", triangles, groups,
               emitted);
   EXPECT_GT(triangles, 1000);

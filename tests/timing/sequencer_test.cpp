@@ -82,27 +82,15 @@ void expect_same(const std::vector<WalkTest>& got, const std::vector<WalkTest>& 
 TEST(Sequencer, RecordedTestsAndOrderEqualIndependentOnes) {
   std::mt19937_64 rng(test_seed(20261224));
   const std::vector<std::vector<int>> level_sets = {{8}, {16, 4}, {64, 16, 4}, {32, 8, 2}};
-  long triangles = 0, tests = 0, reordered = 0;
+  long tests = 0, reordered = 0;
   std::vector<SequencedTest> seq;
-  for (int n = 0; n < 1200; ++n) {
-    const RandomWalkTriangle rt = random_walk_triangle(rng, level_sets);
-    const std::vector<int>& levels = rt.levels;
-    const int S = rt.S;
-    const Ctx ctx = make_ctx(ctx_precision(S, TieRule::TopLeft, levels), Rect{0, 0, 512, 512});
-    const WindowTriangle& w = rt.w;
-    SetupStats ss;
-    const auto st = setup_triangle(ctx.setup, w, ss);
-    if (!st) continue;
-    ++triangles;
-    WalkOracle o{*st, levels, S, {}, {}, {}};
-    o.run();
-
+  const auto walk = [&](int n, const Ctx& ctx, const SetupTriangle& st, const WalkOracle& o) {
     // The recording: the walk's tests, levels, outcomes and quads.
     std::vector<WalkTest> got;
     std::vector<Quad> scratch;
     RasterStats rs;
     rasterize_streamed(
-        ctx.raster, *st, scratch, rs, [](const std::vector<Quad>&, const TileCounts&) {}, nullptr,
+        ctx.raster, st, scratch, rs, [](const std::vector<Quad>&, const TileCounts&) {}, nullptr,
         &got);
     expect_same(got, o.tests, n);
     tests += long(got.size());
@@ -126,7 +114,8 @@ TEST(Sequencer, RecordedTestsAndOrderEqualIndependentOnes) {
         if (delay == 4 && seq[i].test != i) ++reordered;
       }
     }
-  }
+  };
+  const long triangles = for_each_walked_triangle(rng, level_sets, 1200, walk);
   std::printf("%ld triangles, %ld tile tests, %ld out of depth-first order at delay 4\n", triangles,
               tests, reordered);
   EXPECT_GT(triangles, 800);
@@ -141,26 +130,22 @@ TEST(Sequencer, ChildrenInterruptTheSiblings) {
                                    {0, 0, O::Reject},  {0, 0, O::Descend}, {0, 1, O::Partial},
                                    {0, 0, O::Accept}};
   std::vector<SequencedTest> seq;
+  // The order at `delay`: (test, parent) per issue slot.
+  const auto expect_order = [&](int delay,
+                                const std::vector<std::pair<std::uint32_t, std::uint32_t>>& want) {
+    timing::sequencer_order(t, delay, seq);
+    ASSERT_EQ(seq.size(), want.size()) << delay;
+    for (std::size_t i = 0; i < seq.size(); ++i) {
+      EXPECT_EQ(seq[i].test, want[i].first) << delay << " " << i;
+      EXPECT_EQ(seq[i].parent, want[i].second) << delay << " " << i;
+    }
+  };
   // delay 2: A in slot 0, its children from slot 2 (after B): A B a1 a2; C in slot 4, D in 5,
   // C's child in 6.
-  timing::sequencer_order(t, 2, seq);
-  const std::vector<std::pair<std::uint32_t, std::uint32_t>> want2 = {
-      {0, 0}, {3, 0}, {1, 1}, {2, 1}, {4, 0}, {6, 0}, {5, 5}};
-  ASSERT_EQ(seq.size(), want2.size());
-  for (std::size_t i = 0; i < seq.size(); ++i) {
-    EXPECT_EQ(seq[i].test, want2[i].first) << i;
-    EXPECT_EQ(seq[i].parent, want2[i].second) << i;
-  }
+  expect_order(2, {{0, 0}, {3, 0}, {1, 1}, {2, 1}, {4, 0}, {6, 0}, {5, 5}});
   // delay 4: A B C D in slots 0-3; A's children are pushed at the end of slot 3 (a1, a2 in 4,
   // 5); C's (tested in 2) at the end of slot 5: c1 in 6.
-  timing::sequencer_order(t, 4, seq);
-  const std::vector<std::pair<std::uint32_t, std::uint32_t>> want4 = {
-      {0, 0}, {3, 0}, {4, 0}, {6, 0}, {1, 1}, {2, 1}, {5, 3}};
-  ASSERT_EQ(seq.size(), want4.size());
-  for (std::size_t i = 0; i < seq.size(); ++i) {
-    EXPECT_EQ(seq[i].test, want4[i].first) << i;
-    EXPECT_EQ(seq[i].parent, want4[i].second) << i;
-  }
+  expect_order(4, {{0, 0}, {3, 0}, {4, 0}, {6, 0}, {1, 1}, {2, 1}, {5, 3}});
   // Not a depth-first walk: a child after a rejected tile.
   const std::vector<WalkTest> bad = {{0, 0, O::Reject}, {0, 1, O::Reject}};
   EXPECT_THROW(timing::sequencer_order(bad, 4, seq), std::invalid_argument);
