@@ -2,9 +2,9 @@
 # SHA-256 of every file the model's reference workloads write, for "a refactor or a speed-up keeps
 # every output bit-identical": the effects gallery (scripts/gallery.sh's shots), the depth study
 # (`fxraster zfight --quick`, with its vectors), the golden vectors (scripts/gen-vectors.sh's
-# commands) and `fxraster raster` on 3000-triangle random clip-space and window-space lists, flat
-# and with per-vertex colours (seeded, generated here), and on the benchmarks' two grid meshes
-# (scripts/grid-mesh.py).
+# commands), the timing model on every scene with its trace views, and `fxraster raster` on
+# 3000-triangle random clip-space and window-space lists, flat and with per-vertex colours
+# (seeded, generated here), and on the benchmarks' two grid meshes (scripts/grid-mesh.py).
 #
 #   scripts/output-hashes.sh [-b BUILD_DIR] > before.sha256      # record
 #   scripts/output-hashes.sh [-b BUILD_DIR] --check before.sha256  # compare; exit 1 on a change
@@ -55,6 +55,19 @@ shot dynamic-env fx-dynamic-env
 shot point-shadow fx-point-shadow
 shot cubemap-seamless fx-cubemap 'materials.sky.environment_map.seamless=true' 'materials.chrome.environment_map.seamless=true'
 "$fx" render "$root/scenes/default.json" -o "$out/default" --compare-reference --timing > /dev/null
+
+# The timing model on every scene (stats.json's timing section: cycles, stages, caches, memory),
+# without the memory system on one, and its three trace views on two.
+for s in "$root"/scenes/*.json; do
+  "$fx" render "$s" -o "$out/timing/$(basename "$s" .json)" --timing > /dev/null
+done
+"$fx" render "$root/scenes/fx-shadow.json" -o "$out/timing-ideal" --timing \
+  --timing-set memory.enabled=false > /dev/null
+for s in default fx-mipmap; do
+  "$fx" render "$root/scenes/$s.json" -o "$out/timing-views/$s" --timing --timing-window 0:4000 \
+    --timing-trace "$out/timing-views/$s.trace.json" --timing-pipeview "$out/timing-views/$s.kanata" \
+    --timing-utilization "$out/timing-views/$s.util.csv" > /dev/null
+done
 
 # The depth study, quick form, with its vectors.
 "$fx" zfight --quick -o "$out/zfight" --vectors "$out/zfight-vectors" > /dev/null

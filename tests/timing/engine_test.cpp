@@ -237,4 +237,51 @@ TEST(TimingEngine, FasterStagesDeeperFifosShorterLatenciesNeverSlowTheFrame) {
   }
 }
 
+// The loop without a recording does not visit a stage that cannot change (a job done behind a
+// full FIFO, a FIFO whose head is not ready) and counts the cycles it slept when it wakes; the
+// loop with a recording visits every stage in every cycle. On random chains, continuation jobs
+// and (in half of them) dependencies on the next stage's jobs included, the two give the same
+// numbers. A dependency of job j is on a job of the next stage that needs only the items of the
+// jobs before j (so the chain cannot deadlock).
+TEST(TimingEngine, SleepingStagesCountTheSameAsVisitedOnes) {
+  std::mt19937_64 rng(fxr::test::test_seed(0x51eeu));
+  int with_deps = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<StageSpec> st = random_chain(rng);
+    if (rng() % 2 && st.size() >= 2) {
+      const std::size_t s = std::size_t(rng() % (st.size() - 1));
+      const std::vector<Job>& down = st[s + 1].jobs;
+      // before[k]: the next stage's jobs that run on its first k items.
+      std::vector<std::uint32_t> before;
+      std::uint32_t n = 0;
+      for (const Job& j : down) {
+        if (j.pops) before.push_back(n);
+        ++n;
+      }
+      before.push_back(n);
+      st[s].wait_stage = int(s + 1);
+      st[s].wait_for.assign(st[s].jobs.size(), 0);
+      std::uint64_t items = 0;
+      for (std::size_t j = 0; j < st[s].jobs.size(); ++j) {
+        const std::uint32_t ready = before[std::min<std::size_t>(items, before.size() - 1)];
+        if (ready > 0 && rng() % 3 == 0) st[s].wait_for[j] = 1 + std::uint32_t(rng() % ready);
+        items += st[s].jobs[j].children;
+      }
+      ++with_deps;
+    }
+    const ChainResult plain = simulate_chain(st);
+    fxr::timing::ChainRecording rec;
+    const ChainResult full = simulate_chain(st, &rec);
+    ASSERT_EQ(plain.cycles, full.cycles) << trial;
+    for (std::size_t s = 0; s < st.size(); ++s) {
+      EXPECT_EQ(plain.stages[s].busy, full.stages[s].busy) << trial << " " << s;
+      EXPECT_EQ(plain.stages[s].stalled, full.stages[s].stalled) << trial << " " << s;
+      EXPECT_EQ(plain.stages[s].starved, full.stages[s].starved) << trial << " " << s;
+      EXPECT_EQ(plain.stages[s].idle, full.stages[s].idle) << trial << " " << s;
+      EXPECT_EQ(plain.stages[s].fifo_high_water, full.stages[s].fifo_high_water) << trial;
+    }
+    EXPECT_EQ(plain.bottleneck, full.bottleneck) << trial;
+  }
+  EXPECT_GT(with_deps, 100);
+}
 }  // namespace

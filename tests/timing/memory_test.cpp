@@ -344,7 +344,9 @@ TEST(MemoryMicro, TextureStrideGivesItsMissCount) {
       f.first_tap = std::uint32_t(k);
       f.tap_count = 1;
       p.fragments.push_back(f);
-      p.taps.push_back(TexelTap{0, 0, std::uint16_t(k * stride), 0});
+      TexelTap t;  // one texel (texels 1)
+      t.x = std::uint16_t(k * stride);
+      p.taps.push_back(t);
     }
     MemoryConfig m;
     m.texture_layout = Layout::Linear;
@@ -358,6 +360,71 @@ TEST(MemoryMicro, TextureStrideGivesItsMissCount) {
     EXPECT_EQ(port.stats.accesses, std::uint64_t(n)) << stride;
     EXPECT_EQ(port.requests.size(), misses) << stride;
     EXPECT_EQ(port.flush_bytes, 0u);
+  }
+}
+
+// A bilinear footprint record (texels 4) is the same four texels as four one-texel records, in
+// the filter's order: random quads of footprints and single texels on a tiled and a linear
+// two-level texture give the same port (every job's accesses, hits and requests, the cache's
+// counters); a footprint whose far corner lies outside the level is refused.
+TEST(MemoryPorts, AFootprintIsItsFourTexels) {
+  std::mt19937_64 rng(fxr::test::test_seed(0xf007u));
+  for (const Layout layout : {Layout::Tiled, Layout::Linear}) {
+    PassTrace packed, single;
+    for (int k = 0; k < 400; ++k) {
+      QuadWork q;
+      q.covered = q.live = 0xF;
+      q.fragment = std::uint32_t(k);
+      FragmentWork fp, fs;
+      fp.first_tap = std::uint32_t(packed.taps.size());
+      fs.first_tap = std::uint32_t(single.taps.size());
+      const int reads = 1 + int(rng() % 8);
+      for (int r = 0; r < reads; ++r) {
+        TexelTap t;
+        t.level = std::uint8_t(rng() % 2);
+        const int size = t.level == 0 ? 64 : 32;
+        t.x = std::uint16_t(rng() % std::uint64_t(size));
+        t.y = std::uint16_t(rng() % std::uint64_t(size));
+        t.texels = rng() % 3 == 0 ? 1 : 4;
+        t.x1 = std::uint16_t((t.x + 1) % size);             // repeat wrap
+        t.y1 = std::uint16_t(std::min(t.y + 1, size - 1));  // clamp
+        packed.taps.push_back(t);
+        for (int i = 0; i < t.texels; ++i) {
+          TexelTap one;
+          one.level = t.level;
+          one.x = std::uint16_t(t.tx(i));
+          one.y = std::uint16_t(t.ty(i));
+          single.taps.push_back(one);
+        }
+        fp.texture_taps = fs.texture_taps += t.texels;
+      }
+      fp.tap_count = std::uint32_t(packed.taps.size()) - fp.first_tap;
+      fs.tap_count = std::uint32_t(single.taps.size()) - fs.first_tap;
+      packed.quads.push_back(q);
+      single.quads.push_back(q);
+      packed.fragments.push_back(fp);
+      single.fragments.push_back(fs);
+    }
+    MemoryConfig m;
+    m.texture_layout = layout;
+    m.texture_cache.size_bytes = 4096;  // small: misses and evictions
+    const AddressMap map({surface(SurfaceKind::Texture, 4, {{64, 64}, {32, 32}})}, m);
+    const MemPort a = texture_port(packed, map, m), b = texture_port(single, map, m);
+    ASSERT_EQ(a.jobs.size(), b.jobs.size());
+    for (std::size_t j = 0; j < a.jobs.size(); ++j) {
+      EXPECT_EQ(a.jobs[j].accesses, b.jobs[j].accesses) << j;
+      EXPECT_EQ(a.jobs[j].hits, b.jobs[j].hits) << j;
+      EXPECT_EQ(a.jobs[j].count, b.jobs[j].count) << j;
+      EXPECT_EQ(a.jobs[j].needs, b.jobs[j].needs) << j;
+    }
+    EXPECT_EQ(a.requests.size(), b.requests.size());
+    EXPECT_EQ(a.stats.accesses, b.stats.accesses);
+    EXPECT_EQ(a.stats.misses, b.stats.misses);
+    EXPECT_GT(a.stats.misses, 0u);
+    EXPECT_GT(a.stats.hits, 0u);
+    packed.taps[0].texels = 4;
+    packed.taps[0].x1 = 64;  // beyond level 0 and level 1
+    EXPECT_THROW(texture_port(packed, map, m), std::invalid_argument);
   }
 }
 
@@ -376,6 +443,38 @@ TEST(MemoryPorts, DepthQuadsShareATiledLine) {
   EXPECT_EQ(d.flush_bytes, 4u * 64);
   t.passes[0].depth_write = false;
   EXPECT_EQ(depth_port(t.passes[0], map, m).flush_bytes, 0u);
+}
+
+// A quad pixel outside the framebuffer is an inconsistent trace: the depth port refuses a
+// covered one (live or not), the colour port a covered or a live one; the same pixel inside, or
+// outside but neither covered nor live, is accepted.
+TEST(MemoryPorts, APixelOutsideTheFramebufferIsRefused) {
+  WorkTrace t = full_screen_trace(8, 8, 4);
+  MemoryConfig m;
+  const AddressMap map(t.surfaces, m);
+  PassTrace p = t.passes[0];
+  p.quads.clear();
+  QuadWork q;
+  q.x = 6;  // pixels 0 and 2 at x = 6, inside
+  q.y = 6;
+  q.covered = q.live = 0x5;
+  p.quads = {q};
+  EXPECT_NO_THROW(depth_port(p, map, m));
+  EXPECT_NO_THROW(color_port(p, map, m));
+  q.x = 8;  // pixels 0 and 2 at x = 8: outside
+  p.quads = {q};
+  EXPECT_THROW(depth_port(p, map, m), std::invalid_argument);
+  EXPECT_THROW(color_port(p, map, m), std::invalid_argument);
+  p.quads[0].live = 0;  // covered, failing depth: still read by the depth port
+  EXPECT_THROW(depth_port(p, map, m), std::invalid_argument);
+  EXPECT_THROW(color_port(p, map, m), std::invalid_argument);
+  p.quads[0].covered = 0;
+  EXPECT_NO_THROW(depth_port(p, map, m));
+  EXPECT_NO_THROW(color_port(p, map, m));
+  q.x = 6;
+  q.covered = q.live = 0x2;  // pixel 1 only: x = 7, inside
+  p.quads = {q};
+  EXPECT_NO_THROW(color_port(p, map, m));
 }
 
 TEST(MemoryConfig, ParsesAndRejectsWithTheKeyPath) {

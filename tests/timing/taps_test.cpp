@@ -72,14 +72,14 @@ bool is_cube(const Surface& s) {
   return s.name.rfind("cube '", 0) == 0;
 }
 
-// The checks of one pass: the taps of each FragmentWork are its own (consecutive, tap_count ==
-// taps()), each names a level and texel inside its surface, and per kind they are as many as the
-// counters say (2D textures, cube faces, shadow-map depth).
+// The checks of one pass: the taps of each FragmentWork are its own (consecutive records whose
+// texels sum to taps()), each a texel or a bilinear footprint whose texels lie inside its
+// surface's level, and per kind they are as many texels as the counters say (2D textures, cube
+// faces, shadow-map depth).
 void expect_taps_complete(const WorkTrace& tr, const PassTrace& p) {
   std::size_t next = 0;
   for (const FragmentWork& f : p.fragments) {
     ASSERT_EQ(f.first_tap, next);
-    ASSERT_EQ(f.tap_count, f.taps());
     ASSERT_LE(std::size_t(f.first_tap) + f.tap_count, p.taps.size());
     std::uint32_t tex = 0, cube = 0, shadow = 0;
     for (std::uint32_t i = f.first_tap; i < f.first_tap + f.tap_count; ++i) {
@@ -87,14 +87,17 @@ void expect_taps_complete(const WorkTrace& tr, const PassTrace& p) {
       ASSERT_LT(t.surface, tr.surfaces.size());
       const Surface& s = tr.surfaces[t.surface];
       ASSERT_LT(t.level, s.levels.size()) << s.name;
-      EXPECT_LT(t.x, s.levels[t.level].width) << s.name;
-      EXPECT_LT(t.y, s.levels[t.level].height) << s.name;
+      ASSERT_TRUE(t.texels == 1 || t.texels == 4) << s.name;
+      for (int k = 0; k < t.texels; ++k) {
+        EXPECT_LT(t.tx(k), s.levels[t.level].width) << s.name;
+        EXPECT_LT(t.ty(k), s.levels[t.level].height) << s.name;
+      }
       if (s.kind == SurfaceKind::Depth)
-        ++shadow;
+        shadow += t.texels;
       else if (is_cube(s))
-        ++cube;
+        cube += t.texels;
       else
-        ++tex;
+        tex += t.texels;
       EXPECT_NE(s.kind, SurfaceKind::Color) << s.name;  // a program reads no colour buffer
     }
     EXPECT_EQ(tex, f.texture_taps);
@@ -203,7 +206,7 @@ TEST(TexelTaps, ShadowTapsReadTheShadowPassSurface) {
       for (const timing::TexelTap& t : main.taps) {
         EXPECT_EQ(t.surface, std::uint32_t(shadow.depth_surface));
         EXPECT_EQ(t.level, 0u);
-        ++taps;
+        taps += t.texels;
       }
       EXPECT_EQ(taps, r.effects.shadow.texel_compares);
       EXPECT_GT(taps, 0u);
@@ -263,6 +266,7 @@ TEST(TexelTaps, NearestOneToOneReadsTheTexelUnderEachPixel) {
         ASSERT_LT(t.surface, tr.surfaces.size());
         EXPECT_EQ(tr.surfaces[t.surface].name, name);
         EXPECT_EQ(t.level, 0u);
+        EXPECT_EQ(t.texels, 1u);
         EXPECT_EQ(int(t.x), (x - 4) % c.wrap_x) << x << "," << y;
         EXPECT_EQ(int(t.y), y - 2) << x << "," << y;
         ++pixels;
@@ -277,6 +281,47 @@ TEST(TexelTaps, NearestOneToOneReadsTheTexelUnderEachPixel) {
     EXPECT_EQ(s.levels[0].width, c.size);
     EXPECT_EQ(s.levels[0].height, c.size);
   }
+}
+
+// Bilinear magnification of the same quad (16 x 16 texture, uv_scale (1, 1/2), repeat): each
+// live pixel's read is one footprint record whose texels, in the filter's order, are (x0, y0),
+// (x1, y0), (x0, y1), (x1, y1), with x1 = x0 + 1 mod 16, y1 = y0 + 1, and x0 the texel under the
+// pixel or the one to its left (the sample sits on the texel's centre, u W - 1/2 = x - 4, up to
+// the interpolators' rounding), y0 likewise (TexelSink::footprint, WorkRecorder::footprint).
+TEST(TexelTaps, BilinearFootprintsInTheFiltersOrder) {
+  const std::string tex = R"({"pattern": "checker", "size": 16, "cells": 2, "mip": "none",
+                              "mag_filter": "linear", "min_filter": "linear"})";
+  WorkRecorder rec;
+  const EffectsResult r =
+      render_effects(parse_scene(aligned_quad(tex, "[1, 0.5]"), "aligned.json"), &rec);
+  const PassTrace& p = rec.trace().passes.at(0);
+  int pixels = 0;
+  for (const timing::QuadWork& q : p.quads) {
+    ASSERT_NE(q.fragment, timing::kNoFragment);
+    const FragmentWork& f = p.fragments[q.fragment];
+    ASSERT_EQ(f.tap_count, std::uint32_t(__builtin_popcount(q.live)));
+    ASSERT_EQ(f.taps(), 4u * std::uint32_t(__builtin_popcount(q.live)));
+    std::uint32_t k = f.first_tap;
+    for (int i = 0; i < 4; ++i) {
+      if (!(q.live & (1u << i))) continue;
+      const int x = q.x + (i & 1), y = q.y + (i >> 1);
+      const timing::TexelTap& t = p.taps[k++];
+      ASSERT_EQ(t.texels, 4u);
+      EXPECT_EQ(t.level, 0u);
+      const int x0 = t.tx(0), y0 = t.ty(0);
+      EXPECT_TRUE(x0 == x - 4 || x0 == (x - 5 + 16) % 16) << x << "," << y;
+      EXPECT_TRUE(y0 == y - 2 || y0 == (y - 3 + 16) % 16) << x << "," << y;
+      const int x1 = (x0 + 1) % 16, y1 = (y0 + 1) % 16;
+      const int want[4][2] = {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}};
+      for (int j = 0; j < 4; ++j) {
+        EXPECT_EQ(t.tx(j), want[j][0]) << j;
+        EXPECT_EQ(t.ty(j), want[j][1]) << j;
+      }
+      ++pixels;
+    }
+  }
+  EXPECT_EQ(pixels, 16 * 8);
+  EXPECT_EQ(r.effects.texture.texel_fetches, 4u * 16u * 8u);
 }
 
 // Each quad's position: even, inside the framebuffer, and its covered pixels summed per pixel

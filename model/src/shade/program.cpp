@@ -88,26 +88,37 @@ glm::vec3 ObjectProgram::vec3_at(const std::array<std::int32_t, kMaxAttributes>&
 
 namespace {
 
-// The program's work on one quad, from the units' counters before and after it (the recorder
-// only reads them).
-timing::FragmentWork fragment_work(const EffectStats& a, const EffectStats& b) {
+// The units' counters that make a quad's FragmentWork, as sums (the recorder only reads them).
+struct WorkCounters {
+  std::uint64_t texture_samples, texture_taps, cube_samples, cube_taps, shadow_lookups, shadow_taps,
+      light_terms, perturbations, reflections;
+};
+
+WorkCounters work_counters(const EffectStats& e) {
+  return {e.texture.samples + e.normal_map.samples + e.bump.samples,
+          e.texture.texel_fetches + e.normal_map.texel_fetches + e.bump.texel_fetches,
+          e.environment.samples + e.skybox.samples,
+          e.environment.texel_fetches + e.skybox.texel_fetches,
+          e.shadow.lookups,
+          e.shadow.texel_compares,
+          e.fragment_lighting.light_terms,
+          e.bump_fragments + e.normal_map.samples,
+          e.environment_fragments + e.skybox_fragments};
+}
+
+// The program's work on one quad, from the counters before and after it.
+timing::FragmentWork fragment_work(const WorkCounters& a, const WorkCounters& b) {
   timing::FragmentWork w;
   auto d = [](std::uint64_t x, std::uint64_t y) { return std::uint32_t(y - x); };
-  w.texture_samples = d(a.texture.samples + a.normal_map.samples + a.bump.samples,
-                        b.texture.samples + b.normal_map.samples + b.bump.samples);
-  w.texture_taps = d(a.texture.texel_fetches + a.normal_map.texel_fetches + a.bump.texel_fetches,
-                     b.texture.texel_fetches + b.normal_map.texel_fetches + b.bump.texel_fetches);
-  w.cube_samples =
-      d(a.environment.samples + a.skybox.samples, b.environment.samples + b.skybox.samples);
-  w.cube_taps = d(a.environment.texel_fetches + a.skybox.texel_fetches,
-                  b.environment.texel_fetches + b.skybox.texel_fetches);
-  w.shadow_lookups = d(a.shadow.lookups, b.shadow.lookups);
-  w.shadow_taps = d(a.shadow.texel_compares, b.shadow.texel_compares);
-  w.light_terms = d(a.fragment_lighting.light_terms, b.fragment_lighting.light_terms);
-  w.perturbations =
-      d(a.bump_fragments + a.normal_map.samples, b.bump_fragments + b.normal_map.samples);
-  w.reflections =
-      d(a.environment_fragments + a.skybox_fragments, b.environment_fragments + b.skybox_fragments);
+  w.texture_samples = d(a.texture_samples, b.texture_samples);
+  w.texture_taps = d(a.texture_taps, b.texture_taps);
+  w.cube_samples = d(a.cube_samples, b.cube_samples);
+  w.cube_taps = d(a.cube_taps, b.cube_taps);
+  w.shadow_lookups = d(a.shadow_lookups, b.shadow_lookups);
+  w.shadow_taps = d(a.shadow_taps, b.shadow_taps);
+  w.light_terms = d(a.light_terms, b.light_terms);
+  w.perturbations = d(a.perturbations, b.perturbations);
+  w.reflections = d(a.reflections, b.reflections);
   return w;
 }
 
@@ -118,20 +129,9 @@ void ObjectProgram::shade_quad(const QuadAttributes& attr, std::uint8_t live, Qu
     shade(attr, live, out);
     return;
   }
-  EffectStats& st = *s_.stats;
-  EffectStats before;  // the counters only (the pass vectors stay empty)
-  before.fragment_lighting = st.fragment_lighting;
-  before.texture = st.texture;
-  before.bump = st.bump;
-  before.bump_fragments = st.bump_fragments;
-  before.normal_map = st.normal_map;
-  before.environment = st.environment;
-  before.environment_fragments = st.environment_fragments;
-  before.skybox = st.skybox;
-  before.skybox_fragments = st.skybox_fragments;
-  before.shadow = st.shadow;
+  const WorkCounters before = work_counters(*s_.stats);
   shade(attr, live, out);
-  s_.recorder->fragment(fragment_work(before, st));
+  s_.recorder->fragment(fragment_work(before, work_counters(*s_.stats)));
 }
 
 void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadColors& out) {

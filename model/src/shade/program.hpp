@@ -51,6 +51,11 @@ class TextureTaps final : public TexelSink {
     if (ids_[i] == kUnregistered) ids_[i] = register_surface(i);
     rec_->tap(ids_[i], level, x, y);
   }
+  void footprint(const Texture& tex, int level, int x0, int x1, int y0, int y1) override {
+    const auto i = std::size_t(&tex - first_);
+    if (ids_[i] == kUnregistered) ids_[i] = register_surface(i);
+    rec_->footprint(ids_[i], level, x0, x1, y0, y1);
+  }
 
  private:
   static constexpr std::uint32_t kUnregistered = 0xFFFFFFFFu;

@@ -109,8 +109,9 @@ class CubeTexels {
     if (!seamless_) {
       const int x0 = clamp(i0, 0, n - 1), x1 = clamp(i0 + 1, 0, n - 1);
       const int y0 = clamp(j0, 0, n - 1), y1 = clamp(j0 + 1, 0, n - 1);
-      c = {read({face_, x0, y0}, k), read({face_, x1, y0}, k), read({face_, x0, y1}, k),
-           read({face_, x1, y1}, k)};
+      const Texture& tex = cube_.faces[std::size_t(face_)];
+      c = {tex.texel(k, x0, y0), tex.texel(k, x1, y0), tex.texel(k, x0, y1), tex.texel(k, x1, y1)};
+      if (sink_) sink_->footprint(tex, k, x0, x1, y0, y1);
       return 4;
     }
     // From a selected face's (s, t) in [0, 1], i0 and j0 are in [−1, n − 1]: at most one tap

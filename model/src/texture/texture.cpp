@@ -69,12 +69,7 @@ class PlaneTexels {
     const int y0 = wrap_coord(wt_, j0, l.height), y1 = wrap_coord(wt_, j0 + 1, l.height);
     c = {tex_.texel(k, x0, y0), tex_.texel(k, x1, y0), tex_.texel(k, x0, y1),
          tex_.texel(k, x1, y1)};
-    if (sink_) {
-      sink_->texel(tex_, k, x0, y0);
-      sink_->texel(tex_, k, x1, y0);
-      sink_->texel(tex_, k, x0, y1);
-      sink_->texel(tex_, k, x1, y1);
-    }
+    if (sink_) sink_->footprint(tex_, k, x0, x1, y0, y1);
     return 4;
   }
 

@@ -26,6 +26,7 @@ class Fifo {
   }
   int high_water() const { return int(high_water_); }
   std::size_t count() const { return count_; }
+  std::uint64_t head_ready() const { return slots_[head_]; }  // count() > 0
 
  private:
   std::vector<std::uint64_t> slots_;
@@ -186,13 +187,52 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
                  st.wait_for.empty() ? nullptr : st.wait_for.data(),
                  st.wait_for.empty() ? 0 : std::size_t(st.wait_stage)};
   }
+  // Without a recording, a stage that cannot change is not visited until it can (the cycles it
+  // sleeps are counted when it wakes): kBlocked, its job done but the next FIFO full, until the
+  // next stage pops that FIFO (the next stage is visited first in a cycle, so the pop wakes it
+  // in the same cycle); kStarved, its FIFO empty or its head not ready, until the head's ready
+  // cycle (a push into the empty FIFO sets it). A visit in those cycles would change only the
+  // job's present cycles or the starved count, so every counter is the same.
+  constexpr bool kSleep = !Record;
+  enum : std::uint8_t { kAwake, kBlocked, kStarved };
+  std::vector<std::uint8_t> sleep;
+  std::vector<std::uint64_t> sleep_from, wake_at;  // first cycle not visited; kStarved: wake-up
+  if constexpr (kSleep) {
+    sleep.assign(S, kAwake);
+    sleep_from.assign(S, 0);
+    wake_at.assign(S, 0);
+  }
+  constexpr std::uint64_t kNever = ~std::uint64_t(0);
   std::uint64_t now = 0, end = 0, last_progress = 0;
   std::uint64_t last_fill = 0;  // the latest return of a fill issued so far
+  // Stage b, starved in cycle `now`, sleeps until its FIFO's head is ready (a head ready in the
+  // next cycle: not worth the sleep).
+  auto sleep_starved = [&](std::size_t b) {
+    const std::uint64_t w = fifo[b].count() > 0 ? fifo[b].head_ready() : kNever;
+    if (w <= now + 1) return;
+    sleep[b] = kStarved;
+    sleep_from[b] = now + 1;
+    wake_at[b] = w;
+  };
+  // Stage b's next FIFO was popped in cycle `now`: b is visited again from this cycle on.
+  auto wake_blocked = [&](std::size_t b) {
+    if (sleep[b] != kBlocked) return;
+    rt[b].present += now - sleep_from[b];
+    sleep[b] = kAwake;
+  };
   while (finished < S) {
     for (std::size_t s = S; s-- > 0;) {
       const Hot& st = hot[s];
       Runtime& r = rt[s];
       StageResult& out = res.stages[s];
+      if constexpr (kSleep) {
+        if (sleep[s] == kBlocked) continue;
+        if (sleep[s] == kStarved) {
+          if (now < wake_at[s]) continue;
+          out.starved += now - sleep_from[s];
+          sleep[s] = kAwake;
+        }
+      }
       bool progress = false;
       std::uint64_t need_before = 0;
       const MemPort* port = nullptr;
@@ -208,15 +248,18 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
             if (!fifo[s].ready(now)) {
               ++out.starved;
               if constexpr (Record) note(rec->stages[s], StageState::Starved, now);
+              if constexpr (kSleep) sleep_starved(s);
               continue;
             }
             fifo[s].pop();
+            if constexpr (kSleep) wake_blocked(s - 1);
           }
         } else {
           const bool pops = s > 0 && st.jobs[r.next].pops;
           if (pops && !fifo[s].ready(now)) {
             ++out.starved;
             if constexpr (Record) note(rec->stages[s], StageState::Starved, now);
+            if constexpr (kSleep) sleep_starved(s);
             continue;
           }
           if (st.wait_for && st.wait_for[r.next] != 0) {
@@ -230,7 +273,10 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
               continue;
             }
           }
-          if (pops) fifo[s].pop();
+          if (pops) {
+            fifo[s].pop();
+            if constexpr (kSleep) wake_blocked(s - 1);
+          }
         }
         r.active = true;
         r.done = r.emitted = r.issued = 0;
@@ -284,6 +330,7 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
         }
       }
       const bool requests_done = !Mem || !port || r.issued == port->jobs[r.next].count;
+      bool refused = false;  // kSleep: the hand-over refused by a full FIFO, the work all done
       if (r.emitted < j.children && requests_done &&
           std::uint64_t(r.done) * j.children >= std::uint64_t(r.emitted + 1) * j.work) {
         const std::uint64_t ready = std::max(now + st.latency, ready_from);
@@ -292,10 +339,15 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
           progress = true;
           if constexpr (Record) rec->stages[s].handovers.push_back(now);
         } else if (!fifo[s + 1].full()) {
+          if constexpr (kSleep) {
+            if (sleep[s + 1] == kStarved && fifo[s + 1].count() == 0) wake_at[s + 1] = ready;
+          }
           fifo[s + 1].push(ready);
           ++r.emitted;
           progress = true;
           if constexpr (Record) rec->stages[s].handovers.push_back(now);
+        } else if (kSleep && r.done == j.work) {
+          refused = true;  // nothing else this job can do until the next stage pops
         }
       }
       ++r.present;
@@ -311,6 +363,12 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
                now);
       }
       if (progress) last_progress = now;
+      if constexpr (kSleep) {
+        if (refused) {
+          sleep[s] = kBlocked;
+          sleep_from[s] = now + 1;
+        }
+      }
       if (r.done == j.work && r.emitted == j.children && requests_done) {
         // Busy: the cycles the job needs unimpeded (one work cycle, one hand-over and one
         // memory request per cycle); the rest of its cycles it was stalled by the FIFO

@@ -17,6 +17,10 @@ std::uint64_t align_up(std::uint64_t v, std::uint64_t a) {
 class LineSet {
  public:
   void add(std::uint64_t line, bool write) {
+    if (!lines_.empty() && lines_.back().first == line) {  // most often the line just added
+      lines_.back().second = lines_.back().second || write;
+      return;
+    }
     for (auto& [l, w] : lines_) {
       if (l == line) {
         w = w || write;
@@ -75,14 +79,18 @@ class PortBuilder {
 
 constexpr int kQuadDx[4] = {0, 1, 0, 1}, kQuadDy[4] = {0, 0, 1, 1};
 
-// Every covered pixel of the pass's quads lies in the framebuffer surface `s`.
-void check_surface(const PassTrace& p, const AddressMap& map, std::uint32_t s) {
-  for (const QuadWork& q : p.quads)
-    for (int i = 0; i < 4; ++i)
-      if ((q.covered & (1u << i)) && !map.contains(s, 0, q.x + kQuadDx[i], q.y + kQuadDy[i]))
-        throw std::invalid_argument("timing: pass " + p.name +
-                                    ": inconsistent trace: a quad's pixel outside the "
-                                    "framebuffer surface");
+[[noreturn]] void outside_framebuffer(const PassTrace& p) {
+  throw std::invalid_argument("timing: pass " + p.name +
+                              ": inconsistent trace: a quad's pixel outside the framebuffer "
+                              "surface");
+}
+
+// The framebuffer surface `s` of the pass (a single level).
+const AddressMap::LevelView& framebuffer_level(const PassTrace& p, const AddressMap& map,
+                                               std::uint32_t s) {
+  const AddressMap::LevelView* l = map.level(s, 0);
+  if (!l) outside_framebuffer(p);
+  return *l;
 }
 
 }  // namespace
@@ -105,7 +113,7 @@ bool parse(const std::string& s, Layout& out) {
 AddressMap::AddressMap(const std::vector<Surface>& surfaces, const MemoryConfig& cfg) {
   std::uint64_t at = 0;
   for (const Surface& s : surfaces) {
-    Placed p;
+    LevelView p;
     p.bytes = std::uint32_t(std::max(s.bytes_per_element, 1));
     const bool fb = s.kind != SurfaceKind::Texture;
     const Layout layout = fb ? cfg.framebuffer_layout : cfg.texture_layout;
@@ -114,18 +122,19 @@ AddressMap::AddressMap(const std::vector<Surface>& surfaces, const MemoryConfig&
                   : std::uint32_t(fb ? std::max(cfg.framebuffer_tile, 1) : kTextureBlock);
     if ((p.block & (p.block - 1)) == 0) p.block_shift = __builtin_ctz(p.block);
     at = align_up(at, kSurfaceAlign);
+    std::vector<LevelView> levels;
     for (const Surface::Level& l : s.levels) {
       at = align_up(at, kLevelAlign);
-      Level lv;
+      LevelView lv = p;
       lv.base = at;
       lv.width = std::uint32_t(std::max(l.width, 1));
       lv.height = std::uint32_t(std::max(l.height, 1));
       lv.blocks_x = (lv.width + p.block - 1) / p.block;
       const std::uint64_t rows = align_up(std::uint64_t(std::max(l.height, 1)), p.block);
       at += std::uint64_t(lv.blocks_x) * p.block * rows * p.bytes;
-      p.levels.push_back(lv);
+      levels.push_back(lv);
     }
-    surfaces_.push_back(std::move(p));
+    surfaces_.push_back(std::move(levels));
   }
   end_ = at;
 }
@@ -202,17 +211,20 @@ std::uint64_t CacheModel::flush() {
   return n;
 }
 
+// depth_port and color_port check that every covered pixel of the pass's quads lies in their
+// framebuffer surface (an inconsistent trace is refused).
 MemPort depth_port(const PassTrace& p, const AddressMap& map, const MemoryConfig& cfg) {
   if (p.depth_surface < 0) return {};
   PortBuilder b("depth", cfg.depth_cache);
-  const auto s = std::uint32_t(p.depth_surface);
-  check_surface(p, map, s);
+  const AddressMap::LevelView& l = framebuffer_level(p, map, std::uint32_t(p.depth_surface));
   b.reserve(p.quads.size());
   for (const QuadWork& q : p.quads) {
     for (int i = 0; i < 4; ++i) {
       if (!(q.covered & (1u << i))) continue;
+      const int x = q.x + kQuadDx[i], y = q.y + kQuadDy[i];
+      if (!l.contains(x, y)) outside_framebuffer(p);
       const bool write = p.depth_write && (q.live & (1u << i));
-      b.lines().add(b.line_of(map.address(s, 0, q.x + kQuadDx[i], q.y + kQuadDy[i])), write);
+      b.lines().add(b.line_of(l.address(x, y)), write);
     }
     b.end_job();
   }
@@ -222,15 +234,16 @@ MemPort depth_port(const PassTrace& p, const AddressMap& map, const MemoryConfig
 MemPort color_port(const PassTrace& p, const AddressMap& map, const MemoryConfig& cfg) {
   if (p.color_surface < 0 || p.depth_only) return {};
   PortBuilder b("color", cfg.color_cache);
-  const auto s = std::uint32_t(p.color_surface);
-  check_surface(p, map, s);
+  const AddressMap::LevelView& l = framebuffer_level(p, map, std::uint32_t(p.color_surface));
   b.reserve(p.quads.size());
   for (const QuadWork& q : p.quads) {
-    if (!q.live) continue;
-    for (int i = 0; i < 4; ++i)
-      if (q.live & (1u << i))
-        b.lines().add(b.line_of(map.address(s, 0, q.x + kQuadDx[i], q.y + kQuadDy[i])), true);
-    b.end_job();
+    for (int i = 0; i < 4; ++i) {
+      if (!((q.covered | q.live) & (1u << i))) continue;
+      const int x = q.x + kQuadDx[i], y = q.y + kQuadDy[i];
+      if (!l.contains(x, y)) outside_framebuffer(p);
+      if (q.live & (1u << i)) b.lines().add(b.line_of(l.address(x, y)), true);
+    }
+    if (q.live) b.end_job();
   }
   return b.finish();
 }
@@ -239,6 +252,8 @@ MemPort texture_port(const PassTrace& p, const AddressMap& map, const MemoryConf
   if (p.taps.empty()) return {};
   PortBuilder b("texture", cfg.texture_cache);
   b.reserve(p.quads.size());
+  const AddressMap::LevelView* l = nullptr;  // the level of the previous tap
+  std::uint32_t ls = 0, ll = 0;
   for (const QuadWork& q : p.quads) {
     if (!q.live) continue;
     if (q.fragment != kNoFragment) {
@@ -248,10 +263,18 @@ MemPort texture_port(const PassTrace& p, const AddressMap& map, const MemoryConf
                                     ": inconsistent trace: texel taps beyond the tap records");
       for (std::uint32_t i = 0; i < f.tap_count; ++i) {
         const TexelTap& t = p.taps[f.first_tap + i];
-        if (!map.contains(t.surface, t.level, t.x, t.y))
+        if (!l || t.surface != ls || t.level != ll) {
+          l = map.level(t.surface, t.level);
+          ls = t.surface;
+          ll = t.level;
+        }
+        // A footprint's four texels lie inside the level when its two corners do.
+        if (!l || (t.texels != 1 && t.texels != 4) || !l->contains(t.x, t.y) ||
+            (t.texels == 4 && !l->contains(t.x1, t.y1)))
           throw std::invalid_argument("timing: pass " + p.name +
                                       ": inconsistent trace: a texel tap outside its surface");
-        b.lines().add(b.line_of(map.address(t.surface, t.level, t.x, t.y)), false);
+        for (int k = 0; k < t.texels; ++k)
+          b.lines().add(b.line_of(l->address(t.tx(k), t.ty(k))), false);
       }
     }
     b.end_job();

@@ -5,11 +5,6 @@
 
 namespace fxr::timing {
 
-PassTrace& WorkRecorder::pass() {
-  if (trace_.passes.empty()) trace_.passes.emplace_back();
-  return trace_.passes.back();
-}
-
 const char* name(SurfaceKind k) {
   switch (k) {
     case SurfaceKind::Depth:

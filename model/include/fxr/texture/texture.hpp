@@ -120,6 +120,14 @@ class Texture {
 class TexelSink {
  public:
   virtual void texel(const Texture& tex, int level, int x, int y) = 0;
+  // A 2D texture's bilinear footprint: the four texels (x0, y0), (x1, y0), (x0, y1), (x1, y1), in
+  // that order; the same as four texel() calls (a sink may take them in one).
+  virtual void footprint(const Texture& tex, int level, int x0, int x1, int y0, int y1) {
+    texel(tex, level, x0, y0);
+    texel(tex, level, x1, y0);
+    texel(tex, level, x0, y1);
+    texel(tex, level, x1, y1);
+  }
 
  protected:
   ~TexelSink() = default;

@@ -60,47 +60,51 @@ struct MemoryConfig {
 class AddressMap {
  public:
   AddressMap(const std::vector<Surface>& surfaces, const MemoryConfig& cfg);
+  // One level of one surface as placed: its elements' addresses (the port builders take a view
+  // once per surface and level instead of looking both up per element).
+  struct LevelView {
+    std::uint64_t base = 0;
+    std::uint32_t width = 0, height = 0, blocks_x = 0;
+    std::uint32_t bytes = 4, block = 1;  // block 1: linear
+    int block_shift = -1;                // log2(block) when a power of two
+    bool contains(int x, int y) const {
+      return x >= 0 && y >= 0 && std::uint32_t(x) < width && std::uint32_t(y) < height;
+    }
+    // The address of element (x, y) (which must exist: contains()).
+    std::uint64_t address(int x, int y) const {
+      const std::uint64_t ux = std::uint64_t(x), uy = std::uint64_t(y);
+      if (block == 1) return base + (uy * width + ux) * bytes;
+      if (block_shift >= 0) {
+        const int k = block_shift;
+        const std::uint64_t m = block - 1;
+        const std::uint64_t b = (uy >> k) * blocks_x + (ux >> k);
+        return base + ((((b << k) + (uy & m)) << k) + (ux & m)) * bytes;
+      }
+      const std::uint64_t T = block;
+      const std::uint64_t b = (uy / T) * blocks_x + ux / T;
+      return base + (b * T * T + (uy % T) * T + ux % T) * bytes;
+    }
+  };
+  // Level `level` of surface `s`; null when there is none.
+  const LevelView* level(std::uint32_t s, int level) const {
+    if (s >= surfaces_.size() || level < 0 || std::size_t(level) >= surfaces_[s].size())
+      return nullptr;
+    return &surfaces_[s][std::size_t(level)];
+  }
   // The address of element (x, y) of `level` of surface `s` (which must exist: contains()).
   std::uint64_t address(std::uint32_t s, int level, int x, int y) const {
-    const Placed& p = surfaces_[s];
-    const Level& l = p.levels[std::size_t(level)];
-    const std::uint64_t ux = std::uint64_t(x), uy = std::uint64_t(y);
-    if (p.block == 1) return l.base + (uy * l.width + ux) * p.bytes;
-    if (p.block_shift >= 0) {
-      const int k = p.block_shift;
-      const std::uint64_t m = p.block - 1;
-      const std::uint64_t block = (uy >> k) * l.blocks_x + (ux >> k);
-      return l.base + ((((block << k) + (uy & m)) << k) + (ux & m)) * p.bytes;
-    }
-    const std::uint64_t T = p.block;
-    const std::uint64_t block = (uy / T) * l.blocks_x + ux / T;
-    return l.base + (block * T * T + (uy % T) * T + ux % T) * p.bytes;
+    return surfaces_[s][std::size_t(level)].address(x, y);
   }
   std::uint64_t end() const { return end_; }  // one past the last surface's last byte
 
- private:
-  struct Level {
-    std::uint64_t base = 0;
-    std::uint32_t width = 0, height = 0, blocks_x = 0;
-  };
-  struct Placed {
-    std::uint32_t bytes = 4, block = 1;  // block 1: linear
-    int block_shift = -1;                // log2(block) when a power of two
-    std::vector<Level> levels;
-  };
-
- public:
   // Whether element (x, y) of `level` of surface `s` exists (a trace's tap is checked with it).
   bool contains(std::uint32_t s, int level, int x, int y) const {
-    if (s >= surfaces_.size() || level < 0 || std::size_t(level) >= surfaces_[s].levels.size() ||
-        x < 0 || y < 0)
-      return false;
-    const Level& l = surfaces_[s].levels[std::size_t(level)];
-    return std::uint32_t(x) < l.width && std::uint32_t(y) < l.height;
+    const LevelView* l = this->level(s, level);
+    return l && l->contains(x, y);
   }
 
  private:
-  std::vector<Placed> surfaces_;
+  std::vector<std::vector<LevelView>> surfaces_;  // per surface its levels
   std::uint64_t end_ = 0;
 };
 

@@ -19,9 +19,10 @@
 //              mask, pixels interpolated and channels, and for a fragment program the
 //              FragmentWork with the texels its taps read
 //   memory     per frame the surfaces (framebuffers, textures by level, shadow maps) with their
-//              sizes and bytes per element; per pass the framebuffer's surfaces; per texel tap
-//              its surface, level and texel coordinates. The timing model's memory system
-//              (docs/timing.md, "Memory") turns these into addresses under its layouts.
+//              sizes and bytes per element; per pass the framebuffer's surfaces; per texel read
+//              (one texel or a bilinear footprint) its surface, level and texel coordinates. The
+//              timing model's memory system (docs/timing.md, "Memory") turns these into addresses
+//              under its layouts.
 #pragma once
 
 #include <array>
@@ -86,8 +87,8 @@ struct FragmentWork {
   std::uint32_t perturbations = 0;  // bump / normal-map normal perturbations (pixels)
   std::uint32_t reflections = 0;    // environment reflections and skybox directions (pixels)
   std::uint32_t taps() const { return texture_taps + cube_taps + shadow_taps; }
-  // The texels read, in the order the units read them: PassTrace::taps[first_tap, first_tap +
-  // tap_count); tap_count == taps() when the texel recording is complete.
+  // The texels read, in the order the units read them: the records PassTrace::taps[first_tap,
+  // first_tap + tap_count), whose texels sum to taps() when the texel recording is complete.
   std::uint32_t first_tap = 0, tap_count = 0;
 };
 
@@ -106,12 +107,20 @@ struct Surface {
   std::vector<Level> levels;  // one for a framebuffer; a texture's mip pyramid, level 0 first
 };
 
-// One texel read by the texture unit (or one shadow-map texel compared): its surface (index into
-// WorkTrace::surfaces), mip level and texel coordinates after wrapping.
+// A read of the texture unit (or a shadow-map compare): one texel, or a bilinear footprint of
+// four read together, in the filter's order (x, y), (x1, y), (x, y1), (x1, y1); its surface
+// (index into WorkTrace::surfaces), mip level and texel coordinates after wrapping. A footprint
+// is one record instead of four: the recording and the texture port's pass over it a quarter of
+// the records (docs/timing.md, "The cost of timing mode").
 struct TexelTap {
   std::uint16_t surface = 0;
   std::uint8_t level = 0;
-  std::uint16_t x = 0, y = 0;
+  std::uint8_t texels = 1;       // 1: the texel (x, y); 4: the footprint
+  std::uint16_t x = 0, y = 0;    // the texel, or the footprint's first
+  std::uint16_t x1 = 0, y1 = 0;  // the footprint's second column and row (texels == 4)
+  // Texel i (< texels) in the filter's order.
+  int tx(int i) const { return i & 1 ? x1 : x; }
+  int ty(int i) const { return i & 2 ? y1 : y; }
 };
 
 struct QuadWork {
@@ -199,8 +208,14 @@ class WorkRecorder {
                    std::int32_t color_surface);
   // One texel read by the quad being shaded (belongs to the FragmentWork recorded next).
   void tap(std::uint32_t surface, int level, int x, int y) {
-    pass().taps.push_back(
-        TexelTap{std::uint16_t(surface), std::uint8_t(level), std::uint16_t(x), std::uint16_t(y)});
+    pass().taps.push_back(TexelTap{std::uint16_t(surface), std::uint8_t(level), 1, std::uint16_t(x),
+                                   std::uint16_t(y), 0, 0});
+  }
+  // A bilinear footprint, one record: (x0, y0), (x1, y0), (x0, y1), (x1, y1).
+  void footprint(std::uint32_t surface, int level, int x0, int x1, int y0, int y1) {
+    pass().taps.push_back(TexelTap{std::uint16_t(surface), std::uint8_t(level), 4,
+                                   std::uint16_t(x0), std::uint16_t(y0), std::uint16_t(x1),
+                                   std::uint16_t(y1)});
   }
   // The fragment program's work for the quad recorded next; its taps are those recorded since
   // the previous fragment().
@@ -213,7 +228,10 @@ class WorkRecorder {
   WorkTrace take() { return std::move(trace_); }
 
  private:
-  PassTrace& pass();
+  PassTrace& pass() {
+    if (trace_.passes.empty()) trace_.passes.emplace_back();
+    return trace_.passes.back();
+  }
   WorkTrace trace_;
   FragmentWork pending_;
   bool has_pending_ = false;
