@@ -188,23 +188,31 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
                  st.wait_for.empty() ? 0 : std::size_t(st.wait_stage)};
   }
   // Without a recording, a stage that cannot change is not visited until it can (the cycles it
-  // sleeps are counted when it wakes): kBlocked, its job done but the next FIFO full, until the
+  // sleeps are counted when it wakes): kBlocked, its hand-over refused by a full FIFO, until the
   // next stage pops that FIFO (the next stage is visited first in a cycle, so the pop wakes it
-  // in the same cycle); kStarved, its FIFO empty or its head not ready, until the head's ready
-  // cycle (a push into the empty FIFO sets it). A visit in those cycles would change only the
-  // job's present cycles or the starved count, so every counter is the same.
+  // in the same cycle; a job with work left does one work cycle in each cycle it slept, and
+  // counts as progress in them: `working_until`); kStarved, its FIFO empty or its head not ready,
+  // until the head's ready cycle (a push into the empty FIFO sets it). A visit in those cycles
+  // would change only the job's present cycles or the starved count, so every counter is the same.
+  // kMemory (with a memory): the job's work done and its next request a fill with every MSHR
+  // taken, until the fill that frees one returns (no other stage pushes the port's fills, and
+  // those return in issue order); its present and memory cycles are counted when it wakes.
+  // kDone: every job finished; its idle cycles are counted when the loop ends.
   constexpr bool kSleep = !Record;
-  enum : std::uint8_t { kAwake, kBlocked, kStarved };
+  enum : std::uint8_t { kAwake, kBlocked, kDone, kStarved, kMemory };
   std::vector<std::uint8_t> sleep;
-  std::vector<std::uint64_t> sleep_from, wake_at;  // first cycle not visited; kStarved: wake-up
+  std::vector<std::uint64_t> sleep_from, wake_at;  // first cycle not visited; the wake-up
   if constexpr (kSleep) {
     sleep.assign(S, kAwake);
     sleep_from.assign(S, 0);
     wake_at.assign(S, 0);
+    for (std::size_t s = 0; s < S; ++s)
+      if (stages[s].jobs.empty()) sleep[s] = kDone;
   }
   constexpr std::uint64_t kNever = ~std::uint64_t(0);
   std::uint64_t now = 0, end = 0, last_progress = 0;
-  std::uint64_t last_fill = 0;  // the latest return of a fill issued so far
+  std::uint64_t working_until = 0;  // the last cycle a kBlocked stage with work left works
+  std::uint64_t last_fill = 0;      // the latest return of a fill issued so far
   // Stage b, starved in cycle `now`, sleeps until its FIFO's head is ready (a head ready in the
   // next cycle: not worth the sleep).
   auto sleep_starved = [&](std::size_t b) {
@@ -217,7 +225,11 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
   // Stage b's next FIFO was popped in cycle `now`: b is visited again from this cycle on.
   auto wake_blocked = [&](std::size_t b) {
     if (sleep[b] != kBlocked) return;
-    rt[b].present += now - sleep_from[b];
+    const std::uint64_t slept = now - sleep_from[b];
+    Runtime& r = rt[b];
+    r.present += slept;
+    const std::uint32_t work = hot[b].jobs[r.next].work;
+    r.done = std::uint32_t(std::min<std::uint64_t>(work, r.done + slept));
     sleep[b] = kAwake;
   };
   while (finished < S) {
@@ -226,10 +238,15 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
       Runtime& r = rt[s];
       StageResult& out = res.stages[s];
       if constexpr (kSleep) {
-        if (sleep[s] == kBlocked) continue;
-        if (sleep[s] == kStarved) {
-          if (now < wake_at[s]) continue;
-          out.starved += now - sleep_from[s];
+        if (sleep[s] != kAwake) {
+          if (sleep[s] <= kDone || now < wake_at[s]) continue;
+          const std::uint64_t slept = now - sleep_from[s];
+          if (sleep[s] == kStarved) {
+            out.starved += slept;
+          } else {  // kMemory
+            r.present += slept;
+            out.memory += slept;
+          }
           sleep[s] = kAwake;
         }
       }
@@ -309,6 +326,16 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
             const MemRequest& q = port->requests[mj.first + r.issued];
             if (!q.write && ps.in_flight(now) >= std::size_t(port->mshrs)) {
               mem_blocked = true;
+              if constexpr (kSleep) {
+                // The first cycle with an MSHR free: the one the mshrs-th newest fill returns.
+                const std::uint64_t w =
+                    ps.outstanding[ps.outstanding.size() - std::size_t(port->mshrs)];
+                if (r.done == j.work && w > now + 1) {
+                  sleep[s] = kMemory;
+                  sleep_from[s] = now + 1;
+                  wake_at[s] = w;
+                }
+              }
             } else {
               const std::uint64_t t = channel->transfer(now, q.bytes);
               if (q.write) {
@@ -330,7 +357,7 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
         }
       }
       const bool requests_done = !Mem || !port || r.issued == port->jobs[r.next].count;
-      bool refused = false;  // kSleep: the hand-over refused by a full FIFO, the work all done
+      bool refused = false;  // kSleep: the hand-over refused by a full FIFO
       if (r.emitted < j.children && requests_done &&
           std::uint64_t(r.done) * j.children >= std::uint64_t(r.emitted + 1) * j.work) {
         const std::uint64_t ready = std::max(now + st.latency, ready_from);
@@ -346,8 +373,8 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
           ++r.emitted;
           progress = true;
           if constexpr (Record) rec->stages[s].handovers.push_back(now);
-        } else if (kSleep && r.done == j.work) {
-          refused = true;  // nothing else this job can do until the next stage pops
+        } else if (kSleep) {
+          refused = true;  // nothing but work cycles until the next stage pops
         }
       }
       ++r.present;
@@ -367,6 +394,7 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
         if (refused) {
           sleep[s] = kBlocked;
           sleep_from[s] = now + 1;
+          working_until = std::max(working_until, now + (j.work - r.done));
         }
       }
       if (r.done == j.work && r.emitted == j.children && requests_done) {
@@ -380,7 +408,13 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
         if constexpr (Deps) last_finish[s] = now;
         if constexpr (Record) rec->stages[s].jobs[r.next].last = now;
         end = std::max({end, now + st.latency, ready_from});
-        if (++r.next == st.n) ++finished;
+        if (++r.next == st.n) {
+          ++finished;
+          if constexpr (kSleep) {
+            sleep[s] = kDone;
+            sleep_from[s] = now + 1;
+          }
+        }
       }
     }
     if constexpr (Record) {
@@ -395,9 +429,13 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
     // No progress for longer than any latency since the last progress and since the last fill
     // in flight returned (an item, an MSHR or a result waits for it; a fill queued behind
     // others' transfers returns long after it was issued).
-    const std::uint64_t since = std::max(last_progress, last_fill);
+    const std::uint64_t since = std::max({last_progress, last_fill, working_until});
     if (now > since && now - since > std::uint64_t(max_latency) + 2)
       throw std::logic_error("timing: the chain made no progress (a model bug)");
+  }
+  if constexpr (kSleep) {
+    for (std::size_t s = 0; s < S; ++s)
+      if (sleep[s] == kDone) res.stages[s].idle += now - sleep_from[s];
   }
   res.cycles = std::max(end, now == 0 ? 0 : now);
   if constexpr (Mem) {
