@@ -18,6 +18,10 @@ add_compile_options(-Wall -Wextra)
 # the same IEEE values (nothing here reads errno after a math function), and the FP32 fragment
 # programs call sqrt per fragment.
 add_compile_options(-fno-math-errno)
+# Every function on a 64-byte boundary: without it a change in one function shifts the code
+# after it, and the hot loops' placement against the fetch blocks moved host figures by up to 15 %
+# with no change to them (docs/performance.md, "Build flags"). Layout only: the same arithmetic.
+add_compile_options(-falign-functions=64)
 if(FXR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
