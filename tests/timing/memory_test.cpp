@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <random>
 #include <stdexcept>
+#include <tuple>
 
 #include "common/seed.hpp"
 #include "fxr/timing/memory.hpp"
@@ -443,6 +444,158 @@ TEST(MemoryPorts, DepthQuadsShareATiledLine) {
   EXPECT_EQ(d.flush_bytes, 4u * 64);
   t.passes[0].depth_write = false;
   EXPECT_EQ(depth_port(t.passes[0], map, m).flush_bytes, 0u);
+}
+
+// The depth and colour ports against a plain reference of their stated rules: per quad, the
+// distinct lines of its pixels (every covered pixel read by the depth port, written when live
+// and depth writes are on; every live pixel written by the colour port) in first-touch order,
+// each through a set-associative LRU cache written out here as a list per set (most recent
+// first). Random quads (x, y even; masks inside a 37 x 22 framebuffer, so the right and top
+// quads are partial) over linear and tiled layouts (T = 2, 3, 4, 8: odd T lets a quad straddle
+// blocks), 2- and 4-byte depth, lines of 16, 48 and 64 bytes and caches small enough to evict:
+// every job's accesses, hits, needed fill and requests, the counters and the flush agree.
+TEST(MemoryPorts, FramebufferPortsEqualAPlainReference) {
+  struct RefCache {
+    struct Line {
+      std::uint64_t line;
+      std::int64_t fill;
+      bool dirty;
+    };
+    std::vector<std::vector<Line>> sets;  // most recently used first
+    std::size_t ways;
+    std::int64_t fills = 0;
+    std::uint64_t hits = 0, misses = 0, writebacks = 0;
+    RefCache(std::size_t n_sets, std::size_t w) : sets(n_sets), ways(w) {}
+    // hit, write-back of a dirty victim, the fill holding the line
+    std::tuple<bool, bool, std::int64_t> access(std::uint64_t line, bool write) {
+      std::vector<Line>& set = sets[line % sets.size()];
+      for (std::size_t i = 0; i < set.size(); ++i) {
+        if (set[i].line != line) continue;
+        Line l = set[i];
+        l.dirty = l.dirty || write;
+        set.erase(set.begin() + std::ptrdiff_t(i));
+        set.insert(set.begin(), l);
+        ++hits;
+        return {true, false, l.fill};
+      }
+      ++misses;
+      bool wb = false;
+      if (set.size() == ways) {
+        wb = set.back().dirty;
+        writebacks += wb ? 1 : 0;
+        set.pop_back();
+      }
+      set.insert(set.begin(), Line{line, fills++, write});
+      return {false, wb, set.front().fill};
+    }
+  };
+  std::mt19937_64 rng(fxr::test::test_seed(0xfb90u));
+  const int W = 37, H = 22;
+  struct Shape {
+    Layout layout;
+    int tile, line, depth_bytes;
+  };
+  const Shape shapes[] = {{Layout::Linear, 8, 64, 4}, {Layout::Tiled, 8, 64, 4},
+                          {Layout::Tiled, 8, 16, 2},  {Layout::Tiled, 4, 48, 4},
+                          {Layout::Tiled, 3, 64, 4},  {Layout::Tiled, 2, 16, 4},
+                          {Layout::Linear, 8, 48, 2}};
+  for (const Shape& sh : shapes) {
+    for (const bool depth_write : {true, false}) {
+      SCOPED_TRACE(testing::Message() << name(sh.layout) << " T " << sh.tile << " line " << sh.line
+                                      << " depth " << sh.depth_bytes << " write " << depth_write);
+      MemoryConfig m;
+      m.framebuffer_layout = sh.layout;
+      m.framebuffer_tile = sh.tile;
+      for (CacheConfig* c : {&m.depth_cache, &m.color_cache}) {
+        c->line_bytes = sh.line;
+        c->ways = 2;
+        c->size_bytes = sh.line * 2 * 6;  // 6 sets
+      }
+      const std::vector<Surface> surfaces = {surface(SurfaceKind::Depth, sh.depth_bytes, {{W, H}}),
+                                             surface(SurfaceKind::Color, 4, {{W, H}})};
+      const AddressMap map(surfaces, m);
+      PassTrace p;
+      p.depth_surface = 0;
+      p.color_surface = 1;
+      p.depth_write = depth_write;
+      for (int k = 0; k < 3000; ++k) {
+        QuadWork q;
+        // Mostly walks along a row (neighbours share lines), sometimes a jump.
+        if (k % 7 == 0 || p.quads.empty()) {
+          q.x = std::uint16_t(2 * (rng() % ((W + 1) / 2)));
+          q.y = std::uint16_t(2 * (rng() % ((H + 1) / 2)));
+        } else {
+          q = p.quads.back();
+          q.x = std::uint16_t(q.x + 2 >= W ? 0 : q.x + 2);
+        }
+        unsigned inside = 0;
+        for (int i = 0; i < 4; ++i)
+          if (q.x + (i & 1) < W && q.y + (i >> 1) < H) inside |= 1u << i;
+        q.covered = std::uint8_t(rng() % 3 == 0 ? inside : (rng() & inside));
+        q.live = std::uint8_t(rng() % 2 == 0 ? q.covered : (rng() & q.covered));
+        p.quads.push_back(q);
+      }
+      for (const bool depth : {true, false}) {
+        const MemPort port = depth ? depth_port(p, map, m) : color_port(p, map, m);
+        const CacheConfig& c = depth ? m.depth_cache : m.color_cache;
+        RefCache ref(6, 2);
+        std::size_t job = 0, req = 0;
+        for (const QuadWork& q : p.quads) {
+          std::vector<std::pair<std::uint64_t, bool>> lines;  // first-touch order
+          for (int i = 0; i < 4; ++i) {
+            const bool covered = q.covered & (1u << i), live = q.live & (1u << i);
+            if (depth ? !covered : !live) continue;
+            const std::uint64_t line =
+                map.address(depth ? 0 : 1, 0, q.x + (i & 1), q.y + (i >> 1)) /
+                std::uint64_t(c.line_bytes);
+            const bool write = depth ? depth_write && live : true;
+            auto it = std::find_if(lines.begin(), lines.end(),
+                                   [&](const auto& l) { return l.first == line; });
+            if (it == lines.end())
+              lines.emplace_back(line, write);
+            else
+              it->second = it->second || write;
+          }
+          if (!depth && !q.live) continue;  // no colour job
+          ASSERT_LT(job, port.jobs.size());
+          const MemJob& j = port.jobs[job++];
+          std::uint32_t hits = 0;
+          std::int64_t needs = -1;
+          std::vector<bool> requests;  // write?
+          for (const auto& [line, write] : lines) {
+            const auto [hit, wb, fill] = ref.access(line, write);
+            hits += hit ? 1 : 0;
+            if (wb) requests.push_back(true);
+            if (!hit) requests.push_back(false);
+            needs = std::max(needs, fill);
+          }
+          ASSERT_EQ(j.accesses, lines.size()) << "job " << job - 1;
+          ASSERT_EQ(j.hits, hits) << "job " << job - 1;
+          ASSERT_EQ(j.needs, needs) << "job " << job - 1;
+          ASSERT_EQ(j.first, req) << "job " << job - 1;
+          ASSERT_EQ(j.count, requests.size()) << "job " << job - 1;
+          for (const bool w : requests) {
+            EXPECT_EQ(port.requests[req].write, w);
+            EXPECT_EQ(port.requests[req++].bytes, std::uint32_t(c.line_bytes));
+          }
+        }
+        EXPECT_EQ(job, port.jobs.size());
+        EXPECT_EQ(req, port.requests.size());
+        std::uint64_t dirty = 0;
+        for (const auto& set : ref.sets)
+          for (const auto& l : set)
+            dirty += l.dirty ? 1 : 0;
+        EXPECT_EQ(port.stats.hits, ref.hits);
+        EXPECT_EQ(port.stats.misses, ref.misses);
+        EXPECT_EQ(port.stats.writebacks, ref.writebacks + dirty);
+        EXPECT_EQ(port.flush_bytes, dirty * std::uint64_t(c.line_bytes));
+        EXPECT_GT(ref.hits, 0u);
+        if (depth_write || !depth) {  // else nothing is dirty
+          EXPECT_GT(ref.writebacks, 0u);
+        }
+      }
+    }
+  }
 }
 
 // A quad pixel outside the framebuffer is an inconsistent trace: the depth port refuses a

@@ -64,6 +64,35 @@ class PortBuilder {
     port_.jobs.push_back(j);
     set_.clear();
   }
+  // A job whose accesses all fall in one line (most quads: a quad lies in one line of a tiled
+  // framebuffer): the same as lines().add() for each of them and end_job().
+  void one_line(std::uint64_t line, bool write) {
+    MemJob j;
+    j.first = std::uint32_t(port_.requests.size());
+    const CacheModel::Outcome o = cache_.access_line(line, write);
+    j.accesses = 1;
+    j.hits = o.hit ? 1 : 0;
+    if (o.writeback) port_.requests.push_back(MemRequest{true, std::uint32_t(line_)});
+    if (!o.hit) port_.requests.push_back(MemRequest{false, std::uint32_t(line_)});
+    j.needs = o.fill;
+    j.count = std::uint32_t(port_.requests.size()) - j.first;
+    port_.jobs.push_back(j);
+  }
+  // A job of n accesses (line, write) in order: one_line() where they share a line.
+  void job(const std::uint64_t* line, const bool* write, int n) {
+    bool same = n > 0, any_write = false;
+    for (int i = 0; i < n; ++i) {
+      same = same && line[i] == line[0];
+      any_write = any_write || write[i];
+    }
+    if (same) {
+      one_line(line[0], any_write);
+      return;
+    }
+    for (int i = 0; i < n; ++i)
+      set_.add(line[i], write[i]);
+    end_job();
+  }
   MemPort finish() {
     port_.flush_bytes = cache_.flush() * std::uint64_t(line_);
     port_.stats = cache_.stats();
@@ -163,7 +192,7 @@ CacheModel::CacheModel(const CacheConfig& cfg) : line_(cfg.line_bytes), ways_(cf
   ways_v_.resize(std::size_t(sets_) * std::size_t(ways_));
 }
 
-CacheModel::Outcome CacheModel::access_line(std::uint64_t line, bool write) {
+CacheModel::Outcome CacheModel::access_search(std::uint64_t line, bool write) {
   const std::uint64_t set = set_shift_ >= 0 ? line & (sets_ - 1) : line % sets_;
   const std::uint64_t tag = set_shift_ >= 0 ? line >> set_shift_ : line / sets_;
   Way* w = &ways_v_[std::size_t(set) * std::size_t(ways_)];
@@ -179,6 +208,8 @@ CacheModel::Outcome CacheModel::access_line(std::uint64_t line, bool write) {
       ++stats_.hits;
       o.hit = true;
       o.fill = w[i].fill;
+      mru_ = std::size_t(&w[i] - ways_v_.data());
+      mru_line_ = line;
       return o;
     }
     if (!victim || (victim->valid && (!w[i].valid || w[i].used < victim->used))) victim = &w[i];
@@ -195,6 +226,8 @@ CacheModel::Outcome CacheModel::access_line(std::uint64_t line, bool write) {
   victim->fill = std::int64_t(fills_++);
   ++stats_.fills;
   o.fill = victim->fill;
+  mru_ = std::size_t(victim - ways_v_.data());
+  mru_line_ = line;
   return o;
 }
 
@@ -219,14 +252,24 @@ MemPort depth_port(const PassTrace& p, const AddressMap& map, const MemoryConfig
   const AddressMap::LevelView& l = framebuffer_level(p, map, std::uint32_t(p.depth_surface));
   b.reserve(p.quads.size());
   for (const QuadWork& q : p.quads) {
+    if (q.covered && l.quad_ordered(q.x, q.y)) {  // the quad in one line: its one access
+      const std::uint64_t first = b.line_of(l.address(q.x, q.y));
+      if (first == b.line_of(l.address(q.x + 1, q.y + 1))) {
+        b.one_line(first, p.depth_write && (q.live & q.covered) != 0);
+        continue;
+      }
+    }
+    std::uint64_t line[4];
+    bool write[4];
+    int n = 0;
     for (int i = 0; i < 4; ++i) {
       if (!(q.covered & (1u << i))) continue;
       const int x = q.x + kQuadDx[i], y = q.y + kQuadDy[i];
       if (!l.contains(x, y)) outside_framebuffer(p);
-      const bool write = p.depth_write && (q.live & (1u << i));
-      b.lines().add(b.line_of(l.address(x, y)), write);
+      line[n] = b.line_of(l.address(x, y));
+      write[n++] = p.depth_write && (q.live & (1u << i));
     }
-    b.end_job();
+    b.job(line, write, n);
   }
   return b.finish();
 }
@@ -237,13 +280,23 @@ MemPort color_port(const PassTrace& p, const AddressMap& map, const MemoryConfig
   const AddressMap::LevelView& l = framebuffer_level(p, map, std::uint32_t(p.color_surface));
   b.reserve(p.quads.size());
   for (const QuadWork& q : p.quads) {
+    if (q.live && l.quad_ordered(q.x, q.y)) {  // the quad in one line: its one write
+      const std::uint64_t first = b.line_of(l.address(q.x, q.y));
+      if (first == b.line_of(l.address(q.x + 1, q.y + 1))) {
+        b.one_line(first, true);
+        continue;
+      }
+    }
+    std::uint64_t line[4];
+    const bool write[4] = {true, true, true, true};
+    int n = 0;
     for (int i = 0; i < 4; ++i) {
       if (!((q.covered | q.live) & (1u << i))) continue;
       const int x = q.x + kQuadDx[i], y = q.y + kQuadDy[i];
       if (!l.contains(x, y)) outside_framebuffer(p);
-      if (q.live & (1u << i)) b.lines().add(b.line_of(l.address(x, y)), true);
+      if (q.live & (1u << i)) line[n++] = b.line_of(l.address(x, y));
     }
-    if (q.live) b.end_job();
+    if (q.live) b.job(line, write, n);
   }
   return b.finish();
 }

@@ -84,6 +84,14 @@ class AddressMap {
       const std::uint64_t b = (uy / T) * blocks_x + ux / T;
       return base + (b * T * T + (uy % T) * T + ux % T) * bytes;
     }
+    // Whether the four elements of the 2 x 2 block at (x, y), x and y even, all exist and their
+    // addresses lie between those of (x, y) and (x + 1, y + 1): linear, or tiled in even
+    // blocks (the block then holds all four, row-major). Where so and those two share a line,
+    // all four do.
+    bool quad_ordered(int x, int y) const {
+      return x >= 0 && y >= 0 && ((x | y) & 1) == 0 && std::uint32_t(x) + 1 < width &&
+             std::uint32_t(y) + 1 < height && (block == 1 || block % 2 == 0);
+    }
   };
   // Level `level` of surface `s`; null when there is none.
   const LevelView* level(std::uint32_t s, int level) const {
@@ -134,8 +142,25 @@ class CacheModel {
     return access_line(line_shift_ >= 0 ? address >> line_shift_ : address / std::uint64_t(line_),
                        write);
   }
-  // The same by line number (address / line_bytes).
-  Outcome access_line(std::uint64_t line, bool write);
+  // The same by line number (address / line_bytes). A repeat of the previous access's line
+  // (most often: neighbouring quads in one line) is a hit on the way that access left most
+  // recently used, decided without the set's search; the same outcome and counts.
+  Outcome access_line(std::uint64_t line, bool write) {
+    if (mru_ != kNoWay && line == mru_line_) {
+      Way& w = ways_v_[mru_];
+      ++clock_;
+      ++stats_.accesses;
+      ++(write ? stats_.writes : stats_.reads);
+      ++stats_.hits;
+      w.used = clock_;
+      w.dirty = w.dirty || write;
+      Outcome o;
+      o.hit = true;
+      o.fill = w.fill;
+      return o;
+    }
+    return access_search(line, write);
+  }
   // The line number of an address.
   std::uint64_t line_of(std::uint64_t address) const {
     return line_shift_ >= 0 ? address >> line_shift_ : address / std::uint64_t(line_);
@@ -151,11 +176,16 @@ class CacheModel {
     std::int64_t fill = -1;
     bool valid = false, dirty = false;
   };
+  Outcome access_search(std::uint64_t line, bool write);
+
   int line_, ways_;
   std::uint64_t sets_;
   int set_shift_ = -1;   // log2(sets_) when a power of two
   int line_shift_ = -1;  // log2(line_) when a power of two
   std::vector<Way> ways_v_;
+  static constexpr std::size_t kNoWay = ~std::size_t(0);
+  std::size_t mru_ = kNoWay;  // the way of the previous access (holding mru_line_), if any
+  std::uint64_t mru_line_ = 0;
   std::uint64_t clock_ = 0, fills_ = 0;
   CacheStats stats_;
 };
