@@ -446,6 +446,37 @@ TEST(MemoryPorts, DepthQuadsShareATiledLine) {
   EXPECT_EQ(depth_port(t.passes[0], map, m).flush_bytes, 0u);
 }
 
+// A footprint that wraps (x1 < x) is not ordered between its corners: on a linear 3-wide RGBA8
+// level (12-byte rows, 64-byte lines) the footprint x 2 -> 0 (repeat), y 4 -> 5 has its corners
+// (2, 4) at byte 56 and (0, 5) at 60, both in line 0, but texel (2, 5) at 68, in line 1: two line
+// accesses, as for its four texels one by one.
+TEST(MemoryPorts, AWrappedFootprintTouchesEveryLineOfItsTexels) {
+  MemoryConfig m;
+  m.texture_layout = Layout::Linear;
+  const AddressMap map({surface(SurfaceKind::Texture, 4, {{3, 8}})}, m);
+  PassTrace p;
+  QuadWork q;
+  q.covered = q.live = 0x1;
+  q.fragment = 0;
+  p.quads = {q};
+  TexelTap t;
+  t.texels = 4;
+  t.x = 2;
+  t.x1 = 0;
+  t.y = 4;
+  t.y1 = 5;
+  p.taps = {t};
+  FragmentWork f;
+  f.first_tap = 0;
+  f.tap_count = 1;
+  f.texture_taps = 4;
+  p.fragments = {f};
+  const MemPort port = texture_port(p, map, m);
+  ASSERT_EQ(port.jobs.size(), 1u);
+  EXPECT_EQ(port.jobs[0].accesses, 2u);
+  EXPECT_EQ(port.stats.misses, 2u);
+}
+
 // The depth and colour ports against a plain reference of their stated rules: per quad, the
 // distinct lines of its pixels (every covered pixel read by the depth port, written when live
 // and depth writes are on; every live pixel written by the colour port) in first-touch order,

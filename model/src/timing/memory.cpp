@@ -326,6 +326,13 @@ MemPort texture_port(const PassTrace& p, const AddressMap& map, const MemoryConf
             (t.texels == 4 && !l->contains(t.x1, t.y1)))
           throw std::invalid_argument("timing: pass " + p.name +
                                       ": inconsistent trace: a texel tap outside its surface");
+        if (t.texels == 4 && l->footprint_ordered(t.x, t.y, t.x1, t.y1)) {
+          const std::uint64_t first = b.line_of(l->address(t.x, t.y));
+          if (first == b.line_of(l->address(t.x1, t.y1))) {  // the footprint in one line
+            b.lines().add(first, false);
+            continue;
+          }
+        }
         for (int k = 0; k < t.texels; ++k)
           b.lines().add(b.line_of(l->address(t.tx(k), t.ty(k))), false);
       }

@@ -92,6 +92,18 @@ class AddressMap {
       return x >= 0 && y >= 0 && ((x | y) & 1) == 0 && std::uint32_t(x) + 1 < width &&
              std::uint32_t(y) + 1 < height && (block == 1 || block % 2 == 0);
     }
+    // Whether the addresses of (x, y), (x1, y), (x, y1) and (x1, y1) lie between those of
+    // (x, y) and (x1, y1): x <= x1 and y <= y1 (no wrap between them), linear or all four in
+    // one block (row-major within it). Where so and those two share a line, all four do.
+    bool footprint_ordered(int x, int y, int x1, int y1) const {
+      if (x > x1 || y > y1) return false;
+      if (block == 1) return true;
+      if (block_shift >= 0)
+        return (x >> block_shift) == (x1 >> block_shift) &&
+               (y >> block_shift) == (y1 >> block_shift);
+      const int T = int(block);
+      return x / T == x1 / T && y / T == y1 / T;
+    }
   };
   // Level `level` of surface `s`; null when there is none.
   const LevelView* level(std::uint32_t s, int level) const {
