@@ -1,6 +1,7 @@
 // The cycle-stepped chain simulation (fxr/timing/timing.hpp has the rules; docs/timing.md,
 // "Simulation").
 #include <algorithm>
+#include <bit>
 #include <optional>
 #include <stdexcept>
 
@@ -10,18 +11,22 @@ namespace fxr::timing {
 namespace {
 
 // The FIFO in front of a stage: the cycle from which each reserved entry can be taken.
+// The ring is a power of two of slots, the depth at most that (indices by a mask, no division).
 class Fifo {
  public:
-  explicit Fifo(int depth) : slots_(std::size_t(std::max(depth, 1))) {}
-  bool full() const { return count_ == slots_.size(); }
+  explicit Fifo(int depth)
+      : depth_(std::size_t(std::max(depth, 1))),
+        slots_(std::bit_ceil(depth_)),
+        mask_(slots_.size() - 1) {}
+  bool full() const { return count_ == depth_; }
   bool ready(std::uint64_t now) const { return count_ > 0 && slots_[head_] <= now; }
   void push(std::uint64_t ready_at) {
-    slots_[(head_ + count_) % slots_.size()] = ready_at;
+    slots_[(head_ + count_) & mask_] = ready_at;
     ++count_;
     high_water_ = std::max(high_water_, count_);
   }
   void pop() {
-    head_ = (head_ + 1) % slots_.size();
+    head_ = (head_ + 1) & mask_;
     --count_;
   }
   int high_water() const { return int(high_water_); }
@@ -29,7 +34,9 @@ class Fifo {
   std::uint64_t head_ready() const { return slots_[head_]; }  // count() > 0
 
  private:
+  std::size_t depth_;
   std::vector<std::uint64_t> slots_;
+  std::size_t mask_;
   std::size_t head_ = 0, count_ = 0, high_water_ = 0;
 };
 
@@ -85,7 +92,8 @@ void note(StageRecording& r, StageState state, std::uint64_t now) {
   }
 }
 
-void check(const std::vector<StageSpec>& stages) {
+// Checks the chain and returns each stage's total work.
+std::vector<std::uint64_t> check(const std::vector<StageSpec>& stages) {
   for (std::size_t s = 0; s < stages.size(); ++s) {
     const StageSpec& st = stages[s];
     if (st.latency < 1)
@@ -105,19 +113,28 @@ void check(const std::vector<StageSpec>& stages) {
                                       stages[std::size_t(st.wait_stage)].name + " (" +
                                       std::to_string(n) + " jobs)");
     }
-    if (s + 1 < stages.size()) {
-      std::uint64_t out = 0, in = 0;
-      for (const Job& j : st.jobs)
-        out += j.children;
-      for (const Job& j : stages[s + 1].jobs)
-        in += j.pops ? 1 : 0;
-      if (out != in) {
-        throw std::invalid_argument("timing: stage " + st.name + " hands over " +
-                                    std::to_string(out) + " items but " + stages[s + 1].name +
-                                    " takes " + std::to_string(in));
-      }
+  }
+  // One pass over each stage's jobs: its work, what it hands over and what it takes.
+  std::vector<std::uint64_t> work(stages.size()), out(stages.size()), in(stages.size());
+  for (std::size_t s = 0; s < stages.size(); ++s) {
+    std::uint64_t w = 0, o = 0, i = 0;
+    for (const Job& j : stages[s].jobs) {
+      w += j.work;
+      o += j.children;
+      i += j.pops ? 1 : 0;
+    }
+    work[s] = w;
+    out[s] = o;
+    in[s] = i;
+  }
+  for (std::size_t s = 0; s + 1 < stages.size(); ++s) {
+    if (out[s] != in[s + 1]) {
+      throw std::invalid_argument("timing: stage " + stages[s].name + " hands over " +
+                                  std::to_string(out[s]) + " items but " + stages[s + 1].name +
+                                  " takes " + std::to_string(in[s + 1]));
     }
   }
+  return work;
 }
 
 // Record, Mem, Deps: separate instantiations, so that the loop without a recording, a memory or
@@ -125,7 +142,7 @@ void check(const std::vector<StageSpec>& stages) {
 template <bool Record, bool Mem, bool Deps>
 ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
                      const MemoryChannel* memory) {
-  check(stages);
+  const std::vector<std::uint64_t> work = check(stages);
   const std::size_t S = stages.size();
   ChainResult res;
   res.stages.resize(S);
@@ -143,8 +160,7 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
     r.latency = st.latency;
     r.fifo_depth = s > 0 ? st.fifo_depth : 0;
     r.jobs = st.jobs.size();
-    for (const Job& j : st.jobs)
-      r.work += j.work;
+    r.work = work[s];
     fifo.emplace_back(s > 0 ? st.fifo_depth : 1);
     if (st.jobs.empty()) ++finished;
     max_latency = std::max(max_latency, st.latency);
