@@ -496,22 +496,30 @@ std::vector<StageSpec> build_stages(const TimingConfig& c, const PassTrace& p,
   Job* tj = texture.jobs.data();
   Job* sj = shade.jobs.data();
   Job* rj = rop.jobs.data();
-  const std::uint64_t depth_rate = std::uint64_t(c.depth.units);
+  // The per-quad costs that depend on a pixel count (0..4) alone, as tables of the same
+  // ceil_div()s (no division per quad).
+  std::uint32_t depth_work[5], rop_work[5], interp_pixels[5];
+  for (std::uint64_t n = 0; n <= 4; ++n) {
+    depth_work[n] =
+        ceil_div(n * std::uint64_t(c.depth.initiation_interval), std::uint64_t(c.depth.units));
+    rop_work[n] = ceil_div(n, std::uint64_t(c.rop.pixels_per_cycle));
+    interp_pixels[n] = ceil_div(n, std::uint64_t(c.interp.pixels_per_cycle));
+    if (p.perspective)  // one reciprocal per interpolated pixel
+      interp_pixels[n] =
+          std::max(interp_pixels[n], ceil_div(n * std::uint64_t(recip.initiation_interval),
+                                              std::uint64_t(c.interp.reciprocal_units)));
+  }
   for (const QuadWork& q : p.quads) {
-    const std::uint64_t px = std::uint64_t(popcount4(q.covered));
-    const std::uint32_t w = ceil_div(px * std::uint64_t(c.depth.initiation_interval), depth_rate);
-    *dj++ = Job{w, q.live ? 1u : 0u, true};
+    *dj++ = Job{depth_work[popcount4(q.covered)], q.live ? 1u : 0u, true};
     if (!q.live) continue;
-    const std::uint64_t live = std::uint64_t(popcount4(q.live));
+    const int live = popcount4(q.live);
     if (any_interp) {
       std::uint32_t iw = 0;
       if (q.interpolated > 0) {
+        if (q.interpolated > 4) bad_trace(p, "a quad with more than 4 interpolated pixels");
         const std::uint64_t n = q.interpolated;
-        iw = std::max(ceil_div(n, std::uint64_t(c.interp.pixels_per_cycle)),
+        iw = std::max(interp_pixels[n],
                       ceil_div(n * q.channels, std::uint64_t(c.interp.channels_per_cycle)));
-        if (p.perspective)  // one reciprocal per interpolated pixel
-          iw = std::max(iw, ceil_div(n * std::uint64_t(recip.initiation_interval),
-                                     std::uint64_t(c.interp.reciprocal_units)));
       }
       *ij++ = Job{iw, 1, true};
     }
@@ -524,14 +532,15 @@ std::vector<StageSpec> build_stages(const TimingConfig& c, const PassTrace& p,
       std::uint32_t sw = 0;
       if (f) {
         const std::uint64_t ops =
-            live + std::uint64_t(f->light_terms) * std::uint64_t(c.shade.cycles_per_light) +
+            std::uint64_t(live) +
+            std::uint64_t(f->light_terms) * std::uint64_t(c.shade.cycles_per_light) +
             std::uint64_t(f->perturbations) * std::uint64_t(c.shade.cycles_per_perturbation) +
             std::uint64_t(f->reflections) * std::uint64_t(c.shade.cycles_per_reflection);
         sw = ceil_div(ops, std::uint64_t(c.shade.lanes));
       }
       *sj++ = Job{sw, 1, true};
     }
-    if (!p.depth_only) *rj++ = Job{ceil_div(live, std::uint64_t(c.rop.pixels_per_cycle)), 0, true};
+    if (!p.depth_only) *rj++ = Job{rop_work[live], 0, true};
   }
   if (map && c.memory.enabled) {
     auto port = [](MemPort p) -> std::shared_ptr<const MemPort> {
