@@ -51,33 +51,41 @@ struct Runtime {
 // The memory side of a chain (Mem): the channel and, per port, its fills in flight.
 struct PortState {
   const MemPort* port = nullptr;
-  std::vector<std::uint64_t> fill_ready;   // per fill issued: the cycle its data is in the cache
-  std::vector<std::uint64_t> outstanding;  // ring of fill_ready of the fills holding an MSHR
-  std::size_t head = 0;                    // first outstanding entry
+  std::vector<std::uint64_t> fill_ready;  // per fill issued: the cycle its data is in the cache
+  // The fills from `head` on are those that may still hold an MSHR (fills return in issue
+  // order, so the ones before head have).
+  std::size_t head = 0;
   int high_water = 0;
   std::size_t in_flight(std::uint64_t now) {
-    while (head < outstanding.size() && outstanding[head] <= now)
+    while (head < fill_ready.size() && fill_ready[head] <= now)
       ++head;
-    return outstanding.size() - head;
+    return fill_ready.size() - head;
   }
 };
 
 class Channel {
  public:
   explicit Channel(const MemoryChannel& m)
-      : bw_(std::uint64_t(m.bytes_per_cycle)), lat_(std::uint64_t(m.latency)) {}
+      : bw_(std::uint64_t(m.bytes_per_cycle)), lat_(std::uint64_t(m.latency)) {
+    if (bw_ > 0 && (bw_ & (bw_ - 1)) == 0) shift_ = __builtin_ctzll(bw_);
+  }
   // The cycle a transfer of `bytes` issued in cycle `now` ends (served in issue order).
   std::uint64_t transfer(std::uint64_t now, std::uint64_t bytes) {
     begin_ = std::max(free_, now * bw_);
     free_ = begin_ + bytes;
-    return (free_ + bw_ - 1) / bw_;
+    return cycles(free_);
   }
   // The last transfer in byte-time.
   Transfer last(bool write) const { return Transfer{begin_, free_, write}; }
   std::uint64_t latency() const { return lat_; }
-  std::uint64_t idle_from() const { return (free_ + bw_ - 1) / bw_; }
+  std::uint64_t idle_from() const { return cycles(free_); }
 
  private:
+  // ceil(b / bw): by a shift where bw is a power of two (the default 32).
+  std::uint64_t cycles(std::uint64_t b) const {
+    return shift_ >= 0 ? (b + bw_ - 1) >> shift_ : (b + bw_ - 1) / bw_;
+  }
+  int shift_ = -1;
   std::uint64_t bw_, lat_, free_ = 0;  // free_: when the channel is free, in bytes (cycle * bw)
   std::uint64_t begin_ = 0;
 };
@@ -345,7 +353,7 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
               if constexpr (kSleep) {
                 // The first cycle with an MSHR free: the one the mshrs-th newest fill returns.
                 const std::uint64_t w =
-                    ps.outstanding[ps.outstanding.size() - std::size_t(port->mshrs)];
+                    ps.fill_ready[ps.fill_ready.size() - std::size_t(port->mshrs)];
                 if (r.done == j.work && w > now + 1) {
                   sleep[s] = kMemory;
                   sleep_from[s] = now + 1;
@@ -360,7 +368,6 @@ ChainResult simulate(const std::vector<StageSpec>& stages, ChainRecording* rec,
                 res.memory.bytes_read += q.bytes;
                 ps.fill_ready.push_back(t + channel->latency());
                 last_fill = std::max(last_fill, t + channel->latency());
-                ps.outstanding.push_back(t + channel->latency());
                 ps.high_water = std::max(ps.high_water, int(ps.in_flight(now)));
               }
               if constexpr (Record) rec->transfers.push_back(channel->last(q.write));
