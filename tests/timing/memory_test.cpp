@@ -155,6 +155,13 @@ TEST(MemoryEngine, BandwidthBoundByHand) {
   EXPECT_EQ(r.memory.transfer_cycles(), 4u * n);
   EXPECT_EQ(r.stages[0].memory, 0u);
   EXPECT_TRUE(r.memory_bound);
+  // 24 bytes a cycle (not a power of two): transfer i ends at byte 64 (i + 1), in cycle
+  // ceil(64 (i + 1) / 24); the last in ceil(3200 / 24) = 134, its data at 134 + L.
+  const MemoryChannel narrow{24, L};
+  const ChainResult q = simulate_chain({s}, nullptr, &narrow);
+  EXPECT_EQ(q.cycles, 134u + std::uint64_t(L));
+  EXPECT_EQ(q.memory.bytes_read, 64u * n);
+  EXPECT_TRUE(q.memory_bound);
 }
 
 // An item handed on waits for its fill: a producer whose one job fills a line (latency 40, 64
