@@ -200,7 +200,6 @@ CacheModel::Outcome CacheModel::access_search(std::uint64_t line, bool write) {
   ++stats_.accesses;
   ++(write ? stats_.writes : stats_.reads);
   Outcome o;
-  Way* victim = nullptr;
   for (int i = 0; i < ways_; ++i) {
     if (w[i].valid && w[i].tag == tag) {
       w[i].used = clock_;
@@ -212,8 +211,11 @@ CacheModel::Outcome CacheModel::access_search(std::uint64_t line, bool write) {
       mru_line_ = line;
       return o;
     }
-    if (!victim || (victim->valid && (!w[i].valid || w[i].used < victim->used))) victim = &w[i];
   }
+  // A miss: the first invalid way, else the least recently used.
+  Way* victim = &w[0];
+  for (int i = 1; i < ways_; ++i)
+    if (victim->valid && (!w[i].valid || w[i].used < victim->used)) victim = &w[i];
   ++stats_.misses;
   if (victim->valid && victim->dirty) {
     o.writeback = true;
