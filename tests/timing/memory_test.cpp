@@ -484,6 +484,42 @@ TEST(MemoryPorts, AWrappedFootprintTouchesEveryLineOfItsTexels) {
   EXPECT_EQ(port.stats.misses, 2u);
 }
 
+// The reference cache of the port tests below, written as plainly as the rules read.
+struct RefCache {  // set-associative LRU, write-back, write-allocate: a list per set
+  struct Line {
+    std::uint64_t line;
+    std::int64_t fill;
+    bool dirty;
+  };
+  std::vector<std::vector<Line>> sets;  // most recently used first
+  std::size_t ways;
+  std::int64_t fills = 0;
+  std::uint64_t hits = 0, misses = 0, writebacks = 0;
+  RefCache(std::size_t n_sets, std::size_t w) : sets(n_sets), ways(w) {}
+  // hit, write-back of a dirty victim, the fill holding the line
+  std::tuple<bool, bool, std::int64_t> access(std::uint64_t line, bool write) {
+    std::vector<Line>& set = sets[line % sets.size()];
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      if (set[i].line != line) continue;
+      Line l = set[i];
+      l.dirty = l.dirty || write;
+      set.erase(set.begin() + std::ptrdiff_t(i));
+      set.insert(set.begin(), l);
+      ++hits;
+      return {true, false, l.fill};
+    }
+    ++misses;
+    bool wb = false;
+    if (set.size() == ways) {
+      wb = set.back().dirty;
+      writebacks += wb ? 1 : 0;
+      set.pop_back();
+    }
+    set.insert(set.begin(), Line{line, fills++, write});
+    return {false, wb, set.front().fill};
+  }
+};
+
 // The depth and colour ports against a plain reference of their stated rules: per quad, the
 // distinct lines of its pixels (every covered pixel read by the depth port, written when live
 // and depth writes are on; every live pixel written by the colour port) in first-touch order,
@@ -493,40 +529,6 @@ TEST(MemoryPorts, AWrappedFootprintTouchesEveryLineOfItsTexels) {
 // blocks), 2- and 4-byte depth, lines of 16, 48 and 64 bytes and caches small enough to evict:
 // every job's accesses, hits, needed fill and requests, the counters and the flush agree.
 TEST(MemoryPorts, FramebufferPortsEqualAPlainReference) {
-  struct RefCache {
-    struct Line {
-      std::uint64_t line;
-      std::int64_t fill;
-      bool dirty;
-    };
-    std::vector<std::vector<Line>> sets;  // most recently used first
-    std::size_t ways;
-    std::int64_t fills = 0;
-    std::uint64_t hits = 0, misses = 0, writebacks = 0;
-    RefCache(std::size_t n_sets, std::size_t w) : sets(n_sets), ways(w) {}
-    // hit, write-back of a dirty victim, the fill holding the line
-    std::tuple<bool, bool, std::int64_t> access(std::uint64_t line, bool write) {
-      std::vector<Line>& set = sets[line % sets.size()];
-      for (std::size_t i = 0; i < set.size(); ++i) {
-        if (set[i].line != line) continue;
-        Line l = set[i];
-        l.dirty = l.dirty || write;
-        set.erase(set.begin() + std::ptrdiff_t(i));
-        set.insert(set.begin(), l);
-        ++hits;
-        return {true, false, l.fill};
-      }
-      ++misses;
-      bool wb = false;
-      if (set.size() == ways) {
-        wb = set.back().dirty;
-        writebacks += wb ? 1 : 0;
-        set.pop_back();
-      }
-      set.insert(set.begin(), Line{line, fills++, write});
-      return {false, wb, set.front().fill};
-    }
-  };
   std::mt19937_64 rng(fxr::test::test_seed(0xfb90u));
   const int W = 37, H = 22;
   struct Shape {
@@ -633,6 +635,104 @@ TEST(MemoryPorts, FramebufferPortsEqualAPlainReference) {
         }
       }
     }
+  }
+}
+
+// The texture port against the same plain reference: per live quad with a fragment, the
+// distinct lines of its taps' texels (a footprint's four in the filter's order) in first-touch
+// order, each a read. Random footprints (wrapping and clamped) and single texels on a two-level
+// texture, tiled and linear, RGBA8 and 2-byte texels, lines of 64, 16 and 48 bytes: the tiled
+// RGBA8 level in 64-byte lines is the case whose texel blocks are its lines.
+TEST(MemoryPorts, TexturePortEqualsAPlainReference) {
+  std::mt19937_64 rng(fxr::test::test_seed(0x7e47u));
+  struct Shape {
+    Layout layout;
+    int bytes, line;
+  };
+  const Shape shapes[] = {{Layout::Tiled, 4, 64},
+                          {Layout::Tiled, 2, 64},
+                          {Layout::Tiled, 4, 16},
+                          {Layout::Tiled, 4, 48},
+                          {Layout::Linear, 4, 64}};
+  for (const Shape& sh : shapes) {
+    SCOPED_TRACE(testing::Message()
+                 << name(sh.layout) << " bytes " << sh.bytes << " line " << sh.line);
+    MemoryConfig m;
+    m.texture_layout = sh.layout;
+    m.texture_cache.line_bytes = sh.line;
+    m.texture_cache.ways = 2;
+    m.texture_cache.size_bytes = sh.line * 2 * 8;  // 8 sets
+    const int sizes[2] = {40, 20};
+    const AddressMap map({surface(SurfaceKind::Texture, sh.bytes, {{40, 40}, {20, 20}})}, m);
+    PassTrace p;
+    for (int k = 0; k < 600; ++k) {
+      QuadWork q;
+      q.covered = 0xF;
+      q.live = k % 9 == 0 ? 0 : 0xF;
+      q.fragment = k % 5 == 0 ? kNoFragment : std::uint32_t(p.fragments.size());
+      if (q.fragment != kNoFragment) {
+        FragmentWork f;
+        f.first_tap = std::uint32_t(p.taps.size());
+        const int n = int(rng() % 6);
+        for (int i = 0; i < n; ++i) {
+          TexelTap t;
+          t.level = std::uint8_t(rng() % 2);
+          const int size = sizes[t.level];
+          t.x = std::uint16_t(rng() % std::uint64_t(size));
+          t.y = std::uint16_t(rng() % std::uint64_t(size));
+          t.texels = rng() % 4 == 0 ? 1 : 4;
+          t.x1 = std::uint16_t((t.x + 1) % size);  // repeat
+          t.y1 = std::uint16_t(rng() % 2 ? (t.y + 1) % size : std::min(t.y + 1, size - 1));
+          p.taps.push_back(t);
+          f.texture_taps += t.texels;
+        }
+        f.tap_count = std::uint32_t(p.taps.size()) - f.first_tap;
+        p.fragments.push_back(f);
+      }
+      p.quads.push_back(q);
+    }
+    const MemPort port = texture_port(p, map, m);
+    RefCache ref(8, 2);
+    std::size_t job = 0, req = 0;
+    for (const QuadWork& q : p.quads) {
+      if (!q.live) continue;
+      std::vector<std::uint64_t> lines;
+      if (q.fragment != kNoFragment) {
+        const FragmentWork& f = p.fragments[q.fragment];
+        for (std::uint32_t i = 0; i < f.tap_count; ++i) {
+          const TexelTap& t = p.taps[f.first_tap + i];
+          for (int k = 0; k < t.texels; ++k) {
+            const std::uint64_t line =
+                map.address(0, t.level, t.tx(k), t.ty(k)) / std::uint64_t(sh.line);
+            if (std::find(lines.begin(), lines.end(), line) == lines.end()) lines.push_back(line);
+          }
+        }
+      }
+      ASSERT_LT(job, port.jobs.size());
+      const MemJob& j = port.jobs[job++];
+      std::uint32_t hits = 0;
+      std::int64_t needs = -1;
+      std::size_t misses = 0;
+      for (const std::uint64_t line : lines) {
+        const auto [hit, wb, fill] = ref.access(line, false);
+        EXPECT_FALSE(wb);
+        hits += hit ? 1 : 0;
+        misses += hit ? 0 : 1;
+        needs = std::max(needs, fill);
+      }
+      ASSERT_EQ(j.accesses, lines.size()) << "job " << job - 1;
+      ASSERT_EQ(j.hits, hits) << "job " << job - 1;
+      ASSERT_EQ(j.needs, needs) << "job " << job - 1;
+      ASSERT_EQ(j.first, req) << "job " << job - 1;
+      ASSERT_EQ(j.count, misses) << "job " << job - 1;
+      req += misses;
+    }
+    EXPECT_EQ(job, port.jobs.size());
+    EXPECT_EQ(req, port.requests.size());
+    EXPECT_EQ(port.stats.hits, ref.hits);
+    EXPECT_EQ(port.stats.misses, ref.misses);
+    EXPECT_GT(ref.hits, 0u);
+    EXPECT_GT(ref.misses, 8u);
   }
 }
 

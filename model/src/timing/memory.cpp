@@ -309,6 +309,16 @@ MemPort texture_port(const PassTrace& p, const AddressMap& map, const MemoryConf
   b.reserve(p.quads.size());
   const AddressMap::LevelView* l = nullptr;  // the level of the previous tap
   std::uint32_t ls = 0, ll = 0;
+  // Where a level's blocks are its lines (a power-of-two block of exactly line_bytes, the level
+  // at a multiple of line_bytes: 4 x 4 RGBA8 in 64-byte lines), the line of (x, y) is the
+  // level's first line plus its block's index: no address formed.
+  const std::uint64_t line_bytes = std::uint64_t(cfg.texture_cache.line_bytes);
+  bool block_lines = false;
+  std::uint64_t first_line = 0;
+  auto block_line = [&](int x, int y) {
+    const int k = l->block_shift;
+    return first_line + (std::uint64_t(y) >> k) * l->blocks_x + (std::uint64_t(x) >> k);
+  };
   for (const QuadWork& q : p.quads) {
     if (!q.live) continue;
     if (q.fragment != kNoFragment) {
@@ -322,12 +332,23 @@ MemPort texture_port(const PassTrace& p, const AddressMap& map, const MemoryConf
           l = map.level(t.surface, t.level);
           ls = t.surface;
           ll = t.level;
+          block_lines = l && l->block > 1 && l->block_shift >= 0 &&
+                        std::uint64_t(l->block) * l->block * l->bytes == line_bytes &&
+                        l->base % line_bytes == 0;
+          first_line = block_lines ? l->base / line_bytes : 0;
         }
         // A footprint's four texels lie inside the level when its two corners do.
         if (!l || (t.texels != 1 && t.texels != 4) || !l->contains(t.x, t.y) ||
             (t.texels == 4 && !l->contains(t.x1, t.y1)))
           throw std::invalid_argument("timing: pass " + p.name +
                                       ": inconsistent trace: a texel tap outside its surface");
+        if (block_lines) {
+          b.lines().add(block_line(t.x, t.y), false);
+          if (t.texels == 4 && !l->footprint_ordered(t.x, t.y, t.x1, t.y1))
+            for (int k = 1; k < 4; ++k)
+              b.lines().add(block_line(t.tx(k), t.ty(k)), false);
+          continue;
+        }
         if (t.texels == 4 && l->footprint_ordered(t.x, t.y, t.x1, t.y1)) {
           const std::uint64_t first = b.line_of(l->address(t.x, t.y));
           if (first == b.line_of(l->address(t.x1, t.y1))) {  // the footprint in one line
