@@ -16,8 +16,10 @@ std::uint32_t ceil_div(std::uint64_t a, std::uint64_t b) {
   return std::uint32_t((a + b - 1) / b);
 }
 
+// Set bits of a 4-bit mask, from a table (without -mpopcnt __builtin_popcount is a libgcc call).
 int popcount4(std::uint8_t m) {
-  return __builtin_popcount(unsigned(m) & 0xFu);
+  static constexpr std::uint8_t kBits[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+  return kBits[m & 0xFu];
 }
 
 // part i of `total` spread over n parts as evenly as integers allow (the parts sum to total).
