@@ -50,33 +50,18 @@ class PortBuilder {
   }
   std::uint64_t line_of(std::uint64_t address) const { return cache_.line_of(address); }
   void end_job() {
-    MemJob j;
-    j.first = std::uint32_t(port_.requests.size());
-    for (const auto& [line, write] : set_.lines()) {
-      const CacheModel::Outcome o = cache_.access_line(line, write);
-      ++j.accesses;
-      j.hits += o.hit ? 1 : 0;
-      if (o.writeback) port_.requests.push_back(MemRequest{true, std::uint32_t(line_)});
-      if (!o.hit) port_.requests.push_back(MemRequest{false, std::uint32_t(line_)});
-      j.needs = std::max(j.needs, o.fill);
-    }
-    j.count = std::uint32_t(port_.requests.size()) - j.first;
-    port_.jobs.push_back(j);
+    MemJob j = begin_job();
+    for (const auto& [line, write] : set_.lines())
+      access(j, line, write);
+    finish_job(j);
     set_.clear();
   }
   // A job whose accesses all fall in one line (most quads: a quad lies in one line of a tiled
   // framebuffer): the same as lines().add() for each of them and end_job().
   void one_line(std::uint64_t line, bool write) {
-    MemJob j;
-    j.first = std::uint32_t(port_.requests.size());
-    const CacheModel::Outcome o = cache_.access_line(line, write);
-    j.accesses = 1;
-    j.hits = o.hit ? 1 : 0;
-    if (o.writeback) port_.requests.push_back(MemRequest{true, std::uint32_t(line_)});
-    if (!o.hit) port_.requests.push_back(MemRequest{false, std::uint32_t(line_)});
-    j.needs = o.fill;
-    j.count = std::uint32_t(port_.requests.size()) - j.first;
-    port_.jobs.push_back(j);
+    MemJob j = begin_job();
+    access(j, line, write);
+    finish_job(j);
   }
   // A job of n accesses (line, write) in order: one_line() where they share a line.
   void job(const std::uint64_t* line, const bool* write, int n) {
@@ -100,6 +85,25 @@ class PortBuilder {
   }
 
  private:
+  MemJob begin_job() const {
+    MemJob j;
+    j.first = std::uint32_t(port_.requests.size());
+    return j;
+  }
+  // One line of the job through the cache: its write-back and fill requests, in that order.
+  void access(MemJob& j, std::uint64_t line, bool write) {
+    const CacheModel::Outcome o = cache_.access_line(line, write);
+    ++j.accesses;
+    j.hits += o.hit ? 1 : 0;
+    if (o.writeback) port_.requests.push_back(MemRequest{true, std::uint32_t(line_)});
+    if (!o.hit) port_.requests.push_back(MemRequest{false, std::uint32_t(line_)});
+    j.needs = std::max(j.needs, o.fill);
+  }
+  void finish_job(MemJob& j) {
+    j.count = std::uint32_t(port_.requests.size()) - j.first;
+    port_.jobs.push_back(j);
+  }
+
   CacheModel cache_;
   int line_;
   LineSet set_;
