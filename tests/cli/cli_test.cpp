@@ -210,6 +210,38 @@ TEST_F(Cli, RenderRepeatWritesTheOutputsOfOneRender) {
   EXPECT_EQ(run("render " + scene + " --repeat 0 -o " + path("z")).status, 2);
 }
 
+// The interpolators' vector lanes (docs/interp.md, "Barycentrics in vector lanes") change no
+// output: a scene through the fixed colour path and one through fragment programs, with the
+// timing model, give the same image, depth and counters with FXR_SCALAR=1 (the scalar datapath
+// alone) as without (the vector lanes where the CPU has them).
+TEST_F(Cli, ScalarAndVectorDatapathsWriteTheSameOutputs) {
+  auto bytes = [&](const std::string& name) {
+    std::ifstream f(path(name), std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  for (const std::string name : {"default", "fx-mipmap"}) {
+    const std::string scene = std::string(FXR_SOURCE_DIR) + "/scenes/" + name + ".json";
+    ASSERT_EQ(run("render " + scene + " --timing -o " + path("vector")).status, 0);
+    const RunResult r = fxr::test::run_command("FXR_SCALAR=1 " + std::string(FXR_BINARY_DIR) +
+                                               "/model/fxraster render " + scene + " --timing -o " +
+                                               path("scalar"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(fs::exists(dir_ / "vector" / (name + ".png"))) << name;
+    for (const std::string f : {".png", ".depth.png", ".depth.exr"}) {  // those the scene writes
+      EXPECT_EQ(fs::exists(dir_ / "vector" / (name + f)), fs::exists(dir_ / "scalar" / (name + f)));
+      EXPECT_EQ(bytes("vector/" + name + f), bytes("scalar/" + name + f)) << name + f;
+    }
+    const auto v = nlohmann::json::parse(bytes("vector/" + name + ".stats.json"));
+    const auto s = nlohmann::json::parse(bytes("scalar/" + name + ".stats.json"));
+    EXPECT_TRUE(v["stats"].contains("interp")) << name;
+    for (const auto& [k, value] : v["stats"].items()) {
+      if (k == "host") continue;  // times
+      EXPECT_EQ(value, s["stats"][k]) << name << " " << k;
+    }
+    EXPECT_EQ(v["timing"], s["timing"]) << name;
+  }
+}
+
 // An 18-field line (per-vertex colours in window space) is read and its colours interpolated
 // (the values are checked in tests/pipeline, PerVertexColourListIsInterpolated).
 TEST_F(Cli, RasterPerVertexColours) {

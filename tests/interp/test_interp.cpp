@@ -50,6 +50,8 @@ const InterpCase kCases[] = {
     {"coarse BF12 M8 T2 k0 R8", 8, 13, 30, 12, 8, 2, 0, 8},
     {"BF24 M24 T6 k2 R28 S4", 4, 12, 24, 24, 24, 6, 2, 28},
     {"fine BF30 M40 T16 k2 R40 QF36", 8, 13, 36, 30, 40, 16, 2, 40},
+    // The widest input the vector lanes' reciprocal takes with 64-bit products (M + 1 > 32).
+    {"BF16 M32 T8 k1 R26", 8, 13, 30, 16, 32, 8, 1, 26},
 };
 
 // Random q: log-uniform over 2^20 (a w ratio up to ~1e6) below 2^QF.
@@ -401,6 +403,7 @@ TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
   // 64-bit form met (its bound is 2^61).
   std::uint64_t form64 = 0, form128 = 0;
   i128 max_n64 = 0;
+  int vector_lanes = 0;  // cases whose batched form took the vector lanes
   for (const InterpCase& c : kCases) {
     for (const InterpMode mode : {InterpMode::Perspective, InterpMode::Affine}) {
       SCOPED_TRACE(std::string(c.name) + (mode == InterpMode::Affine ? " affine" : ""));
@@ -408,7 +411,7 @@ TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
       pc.interpolation = mode;
       const Interpolator ip = make_interpolator(pc);
       Rng rng(seed);
-      InterpStats per_sample, stepped;
+      InterpStats per_sample, stepped, batched;
       for (int n = 0; n < 600; ++n) {
         TriInput in = random_input(rng, c);
         in.num_attributes = int(uniform(rng, 1, kMaxAttributes));
@@ -424,11 +427,22 @@ TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
         if (!t || t->bbox.empty()) continue;
         const BaryPlanes planes = ip.planes(*t);
         const AttrBlend ab = ip.attr_blend(*t);
-        for (int k = 0; k < 24; ++k) {
+        // The same quads through the batched form too, in chunks of 16 and 8 (a mask of 0
+        // included): the same barycentrics of every masked pixel, the same counts.
+        constexpr int kQuads = 24;
+        struct QuadPos {
+          int x, y;
+        };
+        QuadPos pos[kQuads];
+        std::uint8_t masks[kQuads];
+        Interpolator::QuadBary one_by_one[kQuads], batched_out[kQuads];
+        for (int k = 0; k < kQuads; ++k) {
           const int qx = int(uniform(rng, t->bbox.x0 - 2, t->bbox.x1 + 1)) & ~1;
           const int qy = int(uniform(rng, t->bbox.y0 - 2, t->bbox.y1 + 1)) & ~1;
-          const unsigned mask = unsigned(uniform(rng, 1, 15));
-          std::array<std::array<std::int64_t, 3>, 4> got{};
+          const unsigned mask = k == 5 ? 0u : unsigned(uniform(rng, 1, 15));
+          pos[k] = {qx, qy};
+          masks[k] = std::uint8_t(mask);
+          std::array<std::array<std::int64_t, 3>, 4>& got = one_by_one[k];
           ip.quad_barycentrics(*t, planes, qx, qy, mask, got, stepped);
           const bool form_64 = planes.narrow && qx >= planes.x0 && qx + 1 <= planes.x1 &&
                                qy >= planes.y0 && qy + 1 <= planes.y1;
@@ -456,7 +470,23 @@ TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
               ASSERT_EQ(b4[ch], a[ch]) << "channel " << ch;
           }
         }
+        ip.quads_barycentrics(*t, planes, pos, masks, Interpolator::kBatchQuads, batched_out,
+                              batched);
+        ip.quads_barycentrics(*t, planes, pos + Interpolator::kBatchQuads, masks + 16,
+                              kQuads - Interpolator::kBatchQuads,
+                              batched_out + Interpolator::kBatchQuads, batched);
+        for (int k = 0; k < kQuads; ++k) {
+          for (int bit = 0; bit < 4; ++bit) {
+            if (!(masks[k] & (1u << bit))) continue;
+            ASSERT_EQ(batched_out[k][bit], one_by_one[k][bit])
+                << "quad (" << pos[k].x << ", " << pos[k].y << ") pixel " << bit;
+          }
+        }
       }
+      EXPECT_EQ(batched.fragments, stepped.fragments);
+      EXPECT_EQ(batched.reciprocals, stepped.reciprocals);
+      EXPECT_EQ(batched.clamped_outside, stepped.clamped_outside);
+      vector_lanes += ip.vector_barycentrics() ? 1 : 0;
       EXPECT_EQ(stepped.fragments, per_sample.fragments);
       EXPECT_EQ(stepped.reciprocals, per_sample.reciprocals);
       EXPECT_EQ(stepped.clamped_outside, per_sample.clamped_outside);
@@ -467,6 +497,17 @@ TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
   std::cout << "[interp] quads through the 64-bit plane form " << form64 << ", the 128-bit one "
             << form128 << "; largest |n_i| in the 64-bit form 2^"
             << fxp::bit_length(fxp::u128(max_n64)) - 1 << "\n";
+  std::cout << "[interp] batched form: vector lanes in " << vector_lanes << " of "
+            << 2 * std::size(kCases) << " cases ("
+            << (!interp_detail::simd_bary_cpu() ? "not on this CPU"
+                : interp_detail::scalar_only()  ? "FXR_SCALAR set"
+                                                : "this CPU has them")
+            << ")\n";
+  // Where the CPU has them, the default widths and every other case within the kernel's widths
+  // (proven64: M + R + 4 <= 62, R <= 28) take them: 5 of the 7 cases, in both modes.
+  if (interp_detail::simd_bary_cpu() && !interp_detail::scalar_only()) {
+    EXPECT_EQ(vector_lanes, 10);
+  }
   EXPECT_GT(narrow, 10000u);
   EXPECT_GT(wide, 10000u);
   EXPECT_GT(outside, 100u);

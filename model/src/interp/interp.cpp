@@ -38,7 +38,10 @@ InterpConfig make_interp_config(const PrecisionConfig& p, const Budgets& b) {
 }
 
 Interpolator::Interpolator(const InterpConfig& cfg)
-    : cfg_(cfg), recip_(recip_config(cfg.precision)) {}
+    : cfg_(cfg), recip_(recip_config(cfg.precision)) {
+  simd_ = interp_detail::simd_bary_cpu() && !interp_detail::scalar_only() &&
+          interp_detail::simd_bary_fits(recip_, cfg.precision.bary_frac_bits, simd_widths_);
+}
 
 std::array<std::int64_t, 3> Interpolator::barycentrics_from_edges(
     const std::array<i128, 3>& e, const std::array<std::int64_t, 3>& q_in,

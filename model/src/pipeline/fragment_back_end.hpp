@@ -17,6 +17,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "fxr/depth/depth.hpp"
@@ -111,6 +112,13 @@ inline InterpSetup interp_setup(const Interpolator& interp, const SetupTriangle&
   return {interp.planes(tri), interp.attr_blend(tri)};
 }
 
+// What run_quads() keeps of a chunk of quads for the colour stage (chunked()): their
+// barycentrics and, from the fixed colour path, their colours.
+struct QuadChunk {
+  Interpolator::QuadBary bary[Interpolator::kBatchQuads];
+  std::array<std::array<std::uint8_t, 4>, 4> rgba[Interpolator::kBatchQuads];
+};
+
 // The fixed colour path. Returns the pixels whose attributes were interpolated. The
 // barycentrics and the blend are the interpolators' stepped forms (BaryPlanes, AttrBlend: per
 // triangle once), bit-identical to the per-sample ones.
@@ -129,6 +137,38 @@ class FixedColourStage {
         flat_(tri.flat_rgba),
         t_(t) {}
 
+  // Whether run_quads() runs this stage in chunks (prepare(), then run(q, base, live, k)): where
+  // the barycentrics are formed in vector lanes. Otherwise quad by quad (run(q, base, live)).
+  bool chunked() const { return interpolate_ && interp_->vector_barycentrics(); }
+
+  // The barycentrics of a chunk of quads whose depth stage has run (`live`: its masks), for
+  // run(q, base, live, k) of each: formed together (Interpolator::quads_barycentrics) into
+  // `chunk` (kept until the chunk's last run()), and the colours with them.
+  void prepare(const Quad* qs, const std::uint8_t* live, int n, QuadChunk& chunk) {
+    chunk_ = &chunk;
+    Interpolator::QuadBary* bary = chunk.bary;
+    interp_->quads_barycentrics(*tri_, setup_->planes, qs, live, n, bary, *stats_);
+    if (!colour_attrs_) return;
+    constexpr int kLanes = 4 * Interpolator::kBatchQuads;
+    alignas(64) std::int64_t l1[kLanes], l2[kLanes];
+    int c = 0;
+    for (int k = 0; k < n; ++k)
+      for (int bit = 0; bit < 4; ++bit)
+        if (live[k] & (1u << bit)) {
+          l1[c] = bary[k][std::size_t(bit)][1];
+          l2[c++] = bary[k][std::size_t(bit)][2];
+        }
+    for (int j = c; j % 8 != 0; ++j)
+      l1[j] = l2[j] = 0;
+    alignas(64) std::uint32_t px[kLanes];
+    interp_->colours_rgba8(setup_->blend, af_, l1, l2, c, px);
+    c = 0;
+    for (int k = 0; k < n; ++k)
+      for (int bit = 0; bit < 4; ++bit)
+        if (live[k] & (1u << bit)) std::memcpy(chunk.rgba[k][std::size_t(bit)].data(), &px[c++], 4);
+  }
+
+  // Quad by quad.
   int run(const Quad& q, std::size_t base, std::uint8_t live) {
     if (!interpolate_) {
       if (live == 0xF) {
@@ -141,18 +181,15 @@ class FixedColourStage {
       written += unsigned(bits(live));
       return 0;
     }
-    std::array<std::array<std::int64_t, 3>, 4> bary;
+    Interpolator::QuadBary bary;
     interp_->quad_barycentrics(*tri_, setup_->planes, q.x, q.y, live, bary, *stats_);
-    for (int bit = 0; bit < 4; ++bit) {
-      if (!(live & (1u << bit))) continue;
-      std::array<std::uint8_t, 4> px = flat_;
-      if (colour_attrs_) {
-        std::array<std::int32_t, 4> c4;
-        interp_->blend<4>(setup_->blend, bary[std::size_t(bit)], c4);
-        px = pack_rgba8(c4, af_);
-      }
-      t_.color[base + t_.offset[bit]] = px;
-    }
+    return colour(base, live, bary);
+  }
+  // Quad k of the chunk prepare() saw.
+  int run(const Quad&, std::size_t base, std::uint8_t live, int k) {
+    if (!colour_attrs_) return colour(base, live, chunk_->bary[k]);
+    for (int bit = 0; bit < 4; ++bit)
+      if (live & (1u << bit)) t_.color[base + t_.offset[bit]] = chunk_->rgba[k][std::size_t(bit)];
     const int n = bits(live);
     written += unsigned(n);
     return n;
@@ -169,6 +206,23 @@ class FixedColourStage {
   bool interpolate_, colour_attrs_;
   std::array<std::uint8_t, 4> flat_;
   Targets t_;
+  const QuadChunk* chunk_ = nullptr;  // prepare()'s
+
+  int colour(std::size_t base, std::uint8_t live, const Interpolator::QuadBary& bary) {
+    for (int bit = 0; bit < 4; ++bit) {
+      if (!(live & (1u << bit))) continue;
+      std::array<std::uint8_t, 4> px = flat_;
+      if (colour_attrs_) {
+        std::array<std::int32_t, 4> c4;
+        interp_->blend<4>(setup_->blend, bary[std::size_t(bit)], c4);
+        px = pack_rgba8(c4, af_);
+      }
+      t_.color[base + t_.offset[bit]] = px;
+    }
+    const int n = bits(live);
+    written += unsigned(n);
+    return n;
+  }
 };
 
 // A fragment program (early z: a program never changes depth, so the depth stage ran first).
@@ -185,19 +239,26 @@ class ProgramColourStage {
         all4_(shader.needs_quad()),
         t_(t) {}
 
+  bool chunked() const { return interp_->vector_barycentrics(); }  // as FixedColourStage's
+
+  // As FixedColourStage::prepare(): the barycentrics of a program's quads with a live pixel, of
+  // all four pixels where the program needs the whole quad.
+  void prepare(const Quad* qs, const std::uint8_t* live, int n, QuadChunk& chunk) {
+    chunk_ = &chunk;
+    std::uint8_t masks[Interpolator::kBatchQuads];
+    for (int k = 0; k < n; ++k)
+      masks[k] = live[k] ? (all4_ ? std::uint8_t(0xF) : live[k]) : std::uint8_t(0);
+    interp_->quads_barycentrics(*tri_, setup_->planes, qs, masks, n, chunk.bary, *stats_);
+  }
+
   int run(const Quad& q, std::size_t base, std::uint8_t live) {
     if (!live) return 0;
-    const unsigned mask = all4_ ? 0xFu : live;
-    std::array<std::array<std::int64_t, 3>, 4> bary;
-    interp_->quad_barycentrics(*tri_, setup_->planes, q.x, q.y, mask, bary, *stats_);
-    for (int bit = 0; bit < 4; ++bit)
-      if (mask & (1u << bit))
-        interp_->blend(setup_->blend, bary[std::size_t(bit)], attr_[std::size_t(bit)]);
-    shader_->shade_quad(attr_, live, out_);  // records its FragmentWork when recording
-    for (int bit = 0; bit < 4; ++bit)
-      if (live & (1u << bit)) t_.color[base + t_.offset[bit]] = out_[std::size_t(bit)];
-    written += unsigned(bits(live));
-    return all4_ ? 4 : bits(live);
+    Interpolator::QuadBary bary;
+    interp_->quad_barycentrics(*tri_, setup_->planes, q.x, q.y, all4_ ? 0xFu : live, bary, *stats_);
+    return shade(base, live, bary);
+  }
+  int run(const Quad&, std::size_t base, std::uint8_t live, int k) {
+    return live ? shade(base, live, chunk_->bary[k]) : 0;
   }
 
   std::uint64_t written = 0;  // colour writes
@@ -210,8 +271,21 @@ class ProgramColourStage {
   FragmentShader* shader_;
   bool all4_;
   Targets t_;
+  const QuadChunk* chunk_ = nullptr;  // prepare()'s
   QuadAttributes attr_{};
   QuadColors out_{};
+
+  int shade(std::size_t base, std::uint8_t live, const Interpolator::QuadBary& bary) {
+    const unsigned mask = all4_ ? 0xFu : live;
+    for (int bit = 0; bit < 4; ++bit)
+      if (mask & (1u << bit))
+        interp_->blend(setup_->blend, bary[std::size_t(bit)], attr_[std::size_t(bit)]);
+    shader_->shade_quad(attr_, live, out_);  // records its FragmentWork when recording
+    for (int bit = 0; bit < 4; ++bit)
+      if (live & (1u << bit)) t_.color[base + t_.offset[bit]] = out_[std::size_t(bit)];
+    written += unsigned(bits(live));
+    return all4_ ? 4 : bits(live);
+  }
 };
 
 // A batch of quads through the depth stage and then the colour stage, each quad's work recorded
@@ -224,11 +298,37 @@ void run_quads(const std::vector<Quad>& quads, const Targets& targets, DepthStag
   const Targets t = targets;
   DepthStage depth = depth_io;
   ColourStage colour = colour_io;
-  for (const Quad& q : quads) {
-    const std::size_t base = t.base(q);
-    const std::uint8_t live = depth.run(q, base);
-    const int interpolated = colour.run(q, base, live);
-    if (rec) rec->quad(q.x, q.y, q.mask, live, interpolated, channels);
+  if (!colour.chunked()) {
+    for (const Quad& q : quads) {
+      const std::size_t base = t.base(q);
+      const std::uint8_t live = depth.run(q, base);
+      const int interpolated = colour.run(q, base, live);
+      if (rec) rec->quad(q.x, q.y, q.mask, live, interpolated, channels);
+    }
+    depth_io.tested = depth.tested;
+    depth_io.passed = depth.passed;
+    colour_io.written = colour.written;
+    return;
+  }
+  // In chunks: the depth stage over a chunk's quads, their barycentrics (and fixed colours)
+  // together, then the colour stage quad by quad. The quads of a batch (one triangle's) are
+  // distinct pixels, so the depth stage running ahead changes nothing the colour stage reads.
+  constexpr int kChunk = Interpolator::kBatchQuads;
+  std::size_t base[kChunk];
+  std::uint8_t live[kChunk];
+  QuadChunk chunk;
+  for (std::size_t i = 0; i < quads.size(); i += kChunk) {
+    const int n = int(std::min<std::size_t>(kChunk, quads.size() - i));
+    const Quad* qs = quads.data() + i;
+    for (int k = 0; k < n; ++k) {
+      base[k] = t.base(qs[k]);
+      live[k] = depth.run(qs[k], base[k]);
+    }
+    colour.prepare(qs, live, n, chunk);
+    for (int k = 0; k < n; ++k) {
+      const int interpolated = colour.run(qs[k], base[k], live[k], k);
+      if (rec) rec->quad(qs[k].x, qs[k].y, qs[k].mask, live[k], interpolated, channels);
+    }
   }
   depth_io.tested = depth.tested;
   depth_io.passed = depth.passed;

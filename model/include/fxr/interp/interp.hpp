@@ -15,6 +15,7 @@
 
 #include "fxr/common/fields.hpp"
 #include "fxr/common/precision.hpp"
+#include "fxr/interp/bary_simd.hpp"
 #include "fxr/interp/reciprocal.hpp"
 #include "fxr/setup/setup.hpp"
 
@@ -138,6 +139,23 @@ class Interpolator {
   void quad_barycentrics(const SetupTriangle& tri, const BaryPlanes& p, int qx, int qy,
                          unsigned mask, std::array<std::array<std::int64_t, 3>, 4>& out,
                          InterpStats& stats) const;
+  // The same for n <= kBatchQuads quads at once (QuadT: a quad position .x, .y): out[k] for
+  // quads[k] and masks[k], exactly quad_barycentrics() of each, with the same counts. Where the
+  // CPU and the widths allow (bary_simd.hpp), the samples whose sums fit 64 bits are formed eight
+  // at a time in vector lanes; the rest as quad_barycentrics() forms them.
+  static constexpr int kBatchQuads = interp_detail::kSimdBaryLanes / 4;
+  using QuadBary = std::array<std::array<std::int64_t, 3>, 4>;
+  template <class QuadT>
+  void quads_barycentrics(const SetupTriangle& tri, const BaryPlanes& p, const QuadT* quads,
+                          const std::uint8_t* masks, int n, QuadBary* out,
+                          InterpStats& stats) const;
+  // Whether quads_barycentrics() uses the vector lanes (for tests and reports).
+  bool vector_barycentrics() const { return simd_; }
+  // RGBA8 of `count` samples from their lambda_1, lambda_2 (count rounded up to 8: the arrays
+  // hold that many): pack_rgba8() of blend<4>() of each, R in the low byte; in vector lanes,
+  // only where vector_barycentrics() (bary_simd.hpp, simd_blend_rgba8).
+  void colours_rgba8(const AttrBlend& ab, int attr_frac_bits, const std::int64_t* l1,
+                     const std::int64_t* l2, int count, std::uint32_t* out) const;
   // Channels 0..n-1 of the blend (n <= ab.count), s15.AF.
   template <int N>
   void blend(const AttrBlend& ab, const std::array<std::int64_t, 3>& bary,
@@ -155,9 +173,16 @@ class Interpolator {
   // T: fxp::i128, or std::int64_t for the narrow form (every n_i and the sum provably fit).
   template <class T>
   std::array<std::int64_t, 3> from_sums(T n1, T n2, T sum, InterpStats& stats) const;
+  // The perspective sums of each pixel of `mask` of the quad at (qx, qy): narrow(bit, n1, n2,
+  // sum) with int64 values in BaryPlanes' 64-bit form, else wide(bit, ...) with i128 ones.
+  template <class Narrow, class Wide>
+  void quad_sums(const BaryPlanes& p, int qx, int qy, unsigned mask, Narrow&& narrow,
+                 Wide&& wide) const;
 
   InterpConfig cfg_;
   Reciprocal recip_;
+  bool simd_ = false;
+  interp_detail::SimdBary simd_widths_{};
 };
 
 template <class T>
@@ -238,10 +263,10 @@ inline std::array<std::int64_t, 3> Interpolator::from_sums(T n1, T n2, T sum,
   return l;
 }
 
-inline void Interpolator::quad_barycentrics(const SetupTriangle& tri, const BaryPlanes& p, int qx,
-                                            int qy, unsigned mask,
-                                            std::array<std::array<std::int64_t, 3>, 4>& out,
-                                            InterpStats& stats) const {
+template <class Narrow, class Wide>
+[[gnu::always_inline]] inline void Interpolator::quad_sums(const BaryPlanes& p, int qx, int qy,
+                                                           unsigned mask, Narrow&& narrow,
+                                                           Wide&& wide) const {
   if (p.narrow && qx >= p.x0 && qx + 1 <= p.x1 && qy >= p.y0 && qy + 1 <= p.y1) {
     std::array<std::int64_t, 3> n0{};
     for (int i = 0; i < 3; ++i)
@@ -251,9 +276,7 @@ inline void Interpolator::quad_barycentrics(const SetupTriangle& tri, const Bary
       std::array<std::int64_t, 3> n = n0;
       for (int i = 0; i < 3; ++i)
         n[i] += (bit & 1 ? p.dx64[i] : 0) + (bit & 2 ? p.dy64[i] : 0);
-      const std::int64_t sum = n[0] + n[1] + n[2];
-      out[std::size_t(bit)] = sum > 0 ? from_sums(n[1], n[2], sum, stats)
-                                      : barycentrics(tri, qx + (bit & 1), qy + (bit >> 1), stats);
+      narrow(bit, n[1], n[2], n[0] + n[1] + n[2]);
     }
     return;
   }
@@ -271,11 +294,88 @@ inline void Interpolator::quad_barycentrics(const SetupTriangle& tri, const Bary
     if (bit & 2)
       for (int i = 0; i < 3; ++i)
         n[i] += p.dy[i];
-    const fxp::i128 sum = n[0] + n[1] + n[2];
-    // sum <= 0 only outside the triangle (helper pixels): the per-sample path and its fallback.
-    out[std::size_t(bit)] = sum > 0 ? from_sums(n[1], n[2], sum, stats)
-                                    : barycentrics(tri, qx + (bit & 1), qy + (bit >> 1), stats);
+    wide(bit, n[1], n[2], n[0] + n[1] + n[2]);
   }
+}
+
+inline void Interpolator::quad_barycentrics(const SetupTriangle& tri, const BaryPlanes& p, int qx,
+                                            int qy, unsigned mask,
+                                            std::array<std::array<std::int64_t, 3>, 4>& out,
+                                            InterpStats& stats) const {
+  // sum <= 0 only outside the triangle (helper pixels): the per-sample path and its fallback.
+  auto one = [&](int bit, auto n1, auto n2, auto sum) {
+    out[std::size_t(bit)] = sum > 0 ? from_sums(n1, n2, sum, stats)
+                                    : barycentrics(tri, qx + (bit & 1), qy + (bit >> 1), stats);
+  };
+  quad_sums(p, qx, qy, mask, one, one);
+}
+
+template <class QuadT>
+inline void Interpolator::quads_barycentrics(const SetupTriangle& tri, const BaryPlanes& p,
+                                             const QuadT* quads, const std::uint8_t* masks, int n,
+                                             QuadBary* out, InterpStats& stats) const {
+  if (!simd_) {
+    for (int k = 0; k < n; ++k)
+      quad_barycentrics(tri, p, quads[k].x, quads[k].y, masks[k], out[k], stats);
+    return;
+  }
+  interp_detail::SimdBaryLanes lanes;
+  std::uint8_t dest[interp_detail::kSimdBaryLanes];  // 4 * quad + pixel
+  int c = 0;
+  for (int k = 0; k < n; ++k) {
+    const int qx = quads[k].x, qy = quads[k].y;
+    auto outside = [&](int bit) {  // the per-sample path and its fallback
+      out[k][std::size_t(bit)] = barycentrics(tri, qx + (bit & 1), qy + (bit >> 1), stats);
+    };
+    auto lane = [&](int bit, std::int64_t n1, std::int64_t n2, std::int64_t sum) {
+      lanes.n1[c] = n1;
+      lanes.n2[c] = n2;
+      lanes.sum[c] = sum;
+      dest[c++] = std::uint8_t(4 * k + bit);
+    };
+    const fxp::i128 lo = -(fxp::i128(1) << 63), hi = (fxp::i128(1) << 63) - 1;
+    quad_sums(
+        p, qx, qy, masks[k],
+        [&](int bit, std::int64_t n1, std::int64_t n2, std::int64_t sum) {
+          if (sum > 0)
+            lane(bit, n1, n2, sum);
+          else
+            outside(bit);
+        },
+        [&](int bit, fxp::i128 n1, fxp::i128 n2, fxp::i128 sum) {
+          if (sum <= 0) {
+            outside(bit);
+          } else if (sum <= hi && n1 >= lo && n1 <= hi && n2 >= lo && n2 <= hi) {
+            // from_sums<i128> with a sum below 2^63 and n_1, n_2 in int64 is from_sums<int64>:
+            // its clamp n_i >= 2^t (t <= 64) is the same test, the rest the same datapath.
+            lane(bit, std::int64_t(n1), std::int64_t(n2), std::int64_t(sum));
+          } else {
+            out[k][std::size_t(bit)] = from_sums(n1, n2, sum, stats);
+          }
+        });
+  }
+  if (c == 0) return;
+  for (int j = c; j % 8 != 0; ++j) {  // the last group's spare lanes: a valid sum
+    lanes.n1[j] = lanes.n2[j] = 0;
+    lanes.sum[j] = 1;
+  }
+  lanes.count = c;
+  interp_detail::simd_bary_lambdas(simd_widths_, recip_.table().data(), lanes);
+  const std::int64_t one = std::int64_t(1) << cfg_.precision.bary_frac_bits;
+  for (int j = 0; j < c; ++j) {
+    const std::int64_t l1 = lanes.l1[j], l2 = l1 + lanes.l2[j] > one ? one - l1 : lanes.l2[j];
+    out[dest[j] >> 2][dest[j] & 3] = {one - l1 - l2, l1, l2};
+  }
+  stats.fragments += std::uint64_t(c);
+  stats.reciprocals += std::uint64_t(c);
+}
+
+inline void Interpolator::colours_rgba8(const AttrBlend& ab, int attr_frac_bits,
+                                        const std::int64_t* l1, const std::int64_t* l2, int count,
+                                        std::uint32_t* out) const {
+  interp_detail::simd_blend_rgba8(ab.base.data(), ab.d1.data(), ab.d2.data(),
+                                  cfg_.precision.bary_frac_bits, attr_frac_bits, l1, l2, count,
+                                  out);
 }
 
 template <int N>
