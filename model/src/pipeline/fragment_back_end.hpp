@@ -116,7 +116,7 @@ inline InterpSetup interp_setup(const Interpolator& interp, const SetupTriangle&
 // barycentrics and, from the fixed colour path, their colours.
 struct QuadChunk {
   Interpolator::QuadBary bary[Interpolator::kBatchQuads];
-  std::array<std::array<std::uint8_t, 4>, 4> rgba[Interpolator::kBatchQuads];
+  alignas(64) std::uint32_t rgba[4 * Interpolator::kBatchQuads];  // pixel bit of quad k: 4k + bit
 };
 
 // The fixed colour path. Returns the pixels whose attributes were interpolated. The
@@ -149,23 +149,17 @@ class FixedColourStage {
     Interpolator::QuadBary* bary = chunk.bary;
     interp_->quads_barycentrics(*tri_, setup_->planes, qs, live, n, bary, *stats_);
     if (!colour_attrs_) return;
-    constexpr int kLanes = 4 * Interpolator::kBatchQuads;
-    alignas(64) std::int64_t l1[kLanes], l2[kLanes];
-    int c = 0;
+    // Pixel `bit` of quad k in lane 4k + bit (the pixels not live: lambdas 0, colour unused).
+    alignas(64) std::int64_t l1[4 * Interpolator::kBatchQuads], l2[4 * Interpolator::kBatchQuads];
     for (int k = 0; k < n; ++k)
-      for (int bit = 0; bit < 4; ++bit)
-        if (live[k] & (1u << bit)) {
-          l1[c] = bary[k][std::size_t(bit)][1];
-          l2[c++] = bary[k][std::size_t(bit)][2];
-        }
-    for (int j = c; j % 8 != 0; ++j)
+      for (int bit = 0; bit < 4; ++bit) {
+        const bool on = (live[k] >> bit) & 1;
+        l1[4 * k + bit] = on ? bary[k][std::size_t(bit)][1] : 0;
+        l2[4 * k + bit] = on ? bary[k][std::size_t(bit)][2] : 0;
+      }
+    for (int j = 4 * n; j % 8 != 0; ++j)
       l1[j] = l2[j] = 0;
-    alignas(64) std::uint32_t px[kLanes];
-    interp_->colours_rgba8(setup_->blend, af_, l1, l2, c, px);
-    c = 0;
-    for (int k = 0; k < n; ++k)
-      for (int bit = 0; bit < 4; ++bit)
-        if (live[k] & (1u << bit)) std::memcpy(chunk.rgba[k][std::size_t(bit)].data(), &px[c++], 4);
+    interp_->colours_rgba8(setup_->blend, af_, l1, l2, 4 * n, chunk.rgba);
   }
 
   // Quad by quad.
@@ -188,8 +182,14 @@ class FixedColourStage {
   // Quad k of the chunk prepare() saw.
   int run(const Quad&, std::size_t base, std::uint8_t live, int k) {
     if (!colour_attrs_) return colour(base, live, chunk_->bary[k]);
-    for (int bit = 0; bit < 4; ++bit)
-      if (live & (1u << bit)) t_.color[base + t_.offset[bit]] = chunk_->rgba[k][std::size_t(bit)];
+    const std::uint32_t* px = chunk_->rgba + 4 * k;
+    if (live == 0xF) {
+      for (int bit = 0; bit < 4; ++bit)
+        std::memcpy(t_.color[base + t_.offset[bit]].data(), &px[bit], 4);
+    } else {
+      for (int bit = 0; bit < 4; ++bit)
+        if (live & (1u << bit)) std::memcpy(t_.color[base + t_.offset[bit]].data(), &px[bit], 4);
+    }
     const int n = bits(live);
     written += unsigned(n);
     return n;
