@@ -96,6 +96,24 @@ std::int64_t random_n(Rng& rng, std::int64_t sum) {
   }
 }
 
+// The reciprocal's input u1.M for a sum (docs/interp.md): the sum rounded half to even to M + 1
+// significant bits, or shifted up to them; `ren` = 1 where it rounded up to 2 (then halved).
+u128 recip_input(std::int64_t sum, int M, int& ren) {
+  const int lead = 63 - __builtin_clzll(std::uint64_t(sum));
+  u128 m = u128(sum);
+  ren = 0;
+  if (lead <= M) return m << (M - lead);
+  const int sh = lead - M;
+  const u128 rest = m & ((u128(1) << sh) - 1), half = u128(1) << (sh - 1);
+  m >>= sh;
+  if (rest > half || (rest == half && (m & 1))) ++m;
+  if (m == (u128(2) << M)) {
+    m >>= 1;
+    ren = 1;
+  }
+  return m;
+}
+
 TEST(VectorLanes, WidthGate) {
   // The kernel's widths: the reciprocal's proven 64-bit datapath and R <= 30.
   for (const Widths& w : kVectorWidths) {
@@ -157,19 +175,7 @@ TEST(VectorLanes, LambdasEqualTheGeneralDatapath) {
         // v = n * 2^(62 - lead) * r, a tie where v mod 2^s2 is exactly 2^(s2 - 1).
         const int lead = 63 - __builtin_clzll(std::uint64_t(sum));
         int ren = 0;
-        u128 m = u128(sum);
-        if (lead > w.M) {
-          const int sh = lead - w.M;
-          const u128 rest = m & ((u128(1) << sh) - 1), half = u128(1) << (sh - 1);
-          m >>= sh;
-          if (rest > half || (rest == half && (m & 1))) ++m;
-          if (m == (u128(2) << w.M)) {
-            m >>= 1;
-            ren = 1;
-          }
-        } else {
-          m <<= w.M - lead;
-        }
+        const u128 m = recip_input(std::int64_t(sum), w.M, ren);
         renorms += std::uint64_t(ren);
         const u128 r = ip.reciprocal()(std::uint64_t(m));
         const int s2 = w.R + 62 - w.BF + ren;
@@ -216,22 +222,8 @@ TEST(VectorLanes, TheStickyBitDecidesTheRounding) {
          ++tries) {
       const int lead = int(uniform(rng, 31, 61));
       const std::int64_t sum = uniform(rng, std::int64_t(1) << lead, (std::int64_t(2) << lead) - 1);
-      // The reciprocal's input, as the datapath rounds it (docs/interp.md); renorm where it
-      // rounds up to 2.
-      const int sh = lead - w.M;
-      u128 m = u128(sum);
       int ren = 0;
-      if (sh > 0) {
-        const u128 rest = m & ((u128(1) << sh) - 1), half = u128(1) << (sh - 1);
-        m >>= sh;
-        if (rest > half || (rest == half && (m & 1))) ++m;
-        if (m == (u128(2) << w.M)) {
-          m >>= 1;
-          ren = 1;
-        }
-      } else {
-        m <<= -sh;
-      }
+      const u128 m = recip_input(sum, w.M, ren);
       const u128 r = ip.reciprocal()(std::uint64_t(m));
       if (!(r & 1)) continue;
       const int up = 62 - lead, s2 = w.R + 62 - w.BF + ren;
