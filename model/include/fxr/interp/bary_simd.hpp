@@ -1,7 +1,8 @@
-// The perspective barycentrics of many samples at once, eight in the 512-bit integer lanes of
-// AVX-512 where the CPU has them: the same integers as the scalar 64-bit datapath of
-// Interpolator::from_sums (docs/interp.md, "Barycentrics in vector lanes"). Integer only; chosen
-// once per Interpolator (the CPU and the widths), never per sample.
+// The perspective barycentrics and the fixed RGBA8 colours of many samples at once, eight in the
+// 512-bit integer lanes of AVX-512 where the CPU has them: the same integers as the scalar
+// datapath (Interpolator::from_sums' 64-bit form, blend<4>, pack_rgba8; docs/interp.md,
+// "Barycentrics in vector lanes"). Integer only; chosen once per Interpolator (the CPU, the
+// widths and FXR_SCALAR), never per sample.
 #pragma once
 
 #include <cstdint>
@@ -19,7 +20,7 @@ struct SimdBary {
 
 // Up to kSimdBaryLanes samples' perspective sums n_1, n_2 and sum = n_0 + n_1 + n_2, each sum in
 // [1, 2^63) and each n_i in int64; the kernel reads them in groups of 8 (the count rounded up:
-// the lanes past it are set by simd_bary_pad()).
+// the caller sets the lanes past it to sum 1, n_i 0).
 inline constexpr int kSimdBaryLanes = 64;
 struct SimdBaryLanes {
   alignas(64) std::int64_t n1[kSimdBaryLanes];
