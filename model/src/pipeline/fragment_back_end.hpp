@@ -288,6 +288,33 @@ class ProgramColourStage {
   }
 };
 
+// run_quads() for a colour stage that is chunked(): the depth stage over a chunk's quads, their
+// barycentrics (and fixed colours) together, then the colour stage quad by quad. The quads of a
+// batch (one triangle's) are distinct pixels, so the depth stage running ahead changes nothing
+// the colour stage reads.
+template <class ColourStage>
+[[gnu::always_inline]] inline void run_chunks(const std::vector<Quad>& quads, const Targets& t,
+                                              DepthStage& depth, ColourStage& colour,
+                                              timing::WorkRecorder* rec, int channels) {
+  constexpr int kChunk = Interpolator::kBatchQuads;
+  std::size_t base[kChunk];
+  std::uint8_t live[kChunk];
+  QuadChunk chunk;
+  for (std::size_t i = 0; i < quads.size(); i += kChunk) {
+    const int n = int(std::min<std::size_t>(kChunk, quads.size() - i));
+    const Quad* qs = quads.data() + i;
+    for (int k = 0; k < n; ++k) {
+      base[k] = t.base(qs[k]);
+      live[k] = depth.run(qs[k], base[k]);
+    }
+    colour.prepare(qs, live, n, chunk);
+    for (int k = 0; k < n; ++k) {
+      const int interpolated = colour.run(qs[k], base[k], live[k], k);
+      if (rec) rec->quad(qs[k].x, qs[k].y, qs[k].mask, live[k], interpolated, channels);
+    }
+  }
+}
+
 // A batch of quads through the depth stage and then the colour stage, each quad's work recorded
 // for the timing model when `rec` is set (after the colour stage, whose fragment program has
 // recorded its FragmentWork for the quad). The stages are run as local copies and their counts
@@ -305,30 +332,8 @@ void run_quads(const std::vector<Quad>& quads, const Targets& targets, DepthStag
       const int interpolated = colour.run(q, base, live);
       if (rec) rec->quad(q.x, q.y, q.mask, live, interpolated, channels);
     }
-    depth_io.tested = depth.tested;
-    depth_io.passed = depth.passed;
-    colour_io.written = colour.written;
-    return;
-  }
-  // In chunks: the depth stage over a chunk's quads, their barycentrics (and fixed colours)
-  // together, then the colour stage quad by quad. The quads of a batch (one triangle's) are
-  // distinct pixels, so the depth stage running ahead changes nothing the colour stage reads.
-  constexpr int kChunk = Interpolator::kBatchQuads;
-  std::size_t base[kChunk];
-  std::uint8_t live[kChunk];
-  QuadChunk chunk;
-  for (std::size_t i = 0; i < quads.size(); i += kChunk) {
-    const int n = int(std::min<std::size_t>(kChunk, quads.size() - i));
-    const Quad* qs = quads.data() + i;
-    for (int k = 0; k < n; ++k) {
-      base[k] = t.base(qs[k]);
-      live[k] = depth.run(qs[k], base[k]);
-    }
-    colour.prepare(qs, live, n, chunk);
-    for (int k = 0; k < n; ++k) {
-      const int interpolated = colour.run(qs[k], base[k], live[k], k);
-      if (rec) rec->quad(qs[k].x, qs[k].y, qs[k].mask, live[k], interpolated, channels);
-    }
+  } else {
+    run_chunks(quads, t, depth, colour, rec, channels);
   }
   depth_io.tested = depth.tested;
   depth_io.passed = depth.passed;

@@ -322,6 +322,7 @@ inline void Interpolator::quads_barycentrics(const SetupTriangle& tri, const Bar
   interp_detail::SimdBaryLanes lanes;
   std::uint8_t dest[interp_detail::kSimdBaryLanes];  // 4 * quad + pixel
   int c = 0;
+  const fxp::i128 lo = -(fxp::i128(1) << 63), hi = (fxp::i128(1) << 63) - 1;  // int64's range
   for (int k = 0; k < n; ++k) {
     const int qx = quads[k].x, qy = quads[k].y;
     auto outside = [&](int bit) {  // the per-sample path and its fallback
@@ -333,7 +334,6 @@ inline void Interpolator::quads_barycentrics(const SetupTriangle& tri, const Bar
       lanes.sum[c] = sum;
       dest[c++] = std::uint8_t(4 * k + bit);
     };
-    const fxp::i128 lo = -(fxp::i128(1) << 63), hi = (fxp::i128(1) << 63) - 1;
     quad_sums(
         p, qx, qy, masks[k],
         [&](int bit, std::int64_t n1, std::int64_t n2, std::int64_t sum) {
