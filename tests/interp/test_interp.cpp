@@ -4,6 +4,7 @@
 // limit; pack_rgba8 exhaustively.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -411,7 +412,7 @@ TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
       pc.interpolation = mode;
       const Interpolator ip = make_interpolator(pc);
       Rng rng(seed);
-      InterpStats per_sample, stepped, batched;
+      InterpStats per_sample, stepped, batched, lanes;
       for (int n = 0; n < 600; ++n) {
         TriInput in = random_input(rng, c);
         in.num_attributes = int(uniform(rng, 1, kMaxAttributes));
@@ -482,10 +483,30 @@ TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
                 << "quad (" << pos[k].x << ", " << pos[k].y << ") pixel " << bit;
           }
         }
+        // ... and as the colour kernel's lanes (the arrays filled with a marker first: every lane
+        // up to the next multiple of 8 is written, 0 where no pixel is).
+        for (const int first : {0, Interpolator::kBatchQuads}) {
+          const int nq = first == 0 ? Interpolator::kBatchQuads : kQuads - first;
+          std::int64_t l1[4 * Interpolator::kBatchQuads], l2[4 * Interpolator::kBatchQuads];
+          std::fill(std::begin(l1), std::end(l1), std::int64_t(-7));
+          std::fill(std::begin(l2), std::end(l2), std::int64_t(-7));
+          ip.quads_lambda_lanes(*t, planes, pos + first, masks + first, nq, l1, l2, lanes);
+          for (int j = 0; j < (4 * nq + 7) / 8 * 8; ++j) {
+            const int k = first + j / 4, bit = j % 4;
+            const bool on = j < 4 * nq && (masks[k] & (1u << bit));
+            ASSERT_EQ(l1[j], on ? one_by_one[k][bit][1] : 0) << "lane " << j;
+            ASSERT_EQ(l2[j], on ? one_by_one[k][bit][2] : 0) << "lane " << j;
+          }
+          for (int j = (4 * nq + 7) / 8 * 8; j < 4 * Interpolator::kBatchQuads; ++j)
+            ASSERT_EQ(l1[j], -7) << "lane " << j << " beyond the padding";
+        }
       }
       EXPECT_EQ(batched.fragments, stepped.fragments);
       EXPECT_EQ(batched.reciprocals, stepped.reciprocals);
       EXPECT_EQ(batched.clamped_outside, stepped.clamped_outside);
+      EXPECT_EQ(lanes.fragments, stepped.fragments);
+      EXPECT_EQ(lanes.reciprocals, stepped.reciprocals);
+      EXPECT_EQ(lanes.clamped_outside, stepped.clamped_outside);
       vector_lanes += ip.vector_barycentrics() ? 1 : 0;
       EXPECT_EQ(stepped.fragments, per_sample.fragments);
       EXPECT_EQ(stepped.reciprocals, per_sample.reciprocals);

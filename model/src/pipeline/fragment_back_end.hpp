@@ -113,7 +113,7 @@ inline InterpSetup interp_setup(const Interpolator& interp, const SetupTriangle&
 }
 
 // What run_quads() keeps of a chunk of quads for the colour stage (chunked()): their
-// barycentrics and, from the fixed colour path, their colours.
+// barycentrics, or, from the fixed colour path with colour attributes, their colours.
 struct QuadChunk {
   Interpolator::QuadBary bary[Interpolator::kBatchQuads];
   alignas(64) std::uint32_t rgba[4 * Interpolator::kBatchQuads];  // pixel bit of quad k: 4k + bit
@@ -143,22 +143,18 @@ class FixedColourStage {
 
   // The barycentrics of a chunk of quads whose depth stage has run (`live`: its masks), for
   // run(q, base, live, k) of each: formed together (Interpolator::quads_barycentrics) into
-  // `chunk` (kept until the chunk's last run()), and the colours with them.
+  // `chunk` (kept until the chunk's last run()), or, with colour attributes, formed as lanes
+  // (Interpolator::quads_lambda_lanes) for the colours, which `chunk` keeps instead.
   void prepare(const Quad* qs, const std::uint8_t* live, int n, QuadChunk& chunk) {
     chunk_ = &chunk;
-    Interpolator::QuadBary* bary = chunk.bary;
-    interp_->quads_barycentrics(*tri_, setup_->planes, qs, live, n, bary, *stats_);
-    if (!colour_attrs_) return;
-    // Pixel `bit` of quad k in lane 4k + bit (the pixels not live: lambdas 0, colour unused).
+    if (!colour_attrs_) {
+      interp_->quads_barycentrics(*tri_, setup_->planes, qs, live, n, chunk.bary, *stats_);
+      return;
+    }
+    // Pixel `bit` of quad k in lane 4k + bit (the pixels not live: lambdas 0, colour unused);
+    // run() reads only the colours.
     alignas(64) std::int64_t l1[4 * Interpolator::kBatchQuads], l2[4 * Interpolator::kBatchQuads];
-    for (int k = 0; k < n; ++k)
-      for (int bit = 0; bit < 4; ++bit) {
-        const bool on = (live[k] >> bit) & 1;
-        l1[4 * k + bit] = on ? bary[k][std::size_t(bit)][1] : 0;
-        l2[4 * k + bit] = on ? bary[k][std::size_t(bit)][2] : 0;
-      }
-    for (int j = 4 * n; j % 8 != 0; ++j)
-      l1[j] = l2[j] = 0;
+    interp_->quads_lambda_lanes(*tri_, setup_->planes, qs, live, n, l1, l2, *stats_);
     interp_->colours_rgba8(setup_->blend, af_, l1, l2, 4 * n, chunk.rgba);
   }
 

@@ -149,6 +149,14 @@ class Interpolator {
   void quads_barycentrics(const SetupTriangle& tri, const BaryPlanes& p, const QuadT* quads,
                           const std::uint8_t* masks, int n, QuadBary* out,
                           InterpStats& stats) const;
+  // The same barycentrics as lanes for the colour kernel (colours_rgba8): lambda_1 and lambda_2
+  // of pixel `bit` of quad k in l1[4k + bit], l2[4k + bit], 0 for the pixels not in masks[k]
+  // and for the lanes from 4n up to the next multiple of 8 (the arrays hold that many). Exactly
+  // quads_barycentrics()'s [1] and [2], with the same counts, without the arrays between.
+  template <class QuadT>
+  void quads_lambda_lanes(const SetupTriangle& tri, const BaryPlanes& p, const QuadT* quads,
+                          const std::uint8_t* masks, int n, std::int64_t* l1, std::int64_t* l2,
+                          InterpStats& stats) const;
   // Whether quads_barycentrics() uses the vector lanes (for tests and reports).
   bool vector_barycentrics() const { return simd_; }
   // RGBA8 of `count` samples from their lambda_1, lambda_2 (count rounded up to 8: the arrays
@@ -178,6 +186,11 @@ class Interpolator {
   template <class Narrow, class Wide>
   void quad_sums(const BaryPlanes& p, int qx, int qy, unsigned mask, Narrow&& narrow,
                  Wide&& wide) const;
+  // quads_barycentrics() and quads_lambda_lanes(): each pixel's barycentrics handed to
+  // put(k, bit, l) (l: {l0, l1, l2}) in an order of their own.
+  template <class QuadT, class Put>
+  void quads_batch(const SetupTriangle& tri, const BaryPlanes& p, const QuadT* quads,
+                   const std::uint8_t* masks, int n, InterpStats& stats, Put&& put) const;
 
   InterpConfig cfg_;
   Reciprocal recip_;
@@ -319,6 +332,40 @@ inline void Interpolator::quads_barycentrics(const SetupTriangle& tri, const Bar
       quad_barycentrics(tri, p, quads[k].x, quads[k].y, masks[k], out[k], stats);
     return;
   }
+  quads_batch(
+      tri, p, quads, masks, n, stats,
+      [&](int k, int bit, const std::array<std::int64_t, 3>& l) { out[k][std::size_t(bit)] = l; });
+}
+
+template <class QuadT>
+inline void Interpolator::quads_lambda_lanes(const SetupTriangle& tri, const BaryPlanes& p,
+                                             const QuadT* quads, const std::uint8_t* masks, int n,
+                                             std::int64_t* l1, std::int64_t* l2,
+                                             InterpStats& stats) const {
+  for (int j = 0; j < 4 * n || j % 8 != 0; ++j)
+    l1[j] = l2[j] = 0;
+  auto put = [&](int k, int bit, const std::array<std::int64_t, 3>& l) {
+    l1[4 * k + bit] = l[1];
+    l2[4 * k + bit] = l[2];
+  };
+  if (!simd_) {
+    for (int k = 0; k < n; ++k) {
+      QuadBary b;
+      quad_barycentrics(tri, p, quads[k].x, quads[k].y, masks[k], b, stats);
+      for (int bit = 0; bit < 4; ++bit)
+        if ((masks[k] >> bit) & 1) put(k, bit, b[std::size_t(bit)]);
+    }
+    return;
+  }
+  quads_batch(tri, p, quads, masks, n, stats, put);
+}
+
+template <class QuadT, class Put>
+[[gnu::always_inline]] inline void Interpolator::quads_batch(const SetupTriangle& tri,
+                                                             const BaryPlanes& p,
+                                                             const QuadT* quads,
+                                                             const std::uint8_t* masks, int n,
+                                                             InterpStats& stats, Put&& put) const {
   interp_detail::SimdBaryLanes lanes;
   std::uint8_t dest[interp_detail::kSimdBaryLanes];  // 4 * quad + pixel
   int c = 0;
@@ -326,7 +373,7 @@ inline void Interpolator::quads_barycentrics(const SetupTriangle& tri, const Bar
   for (int k = 0; k < n; ++k) {
     const int qx = quads[k].x, qy = quads[k].y;
     auto outside = [&](int bit) {  // the per-sample path and its fallback
-      out[k][std::size_t(bit)] = barycentrics(tri, qx + (bit & 1), qy + (bit >> 1), stats);
+      put(k, bit, barycentrics(tri, qx + (bit & 1), qy + (bit >> 1), stats));
     };
     auto lane = [&](int bit, std::int64_t n1, std::int64_t n2, std::int64_t sum) {
       lanes.n1[c] = n1;
@@ -350,7 +397,7 @@ inline void Interpolator::quads_barycentrics(const SetupTriangle& tri, const Bar
             // its clamp n_i >= 2^t (t <= 64) is the same test, the rest the same datapath.
             lane(bit, std::int64_t(n1), std::int64_t(n2), std::int64_t(sum));
           } else {
-            out[k][std::size_t(bit)] = from_sums(n1, n2, sum, stats);
+            put(k, bit, from_sums(n1, n2, sum, stats));
           }
         });
   }
@@ -364,7 +411,7 @@ inline void Interpolator::quads_barycentrics(const SetupTriangle& tri, const Bar
   const std::int64_t one = std::int64_t(1) << cfg_.precision.bary_frac_bits;
   for (int j = 0; j < c; ++j) {
     const std::int64_t l1 = lanes.l1[j], l2 = l1 + lanes.l2[j] > one ? one - l1 : lanes.l2[j];
-    out[dest[j] >> 2][dest[j] & 3] = {one - l1 - l2, l1, l2};
+    put(dest[j] >> 2, dest[j] & 3, {one - l1 - l2, l1, l2});
   }
   stats.fragments += std::uint64_t(c);
   stats.reciprocals += std::uint64_t(c);
