@@ -3,7 +3,9 @@
 // every cube edge, and quad sampling.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "common/seed.hpp"
@@ -44,6 +46,75 @@ void expect_coords(const CubeCoord& c, CubeFace f, double x, double y, double z,
   // FP32 division and rounding in the model: within one LSB of the float64 value.
   EXPECT_NEAR(c.s, std::ldexp(s, cf), 1.0) << x << " " << y << " " << z;
   EXPECT_NEAR(c.t, std::ldexp(t, cf), 1.0) << x << " " << y << " " << z;
+}
+
+// cube_project's FP32 steps are the formula's with the C library's functions, bit for bit: the
+// clamp fmin(fmax(q, -2^14), 2^14), the scale ldexp(v, CF) and nearbyint (written out here as
+// the oracle; the model forms them without the calls), over every CF, random directions of
+// every magnitude, exact halves, zeros, infinities and NaNs in the minor components.
+std::int32_t library_fixed(float v, int cf) {
+  return std::int32_t(std::nearbyint(std::ldexp(v, cf)));
+}
+TEST(CubeFaces, ProjectionEqualsTheLibraryFormula) {
+  struct Axes {
+    int ma, sc, tc;
+    float ma_sign, sc_sign, tc_sign;
+  };
+  const Axes axes[6] = {{0, 2, 1, +1, -1, -1}, {0, 2, 1, -1, +1, -1}, {1, 0, 2, +1, +1, +1},
+                        {1, 0, 2, -1, +1, -1}, {2, 0, 1, +1, +1, -1}, {2, 0, 1, -1, -1, -1}};
+  std::mt19937 rng(std::uint32_t(test::test_seed(0xC0BE5EEDull)));
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  std::uniform_int_distribution<int> expo(-40, 40), pick(0, 15);
+  const float specials[] = {0.0f,
+                            -0.0f,
+                            std::numeric_limits<float>::infinity(),
+                            -std::numeric_limits<float>::infinity(),
+                            std::numeric_limits<float>::quiet_NaN(),
+                            std::numeric_limits<float>::denorm_min(),
+                            16384.0f,
+                            -16384.0f,
+                            1.0f,
+                            -1.0f};
+  int compared = 0, halves = 0;
+  for (int cf = 4; cf <= 24; ++cf) {
+    TexturePrecision p;
+    p.coord_frac_bits = cf;
+    for (int i = 0; i < 4000; ++i) {
+      std::array<float, 3> r;
+      for (float& v : r) {
+        const int k = pick(rng);
+        v = k < 10 ? std::ldexp(unit(rng), expo(rng)) : specials[std::size_t(k - 10 + (i % 5))];
+      }
+      if (i % 7 == 0) {  // an exact half of a fixed-point step: s = (k + 1/2) / 2^CF
+        const float ma = 1.0f;
+        const std::int32_t k = std::int32_t(i % (1 << std::min(cf, 12)));
+        const float s = (float(k) + 0.5f) / float(1 << cf);
+        r = {ma, 0.0f, 0.0f};
+        r[2] = -(2.0f * s - 1.0f);  // +X: sc = -rz
+        ++halves;
+      }
+      for (int f = 0; f < 6; ++f) {
+        const Axes& a = axes[f];
+        const CubeCoord got = cube_project(CubeFace(f), r[0], r[1], r[2], p);
+        const float ma = r[std::size_t(a.ma)] * a.ma_sign;
+        if (!(ma > 0.0f) || !std::isfinite(ma)) {
+          EXPECT_FALSE(got.valid);
+          continue;
+        }
+        const float lim = 16384.0f;
+        const float qs = std::fmin(std::fmax(a.sc_sign * r[std::size_t(a.sc)] / ma, -lim), lim);
+        const float qt = std::fmin(std::fmax(a.tc_sign * r[std::size_t(a.tc)] / ma, -lim), lim);
+        ASSERT_TRUE(got.valid);
+        ASSERT_EQ(got.s, library_fixed(0.5f * qs + 0.5f, cf))
+            << "CF " << cf << " face " << f << " r " << r[0] << " " << r[1] << " " << r[2];
+        ASSERT_EQ(got.t, library_fixed(0.5f - 0.5f * qt, cf))
+            << "CF " << cf << " face " << f << " r " << r[0] << " " << r[1] << " " << r[2];
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 100000);
+  EXPECT_GT(halves, 10000);
 }
 
 TEST(CubeFaces, CentresEdgesCornersAndTies) {

@@ -36,9 +36,25 @@ constexpr std::array<FaceAxes, 6> kAxes{{
     {2, -1, 0, -1, 1, -1},  // −Z: sc = −rx, tc = −ry
 }};
 
+// The FP32 steps below without library calls (on baseline x86-64 fminf, fmaxf, ldexpf and
+// nearbyintf are each a call), each giving the very value of the call it replaces:
+// fmin(fmax(x, -lim), lim): x within [-lim, lim] (either zero kept), beyond it the bound, NaN
+// -lim (fmax returns its other operand).
+float clamp_lim(float x, float lim) {
+  return x > lim ? lim : (x >= -lim ? x : -lim);
+}
+// nearbyint(x) in the default rounding mode, as the integer it converts to: |x| < 2^23 is
+// rounded half to even by the addition of 2^23 (the sum's spacing is 1; the subtraction is
+// exact), a larger |x| is an integer already. (A -0 result may come out as +0: the same int.)
+float round_half_even(float x) {
+  if (!(std::fabs(x) < 8388608.0f)) return x;
+  const float c = std::copysign(8388608.0f, x);
+  return (x + c) - c;
+}
 std::int32_t to_fixed(float v, int cf) {
-  // v * 2^CF is exact in binary32 (a power-of-two scale); round half to even.
-  return std::int32_t(std::nearbyint(std::ldexp(v, cf)));
+  // v * 2^CF is exact in binary32 (a power-of-two scale, CF <= 24, |v| <= 2^13 + 1/2: no
+  // overflow), as ldexp(v, CF) is; round half to even.
+  return std::int32_t(round_half_even(v * float(std::int32_t(1) << cf)));
 }
 
 CubeCoord project(CubeFace face, const std::array<float, 3>& r, const TexturePrecision& p) {
@@ -52,8 +68,8 @@ CubeCoord project(CubeFace face, const std::array<float, 3>& r, const TexturePre
     return c;
   }
   const float lim = 16384.0f;
-  const float qs = std::fmin(std::fmax(a.sc_sign * r[std::size_t(a.sc)] / ma, -lim), lim);
-  const float qt = std::fmin(std::fmax(a.tc_sign * r[std::size_t(a.tc)] / ma, -lim), lim);
+  const float qs = clamp_lim(a.sc_sign * r[std::size_t(a.sc)] / ma, lim);
+  const float qt = clamp_lim(a.tc_sign * r[std::size_t(a.tc)] / ma, lim);
   const float s = 0.5f * qs + 0.5f;
   const float t = 0.5f - 0.5f * qt;  // 1 − t_table: texel row 0 is the image's bottom row
   c.s = to_fixed(s, p.coord_frac_bits);
