@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "fxr/depth/depth.hpp"
 #include "setup/setup_test_util.hpp"
@@ -113,6 +114,74 @@ TEST(Setup, CullingForEveryModeAndWinding) {
     }
     EXPECT_EQ(st.culled, std::uint64_t(!r.keep_ccw + !r.keep_cw));
   }
+}
+
+// Attributes in s15.AF: round half to even from the float's exact value, saturate, NaN 0, for
+// every AF; the oracle is the fixed-point library's general conversion (fxp::from_double with
+// the format's RndConv and Sat), over random magnitudes, exact halves of the last place, the
+// saturation bounds and their neighbours, zeros, infinities and NaN.
+TEST(Setup, AttributesAreTheFixedPointLibrarysConversion) {
+  std::mt19937_64 rng(test_seed(0xA77Bu));
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  std::uniform_int_distribution<int> expo(-30, 40);
+  int compared = 0;
+  for (int af = 4; af <= 16; ++af) {
+    PrecisionConfig p = ctx_precision(8, TieRule::TopLeft);
+    p.attr_frac_bits = af;
+    const Ctx c = make_ctx(p, Rect{0, 0, 64, 64});
+    const fxp::Format s15{16 + af, af, true, fxp::Quant::RndConv, fxp::Overflow::Sat};
+    const float top = std::ldexp(1.0f, 15);
+    const float ulp = std::ldexp(1.0f, -af);
+    const std::vector<float> edges{0.0f,
+                                   -0.0f,
+                                   top,
+                                   -top,
+                                   top - ulp,
+                                   top - ulp / 2,
+                                   -top - ulp / 2,
+                                   -top + ulp / 2,
+                                   std::nextafter(top, 0.0f),
+                                   std::nextafter(-top, 0.0f),
+                                   std::numeric_limits<float>::infinity(),
+                                   -std::numeric_limits<float>::infinity(),
+                                   std::numeric_limits<float>::quiet_NaN(),
+                                   std::numeric_limits<float>::denorm_min(),
+                                   std::numeric_limits<float>::max(),
+                                   -std::numeric_limits<float>::max()};
+    for (int round = 0; round < 300; ++round) {
+      WindowTriangle w = tri(2, 2, 30, 4, 10, 25);
+      w.num_attributes = kMaxAttributes;
+      std::array<float, kMaxAttributes> vals{};
+      for (int k = 0; k < kMaxAttributes; ++k) {
+        const int pick = (round * kMaxAttributes + k) % 4;
+        if (round < int(edges.size()) && k == 0) {
+          vals[std::size_t(k)] = edges[std::size_t(round)];
+        } else if (pick == 0) {  // an odd multiple of half the last place: a tie
+          const std::int64_t n = std::int64_t(unit(rng) * 1e6f);
+          vals[std::size_t(k)] = float(2 * n + 1) * (ulp / 2);
+        } else {
+          vals[std::size_t(k)] = std::ldexp(unit(rng), expo(rng));
+        }
+      }
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < kMaxAttributes; ++k)
+          w.v[i].attr[std::size_t(k)] = vals[std::size_t(k)];
+      SetupStats st;
+      const auto t = setup_triangle(c.setup, w, st);
+      ASSERT_TRUE(t);
+      for (int k = 0; k < kMaxAttributes; ++k) {
+        const float v = vals[std::size_t(k)];
+        const std::int32_t want = std::isnan(v) ? 0
+                                  : std::isinf(v)
+                                      ? std::int32_t(std::signbit(v) ? s15.min() : s15.max())
+                                      : std::int32_t(fxp::from_double(double(v), s15));
+        for (int i = 0; i < 3; ++i)
+          ASSERT_EQ(t->attr[std::size_t(i)][std::size_t(k)], want) << "AF " << af << " value " << v;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 13 * 300 * kMaxAttributes);
 }
 
 TEST(Setup, ClockwiseInputIsReorderedWithItsVertexData) {
