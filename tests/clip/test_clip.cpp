@@ -5,8 +5,10 @@
 // agreement, orientation, the viewport conventions and the counters.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <limits>
 #include <random>
 
@@ -227,6 +229,44 @@ TEST(Clip, FarPlane) {
     for (const auto& v : t.v)
       found = found || near_win(v, i01, 1e-6);
   EXPECT_TRUE(found);
+}
+
+// A triangle inside every plane is accepted as it is, but its window depth is FP32 arithmetic
+// (n + (f - n) * ((z/w + 1) / 2) or n + (f - n) * z/w) and can round an ulp past the depth range
+// for a vertex on the near or far plane; the clamp holds it in [min(n, f), max(n, f)], as for
+// clipped triangles. The test searches depth ranges for such a rounding (so that it can fail:
+// it requires some) and checks that an accepted triangle with that vertex stays in range.
+TEST(Clip, AcceptedTrianglesKeepTheDepthRange) {
+  std::mt19937_64 rng(test::test_seed(0xDE97u));
+  std::uniform_real_distribution<float> u(0.0f, 1.0f), uw(0.3f, 40.0f);
+  int beyond = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    ClipConfig cfg;
+    cfg.depth_near = double(u(rng));
+    cfg.depth_far = double(u(rng));
+    cfg.clip_depth = trial % 2 ? ClipDepth::ZeroToOne : ClipDepth::NegOneToOne;
+    const float lo = float(std::min(cfg.depth_near, cfg.depth_far));
+    const float hi = float(std::max(cfg.depth_near, cfg.depth_far));
+    const float w = uw(rng);
+    const float zn = trial % 4 < 2 ? 1.0f : (cfg.clip_depth == ClipDepth::ZeroToOne ? 0.0f : -1.0f);
+    const ClipVertex on = cv(0.0, 0.0, double(zn * w), double(w));
+    const float z = to_window(cfg, on, 0).z;
+    if (z >= lo && z <= hi) continue;
+    ++beyond;
+    std::vector<WindowTriangle> out;
+    ClipStats st;
+    const ClipOutcome o = clip_triangle(
+        cfg, tri(on, cv(0.5 * w, 0.0, 0.0, double(w)), cv(0.0, 0.5 * w, 0.0, double(w))), out, st);
+    ASSERT_EQ(o, ClipOutcome::Accepted);
+    ASSERT_EQ(out.size(), 1u);
+    for (const WindowVertex& v : out[0].v) {
+      ASSERT_GE(v.z, lo) << "depth range [" << cfg.depth_near << ", " << cfg.depth_far << "]";
+      ASSERT_LE(v.z, hi) << "depth range [" << cfg.depth_near << ", " << cfg.depth_far << "]";
+    }
+  }
+  std::cout << "[clip] window depths rounded beyond the depth range: " << beyond
+            << " of 20000 vertices on the near or far plane\n";
+  EXPECT_GT(beyond, 0);
 }
 
 TEST(Clip, RandomTrianglesAgainstTheFloat64Oracle) {

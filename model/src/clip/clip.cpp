@@ -235,6 +235,30 @@ ClipOutcome clip_triangle_t(const ClipConfig& cfg, const ClipTriangleT<Real>& tr
   const unsigned any_out =
       clip_outcode(pl, tri.v[0]) | clip_outcode(pl, tri.v[1]) | clip_outcode(pl, tri.v[2]);
 
+  // The clip planes bound x_w, y_w and z_w up to FP32 rounding; the clamps make the bounds
+  // exact (they move a coordinate by a few ulps of the quotient, see docs/vertex-clip.md).
+  const Real band = Real(std::ldexp(1.0, cfg.guard_band_bits) - 1);
+  const Real zlo = Real(std::min(cfg.depth_near, cfg.depth_far));
+  const Real zhi = Real(std::max(cfg.depth_near, cfg.depth_far));
+  auto window = [&](const ClipVertexT<Real>& v) {
+    WindowVertexT<Real> w = to_window_t(cfg, v, na);
+    w.x = std::clamp(w.x, -band, band);
+    w.y = std::clamp(w.y, -band, band);
+    w.z = std::clamp(w.z, zlo, zhi);
+    return w;
+  };
+  if (any_out == 0) {  // inside every plane: the triangle itself (no polygon copies)
+    ++stats.trivially_accepted;
+    WindowTriangleT<Real>& t = out.emplace_back();
+    for (int i = 0; i < 3; ++i)
+      t.v[std::size_t(i)] = window(tri.v[std::size_t(i)]);
+    t.num_attributes = na;
+    t.id = tri.id;
+    t.flat_rgba = tri.flat_rgba;
+    ++stats.triangles_out;
+    return ClipOutcome::Accepted;
+  }
+
   Polygon<Real> a, b;
   a.n = 3;
   for (int i = 0; i < 3; ++i)
@@ -250,21 +274,11 @@ ClipOutcome clip_triangle_t(const ClipConfig& cfg, const ClipTriangleT<Real>& tr
     ++stats.culled;
     return ClipOutcome::Culled;
   }
-  const ClipOutcome outcome = any_out == 0 ? ClipOutcome::Accepted : ClipOutcome::Clipped;
-  ++(outcome == ClipOutcome::Accepted ? stats.trivially_accepted : stats.clipped);
-
-  // The clip planes bound x_w, y_w and z_w up to FP32 rounding; the clamps make the bounds
-  // exact (they move a coordinate by a few ulps of the quotient, see docs/vertex-clip.md).
-  const Real band = Real(std::ldexp(1.0, cfg.guard_band_bits) - 1);
-  const Real zlo = Real(std::min(cfg.depth_near, cfg.depth_far));
-  const Real zhi = Real(std::max(cfg.depth_near, cfg.depth_far));
+  const ClipOutcome outcome = ClipOutcome::Clipped;
+  ++stats.clipped;
   std::array<WindowVertexT<Real>, 3 + kNumPlanes> win;
-  for (int i = 0; i < cur->n; ++i) {
-    win[i] = to_window_t(cfg, cur->v[i], na);
-    win[i].x = std::clamp(win[i].x, -band, band);
-    win[i].y = std::clamp(win[i].y, -band, band);
-    win[i].z = std::clamp(win[i].z, zlo, zhi);
-  }
+  for (int i = 0; i < cur->n; ++i)
+    win[i] = window(cur->v[i]);
   for (int i = 1; i + 1 < cur->n; ++i) {
     WindowTriangleT<Real> t;
     t.v = {win[0], win[i], win[i + 1]};
