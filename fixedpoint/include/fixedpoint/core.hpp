@@ -450,6 +450,23 @@ namespace detail {
 }  // namespace detail
 
 inline i128 from_double(double v, int frac, Quant q) {
+  // The common case in double arithmetic, the same integers: v * 2^frac for 0 <= frac <= 1023
+  // is exact (a power-of-two scale; an overflow gives inf, a NaN stays NaN: both fail the test
+  // below), and where |v * 2^frac| < 2^52 the addition of 2^52 rounds it half to even (the
+  // sum's spacing is 1, the subtraction exact; a fused multiply-add changes nothing, the product
+  // being exact), and the conversion to int64 truncates toward zero, which the floor corrects.
+  if ((q == Quant::RndConv || q == Quant::Trn) && frac >= 0 && frac <= 1023) {
+    const double x = v * std::bit_cast<double>(std::uint64_t(1023 + frac) << 52);
+    constexpr double k52 = 4503599627370496.0;  // 2^52
+    if (std::fabs(x) < k52) {
+      if (q == Quant::RndConv) {
+        const double c = std::copysign(k52, x);
+        return i128(static_cast<std::int64_t>((x + c) - c));
+      }
+      const std::int64_t t = static_cast<std::int64_t>(x);
+      return i128(t - (double(t) > x ? 1 : 0));
+    }
+  }
   if (!std::isfinite(v)) detail::throw_non_finite(v);
   const ExactDouble d = decompose(v);
   if (d.mant == 0) return 0;
