@@ -105,9 +105,15 @@ TEST(CubeFaces, ProjectionEqualsTheLibraryFormula) {
         const float qs = std::fmin(std::fmax(a.sc_sign * r[std::size_t(a.sc)] / ma, -lim), lim);
         const float qt = std::fmin(std::fmax(a.tc_sign * r[std::size_t(a.tc)] / ma, -lim), lim);
         ASSERT_TRUE(got.valid);
-        ASSERT_EQ(got.s, library_fixed(0.5f * qs + 0.5f, cf))
+        // s15.CF holds |s|, |t| <= 2^13 + 1/2 only for CF <= 17 (a direction far off the forced
+        // face at a larger CF does not fit int32: not compared, the conversion being undefined).
+        const float s = 0.5f * qs + 0.5f, t = 0.5f - 0.5f * qt;
+        if (std::fabs(std::ldexp(double(s), cf)) >= 0x1p31 ||
+            std::fabs(std::ldexp(double(t), cf)) >= 0x1p31)
+          continue;
+        ASSERT_EQ(got.s, library_fixed(s, cf))
             << "CF " << cf << " face " << f << " r " << r[0] << " " << r[1] << " " << r[2];
-        ASSERT_EQ(got.t, library_fixed(0.5f - 0.5f * qt, cf))
+        ASSERT_EQ(got.t, library_fixed(t, cf))
             << "CF " << cf << " face " << f << " r " << r[0] << " " << r[1] << " " << r[2];
         ++compared;
       }

@@ -53,7 +53,8 @@ float round_half_even(float x) {
 }
 std::int32_t to_fixed(float v, int cf) {
   // v * 2^CF is exact in binary32 (a power-of-two scale, CF <= 24, |v| <= 2^13 + 1/2: no
-  // overflow), as ldexp(v, CF) is; round half to even.
+  // overflow), as ldexp(v, CF) is; round half to even. (The int32 holds it for CF <= 17; a
+  // larger CF with a direction far off a forced face does not fit, as before this form.)
   return std::int32_t(round_half_even(v * float(std::int32_t(1) << cf)));
 }
 
