@@ -447,9 +447,25 @@ namespace detail {
   throw std::domain_error(std::string("fixed-point conversion of a non-finite value: ") +
                           (std::isnan(v) ? "NaN" : (v > 0 ? "+Inf" : "-Inf")));
 }
+
+// from_double's general form, from v's binary value (out of line: the fast form below is inlined).
+[[gnu::noinline]] inline i128 from_double_exact(double v, int frac, Quant q) {
+  if (!std::isfinite(v)) throw_non_finite(v);
+  const ExactDouble d = decompose(v);
+  if (d.mant == 0) return 0;
+  const int sh = d.exp + frac;  // value * 2^frac = mant * 2^sh
+  if (sh <= 0) return round_shift(i128(d.mant), -sh, q);
+  if (bit_length(magnitude(d.mant)) + sh > 127) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", v);
+    throw OverflowError(std::string("fixed-point conversion: ") + text + " * 2^" +
+                        std::to_string(frac) + " exceeds 127 bits");
+  }
+  return static_cast<i128>(static_cast<u128>(i128(d.mant)) << sh);
+}
 }  // namespace detail
 
-inline i128 from_double(double v, int frac, Quant q) {
+[[gnu::always_inline]] inline i128 from_double(double v, int frac, Quant q) {
   // The common case in double arithmetic, the same integers: v * 2^frac for 0 <= frac <= 1023
   // is exact (a power-of-two scale; an overflow gives inf, a NaN stays NaN: both fail the test
   // below), and where |v * 2^frac| < 2^52 the addition of 2^52 rounds it half to even (the
@@ -467,18 +483,7 @@ inline i128 from_double(double v, int frac, Quant q) {
       return i128(t - (double(t) > x ? 1 : 0));
     }
   }
-  if (!std::isfinite(v)) detail::throw_non_finite(v);
-  const ExactDouble d = decompose(v);
-  if (d.mant == 0) return 0;
-  const int sh = d.exp + frac;  // value * 2^frac = mant * 2^sh
-  if (sh <= 0) return round_shift(i128(d.mant), -sh, q);
-  if (bit_length(magnitude(d.mant)) + sh > 127) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.17g", v);
-    throw OverflowError(std::string("fixed-point conversion: ") + text + " * 2^" +
-                        std::to_string(frac) + " exceeds 127 bits");
-  }
-  return static_cast<i128>(static_cast<u128>(i128(d.mant)) << sh);
+  return detail::from_double_exact(v, frac, q);
 }
 
 inline i128 from_double(double v, const Format& f, const char* what) {

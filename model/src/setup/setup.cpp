@@ -7,6 +7,7 @@
 #include "fxr/setup/setup.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "fxr/depth/depth.hpp"
@@ -67,21 +68,16 @@ std::int64_t ceil_shift(std::int64_t v, int k) {
 }
 
 // An attribute as s15.AF (a format fixed at run time by precision.attr_frac_bits, 4..16): round
-// half to even from its exact binary value, saturate. NaN maps to 0, infinities saturate. (The
-// same integers as fxp::from_double(v, s15.AF with RndConv and Sat), without its 128-bit
-// generality, which was a tenth of fx-bump-displace's render: v * 2^AF is exact in double (a
-// float's 24 bits, scaled by a power of two, far from double's range); below 2^52 in magnitude
-// the addition of 2^52 rounds it half to even (the sum's spacing is 1, the subtraction exact);
-// beyond that it saturates either way. tests/setup compares the two.)
+// half to even from its exact binary value, saturate. NaN maps to 0, infinities saturate. The
+// saturation bounds are integers in units of 2^-AF, so clamping v to them first and then
+// rounding (fxp::from_double's fast path: an exact double scale) is rounding then clamping: the
+// same integers as fxp::from_double(v, s15.AF with RndConv and Sat), whose general form was a
+// tenth of fx-bump-displace's render; tests/setup compares the two.
 std::int32_t attribute_fixed(float v, int AF) {
   if (std::isnan(v)) return 0;
-  const double top = double(std::int64_t(1) << (15 + AF));  // s15.AF: [-top, top - 1] in units
-  double x = double(v) * double(std::int64_t(1) << AF);
-  constexpr double k52 = 4503599627370496.0;  // 2^52
-  if (!(std::fabs(x) < k52)) return x > 0 ? std::int32_t(top - 1) : std::int32_t(-top);
-  const double c = std::copysign(k52, x);
-  x = (x + c) - c;
-  return std::int32_t(std::clamp(x, -top, top - 1));
+  const double ulp = std::bit_cast<double>(std::uint64_t(1023 - AF) << 52);  // 2^-AF
+  const double c = std::clamp(double(v), -32768.0, 32768.0 - ulp);
+  return std::int32_t(fxp::from_double(c, AF, fxp::Quant::RndConv));
 }
 
 // Block-normalized 1/w: the largest of the three scaled into [2^(QF-1), 2^QF), the others by the

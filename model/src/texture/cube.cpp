@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "filter.hpp"
+#include "fixedpoint/core.hpp"
 #include "fxr/texture/texture.hpp"
 
 namespace fxr {
@@ -37,25 +38,18 @@ constexpr std::array<FaceAxes, 6> kAxes{{
 }};
 
 // The FP32 steps below without library calls (on baseline x86-64 fminf, fmaxf, ldexpf and
-// nearbyintf are each a call), each giving the very value of the call it replaces:
+// nearbyintf are each a call), each giving the very value of the call it replaces.
 // fmin(fmax(x, -lim), lim): x within [-lim, lim] (either zero kept), beyond it the bound, NaN
 // -lim (fmax returns its other operand).
 float clamp_lim(float x, float lim) {
   return x > lim ? lim : (x >= -lim ? x : -lim);
 }
-// nearbyint(x) in the default rounding mode, as the integer it converts to: |x| < 2^23 is
-// rounded half to even by the addition of 2^23 (the sum's spacing is 1; the subtraction is
-// exact), a larger |x| is an integer already. (A -0 result may come out as +0: the same int.)
-float round_half_even(float x) {
-  if (!(std::fabs(x) < 8388608.0f)) return x;
-  const float c = std::copysign(8388608.0f, x);
-  return (x + c) - c;
-}
+// nearbyint(ldexp(v, CF)): v * 2^CF is exact in binary32 (a power-of-two scale, CF <= 24,
+// |v| <= 2^13 + 1/2: no overflow) as in double, so this is the round half to even of v's exact
+// value that fxp::from_double forms. (The int32 holds it for CF <= 17; a larger CF with a
+// direction far off a forced face does not fit.)
 std::int32_t to_fixed(float v, int cf) {
-  // v * 2^CF is exact in binary32 (a power-of-two scale, CF <= 24, |v| <= 2^13 + 1/2: no
-  // overflow), as ldexp(v, CF) is; round half to even. (The int32 holds it for CF <= 17; a
-  // larger CF with a direction far off a forced face does not fit, as before this form.)
-  return std::int32_t(round_half_even(v * float(std::int32_t(1) << cf)));
+  return std::int32_t(fxp::from_double(double(v), cf, fxp::Quant::RndConv));
 }
 
 CubeCoord project(CubeFace face, const std::array<float, 3>& r, const TexturePrecision& p) {
