@@ -283,12 +283,15 @@ void sample_cube_quad(const CubeMap& cube, const SamplerConfig& cfg,
   const std::int32_t lod =
       ok ? quad_lod(ref_tex, cfg.precision, ps, pt)
          : std::int32_t((ref_tex.num_levels() - 1) << cfg.precision.lod_frac_bits);
+  // The faces' pyramids are alike (from_faces): one plan of levels for the quad.
+  const texture_detail::LevelPlan pl =
+      texture_detail::plan_levels(CubeTexels(cube, rc.face, cfg.seamless, sink), cfg, lod);
   for (std::size_t i = 0; i < 4; ++i) {
     if (!(live_mask & (1u << i))) continue;
     const CubeCoord c = cube_face_coords(dir[i][0], dir[i][1], dir[i][2], cfg.precision);
     ++stats.cube_faces[std::size_t(c.face)];
-    rgba_out[i] = texture_detail::sample_one(CubeTexels(cube, c.face, cfg.seamless, sink), cfg, c.s,
-                                             c.t, lod, stats);
+    rgba_out[i] = texture_detail::sample_planned(CubeTexels(cube, c.face, cfg.seamless, sink), cfg,
+                                                 pl, c.s, c.t, stats);
   }
 }
 

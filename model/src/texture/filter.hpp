@@ -32,8 +32,9 @@ inline std::int64_t rnd_shift(std::int64_t x, int n) {
 using Sum = std::array<std::int64_t, 4>;
 
 template <class Texels>
-Sum filter_level(const Texels& tx, const TexturePrecision& p, Filter f, int level, std::int32_t s,
-                 std::int32_t t, TextureStats& stats) {
+[[gnu::always_inline]] inline Sum filter_level(const Texels& tx, const TexturePrecision& p,
+                                               Filter f, int level, std::int32_t s, std::int32_t t,
+                                               TextureStats& stats) {
   const MipLevel& l = tx.level(level);
   const int cf = p.coord_frac_bits;
   const int sb = p.subtexel_bits;
@@ -68,47 +69,79 @@ Sum filter_level(const Texels& tx, const TexturePrecision& p, Filter f, int leve
   return out;
 }
 
+// The levels a sample at λ reads, which depend on λ alone (one per quad for sample_quad):
+// magnification or minification, one level or two blended by δ = frac(λ) (u0.LF).
+struct LevelPlan {
+  bool magnified = false;
+  Filter filter = Filter::Nearest;
+  int level = 0;
+  bool blend = false;  // trilinear: level and level + 1, weights 1 - δ and δ
+  std::int64_t delta = 0;
+  int shift = 0;  // of the final rounding
+};
+
 template <class Texels>
-Texel sample_one(const Texels& tx, const SamplerConfig& cfg, std::int32_t s, std::int32_t t,
-                 std::int32_t lod, TextureStats& stats) {
+LevelPlan plan_levels(const Texels& tx, const SamplerConfig& cfg, std::int32_t lod) {
   const TexturePrecision& p = cfg.precision;
   const int sb = p.subtexel_bits;
   const int lf = p.lod_frac_bits;
-  ++stats.samples;
-  Texel res{};
-  auto finish = [&](const Sum& sum, int shift) {
-    for (std::size_t ch = 0; ch < 4; ++ch)
-      res[ch] = std::uint8_t(std::min<std::int64_t>(rnd_shift(sum[ch], shift), 255));
-    return res;
-  };
+  LevelPlan pl;
+  pl.shift = 2 * sb;
   if (lod <= 0) {  // magnification (Vulkan: λ <= 0)
-    ++stats.magnified;
-    return finish(filter_level(tx, p, cfg.mag, 0, s, t, stats), 2 * sb);
+    pl.magnified = true;
+    pl.filter = cfg.mag;
+    return pl;
   }
-  ++stats.minified;
+  pl.filter = cfg.min;
   const int q = tx.num_levels() - 1;
   const std::int64_t one = std::int64_t(1) << lf;
-  if (cfg.mip == MipFilter::None || q == 0)
-    return finish(filter_level(tx, p, cfg.min, 0, s, t, stats), 2 * sb);
+  if (cfg.mip == MipFilter::None || q == 0) return pl;
   if (cfg.mip == MipFilter::Nearest) {
     // d = ceil(λ + 1/2) − 1 = ceil((2λq + 2^LF) / 2^(LF+1)) − 1, clamped to q.
     const std::int64_t num = 2 * std::int64_t(lod) + one, den = 2 * one;
-    const std::int64_t d = std::min<std::int64_t>((num + den - 1) / den - 1, q);
-    return finish(filter_level(tx, p, cfg.min, int(d), s, t, stats), 2 * sb);
+    pl.level = int(std::min<std::int64_t>((num + den - 1) / den - 1, q));
+    return pl;
   }
   // Linear: d_lo = floor(λ), δ = frac(λ) as u0.LF; λ >= q uses level q alone.
-  if (std::int64_t(lod) >= std::int64_t(q) * one)
-    return finish(filter_level(tx, p, cfg.min, q, s, t, stats), 2 * sb);
-  const int d = int(lod >> lf);
-  const std::int64_t delta = lod & (one - 1);
-  const Sum s0 = filter_level(tx, p, cfg.min, d, s, t, stats);
-  if (delta == 0) return finish(s0, 2 * sb);
-  ++stats.trilinear;
-  const Sum s1 = filter_level(tx, p, cfg.min, d + 1, s, t, stats);
-  Sum blend{};
+  if (std::int64_t(lod) >= std::int64_t(q) * one) {
+    pl.level = q;
+    return pl;
+  }
+  pl.level = int(lod >> lf);
+  pl.delta = lod & (one - 1);
+  if (pl.delta != 0) {
+    pl.blend = true;
+    pl.shift = 2 * sb + lf;
+  }
+  return pl;
+}
+
+// One sample at (s, t) with the levels of `pl` (plan_levels of its λ).
+template <class Texels>
+[[gnu::always_inline]] inline Texel sample_planned(const Texels& tx, const SamplerConfig& cfg,
+                                                   const LevelPlan& pl, std::int32_t s,
+                                                   std::int32_t t, TextureStats& stats) {
+  const TexturePrecision& p = cfg.precision;
+  ++stats.samples;
+  ++(pl.magnified ? stats.magnified : stats.minified);
+  Sum sum = filter_level(tx, p, pl.filter, pl.level, s, t, stats);
+  if (pl.blend) {
+    ++stats.trilinear;
+    const Sum s1 = filter_level(tx, p, pl.filter, pl.level + 1, s, t, stats);
+    const std::int64_t one = std::int64_t(1) << p.lod_frac_bits;
+    for (std::size_t ch = 0; ch < 4; ++ch)
+      sum[ch] = (one - pl.delta) * sum[ch] + pl.delta * s1[ch];
+  }
+  Texel res{};
   for (std::size_t ch = 0; ch < 4; ++ch)
-    blend[ch] = (one - delta) * s0[ch] + delta * s1[ch];
-  return finish(blend, 2 * sb + lf);
+    res[ch] = std::uint8_t(std::min<std::int64_t>(rnd_shift(sum[ch], pl.shift), 255));
+  return res;
+}
+
+template <class Texels>
+Texel sample_one(const Texels& tx, const SamplerConfig& cfg, std::int32_t s, std::int32_t t,
+                 std::int32_t lod, TextureStats& stats) {
+  return sample_planned(tx, cfg, plan_levels(tx, cfg, lod), s, t, stats);
 }
 
 }  // namespace fxr::texture_detail

@@ -24,14 +24,14 @@ bool is_pow2(int v) {
 
 // i mod n in [0, n), n > 0: a mask where n is a power of two (every mipmapped level, and most
 // textures), which in two's complement is the same residue as the division's.
-std::int64_t floor_mod(std::int64_t i, std::int64_t n) {
+[[gnu::always_inline]] inline std::int64_t floor_mod(std::int64_t i, std::int64_t n) {
   if ((n & (n - 1)) == 0) return i & (n - 1);
   const std::int64_t m = i % n;
   return m < 0 ? m + n : m;
 }
 
 // Vulkan §"Wrapping Operation" on an integer texel coordinate.
-int wrap_coord(Wrap w, std::int64_t i, int size) {
+[[gnu::always_inline]] inline int wrap_coord(Wrap w, std::int64_t i, int size) {
   switch (w) {
     case Wrap::Repeat:
       return int(floor_mod(i, size));
@@ -57,13 +57,14 @@ class PlaneTexels {
       : tex_(tex), ws_(cfg.wrap_s), wt_(cfg.wrap_t), sink_(sink) {}
   int num_levels() const { return tex_.num_levels(); }
   const MipLevel& level(int k) const { return tex_.level(k); }
-  Texel nearest(int k, std::int64_t i, std::int64_t j) const {
+  [[gnu::always_inline]] Texel nearest(int k, std::int64_t i, std::int64_t j) const {
     const MipLevel& l = tex_.level(k);
     const int x = wrap_coord(ws_, i, l.width), y = wrap_coord(wt_, j, l.height);
     if (sink_) sink_->texel(tex_, k, x, y);
     return tex_.texel(k, x, y);
   }
-  int bilinear(int k, std::int64_t i0, std::int64_t j0, std::array<Texel, 4>& c) const {
+  [[gnu::always_inline]] int bilinear(int k, std::int64_t i0, std::int64_t j0,
+                                      std::array<Texel, 4>& c) const {
     const MipLevel& l = tex_.level(k);
     const int x0 = wrap_coord(ws_, i0, l.width), x1 = wrap_coord(ws_, i0 + 1, l.width);
     const int y0 = wrap_coord(wt_, j0, l.height), y1 = wrap_coord(wt_, j0 + 1, l.height);
@@ -183,10 +184,10 @@ std::int32_t log2_fixed(u128 q, int frac_bits) {
   std::int64_t r = std::int64_t(msb) << frac_bits;
   for (int i = frac_bits - 1; i >= 0; --i) {
     m = std::uint64_t((u128(m) * m) >> 62);  // m^2 / 2^62 in [2^62, 2^64), truncated
-    if (m >= (std::uint64_t(1) << 63)) {
-      r |= std::int64_t(1) << i;
-      m >>= 1;
-    }
+    // m >= 2^63: bit i is set and m halved (without a branch: the bits are data).
+    const std::uint64_t top = m >> 63;
+    r |= std::int64_t(top) << i;
+    m >>= top;
   }
   return std::int32_t(r);
 }
@@ -221,11 +222,12 @@ void sample_quad(const Texture& tex, const SamplerConfig& cfg, const std::array<
   rgba_out = {};
   if ((live_mask & 0xF) == 0 || tex.empty()) return;
   ++stats.quads;
-  const std::int32_t lod = quad_lod(tex, cfg.precision, s, t);
+  const PlaneTexels tx(tex, cfg, sink);
+  const texture_detail::LevelPlan pl =
+      texture_detail::plan_levels(tx, cfg, quad_lod(tex, cfg.precision, s, t));
   for (std::size_t i = 0; i < 4; ++i)
     if (live_mask & (1u << i))
-      rgba_out[i] =
-          texture_detail::sample_one(PlaneTexels(tex, cfg, sink), cfg, s[i], t[i], lod, stats);
+      rgba_out[i] = texture_detail::sample_planned(tx, cfg, pl, s[i], t[i], stats);
 }
 
 Texel sample_lod(const Texture& tex, const SamplerConfig& cfg, std::int32_t s, std::int32_t t,
