@@ -24,7 +24,9 @@ std::uint8_t unorm8(float c) {
   const float x = c * 255.0f;  // in (0, 255]: its integer part is exact in an int
   const int fl = int(x);       // = floor(x), x > 0
   const float rem = x - float(fl);
-  return std::uint8_t(rem > 0.5f || (rem == 0.5f && (fl & 1)) ? fl + 1 : fl);
+  // Round half to even; `|` and `&`, not `||` and `&&`: the fraction is data (no branch).
+  const int up = int(rem > 0.5f) | (int(rem == 0.5f) & fl);
+  return std::uint8_t(fl + (up & 1));
 }
 
 glm::vec4 texel_f(const Texel& t) {
