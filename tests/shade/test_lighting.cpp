@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
 
 #include "common/seed.hpp"
 #include "fxr/lighting/lighting.hpp"
+#include "fxr/lighting/lighting_quad.hpp"
 #include "fxr/scene/effects.hpp"
 
 namespace fxr {
@@ -117,6 +120,110 @@ TEST(Lighting, MatchesFloat64EquationRandom) {
     EXPECT_EQ(st.evaluations, 1u);
     EXPECT_EQ(st.light_terms, std::uint64_t(nl));
   }
+}
+
+// illuminate_quad is illuminate() per pixel, bit for bit: random environments with every light
+// type and attenuation, Phong and Blinn, k_s zero or not, shininess 0, visibilities (0, 1,
+// partial), and the degenerate cases of the scalar form's branches (P on the eye or on a light,
+// zero and non-finite normals, back-facing lights, spot cones), in random live masks.
+TEST(Lighting, QuadFormIsTheScalarFormBitForBit) {
+  std::mt19937_64 rng(test::test_seed(20261224));
+  std::uniform_real_distribution<float> u(-1, 1), u01(0, 1);
+  auto vec = [&](float s) { return glm::vec3(u(rng), u(rng), u(rng)) * s; };
+  auto bits = [](float f) {
+    std::uint32_t b;
+    std::memcpy(&b, &f, 4);
+    return b;
+  };
+  const float inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  int compared = 0, specular_pows = 0;
+  for (int iter = 0; iter < 4000; ++iter) {
+    LightingEnv env;
+    env.ambient = glm::vec3(u01(rng), u01(rng), u01(rng)) * 0.3f;
+    env.eye = vec(6);
+    const int nl = int(rng() % 4);
+    for (int i = 0; i < nl; ++i) {
+      ShadeLight l;
+      l.type = LightType(rng() % 3);
+      l.position = vec(5);
+      l.to_light = glm::normalize(vec(1) + glm::vec3(0, 0, 0.01f));
+      l.spot_dir = glm::normalize(vec(1) + glm::vec3(0.01f, 0, 0));
+      l.intensity = glm::vec3(u01(rng), u01(rng), u01(rng)) * (rng() % 2 ? 1.0f : 60.0f);
+      l.attenuation = l.type == LightType::Directional ? Attenuation::None : Attenuation(rng() % 3);
+      l.c0 = 1 + u01(rng);
+      l.c1 = u01(rng);
+      l.c2 = u01(rng);
+      l.cos_cutoff = u(rng);
+      l.spot_exponent = float(rng() % 3) * 4.0f;
+      env.lights.push_back(l);
+    }
+    QuadMaterial qm;
+    qm.ks = rng() % 4 == 0 ? glm::vec3(0) : glm::vec3(u01(rng), u01(rng), u01(rng));
+    qm.shininess = rng() % 8 == 0 ? 0.0f : float(1 + rng() % 80);
+    qm.blinn = rng() % 2 == 0;
+    std::array<glm::vec3, 4> P{}, N{};
+    std::vector<float> vis(4 * std::size_t(nl));
+    for (int p = 0; p < 4; ++p) {
+      qm.ka[std::size_t(p)] = glm::vec3(u01(rng), u01(rng), u01(rng));
+      qm.kd[std::size_t(p)] = glm::vec3(u01(rng), u01(rng), u01(rng));
+      P[std::size_t(p)] = vec(3);
+      N[std::size_t(p)] = glm::normalize(vec(1) + glm::vec3(0, 0.01f, 0));
+      switch (rng() % 12) {
+        case 0:
+          P[std::size_t(p)] = env.eye;
+          break;  // V undefined: (0, 0, 1)
+        case 1:
+          if (nl > 0) P[std::size_t(p)] = env.lights[0].position;  // L undefined: (0, 0, 1)
+          break;
+        case 2:
+          N[std::size_t(p)] = glm::vec3(0);
+          break;
+        case 3:
+          N[std::size_t(p)] = glm::vec3(nan, 0, 1);
+          break;
+        case 4:
+          N[std::size_t(p)] = glm::vec3(inf, 0, 0);
+          break;
+        default:
+          break;
+      }
+      for (int i = 0; i < nl; ++i) {
+        const int k = int(rng() % 4);
+        vis[std::size_t(p * nl + i)] = k == 0 ? 0.0f : (k == 1 ? u01(rng) : 1.0f);
+      }
+    }
+    const bool with_vis = nl > 0 && rng() % 2 == 0;
+    const unsigned live = unsigned(rng() % 16);
+    LightingStats sq, ss;
+    std::array<glm::vec3, 4> out{};
+    out.fill(glm::vec3(-7));
+    illuminate_quad(env, qm, P, N, with_vis ? vis.data() : nullptr, live, out, sq);
+    for (int p = 0; p < 4; ++p) {
+      if (!(live & (1u << p))) {
+        EXPECT_EQ(out[std::size_t(p)], glm::vec3(-7)) << "a pixel outside the mask written";
+        continue;
+      }
+      ShadeMaterial m;
+      m.ka = qm.ka[std::size_t(p)];
+      m.kd = qm.kd[std::size_t(p)];
+      m.ks = qm.ks;
+      m.shininess = qm.shininess;
+      m.blinn = qm.blinn;
+      const glm::vec3 want = illuminate(env, m, P[std::size_t(p)], N[std::size_t(p)],
+                                        with_vis ? vis.data() + std::size_t(p * nl) : nullptr, ss);
+      for (int c = 0; c < 3; ++c)
+        ASSERT_EQ(bits(out[std::size_t(p)][c]), bits(want[c]))
+            << "iteration " << iter << " pixel " << p << " channel " << c << ": "
+            << out[std::size_t(p)][c] << " against " << want[c];
+      ++compared;
+      if (qm.ks != glm::vec3(0) && want != env.ambient * m.ka) ++specular_pows;
+    }
+    EXPECT_EQ(sq.evaluations, ss.evaluations);
+    EXPECT_EQ(sq.light_terms, ss.light_terms);
+  }
+  EXPECT_GT(compared, 6000);
+  EXPECT_GT(specular_pows, 1000);
 }
 
 TEST(Lighting, LegacyLightIsTheOldFormula) {

@@ -11,8 +11,10 @@
 //   environment R = 2 (N.V) N - V, V = normalize(eye - P); c = (1 - r) c + r env(R)
 //   skybox      c = env(P - eye)
 //   output      round half to even of clamp(c, 0, 1) * 255 per channel.
+#include <algorithm>
 #include <cmath>
 
+#include "fxr/lighting/lighting_quad.hpp"
 #include "program.hpp"
 
 namespace fxr {
@@ -216,37 +218,47 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
       if (live & (1u << p)) c[p] = texel_f(tx[std::size_t(p)]);
     st.skybox_fragments += std::uint64_t(__builtin_popcount(live));
   } else {
-    std::vector<float>& vis = vis_;
-    vis.assign(s_.shadows.size(), 1.0f);
-    for (int p = 0; p < 4; ++p) {
-      if (!(live & (1u << p))) continue;
-      const glm::vec4 k = base[p] * texc[p];
-      if (s_.effects.fragment_lighting()) {
-        ShadeMaterial m = s_.material;
-        if (L.color >= 0) m.ka = m.kd = glm::vec3(base[p]);  // vertex colours
-        if (s_.material_ka_set) m.ka = s_.material.ka;
-        if (s_.material_kd_set) m.kd = s_.material.kd;
-        m.ka *= glm::vec3(texc[p]);
-        m.kd *= glm::vec3(texc[p]);
-        const float* v = nullptr;
-        if (!s_.shadows.empty()) {
-          for (std::size_t i = 0; i < s_.shadows.size(); ++i) {
-            vis[i] = 1.0f;
-            if (s_.shadows[i])
-              vis[i] = float(s_.shadows[i]->visibility(P[p], N[p], st.shadow,
-                                                       rec ? &shadow_taps_[i] : nullptr)) /
-                       float(kShadowVisibilityOne);
-            else if (!s_.cube_shadows.empty() && s_.cube_shadows[i])
-              vis[i] = float(s_.cube_shadows[i]->visibility(P[p], N[p], st.shadow,
-                                                            rec ? &shadow_taps_[i] : nullptr)) /
-                       float(kShadowVisibilityOne);
-          }
-          v = vis.data();
+    if (s_.effects.fragment_lighting()) {
+      // Per pixel its material and its lights' visibility (the shadow look-ups in pixel order,
+      // then light order, as one illuminate() per pixel made them), then the four pixels'
+      // lighting at once (illuminate_quad: illuminate()'s results).
+      QuadMaterial qm;
+      qm.ks = s_.material.ks;
+      qm.shininess = s_.material.shininess;
+      qm.blinn = s_.material.blinn;
+      // One visibility per light (s_.shadows has an entry per light, null where it casts
+      // none), pixel p's at vis[p * lights + i].
+      const std::size_t nl = s_.env.lights.size(), ns = std::min(s_.shadows.size(), nl);
+      std::vector<float>& vis = vis_;
+      vis.assign(4 * nl, 1.0f);
+      for (int p = 0; p < 4; ++p) {
+        if (!(live & (1u << p))) continue;
+        glm::vec3 ka = s_.material.ka, kd = s_.material.kd;
+        if (L.color >= 0) ka = kd = glm::vec3(base[p]);  // vertex colours
+        if (s_.material_ka_set) ka = s_.material.ka;
+        if (s_.material_kd_set) kd = s_.material.kd;
+        qm.ka[std::size_t(p)] = ka * glm::vec3(texc[p]);
+        qm.kd[std::size_t(p)] = kd * glm::vec3(texc[p]);
+        float* v = vis.data() + std::size_t(p) * nl;
+        for (std::size_t i = 0; i < ns; ++i) {
+          if (s_.shadows[i])
+            v[i] = float(s_.shadows[i]->visibility(P[p], N[p], st.shadow,
+                                                   rec ? &shadow_taps_[i] : nullptr)) /
+                   float(kShadowVisibilityOne);
+          else if (!s_.cube_shadows.empty() && s_.cube_shadows[i])
+            v[i] = float(s_.cube_shadows[i]->visibility(P[p], N[p], st.shadow,
+                                                        rec ? &shadow_taps_[i] : nullptr)) /
+                   float(kShadowVisibilityOne);
         }
-        c[p] = glm::vec4(illuminate(s_.env, m, P[p], N[p], v, st.fragment_lighting), k.a);
-      } else {
-        c[p] = k;
       }
+      std::array<glm::vec3, 4> I{};
+      illuminate_quad(s_.env, qm, P, N, s_.shadows.empty() ? nullptr : vis.data(), live, I,
+                      st.fragment_lighting);
+      for (int p = 0; p < 4; ++p)
+        if (live & (1u << p)) c[p] = glm::vec4(I[std::size_t(p)], base[p].a * texc[p].a);
+    } else {
+      for (int p = 0; p < 4; ++p)
+        if (live & (1u << p)) c[p] = base[p] * texc[p];
     }
     if (s_.effects.environment) {
       std::array<std::array<float, 3>, 4> dir{};
