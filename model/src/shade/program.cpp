@@ -15,21 +15,11 @@
 #include <cmath>
 
 #include "fxr/lighting/lighting_quad.hpp"
+#include "fxr/shade/unorm8.hpp"
 #include "program.hpp"
 
 namespace fxr {
 namespace {
-
-std::uint8_t unorm8(float c) {
-  if (!(c > 0)) return 0;
-  if (c >= 1) return 255;
-  const float x = c * 255.0f;  // in (0, 255]: its integer part is exact in an int
-  const int fl = int(x);       // = floor(x), x > 0
-  const float rem = x - float(fl);
-  // Round half to even; `|` and `&`, not `||` and `&&`: the fraction is data (no branch).
-  const int up = int(rem > 0.5f) | (int(rem == 0.5f) & fl);
-  return std::uint8_t(fl + (up & 1));
-}
 
 glm::vec4 texel_f(const Texel& t) {
   return glm::vec4(t[0], t[1], t[2], t[3]) * (1.0f / 255.0f);
@@ -279,11 +269,8 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
       st.environment_fragments += std::uint64_t(__builtin_popcount(live));
     }
   }
-  for (int p = 0; p < 4; ++p) {
-    if (!(live & (1u << p))) continue;
-    for (int i = 0; i < 4; ++i)
-      out[std::size_t(p)][std::size_t(i)] = unorm8(c[p][i]);
-  }
+  for (int p = 0; p < 4; ++p)
+    if (live & (1u << p)) out[std::size_t(p)] = unorm8_x4(c[p]);
 }
 
 }  // namespace fxr
