@@ -237,22 +237,34 @@ CubeMap CubeMap::from_cross_rgba8(int width, int height, const std::vector<Texel
   return from_faces(std::move(faces), name);
 }
 
-CubeCoord cube_face_coords(float rx, float ry, float rz, const TexturePrecision& p) {
+namespace {
+
+// The face of a direction's major axis (cube_face_coords' rule), false for a zero or non-finite
+// direction.
+bool major_face(float rx, float ry, float rz, CubeFace& face) {
   const float ax = std::fabs(rx), ay = std::fabs(ry), az = std::fabs(rz);
   if (!std::isfinite(ax) || !std::isfinite(ay) || !std::isfinite(az) ||
-      (ax == 0.0f && ay == 0.0f && az == 0.0f)) {
-    CubeCoord c;
-    c.face = CubeFace::PosZ;
-    c.s = c.t = std::int32_t(1) << (p.coord_frac_bits - 1);
-    return c;
-  }
-  CubeFace face;
+      (ax == 0.0f && ay == 0.0f && az == 0.0f))
+    return false;
   if (az >= ax && az >= ay)
     face = rz >= 0.0f ? CubeFace::PosZ : CubeFace::NegZ;
   else if (ay >= ax)
     face = ry >= 0.0f ? CubeFace::PosY : CubeFace::NegY;
   else
     face = rx >= 0.0f ? CubeFace::PosX : CubeFace::NegX;
+  return true;
+}
+
+}  // namespace
+
+CubeCoord cube_face_coords(float rx, float ry, float rz, const TexturePrecision& p) {
+  CubeFace face;
+  if (!major_face(rx, ry, rz, face)) {
+    CubeCoord c;
+    c.face = CubeFace::PosZ;
+    c.s = c.t = std::int32_t(1) << (p.coord_frac_bits - 1);
+    return c;
+  }
   return project(face, {rx, ry, rz}, p);
 }
 
@@ -266,15 +278,30 @@ void sample_cube_quad(const CubeMap& cube, const SamplerConfig& cfg,
   rgba_out = {};
   if ((live_mask & 0xF) == 0 || cube.faces[0].empty()) return;
   ++stats.quads;
+  // Each live pixel's own face and coordinates (cube_face_coords), formed once: where one of
+  // pixels 0..2 has the reference pixel's face, its projection for the LOD is the same call.
+  std::array<CubeCoord, 4> own{};
+  unsigned projected = 0;  // bit i: own[i] is project(own[i].face, dir[i]) (not the default)
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (!(live_mask & (1u << i))) continue;
+    CubeFace f;
+    if (major_face(dir[i][0], dir[i][1], dir[i][2], f)) {
+      own[i] = project(f, dir[i], cfg.precision);
+      projected |= 1u << i;
+    } else {
+      own[i] = cube_face_coords(dir[i][0], dir[i][1], dir[i][2], cfg.precision);
+    }
+  }
   int ref = 0;
   while (!(live_mask & (1u << ref)))
     ++ref;
-  const CubeCoord rc = cube_face_coords(dir[std::size_t(ref)][0], dir[std::size_t(ref)][1],
-                                        dir[std::size_t(ref)][2], cfg.precision);
+  const CubeCoord& rc = own[std::size_t(ref)];
   std::array<std::int32_t, 4> ps{}, pt{};
   bool ok = true;
   for (std::size_t i = 0; i < 3; ++i) {
-    const CubeCoord c = cube_project(rc.face, dir[i][0], dir[i][1], dir[i][2], cfg.precision);
+    const CubeCoord c = (projected & (1u << i)) && own[i].face == rc.face
+                            ? own[i]
+                            : cube_project(rc.face, dir[i][0], dir[i][1], dir[i][2], cfg.precision);
     ok = ok && c.valid;
     ps[i] = c.s;
     pt[i] = c.t;
@@ -288,7 +315,7 @@ void sample_cube_quad(const CubeMap& cube, const SamplerConfig& cfg,
       texture_detail::plan_levels(CubeTexels(cube, rc.face, cfg.seamless, sink), cfg, lod);
   for (std::size_t i = 0; i < 4; ++i) {
     if (!(live_mask & (1u << i))) continue;
-    const CubeCoord c = cube_face_coords(dir[i][0], dir[i][1], dir[i][2], cfg.precision);
+    const CubeCoord& c = own[i];
     ++stats.cube_faces[std::size_t(c.face)];
     rgba_out[i] = texture_detail::sample_planned(CubeTexels(cube, c.face, cfg.seamless, sink), cfg,
                                                  pl, c.s, c.t, stats);
