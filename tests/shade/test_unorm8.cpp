@@ -1,4 +1,4 @@
-// The fragment program's output rounding (fxr/shade/unorm8.hpp): unorm8() against an exact
+// The fragment program's output rounding (fxr/common/unorm8.hpp): unorm8() against an exact
 // oracle (the float's value as a rational, in integers), and the four-lane form against
 // unorm8() on every channel.
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include <limits>
 #include <vector>
 
-#include "fxr/shade/unorm8.hpp"
+#include "fxr/common/unorm8.hpp"
 
 namespace fxr {
 namespace {
@@ -66,11 +66,13 @@ TEST(Unorm8, FourLanesEqualTheScalarForm) {
   for (std::uint32_t b = 0; b < 0xFFFFFFFFu - 65599u; b += 65599)  // every sign and exponent
     vals.push_back(std::bit_cast<float>(b));
   for (std::size_t i = 0; i < vals.size(); ++i) {
-    const glm::vec4 c(vals[i], vals[(i * 7 + 1) % vals.size()], vals[(i * 13 + 2) % vals.size()],
-                      vals[(i * 31 + 3) % vals.size()]);
+    const std::array<float, 4> c{vals[i], vals[(i * 7 + 1) % vals.size()],
+                                 vals[(i * 13 + 2) % vals.size()],
+                                 vals[(i * 31 + 3) % vals.size()]};
     const std::array<std::uint8_t, 4> v = unorm8_x4(c);
     for (int ch = 0; ch < 4; ++ch)
-      ASSERT_EQ(v[std::size_t(ch)], unorm8(c[ch])) << "channel " << ch << " of " << c[ch];
+      ASSERT_EQ(v[std::size_t(ch)], unorm8(c[std::size_t(ch)]))
+          << "channel " << ch << " of " << c[std::size_t(ch)];
   }
 }
 

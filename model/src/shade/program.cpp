@@ -14,8 +14,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fxr/common/unorm8.hpp"
 #include "fxr/lighting/lighting_quad.hpp"
-#include "fxr/shade/unorm8.hpp"
 #include "program.hpp"
 
 namespace fxr {
@@ -270,7 +270,7 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
     }
   }
   for (int p = 0; p < 4; ++p)
-    if (live & (1u << p)) out[std::size_t(p)] = unorm8_x4(c[p]);
+    if (live & (1u << p)) out[std::size_t(p)] = unorm8_x4({c[p].x, c[p].y, c[p].z, c[p].w});
 }
 
 }  // namespace fxr

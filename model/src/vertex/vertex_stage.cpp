@@ -17,6 +17,7 @@
 // face normal (flat).
 #include <cmath>
 
+#include "fxr/common/unorm8.hpp"
 #include "fxr/lighting/lighting.hpp"
 #include "fxr/scene/effects.hpp"
 #include "fxr/vertex/vertex.hpp"
@@ -40,18 +41,6 @@ glm::vec4 shade(const glm::vec4& k, const glm::vec3& n, const LightF& light) {
   const float f = light.ambient + (1.0f - light.ambient) * ndotl;
   const glm::vec3 c = glm::vec3(k) * f * light.color;
   return {c, k.a};
-}
-
-// round-half-even(clamp(c, 0, 1) * 255), exact in float (the product is below 2^8).
-std::uint8_t to_unorm8(float c) {
-  if (!(c > 0)) return 0;  // NaN too
-  if (c >= 1) return 255;
-  const float x = c * 255.0f;
-  const float fl = std::floor(x);
-  const float rem = x - fl;  // exact
-  float r = fl;
-  if (rem > 0.5f || (rem == 0.5f && std::fmod(fl, 2.0f) != 0)) r = fl + 1;
-  return std::uint8_t(r);
 }
 
 // Per-vertex tangents along +u (object space, double): for each triangle the solution T of
@@ -151,7 +140,7 @@ void effects_object(const Scene& scene, const Object& ob, const ObjectEffects& f
                           : k;
       if (L.color < 0) {
         for (int i = 0; i < 4; ++i)
-          ct.flat_rgba[i] = to_unorm8(face_color[i]);
+          ct.flat_rgba[i] = unorm8(face_color[i]);
       }
     }
     for (int c = 0; c < 3; ++c) {
@@ -286,7 +275,7 @@ std::vector<ClipTriangleT<Real>> run_vertex_stage_t(const Scene& scene, VertexSt
         glm::vec4 col = k_of(t[0]);
         if (scene.light) col = shade(col, face_normal(), light);
         for (int i = 0; i < 4; ++i)
-          ct.flat_rgba[i] = to_unorm8(col[i]);
+          ct.flat_rgba[i] = unorm8(col[i]);
       }
       out.push_back(ct);
     }

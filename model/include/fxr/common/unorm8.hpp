@@ -1,13 +1,11 @@
-// fxr/shade/unorm8.hpp — the fragment program's output rounding (docs/effects.md): a colour
-// channel c to 8 bits, round half to even of clamp(c, 0, 1) * 255 in FP32 (NaN gives 0). The
-// scalar form and the same on a pixel's four channels in float lanes (GCC vector extensions:
-// SSE on x86-64), the same operations per lane.
+// fxr/common/unorm8.hpp — an FP32 colour channel c to 8 bits, round half to even of
+// clamp(c, 0, 1) * 255 (NaN gives 0): the vertex stage's flat colours and the fragment programs'
+// output (docs/effects.md, docs/vertex-clip.md). The scalar form and the same on four channels
+// in float lanes (GCC vector extensions: SSE on x86-64), the same operations per lane.
 #pragma once
 
 #include <array>
 #include <cstdint>
-
-#include <glm/glm.hpp>
 
 namespace fxr {
 
@@ -24,10 +22,10 @@ inline std::uint8_t unorm8(float c) {
 
 // unorm8() of each channel. The clamp comes first (c <= 0 or NaN: 0; c >= 1: 1, whose 255.0
 // has no fraction), so every lane converts a value in [0, 255] and the rest is unorm8()'s.
-inline std::array<std::uint8_t, 4> unorm8_x4(const glm::vec4& c) {
+inline std::array<std::uint8_t, 4> unorm8_x4(const std::array<float, 4>& c) {
   using F4 = float __attribute__((vector_size(16)));
   using I4 = std::int32_t __attribute__((vector_size(16)));
-  const F4 v{c.x, c.y, c.z, c.w};
+  const F4 v{c[0], c[1], c[2], c[3]};
   const F4 zero{0, 0, 0, 0}, one{1, 1, 1, 1}, half{0.5f, 0.5f, 0.5f, 0.5f};
   const F4 cc = v > zero ? (v < one ? v : one) : zero;
   const F4 x = cc * F4{255.0f, 255.0f, 255.0f, 255.0f};
