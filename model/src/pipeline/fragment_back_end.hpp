@@ -18,8 +18,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 #include <vector>
 
+#include "back_end_lanes.hpp"
 #include "fxr/depth/depth.hpp"
 #include "fxr/interp/interp.hpp"
 #include "fxr/pipeline/framebuffer.hpp"
@@ -90,6 +92,27 @@ class DepthStage {
     }
     passed += unsigned(bits(live));
     return std::uint8_t(live);
+  }
+
+  // Where depth_quad's 64-bit form applies (a narrow plane, UNORM, a truncating or half-even
+  // rounding): its operands for the fused chunk kernel (back_end_lanes.hpp), which adds its
+  // counts to tested and passed.
+  bool lanes(LaneDepth& out) const {
+    if (!eval_.narrow || cfg_.format == DepthFormat::D32F || !unorm64_ok(cfg_.rounding, eval_.frac))
+      return false;
+    out.z_org = eval_.z_org64;
+    out.step_x = eval_.step_x64;
+    out.step_y = eval_.step_y64;
+    out.lo = std::int64_t(eval_.zmin);
+    out.hi = std::int64_t(eval_.zmax);
+    out.x0 = eval_.x0;
+    out.y0 = eval_.y0;
+    out.frac = eval_.frac;
+    out.rne = cfg_.rounding == fxp::Quant::RndConv;
+    out.write = write_;
+    out.max = depth_max_value(cfg_.format);
+    out.test = test_;
+    return true;
   }
 
   std::uint64_t tested = 0, passed = 0;  // samples (written: passed when cfg.write)
@@ -191,6 +214,52 @@ class FixedColourStage {
     return n;
   }
 
+  // Whether this triangle's chunks may take the fused kernel (back_end_lanes.hpp): colour
+  // attributes, the interpolators' lanes, the planes' narrow form, the kernel's CPU.
+  bool fused() const {
+    return colour_attrs_ && interp_->vector_barycentrics() && setup_->planes.narrow &&
+           fixed_colour_lanes_cpu();
+  }
+  // A chunk of n <= kBatchQuads quads through the fused kernel, with the depth stage's part
+  // (`ld`: depth.lanes()) and counts; false (nothing done) where a quad lies outside the planes'
+  // narrow range, for the caller's chunk loop.
+  bool run_fused(const Quad* qs, int n, const LaneDepth& ld, DepthStage& depth) {
+    const BaryPlanes& p = setup_->planes;
+    for (int k = 0; k < n; ++k)
+      if (!(qs[k].x >= p.x0 && qs[k].x + 1 <= p.x1 && qs[k].y >= p.y0 && qs[k].y + 1 <= p.y1))
+        return false;
+    LanePlanes lp;
+    for (int i = 0; i < 3; ++i) {
+      lp.n_org[i] = p.n_org[i];
+      lp.dx[i] = p.dx64[i];
+      lp.dy[i] = p.dy64[i];
+    }
+    lp.x0 = p.x0;
+    lp.y0 = p.y0;
+    const LaneTargets lt{t_.coverage, t_.depth, reinterpret_cast<std::uint32_t*>(t_.color),
+                         t_.width};
+    LaneCounts c;
+    const std::uint64_t outside =
+        fixed_colour_lanes(interp_->simd_widths(), interp_->reciprocal().table().data(), ld, lp,
+                           setup_->blend, af_, lt, qs, n, c);
+    depth.tested += c.tested;
+    depth.passed += c.passed;
+    written += c.passed;
+    stats_->fragments += c.lanes;
+    stats_->reciprocals += c.lanes;
+    // Live pixels whose perspective sum is not positive: the per-sample path, as
+    // quads_lambda_lanes takes it.
+    for (std::uint64_t m = outside; m; m &= m - 1) {
+      const int j = __builtin_ctzll(m), bit = j & 3;
+      const Quad& q = qs[j >> 2];
+      const auto l = interp_->barycentrics(*tri_, q.x + (bit & 1), q.y + (bit >> 1), *stats_);
+      std::array<std::int32_t, 4> c4;
+      interp_->blend<4>(setup_->blend, l, c4);
+      t_.color[t_.base(q) + t_.offset[bit]] = pack_rgba8(c4, af_);
+    }
+    return true;
+  }
+
   std::uint64_t written = 0;  // colour writes
 
  private:
@@ -284,30 +353,51 @@ class ProgramColourStage {
   }
 };
 
-// run_quads() for a colour stage that is chunked(): the depth stage over a chunk's quads, their
-// barycentrics (and fixed colours) together, then the colour stage quad by quad. The quads of a
-// batch (one triangle's) are distinct pixels, so the depth stage running ahead changes nothing
-// the colour stage reads.
+// One chunk of n <= kBatchQuads quads of a chunked() colour stage: the depth stage over the
+// chunk's quads, their barycentrics (and fixed colours) together, then the colour stage quad by
+// quad. The quads of a batch (one triangle's) are distinct pixels, so the depth stage running
+// ahead changes nothing the colour stage reads.
+template <class ColourStage>
+[[gnu::always_inline]] inline void run_chunk(const Quad* qs, int n, const Targets& t,
+                                             DepthStage& depth, ColourStage& colour,
+                                             QuadChunk& chunk, timing::WorkRecorder* rec,
+                                             int channels) {
+  std::size_t base[Interpolator::kBatchQuads];
+  std::uint8_t live[Interpolator::kBatchQuads];
+  for (int k = 0; k < n; ++k) {
+    base[k] = t.base(qs[k]);
+    live[k] = depth.run(qs[k], base[k]);
+  }
+  colour.prepare(qs, live, n, chunk);
+  for (int k = 0; k < n; ++k) {
+    const int interpolated = colour.run(qs[k], base[k], live[k], k);
+    if (rec) rec->quad(qs[k].x, qs[k].y, qs[k].mask, live[k], interpolated, channels);
+  }
+}
+
+// run_quads() for a colour stage that is chunked(), chunk by chunk; the fixed colour path's
+// chunks through the fused kernel where it applies (not while recording: the recorder takes each
+// quad's live mask).
 template <class ColourStage>
 [[gnu::always_inline]] inline void run_chunks(const std::vector<Quad>& quads, const Targets& t,
                                               DepthStage& depth, ColourStage& colour,
                                               timing::WorkRecorder* rec, int channels) {
   constexpr int kChunk = Interpolator::kBatchQuads;
-  std::size_t base[kChunk];
-  std::uint8_t live[kChunk];
   QuadChunk chunk;
+  if constexpr (std::is_same_v<ColourStage, FixedColourStage>) {
+    LaneDepth ld;
+    if (!rec && colour.fused() && depth.lanes(ld)) {
+      for (std::size_t i = 0; i < quads.size(); i += kChunk) {
+        const int n = int(std::min<std::size_t>(kChunk, quads.size() - i));
+        if (!colour.run_fused(quads.data() + i, n, ld, depth))
+          run_chunk(quads.data() + i, n, t, depth, colour, chunk, rec, channels);
+      }
+      return;
+    }
+  }
   for (std::size_t i = 0; i < quads.size(); i += kChunk) {
     const int n = int(std::min<std::size_t>(kChunk, quads.size() - i));
-    const Quad* qs = quads.data() + i;
-    for (int k = 0; k < n; ++k) {
-      base[k] = t.base(qs[k]);
-      live[k] = depth.run(qs[k], base[k]);
-    }
-    colour.prepare(qs, live, n, chunk);
-    for (int k = 0; k < n; ++k) {
-      const int interpolated = colour.run(qs[k], base[k], live[k], k);
-      if (rec) rec->quad(qs[k].x, qs[k].y, qs[k].mask, live[k], interpolated, channels);
-    }
+    run_chunk(quads.data() + i, n, t, depth, colour, chunk, rec, channels);
   }
 }
 

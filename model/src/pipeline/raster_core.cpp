@@ -84,6 +84,10 @@ void RasterCore::record(timing::WorkRecorder* rec) {
   }
 }
 
+bool fused_back_end_lanes() {
+  return back_end::fixed_colour_lanes_cpu() && !interp_detail::scalar_only();
+}
+
 // The walk of one set-up triangle through the depth stage and `colour`.
 template <class ColourStage>
 void RasterCore::walk(const SetupTriangle& tri, const back_end::Targets& targets,

@@ -159,6 +159,8 @@ class Interpolator {
                           InterpStats& stats) const;
   // Whether quads_barycentrics() uses the vector lanes (for tests and reports).
   bool vector_barycentrics() const { return simd_; }
+  // The widths the lanes run (bary_simd.hpp), where vector_barycentrics().
+  const interp_detail::SimdBary& simd_widths() const { return simd_widths_; }
   // RGBA8 of `count` samples from their lambda_1, lambda_2 (count rounded up to 8: the arrays
   // hold that many): pack_rgba8() of blend<4>() of each, R in the low byte; in vector lanes,
   // only where vector_barycentrics() (bary_simd.hpp, simd_blend_rgba8).

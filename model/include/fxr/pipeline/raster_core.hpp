@@ -99,6 +99,12 @@ struct RasterCoreConfig {
   DepthBiasFactors depth_bias;  // polygon offset, applied to each triangle's depth plane
 };
 
+// True where this host runs the fixed colour path's chunks with colour attributes through the
+// fragment back end's fused AVX-512 kernel (the CPU has the lanes and FXR_SCALAR is not set;
+// docs/performance.md, "Eighth round"): the same outputs and counts either way, for tests and
+// reports.
+bool fused_back_end_lanes();
+
 class RasterCore {
  public:
   // Builds each block's configuration once (make_setup_config, make_raster_config,

@@ -1,0 +1,193 @@
+// The fused chunk kernel of back_end_lanes.hpp, in two loops over a chunk of quads.
+//
+// The first takes two quads a step: lane j holds pixel j & 3 of quad 2 * step + (j >> 2), pixel
+// bit 0 at (x, y), 1 at (x + 1, y), 2 at (x, y + 1), 3 at (x + 1, y + 1) (fxr/raster/raster.hpp's
+// mask order). It runs the depth stage (the plane, clamp, rounding, test, the coverage count and
+// the depth write, each row of a quad one masked 64-bit access) and forms the perspective sums of
+// the live pixels, which it packs (vpcompressq) with their pixel indices. The second runs the
+// lambda kernel and the colour word over the packed lanes, eight a step, and scatters the colours.
+// Packing pays: a quarter of the walk's quads are partial (quad occupancy 0.79 on the clip-space
+// grid mesh), and the kernel's steps, independent of each other, overlap their seed-table gathers
+// and long chains.
+//
+// Why each lane's integers are the scalar stages': the depth plane and the plane sums are sums of
+// 64-bit products in two's complement (vpmullq keeps the low 64 bits, as the scalar int64
+// arithmetic does; the scalar forms are proven not to overflow, so both are the exact values),
+// the clamp, the rounding and the test are the same operations lane by lane, and the lambda
+// kernel and the colour word are bary_simd.cpp's (fxr/interp/bary_avx512.hpp). A chunk's pixels
+// are distinct, so reading ahead of the scalar loop's order reads the same values.
+#include "back_end_lanes.hpp"
+
+#include <cstdlib>
+
+#include "fxr/interp/bary_avx512.hpp"
+
+#ifdef FXR_BARY_AVX512
+// As in bary_simd.cpp: GCC 12's AVX-512 headers trip -Wuninitialized where inlined (bug 105593).
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+namespace fxr::back_end {
+
+#ifdef FXR_BARY_AVX512
+
+bool fixed_colour_lanes_cpu() {
+  return interp_detail::simd_bary_cpu() && __builtin_cpu_supports("avx512vl");
+}
+
+namespace {
+
+using namespace interp_detail::avx512;
+
+// The kernel's target: bary_avx512.hpp's and AVX-512 VL, for the 128-bit masked accesses.
+#define FXR_AVX512VL __attribute__((target("avx512f,avx512dq,avx512cd,avx512vl")))
+
+// Set bits of an 8-bit mask (no popcount instruction is assumed of the host).
+inline unsigned bits8(unsigned m) {
+  static constexpr unsigned char kBits4[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+  return kBits4[m & 0xF] + kBits4[(m >> 4) & 0xF];
+}
+
+// Writes the lanes of `mask` of v, eight pixels of two quads whose first pixels are at b0 and b1,
+// each row of a quad one masked 64-bit store.
+FXR_AVX512VL inline void store(std::uint32_t* buf, std::size_t width, std::size_t b0,
+                               std::size_t b1, unsigned mask, __m256i v) {
+  const __m128i a = _mm256_castsi256_si128(v), b = _mm256_extracti128_si256(v, 1);
+  _mm_mask_storeu_epi32(buf + b0, mask & 3, a);
+  _mm_mask_storeu_epi32(buf + b0 + width, (mask >> 2) & 3, _mm_unpackhi_epi64(a, a));
+  _mm_mask_storeu_epi32(buf + b1, (mask >> 4) & 3, b);
+  _mm_mask_storeu_epi32(buf + b1 + width, (mask >> 6) & 3, _mm_unpackhi_epi64(b, b));
+}
+
+}  // namespace
+
+FXR_AVX512VL std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary& widths,
+                                              const std::uint64_t* seed_table, const LaneDepth& d,
+                                              const LanePlanes& p, const AttrBlend& blend,
+                                              int attr_frac_bits, const LaneTargets& t,
+                                              const Quad* qs, int n, LaneCounts& counts) {
+  const Lambdas lambdas(widths, seed_table);
+  const Rgba8 rgba8(blend.base.data(), blend.d1.data(), blend.d2.data(), widths.BF, attr_frac_bits);
+  const __m512i zero = _mm512_setzero_si512();
+  const __m512i bx = _mm512_set_epi64(1, 0, 1, 0, 1, 0, 1, 0);  // lane j: j & 1
+  const __m512i by = _mm512_set_epi64(1, 1, 0, 0, 1, 1, 0, 0);  // lane j: (j >> 1) & 1
+  const __m512i z_org = set1(d.z_org), z_sx = set1(d.step_x), z_sy = set1(d.step_y);
+  const __m512i z_x0 = set1(d.x0), z_y0 = set1(d.y0), z_lo = set1(d.lo), z_hi = set1(d.hi);
+  const __m512i z_half = set1(d.rne ? (std::int64_t(1) << (d.frac - 1)) - 1 : 0);
+  const __m512i z_lsb = set1(d.rne ? 1 : 0), z_max = set1(d.max);
+  const __m128i z_frac = _mm_cvtsi32_si128(d.frac);
+  // The test table's three outcomes (less, equal, greater) as all-or-none lane masks.
+  const __mmask8 t_lt = (d.test & 1u) ? 0xFF : 0, t_eq = (d.test & 2u) ? 0xFF : 0,
+                 t_gt = (d.test & 4u) ? 0xFF : 0;
+  __m512i n_org[3], n_dx[3], n_dy[3];
+  for (int i = 0; i < 3; ++i) {
+    n_org[i] = set1(p.n_org[i]);
+    n_dx[i] = set1(p.dx[i]);
+    n_dy[i] = set1(p.dy[i]);
+  }
+  const __m512i p_x0 = set1(p.x0), p_y0 = set1(p.y0);
+  const std::int64_t bf_one = std::int64_t(1) << widths.BF;
+  const __m512i l_one = set1(bf_one);
+  std::uint64_t outside = 0;
+  std::uint64_t tested = 0, passed = 0, lanes = 0;
+  constexpr int kLanes = 4 * Interpolator::kBatchQuads + 8;  // a full vector past the last
+  alignas(64) std::int64_t n1s[kLanes], n2s[kLanes], sums[kLanes], idxs[kLanes];
+  const __m512i width = set1(std::int64_t(t.width));
+  int c = 0;  // packed lanes
+  for (int k = 0; k < n; k += 2) {
+    const Quad& q0 = qs[k];
+    const Quad& q1 = k + 1 < n ? qs[k + 1] : qs[k];
+    const unsigned m1 = k + 1 < n ? q1.mask : 0u;
+    const __mmask8 covered = __mmask8((q0.mask & 0xFu) | (m1 & 0xFu) << 4);
+    const __m512i px = _mm512_add_epi64(_mm512_mask_blend_epi64(0xF0, set1(q0.x), set1(q1.x)), bx);
+    const __m512i py = _mm512_add_epi64(_mm512_mask_blend_epi64(0xF0, set1(q0.y), set1(q1.y)), by);
+    // The framebuffer words of the two quads: per quad two rows of two pixels, each row one
+    // masked 64-bit access (a masked-off pixel is neither read nor written, so a partial quad at
+    // the framebuffer's edge touches nothing outside it).
+    const std::size_t b0 = std::size_t(q0.y) * t.width + std::size_t(q0.x);
+    const std::size_t b1 = std::size_t(q1.y) * t.width + std::size_t(q1.x);
+    const unsigned m0 = q0.mask & 0xFu, m1r = m1 & 0xFu;
+    auto load = [&](const std::uint32_t* buf) FXR_AVX512VL {
+      const __m128i a = _mm_unpacklo_epi64(_mm_maskz_loadu_epi32(m0 & 3, buf + b0),
+                                           _mm_maskz_loadu_epi32(m0 >> 2, buf + b0 + t.width));
+      const __m128i b = _mm_unpacklo_epi64(_mm_maskz_loadu_epi32(m1r & 3, buf + b1),
+                                           _mm_maskz_loadu_epi32(m1r >> 2, buf + b1 + t.width));
+      return _mm256_inserti128_si256(_mm256_castsi128_si256(a), b, 1);
+    };
+    // Depth: the plane, the clamp, the rounding, the test against the stored value.
+    __m512i z = _mm512_add_epi64(
+        z_org, _mm512_add_epi64(_mm512_mullo_epi64(z_sx, _mm512_sub_epi64(px, z_x0)),
+                                _mm512_mullo_epi64(z_sy, _mm512_sub_epi64(py, z_y0))));
+    z = _mm512_min_epi64(_mm512_max_epi64(z, z_lo), z_hi);  // lo >= 0: z >= 0 from here
+    z = _mm512_add_epi64(
+        z, _mm512_add_epi64(z_half, _mm512_and_si512(_mm512_srl_epi64(z, z_frac), z_lsb)));
+    z = _mm512_min_epu64(_mm512_srl_epi64(z, z_frac), z_max);
+    const __m512i stored = _mm512_cvtepu32_epi64(load(t.depth));
+    const __mmask8 pass = covered & ((_mm512_cmplt_epu64_mask(z, stored) & t_lt) |
+                                     (_mm512_cmpeq_epu64_mask(z, stored) & t_eq) |
+                                     (_mm512_cmpgt_epu64_mask(z, stored) & t_gt));
+    store(t.coverage, t.width, b0, b1, covered,
+          _mm256_add_epi32(load(t.coverage), _mm256_set1_epi32(1)));
+    if (d.write) store(t.depth, t.width, b0, b1, pass, _mm512_cvtepi64_epi32(z));
+    tested += bits8(covered);
+    passed += bits8(pass);
+    if (!pass) continue;
+
+    // The perspective sums of the live pixels.
+    const __m512i rx = _mm512_sub_epi64(px, p_x0), ry = _mm512_sub_epi64(py, p_y0);
+    __m512i nv[3];
+    for (int i = 0; i < 3; ++i)
+      nv[i] = _mm512_add_epi64(n_org[i], _mm512_add_epi64(_mm512_mullo_epi64(n_dx[i], rx),
+                                                          _mm512_mullo_epi64(n_dy[i], ry)));
+    const __m512i sum = _mm512_add_epi64(_mm512_add_epi64(nv[0], nv[1]), nv[2]);
+    const __mmask8 valid = pass & _mm512_cmpgt_epi64_mask(sum, zero);
+    outside |= std::uint64_t(pass & ~valid & 0xFF) << k * 4;
+    // Kept for the second loop, the valid lanes packed: the lambda kernel's operands and the
+    // pixel's index.
+    const __m512i idx = _mm512_add_epi64(_mm512_mul_epu32(py, width), px);
+    _mm512_storeu_si512(n1s + c, _mm512_maskz_compress_epi64(valid, nv[1]));
+    _mm512_storeu_si512(n2s + c, _mm512_maskz_compress_epi64(valid, nv[2]));
+    _mm512_storeu_si512(sums + c, _mm512_maskz_compress_epi64(valid, sum));
+    _mm512_storeu_si512(idxs + c, _mm512_maskz_compress_epi64(valid, idx));
+    c += int(bits8(valid));
+  }
+  lanes += std::uint64_t(c);
+  // The lambdas and colours of the packed lanes, eight a step, the steps independent of each
+  // other (the seed table's gathers and the kernel's long chain overlap the next step's); the
+  // last step's spare lanes a valid sum, not written.
+  for (int j = c; j % 8 != 0; ++j) {
+    n1s[j] = n2s[j] = 0;
+    sums[j] = 1;
+  }
+  for (int i = 0; i < c; i += 8) {
+    __m512i l1, l2;
+    lambdas(_mm512_load_si512(n1s + i), _mm512_load_si512(n2s + i), _mm512_load_si512(sums + i), l1,
+            l2);
+    // l2 <= 2^BF - l1 (quads_batch's final step).
+    l2 = _mm512_mask_sub_epi64(l2, _mm512_cmpgt_epi64_mask(_mm512_add_epi64(l1, l2), l_one), l_one,
+                               l1);
+    const __mmask8 m = c - i >= 8 ? 0xFF : __mmask8((1u << (c - i)) - 1);
+    _mm512_mask_i64scatter_epi32(t.color, m, _mm512_load_si512(idxs + i),
+                                 _mm512_cvtepi64_epi32(rgba8(l1, l2)), 4);
+  }
+  counts.tested += tested;
+  counts.passed += passed;
+  counts.lanes += lanes;
+  return outside;
+}
+
+#else
+
+bool fixed_colour_lanes_cpu() {
+  return false;
+}
+std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary&, const std::uint64_t*,
+                                 const LaneDepth&, const LanePlanes&, const AttrBlend&, int,
+                                 const LaneTargets&, const Quad*, int, LaneCounts&) {
+  std::abort();  // never called: Interpolator::vector_barycentrics() is false on this host
+}
+
+#endif
+
+}  // namespace fxr::back_end
