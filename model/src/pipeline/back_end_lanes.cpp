@@ -60,7 +60,100 @@ FXR_AVX512VL inline void store(std::uint32_t* buf, std::size_t width, std::size_
   _mm_mask_storeu_epi32(buf + b1 + width, (mask >> 6) & 3, _mm_unpackhi_epi64(b, b));
 }
 
+// The depth stage of two quads a step: their pixels in lanes (px, py), covered and passing.
+struct DepthStep {
+  __m512i px, py;
+  __mmask8 covered, pass;
+};
+class DepthLanes {
+ public:
+  FXR_AVX512VL DepthLanes(const LaneDepth& d, const LaneTargets& t)
+      : t_(t),
+        write_(d.write),
+        bx_(_mm512_set_epi64(1, 0, 1, 0, 1, 0, 1, 0)),  // lane j: j & 1
+        by_(_mm512_set_epi64(1, 1, 0, 0, 1, 1, 0, 0)),  // lane j: (j >> 1) & 1
+        org_(set1(d.z_org)),
+        sx_(set1(d.step_x)),
+        sy_(set1(d.step_y)),
+        x0_(set1(d.x0)),
+        y0_(set1(d.y0)),
+        lo_(set1(d.lo)),
+        hi_(set1(d.hi)),
+        half_(set1(d.rne ? (std::int64_t(1) << (d.frac - 1)) - 1 : 0)),
+        lsb_(set1(d.rne ? 1 : 0)),
+        max_(set1(d.max)),
+        frac_(_mm_cvtsi32_si128(d.frac)),
+        // The test table's three outcomes (less, equal, greater) as all-or-none lane masks.
+        lt_((d.test & 1u) ? 0xFF : 0),
+        eq_((d.test & 2u) ? 0xFF : 0),
+        gt_((d.test & 4u) ? 0xFF : 0) {}
+
+  // Quads q0 and q1 (pixels 0..3 and 4..7; m1: q1's mask, 0 where there is none): the coverage
+  // count, the depth plane, clamp, rounding, test and write, as DepthStage::run. The framebuffer
+  // words of a quad are two rows of two pixels, each row one masked 64-bit access (a masked-off
+  // pixel is neither read nor written, so a partial quad at the framebuffer's edge touches
+  // nothing outside it).
+  FXR_AVX512VL DepthStep operator()(const Quad& q0, const Quad& q1, unsigned m1, std::size_t& b0,
+                                    std::size_t& b1) const {
+    DepthStep s;
+    const unsigned m0 = q0.mask & 0xFu;
+    m1 &= 0xFu;
+    s.covered = __mmask8(m0 | m1 << 4);
+    s.px = _mm512_add_epi64(_mm512_mask_blend_epi64(0xF0, set1(q0.x), set1(q1.x)), bx_);
+    s.py = _mm512_add_epi64(_mm512_mask_blend_epi64(0xF0, set1(q0.y), set1(q1.y)), by_);
+    b0 = std::size_t(q0.y) * t_.width + std::size_t(q0.x);
+    b1 = std::size_t(q1.y) * t_.width + std::size_t(q1.x);
+    const std::size_t w = t_.width;
+    auto load = [&](const std::uint32_t* buf) FXR_AVX512VL {
+      const __m128i a = _mm_unpacklo_epi64(_mm_maskz_loadu_epi32(m0 & 3, buf + b0),
+                                           _mm_maskz_loadu_epi32(m0 >> 2, buf + b0 + w));
+      const __m128i b = _mm_unpacklo_epi64(_mm_maskz_loadu_epi32(m1 & 3, buf + b1),
+                                           _mm_maskz_loadu_epi32(m1 >> 2, buf + b1 + w));
+      return _mm256_inserti128_si256(_mm256_castsi128_si256(a), b, 1);
+    };
+    __m512i z = _mm512_add_epi64(
+        org_, _mm512_add_epi64(_mm512_mullo_epi64(sx_, _mm512_sub_epi64(s.px, x0_)),
+                               _mm512_mullo_epi64(sy_, _mm512_sub_epi64(s.py, y0_))));
+    z = _mm512_min_epi64(_mm512_max_epi64(z, lo_), hi_);  // lo >= 0: z >= 0 from here
+    z = _mm512_add_epi64(
+        z, _mm512_add_epi64(half_, _mm512_and_si512(_mm512_srl_epi64(z, frac_), lsb_)));
+    z = _mm512_min_epu64(_mm512_srl_epi64(z, frac_), max_);
+    const __m512i stored = _mm512_cvtepu32_epi64(load(t_.depth));
+    s.pass = s.covered & ((_mm512_cmplt_epu64_mask(z, stored) & lt_) |
+                          (_mm512_cmpeq_epu64_mask(z, stored) & eq_) |
+                          (_mm512_cmpgt_epu64_mask(z, stored) & gt_));
+    store(t_.coverage, w, b0, b1, s.covered,
+          _mm256_add_epi32(load(t_.coverage), _mm256_set1_epi32(1)));
+    if (write_) store(t_.depth, w, b0, b1, s.pass, _mm512_cvtepi64_epi32(z));
+    return s;
+  }
+
+ private:
+  LaneTargets t_;
+  bool write_;
+  __m512i bx_, by_, org_, sx_, sy_, x0_, y0_, lo_, hi_, half_, lsb_, max_;
+  __m128i frac_;
+  __mmask8 lt_, eq_, gt_;
+};
+
 }  // namespace
+
+FXR_AVX512VL void depth_lanes(const LaneDepth& d, const LaneTargets& t, const Quad* qs, int n,
+                              std::uint8_t* live, LaneCounts& counts) {
+  const DepthLanes depth(d, t);
+  std::uint64_t tested = 0, passed = 0;
+  for (int k = 0; k < n; k += 2) {
+    const bool pair = k + 1 < n;
+    std::size_t b0, b1;
+    const DepthStep s = depth(qs[k], qs[pair ? k + 1 : k], pair ? qs[k + 1].mask : 0u, b0, b1);
+    tested += bits8(s.covered);
+    passed += bits8(s.pass);
+    live[k] = std::uint8_t(s.pass & 0xF);
+    if (pair) live[k + 1] = std::uint8_t(s.pass >> 4);
+  }
+  counts.tested += tested;
+  counts.passed += passed;
+}
 
 FXR_AVX512VL std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary& widths,
                                               const std::uint64_t* seed_table, const LaneDepth& d,
@@ -69,17 +162,8 @@ FXR_AVX512VL std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary& wid
                                               const Quad* qs, int n, LaneCounts& counts) {
   const Lambdas lambdas(widths, seed_table);
   const Rgba8 rgba8(blend.base.data(), blend.d1.data(), blend.d2.data(), widths.BF, attr_frac_bits);
+  const DepthLanes depth(d, t);
   const __m512i zero = _mm512_setzero_si512();
-  const __m512i bx = _mm512_set_epi64(1, 0, 1, 0, 1, 0, 1, 0);  // lane j: j & 1
-  const __m512i by = _mm512_set_epi64(1, 1, 0, 0, 1, 1, 0, 0);  // lane j: (j >> 1) & 1
-  const __m512i z_org = set1(d.z_org), z_sx = set1(d.step_x), z_sy = set1(d.step_y);
-  const __m512i z_x0 = set1(d.x0), z_y0 = set1(d.y0), z_lo = set1(d.lo), z_hi = set1(d.hi);
-  const __m512i z_half = set1(d.rne ? (std::int64_t(1) << (d.frac - 1)) - 1 : 0);
-  const __m512i z_lsb = set1(d.rne ? 1 : 0), z_max = set1(d.max);
-  const __m128i z_frac = _mm_cvtsi32_si128(d.frac);
-  // The test table's three outcomes (less, equal, greater) as all-or-none lane masks.
-  const __mmask8 t_lt = (d.test & 1u) ? 0xFF : 0, t_eq = (d.test & 2u) ? 0xFF : 0,
-                 t_gt = (d.test & 4u) ? 0xFF : 0;
   __m512i n_org[3], n_dx[3], n_dy[3];
   for (int i = 0; i < 3; ++i) {
     n_org[i] = set1(p.n_org[i]);
@@ -96,40 +180,11 @@ FXR_AVX512VL std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary& wid
   const __m512i width = set1(std::int64_t(t.width));
   int c = 0;  // packed lanes
   for (int k = 0; k < n; k += 2) {
-    const Quad& q0 = qs[k];
-    const Quad& q1 = k + 1 < n ? qs[k + 1] : qs[k];
-    const unsigned m1 = k + 1 < n ? q1.mask : 0u;
-    const __mmask8 covered = __mmask8((q0.mask & 0xFu) | (m1 & 0xFu) << 4);
-    const __m512i px = _mm512_add_epi64(_mm512_mask_blend_epi64(0xF0, set1(q0.x), set1(q1.x)), bx);
-    const __m512i py = _mm512_add_epi64(_mm512_mask_blend_epi64(0xF0, set1(q0.y), set1(q1.y)), by);
-    // The framebuffer words of the two quads: per quad two rows of two pixels, each row one
-    // masked 64-bit access (a masked-off pixel is neither read nor written, so a partial quad at
-    // the framebuffer's edge touches nothing outside it).
-    const std::size_t b0 = std::size_t(q0.y) * t.width + std::size_t(q0.x);
-    const std::size_t b1 = std::size_t(q1.y) * t.width + std::size_t(q1.x);
-    const unsigned m0 = q0.mask & 0xFu, m1r = m1 & 0xFu;
-    auto load = [&](const std::uint32_t* buf) FXR_AVX512VL {
-      const __m128i a = _mm_unpacklo_epi64(_mm_maskz_loadu_epi32(m0 & 3, buf + b0),
-                                           _mm_maskz_loadu_epi32(m0 >> 2, buf + b0 + t.width));
-      const __m128i b = _mm_unpacklo_epi64(_mm_maskz_loadu_epi32(m1r & 3, buf + b1),
-                                           _mm_maskz_loadu_epi32(m1r >> 2, buf + b1 + t.width));
-      return _mm256_inserti128_si256(_mm256_castsi128_si256(a), b, 1);
-    };
-    // Depth: the plane, the clamp, the rounding, the test against the stored value.
-    __m512i z = _mm512_add_epi64(
-        z_org, _mm512_add_epi64(_mm512_mullo_epi64(z_sx, _mm512_sub_epi64(px, z_x0)),
-                                _mm512_mullo_epi64(z_sy, _mm512_sub_epi64(py, z_y0))));
-    z = _mm512_min_epi64(_mm512_max_epi64(z, z_lo), z_hi);  // lo >= 0: z >= 0 from here
-    z = _mm512_add_epi64(
-        z, _mm512_add_epi64(z_half, _mm512_and_si512(_mm512_srl_epi64(z, z_frac), z_lsb)));
-    z = _mm512_min_epu64(_mm512_srl_epi64(z, z_frac), z_max);
-    const __m512i stored = _mm512_cvtepu32_epi64(load(t.depth));
-    const __mmask8 pass = covered & ((_mm512_cmplt_epu64_mask(z, stored) & t_lt) |
-                                     (_mm512_cmpeq_epu64_mask(z, stored) & t_eq) |
-                                     (_mm512_cmpgt_epu64_mask(z, stored) & t_gt));
-    store(t.coverage, t.width, b0, b1, covered,
-          _mm256_add_epi32(load(t.coverage), _mm256_set1_epi32(1)));
-    if (d.write) store(t.depth, t.width, b0, b1, pass, _mm512_cvtepi64_epi32(z));
+    const bool pair = k + 1 < n;
+    std::size_t b0, b1;
+    const DepthStep step = depth(qs[k], qs[pair ? k + 1 : k], pair ? qs[k + 1].mask : 0u, b0, b1);
+    const __mmask8 covered = step.covered, pass = step.pass;
+    const __m512i px = step.px, py = step.py;
     tested += bits8(covered);
     passed += bits8(pass);
     if (!pass) continue;
@@ -186,6 +241,10 @@ std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary&, const std::uint
                                  const LaneDepth&, const LanePlanes&, const AttrBlend&, int,
                                  const LaneTargets&, const Quad*, int, LaneCounts&) {
   std::abort();  // never called: Interpolator::vector_barycentrics() is false on this host
+}
+void depth_lanes(const LaneDepth&, const LaneTargets&, const Quad*, int, std::uint8_t*,
+                 LaneCounts&) {
+  std::abort();  // never called: as above
 }
 
 #endif

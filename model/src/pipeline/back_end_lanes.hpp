@@ -52,6 +52,12 @@ struct LaneCounts {
 // True where this CPU runs the kernel: the interpolators' lanes (simd_bary_cpu) and AVX-512 VL.
 bool fixed_colour_lanes_cpu();
 
+// The depth stage alone (DepthStage::run of each quad) for quads qs[0..n) of one triangle
+// (distinct pixels), any n: live[k] is quad k's live mask; the counts' tested and passed grow.
+// Where fixed_colour_lanes_cpu().
+void depth_lanes(const LaneDepth& depth, const LaneTargets& t, const Quad* qs, int n,
+                 std::uint8_t* live, LaneCounts& counts);
+
 // Quads qs[0..n), n <= Interpolator::kBatchQuads, of one triangle (distinct pixels). Returns the
 // live samples whose perspective sum is not positive (bit 4k + pixel for quad k): their depth
 // stage has run, their barycentrics and colours are the caller's (the per-sample path, as

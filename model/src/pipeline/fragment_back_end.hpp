@@ -115,6 +115,17 @@ class DepthStage {
     return true;
   }
 
+  // run() of quads qs[0..n) of one triangle in vector lanes (depth_lanes), `ld` from lanes(),
+  // where fixed_colour_lanes_cpu(): live[k] for quad k.
+  void run_lanes(const Quad* qs, int n, const LaneDepth& ld, std::uint8_t* live) {
+    const LaneTargets lt{t_.coverage, t_.depth, reinterpret_cast<std::uint32_t*>(t_.color),
+                         t_.width};
+    LaneCounts c;
+    depth_lanes(ld, lt, qs, n, live, c);
+    tested += c.tested;
+    passed += c.passed;
+  }
+
   std::uint64_t tested = 0, passed = 0;  // samples (written: passed when cfg.write)
 
  private:
@@ -215,10 +226,9 @@ class FixedColourStage {
   }
 
   // Whether this triangle's chunks may take the fused kernel (back_end_lanes.hpp): colour
-  // attributes, the interpolators' lanes, the planes' narrow form, the kernel's CPU.
+  // attributes, the interpolators' lanes, the planes' narrow form (the caller checks the CPU).
   bool fused() const {
-    return colour_attrs_ && interp_->vector_barycentrics() && setup_->planes.narrow &&
-           fixed_colour_lanes_cpu();
+    return colour_attrs_ && interp_->vector_barycentrics() && setup_->planes.narrow;
   }
   // A chunk of n <= kBatchQuads quads through the fused kernel, with the depth stage's part
   // (`ld`: depth.lanes()) and counts; false (nothing done) where a quad lies outside the planes'
@@ -354,19 +364,24 @@ class ProgramColourStage {
 };
 
 // One chunk of n <= kBatchQuads quads of a chunked() colour stage: the depth stage over the
-// chunk's quads, their barycentrics (and fixed colours) together, then the colour stage quad by
-// quad. The quads of a batch (one triangle's) are distinct pixels, so the depth stage running
-// ahead changes nothing the colour stage reads.
+// chunk's quads (in vector lanes where `ld` is given: DepthStage::run_lanes), their barycentrics
+// (and fixed colours) together, then the colour stage quad by quad. The quads of a batch (one
+// triangle's) are distinct pixels, so the depth stage running ahead changes nothing the colour
+// stage reads.
 template <class ColourStage>
 [[gnu::always_inline]] inline void run_chunk(const Quad* qs, int n, const Targets& t,
-                                             DepthStage& depth, ColourStage& colour,
-                                             QuadChunk& chunk, timing::WorkRecorder* rec,
-                                             int channels) {
+                                             DepthStage& depth, const LaneDepth* ld,
+                                             ColourStage& colour, QuadChunk& chunk,
+                                             timing::WorkRecorder* rec, int channels) {
   std::size_t base[Interpolator::kBatchQuads];
   std::uint8_t live[Interpolator::kBatchQuads];
-  for (int k = 0; k < n; ++k) {
+  for (int k = 0; k < n; ++k)
     base[k] = t.base(qs[k]);
-    live[k] = depth.run(qs[k], base[k]);
+  if (ld) {
+    depth.run_lanes(qs, n, *ld, live);
+  } else {
+    for (int k = 0; k < n; ++k)
+      live[k] = depth.run(qs[k], base[k]);
   }
   colour.prepare(qs, live, n, chunk);
   for (int k = 0; k < n; ++k) {
@@ -375,29 +390,32 @@ template <class ColourStage>
   }
 }
 
-// run_quads() for a colour stage that is chunked(), chunk by chunk; the fixed colour path's
-// chunks through the fused kernel where it applies (not while recording: the recorder takes each
-// quad's live mask).
+// run_quads() for a colour stage that is chunked(), chunk by chunk: the depth stage in vector
+// lanes where its 64-bit form applies and the CPU has AVX-512 VL (chunked() means the
+// interpolators' lanes), and the fixed colour path's chunks with colour attributes through the
+// fused kernel where it applies (not while recording: the recorder takes each quad's live mask
+// and interpolated pixels).
 template <class ColourStage>
 [[gnu::always_inline]] inline void run_chunks(const std::vector<Quad>& quads, const Targets& t,
                                               DepthStage& depth, ColourStage& colour,
                                               timing::WorkRecorder* rec, int channels) {
   constexpr int kChunk = Interpolator::kBatchQuads;
   QuadChunk chunk;
+  LaneDepth lanes;
+  const LaneDepth* ld = depth.lanes(lanes) && fixed_colour_lanes_cpu() ? &lanes : nullptr;
   if constexpr (std::is_same_v<ColourStage, FixedColourStage>) {
-    LaneDepth ld;
-    if (!rec && colour.fused() && depth.lanes(ld)) {
+    if (!rec && ld && colour.fused()) {
       for (std::size_t i = 0; i < quads.size(); i += kChunk) {
         const int n = int(std::min<std::size_t>(kChunk, quads.size() - i));
-        if (!colour.run_fused(quads.data() + i, n, ld, depth))
-          run_chunk(quads.data() + i, n, t, depth, colour, chunk, rec, channels);
+        if (!colour.run_fused(quads.data() + i, n, lanes, depth))
+          run_chunk(quads.data() + i, n, t, depth, ld, colour, chunk, rec, channels);
       }
       return;
     }
   }
   for (std::size_t i = 0; i < quads.size(); i += kChunk) {
     const int n = int(std::min<std::size_t>(kChunk, quads.size() - i));
-    run_chunk(quads.data() + i, n, t, depth, colour, chunk, rec, channels);
+    run_chunk(quads.data() + i, n, t, depth, ld, colour, chunk, rec, channels);
   }
 }
 
