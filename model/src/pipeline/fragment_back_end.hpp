@@ -377,7 +377,7 @@ template <class ColourStage>
   std::uint8_t live[Interpolator::kBatchQuads];
   for (int k = 0; k < n; ++k)
     base[k] = t.base(qs[k]);
-  if (ld) {
+  if (ld && n > 2) {  // (one or two quads: the scalar loop costs less than the lanes' set-up)
     depth.run_lanes(qs, n, *ld, live);
   } else {
     for (int k = 0; k < n; ++k)
