@@ -1,9 +1,10 @@
 // The fragment back end's fused AVX-512 kernel (model/src/pipeline/back_end_lanes.hpp: depth,
 // perspective barycentrics and RGBA8 colours of a chunk of quads in vector lanes) against the
 // scalar datapath alone (FXR_SCALAR=1: DepthStage::run, the per-quad barycentrics, blend<4> and
-// pack_rgba8, each tested against its own oracle elsewhere), and against the chunked lanes path
-// it replaces (taken while a work recorder records): the same colour, depth and coverage bytes
-// and the same counters, over random overlapping triangles with per-vertex colours and 1/w,
+// pack_rgba8, each tested against its own oracle elsewhere), unrecorded and recorded (the work
+// recorder takes each quad's live mask from the kernel; Cli.ScalarAndVectorDatapathsWriteTheSame
+// Outputs compares the timing reports): the same colour, depth and coverage bytes and the same
+// counters, over random overlapping triangles with per-vertex colours and 1/w,
 // every depth function, depth writes on and off, D16, D24 and D32F, both depth roundings,
 // perspective and affine, odd framebuffer sizes (partial quads on the edges) and a few widths.
 #include <gtest/gtest.h>
@@ -142,7 +143,7 @@ TEST(BackEndLanes, FusedKernelEqualsTheScalarDatapath) {
                                    std::to_string(cfg.depth_write);
           const RenderResult fused = render(tris, cfg, false, false);
           expect_same(fused, render(tris, cfg, true, false), what + " (scalar)");
-          expect_same(fused, render(tris, cfg, false, true), what + " (recorded: chunked lanes)");
+          expect_same(fused, render(tris, cfg, false, true), what + " (recorded)");
           written += fused.stats.rop.pixels_written;
           ++cases;
         }

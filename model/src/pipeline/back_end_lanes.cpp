@@ -159,7 +159,8 @@ FXR_AVX512VL std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary& wid
                                               const std::uint64_t* seed_table, const LaneDepth& d,
                                               const LanePlanes& p, const AttrBlend& blend,
                                               int attr_frac_bits, const LaneTargets& t,
-                                              const Quad* qs, int n, LaneCounts& counts) {
+                                              const Quad* qs, int n, std::uint8_t* live,
+                                              LaneCounts& counts) {
   const Lambdas lambdas(widths, seed_table);
   const Rgba8 rgba8(blend.base.data(), blend.d1.data(), blend.d2.data(), widths.BF, attr_frac_bits);
   const DepthLanes depth(d, t);
@@ -187,6 +188,8 @@ FXR_AVX512VL std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary& wid
     const __m512i px = step.px, py = step.py;
     tested += bits8(covered);
     passed += bits8(pass);
+    live[k] = std::uint8_t(pass & 0xF);
+    if (pair) live[k + 1] = std::uint8_t(pass >> 4);
     if (!pass) continue;
 
     // The perspective sums of the live pixels.
@@ -239,7 +242,7 @@ bool fixed_colour_lanes_cpu() {
 }
 std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary&, const std::uint64_t*,
                                  const LaneDepth&, const LanePlanes&, const AttrBlend&, int,
-                                 const LaneTargets&, const Quad*, int, LaneCounts&) {
+                                 const LaneTargets&, const Quad*, int, std::uint8_t*, LaneCounts&) {
   std::abort();  // never called: Interpolator::vector_barycentrics() is false on this host
 }
 void depth_lanes(const LaneDepth&, const LaneTargets&, const Quad*, int, std::uint8_t*,

@@ -58,14 +58,15 @@ bool fixed_colour_lanes_cpu();
 void depth_lanes(const LaneDepth& depth, const LaneTargets& t, const Quad* qs, int n,
                  std::uint8_t* live, LaneCounts& counts);
 
-// Quads qs[0..n), n <= Interpolator::kBatchQuads, of one triangle (distinct pixels). Returns the
-// live samples whose perspective sum is not positive (bit 4k + pixel for quad k): their depth
-// stage has run, their barycentrics and colours are the caller's (the per-sample path, as
-// quads_lambda_lanes hands them to it). `blend`'s channels 0..3 are the colour.
+// Quads qs[0..n), n <= Interpolator::kBatchQuads, of one triangle (distinct pixels); live[k] is
+// quad k's live mask. Returns the live samples whose perspective sum is not positive (bit
+// 4k + pixel for quad k): their depth stage has run, their barycentrics and colours are the
+// caller's (the per-sample path, as quads_lambda_lanes hands them to it). `blend`'s channels
+// 0..3 are the colour.
 std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary& widths,
                                  const std::uint64_t* seed_table, const LaneDepth& depth,
                                  const LanePlanes& planes, const AttrBlend& blend,
                                  int attr_frac_bits, const LaneTargets& t, const Quad* qs, int n,
-                                 LaneCounts& counts);
+                                 std::uint8_t* live, LaneCounts& counts);
 
 }  // namespace fxr::back_end

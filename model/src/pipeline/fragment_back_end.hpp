@@ -1,7 +1,9 @@
 // The raster core's fragment back end (private to fxr_pipeline): per quad, one depth stage that
 // returns the quad's live mask, then one colour stage. A new per-sample step (stencil, a sample
 // mask, depth bounds, a memory access for the timing trace) goes into DepthStage::run once and
-// holds for every colour stage.
+// holds for every colour stage; DepthStage::lanes() must then decline the configurations that
+// turn it on (or back_end_lanes.cpp's DepthLanes gain it), since the vector lanes (run_lanes, the
+// fused kernel) run only where lanes() accepts.
 //
 //   DepthStage         coverage count, depth evaluation, depth test, depth write -> live mask
 //   FixedColourStage   the fixed colour path: the triangle's flat colour, or its interpolated
@@ -233,7 +235,8 @@ class FixedColourStage {
   // A chunk of n <= kBatchQuads quads through the fused kernel, with the depth stage's part
   // (`ld`: depth.lanes()) and counts; false (nothing done) where a quad lies outside the planes'
   // narrow range, for the caller's chunk loop.
-  bool run_fused(const Quad* qs, int n, const LaneDepth& ld, DepthStage& depth) {
+  bool run_fused(const Quad* qs, int n, const LaneDepth& ld, DepthStage& depth,
+                 timing::WorkRecorder* rec, int channels) {
     const BaryPlanes& p = setup_->planes;
     for (int k = 0; k < n; ++k)
       if (!(qs[k].x >= p.x0 && qs[k].x + 1 <= p.x1 && qs[k].y >= p.y0 && qs[k].y + 1 <= p.y1))
@@ -249,9 +252,10 @@ class FixedColourStage {
     const LaneTargets lt{t_.coverage, t_.depth, reinterpret_cast<std::uint32_t*>(t_.color),
                          t_.width};
     LaneCounts c;
+    std::uint8_t live[Interpolator::kBatchQuads];
     const std::uint64_t outside =
         fixed_colour_lanes(interp_->simd_widths(), interp_->reciprocal().table().data(), ld, lp,
-                           setup_->blend, af_, lt, qs, n, c);
+                           setup_->blend, af_, lt, qs, n, live, c);
     depth.tested += c.tested;
     depth.passed += c.passed;
     written += c.passed;
@@ -267,6 +271,9 @@ class FixedColourStage {
       interp_->blend<4>(setup_->blend, l, c4);
       t_.color[t_.base(q) + t_.offset[bit]] = pack_rgba8(c4, af_);
     }
+    if (rec)  // each quad's work, in order, as run_chunk records it (every live pixel interpolated)
+      for (int k = 0; k < n; ++k)
+        rec->quad(qs[k].x, qs[k].y, qs[k].mask, live[k], bits(live[k]), channels);
     return true;
   }
 
@@ -393,8 +400,7 @@ template <class ColourStage>
 // run_quads() for a colour stage that is chunked(), chunk by chunk: the depth stage in vector
 // lanes where its 64-bit form applies and the CPU has AVX-512 VL (chunked() means the
 // interpolators' lanes), and the fixed colour path's chunks with colour attributes through the
-// fused kernel where it applies (not while recording: the recorder takes each quad's live mask
-// and interpolated pixels).
+// fused kernel where it applies.
 template <class ColourStage>
 [[gnu::always_inline]] inline void run_chunks(const std::vector<Quad>& quads, const Targets& t,
                                               DepthStage& depth, ColourStage& colour,
@@ -404,10 +410,10 @@ template <class ColourStage>
   LaneDepth lanes;
   const LaneDepth* ld = depth.lanes(lanes) && fixed_colour_lanes_cpu() ? &lanes : nullptr;
   if constexpr (std::is_same_v<ColourStage, FixedColourStage>) {
-    if (!rec && ld && colour.fused()) {
+    if (ld && colour.fused()) {
       for (std::size_t i = 0; i < quads.size(); i += kChunk) {
         const int n = int(std::min<std::size_t>(kChunk, quads.size() - i));
-        if (!colour.run_fused(quads.data() + i, n, lanes, depth))
+        if (!colour.run_fused(quads.data() + i, n, lanes, depth, rec, channels))
           run_chunk(quads.data() + i, n, t, depth, ld, colour, chunk, rec, channels);
       }
       return;
