@@ -227,7 +227,7 @@ FXR_AVX512VL std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary& wid
                                l1);
     const __mmask8 m = c - i >= 8 ? 0xFF : __mmask8((1u << (c - i)) - 1);
     _mm512_mask_i64scatter_epi32(t.color, m, _mm512_load_si512(idxs + i),
-                                 _mm512_cvtepi64_epi32(rgba8(l1, l2)), 4);
+                                 _mm512_cvtepi64_epi32(rgba8.convex(l1, l2)), 4);
   }
   counts.tested += tested;
   counts.passed += passed;

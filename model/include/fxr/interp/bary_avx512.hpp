@@ -154,6 +154,36 @@ struct Rgba8 {
     return word;
   }
 
+  // The same words where l1, l2 and l0 = 2^BF - l1 - l2 all lie in [0, 2^BF] (the fused chunk
+  // kernel's lanes): the blend is then a convex combination of three int32 attributes, so its
+  // rounding lies between two of them and the int32 cast changes nothing; the clamp, the product
+  // by 255 and the second rounding run two channels to a vector in 32-bit lanes (every value
+  // there is below 2^(AF + 8) <= 2^24, and the operations are the same on it).
+  FXR_AVX512 __m512i convex(__m512i L1, __m512i L2) const {
+    __m512i v[4];
+    for (int c = 0; c < 4; ++c)
+      v[c] = rne_signed(_mm512_add_epi64(b[c], _mm512_add_epi64(_mm512_mullo_epi64(L1, x[c]),
+                                                                _mm512_mullo_epi64(L2, y[c]))),
+                        BF);
+    // Channels c and c + 1 in a lane's low and high 32 bits.
+    __m512i p[2] = {_mm512_mask_blend_epi32(0xAAAA, v[0], _mm512_slli_epi64(v[1], 32)),
+                    _mm512_mask_blend_epi32(0xAAAA, v[2], _mm512_slli_epi64(v[3], 32))};
+    const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi32(1);
+    const __m512i full32 = _mm512_set1_epi32(1 << AF);
+    const __m512i half32 = _mm512_set1_epi32((1 << (AF - 1)) - 1);
+    const __m128i af = _mm_cvtsi32_si128(AF);
+    for (__m512i& q : p) {
+      q = _mm512_min_epi32(_mm512_max_epi32(q, zero), full32);
+      q = _mm512_sub_epi32(_mm512_slli_epi32(q, 8), q);  // * 255
+      const __m512i lsb = _mm512_and_si512(_mm512_srl_epi32(q, af), one);
+      q = _mm512_srl_epi32(_mm512_add_epi32(_mm512_add_epi32(q, half32), lsb), af);
+    }
+    const __m512i w =
+        _mm512_or_si512(_mm512_sllv_epi32(p[0], _mm512_set1_epi64(std::int64_t(8) << 32)),
+                        _mm512_sllv_epi32(p[1], _mm512_set1_epi64(std::int64_t(24) << 32 | 16)));
+    return _mm512_or_si512(w, _mm512_srli_epi64(w, 32));  // R | G << 8 | B << 16 | A << 24
+  }
+
   int BF, AF;
   __m512i full, b[4], x[4], y[4];
 };
