@@ -75,7 +75,7 @@ TEST(CubeFaces, ProjectionEqualsTheLibraryFormula) {
                             -16384.0f,
                             1.0f,
                             -1.0f};
-  int compared = 0, halves = 0;
+  int compared = 0, halves = 0, at_bound = 0;
   for (int cf = 4; cf <= 24; ++cf) {
     TexturePrecision p;
     p.coord_frac_bits = cf;
@@ -101,16 +101,15 @@ TEST(CubeFaces, ProjectionEqualsTheLibraryFormula) {
           EXPECT_FALSE(got.valid);
           continue;
         }
-        const float lim = 16384.0f;
+        const float lim = cf <= 17 ? 16384.0f : std::ldexp(1.0f, 31 - cf);  // int32's s15.CF
         const float qs = std::fmin(std::fmax(a.sc_sign * r[std::size_t(a.sc)] / ma, -lim), lim);
         const float qt = std::fmin(std::fmax(a.tc_sign * r[std::size_t(a.tc)] / ma, -lim), lim);
         ASSERT_TRUE(got.valid);
-        // s15.CF holds |s|, |t| <= 2^13 + 1/2 only for CF <= 17 (a direction far off the forced
-        // face at a larger CF does not fit int32: not compared, the conversion being undefined).
+        // Every (s, t) fits s15.CF's int32 (the clamp's bound), at the largest CF too.
         const float s = 0.5f * qs + 0.5f, t = 0.5f - 0.5f * qt;
-        if (std::fabs(std::ldexp(double(s), cf)) >= 0x1p31 ||
-            std::fabs(std::ldexp(double(t), cf)) >= 0x1p31)
-          continue;
+        ASSERT_LT(std::fabs(std::ldexp(double(s), cf)), 0x1p31);
+        ASSERT_LT(std::fabs(std::ldexp(double(t), cf)), 0x1p31);
+        if (std::fabs(qs) == lim || std::fabs(qt) == lim) ++at_bound;
         ASSERT_EQ(got.s, library_fixed(s, cf))
             << "CF " << cf << " face " << f << " r " << r[0] << " " << r[1] << " " << r[2];
         ASSERT_EQ(got.t, library_fixed(t, cf))
@@ -121,6 +120,7 @@ TEST(CubeFaces, ProjectionEqualsTheLibraryFormula) {
   }
   EXPECT_GT(compared, 100000);
   EXPECT_GT(halves, 10000);
+  EXPECT_GT(at_bound, 1000);  // directions far off the forced face, at every CF
 }
 
 TEST(CubeFaces, CentresEdgesCornersAndTies) {

@@ -4,6 +4,7 @@
 // edge within the face, or, with SamplerConfig::seamless, Vulkan's §"Cube Map Edge Handling"
 // (a bilinear footprint's texels beyond an edge from the neighbouring face, beyond a corner the
 // average of the three texels that meet there). Integer only after the FP32 front end.
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -46,8 +47,8 @@ float clamp_lim(float x, float lim) {
 }
 // nearbyint(ldexp(v, CF)): v * 2^CF is exact in binary32 (a power-of-two scale, CF <= 24,
 // |v| <= 2^13 + 1/2: no overflow) as in double, so this is the round half to even of v's exact
-// value that fxp::from_double forms. (The int32 holds it for CF <= 17; a larger CF with a
-// direction far off a forced face does not fit.)
+// value that fxp::from_double forms; project()'s clamp keeps |v| * 2^CF <= 2^30 + 2^(CF-1), so
+// the int32 holds it.
 std::int32_t to_fixed(float v, int cf) {
   return std::int32_t(fxp::from_double(double(v), cf, fxp::Quant::RndConv));
 }
@@ -62,7 +63,10 @@ CubeCoord project(CubeFace face, const std::array<float, 3>& r, const TexturePre
     c.s = c.t = std::int32_t(1) << (p.coord_frac_bits - 1);
     return c;
   }
-  const float lim = 16384.0f;
+  // |sc / ma|, |tc / ma| at most 2^14, or 2^(31 - CF) where CF > 17: |s|, |t| <= lim / 2 + 1/2,
+  // so (s, t) * 2^CF stays within int32's s15.CF (a direction that far off the face selects
+  // the coarsest level whatever the bound).
+  const float lim = std::ldexp(1.0f, std::min(14, 31 - p.coord_frac_bits));
   const float qs = clamp_lim(a.sc_sign * r[std::size_t(a.sc)] / ma, lim);
   const float qt = clamp_lim(a.tc_sign * r[std::size_t(a.tc)] / ma, lim);
   const float s = 0.5f * qs + 0.5f;
