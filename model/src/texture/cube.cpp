@@ -47,10 +47,9 @@ float clamp_lim(float x, float lim) {
 }
 // nearbyint(ldexp(v, CF)): v * 2^CF is exact in binary32 (a power-of-two scale, CF <= 24,
 // |v| <= 2^13 + 1/2: no overflow) as in double, so this is the round half to even of v's exact
-// value that fxp::from_double forms; project()'s clamp keeps |v| * 2^CF <= 2^30 + 2^(CF-1), so
-// the int32 holds it.
-std::int32_t to_fixed(float v, int cf) {
-  return std::int32_t(fxp::from_double(double(v), cf, fxp::Quant::RndConv));
+// value that fxp::from_double forms (int64: project() bounds it to int32's range).
+std::int64_t to_fixed(float v, int cf) {
+  return fxp::from_double(double(v), cf, fxp::Quant::RndConv);
 }
 
 CubeCoord project(CubeFace face, const std::array<float, 3>& r, const TexturePrecision& p) {
@@ -63,16 +62,26 @@ CubeCoord project(CubeFace face, const std::array<float, 3>& r, const TexturePre
     c.s = c.t = std::int32_t(1) << (p.coord_frac_bits - 1);
     return c;
   }
-  // |sc / ma|, |tc / ma| at most 2^14, or 2^(31 - CF) where CF > 17: |s|, |t| <= lim / 2 + 1/2,
+  // |sc / ma|, |tc / ma| at most L = 2^14, or 2^(31 - CF) where CF > 17: |s|, |t| <= L / 2 + 1/2,
   // so (s, t) * 2^CF stays within int32's s15.CF (a direction that far off the face selects
-  // the coarsest level whatever the bound).
-  const float lim = std::ldexp(1.0f, std::min(14, 31 - p.coord_frac_bits));
+  // the coarsest level whatever the bound). Where CF > 17 the smaller bound is applied to the
+  // fixed-point results: clamping q to [-L, L] and clamping (1/2 ± q/2) * 2^CF, rounded, to
+  // (1 ± L) * 2^(CF-1) give the same integers (the rounding is monotone and the bounds are
+  // integers), and the common case keeps its constant bound.
+  const float lim = 16384.0f;
   const float qs = clamp_lim(a.sc_sign * r[std::size_t(a.sc)] / ma, lim);
   const float qt = clamp_lim(a.tc_sign * r[std::size_t(a.tc)] / ma, lim);
   const float s = 0.5f * qs + 0.5f;
   const float t = 0.5f - 0.5f * qt;  // 1 − t_table: texel row 0 is the image's bottom row
-  c.s = to_fixed(s, p.coord_frac_bits);
-  c.t = to_fixed(t, p.coord_frac_bits);
+  std::int64_t fs = to_fixed(s, p.coord_frac_bits), ft = to_fixed(t, p.coord_frac_bits);
+  if (p.coord_frac_bits > 17) {
+    const int cf = p.coord_frac_bits;
+    const std::int64_t half = std::int64_t(1) << (cf - 1), l_half = std::int64_t(1) << 30;
+    fs = std::clamp(fs, half - l_half, half + l_half);
+    ft = std::clamp(ft, half - l_half, half + l_half);
+  }
+  c.s = std::int32_t(fs);
+  c.t = std::int32_t(ft);
   return c;
 }
 
