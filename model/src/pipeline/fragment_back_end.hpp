@@ -64,8 +64,14 @@ struct Targets {
 // tested against the stored depth; those that pass are live and, with depth writes on, stored.
 class DepthStage {
  public:
-  DepthStage(const DepthConfig& cfg, const DepthQuadEval& eval, const Targets& t)
-      : cfg_(cfg), eval_(eval), t_(t), test_(depth_test_mask(cfg.func)), write_(cfg.write) {}
+  // `lanes`: the host runs the vector lanes (fused_back_end_lanes(): the CPU, FXR_SCALAR).
+  DepthStage(const DepthConfig& cfg, const DepthQuadEval& eval, const Targets& t, bool lanes)
+      : cfg_(cfg),
+        eval_(eval),
+        t_(t),
+        test_(depth_test_mask(cfg.func)),
+        write_(cfg.write),
+        lanes_(lanes) {}
 
   std::uint8_t run(const Quad& q, std::size_t base) {
     std::array<std::uint32_t, 4> z{};
@@ -100,7 +106,8 @@ class DepthStage {
   // rounding): its operands for the fused chunk kernel (back_end_lanes.hpp), which adds its
   // counts to tested and passed.
   bool lanes(LaneDepth& out) const {
-    if (!eval_.narrow || cfg_.format == DepthFormat::D32F || !unorm64_ok(cfg_.rounding, eval_.frac))
+    if (!lanes_ || !eval_.narrow || cfg_.format == DepthFormat::D32F ||
+        !unorm64_ok(cfg_.rounding, eval_.frac))
       return false;
     out.z_org = eval_.z_org64;
     out.step_x = eval_.step_x64;
@@ -136,6 +143,7 @@ class DepthStage {
   Targets t_;
   unsigned test_;  // depth_test_mask(cfg.func)
   bool write_;
+  bool lanes_;
 };
 
 // A triangle's interpolation set-up, formed once per triangle by draw() and read by the colour
@@ -408,7 +416,7 @@ template <class ColourStage>
   constexpr int kChunk = Interpolator::kBatchQuads;
   QuadChunk chunk;
   LaneDepth lanes;
-  const LaneDepth* ld = depth.lanes(lanes) && fixed_colour_lanes_cpu() ? &lanes : nullptr;
+  const LaneDepth* ld = depth.lanes(lanes) ? &lanes : nullptr;
   if constexpr (std::is_same_v<ColourStage, FixedColourStage>) {
     if (ld && colour.fused()) {
       for (std::size_t i = 0; i < quads.size(); i += kChunk) {
@@ -425,6 +433,31 @@ template <class ColourStage>
   }
 }
 
+// run_quads() for a colour stage that is not chunked() (the fixed colour path without
+// attributes: the flat colour, the depth-only passes): the depth stage of a chunk in vector lanes,
+// then the colour stage quad by quad (the pixels are distinct, as in run_chunk). False, with
+// nothing done, where the depth stage's lanes do not apply. Out of line, so that the other
+// instances of run_quads() stay as they were.
+template <class ColourStage>
+[[gnu::noinline]] bool run_depth_lanes(const std::vector<Quad>& quads, const Targets& t,
+                                       DepthStage& depth, ColourStage& colour,
+                                       timing::WorkRecorder* rec, int channels) {
+  LaneDepth lanes;
+  if (!depth.lanes(lanes)) return false;
+  constexpr int kChunk = Interpolator::kBatchQuads;
+  std::uint8_t live[kChunk];
+  for (std::size_t i = 0; i < quads.size(); i += kChunk) {
+    const int n = int(std::min<std::size_t>(kChunk, quads.size() - i));
+    const Quad* qs = quads.data() + i;
+    depth.run_lanes(qs, n, lanes, live);
+    for (int k = 0; k < n; ++k) {
+      const int interpolated = colour.run(qs[k], t.base(qs[k]), live[k]);
+      if (rec) rec->quad(qs[k].x, qs[k].y, qs[k].mask, live[k], interpolated, channels);
+    }
+  }
+  return true;
+}
+
 // A batch of quads through the depth stage and then the colour stage, each quad's work recorded
 // for the timing model when `rec` is set (after the colour stage, whose fragment program has
 // recorded its FragmentWork for the quad). The stages are run as local copies and their counts
@@ -435,15 +468,15 @@ void run_quads(const std::vector<Quad>& quads, const Targets& targets, DepthStag
   const Targets t = targets;
   DepthStage depth = depth_io;
   ColourStage colour = colour_io;
-  if (!colour.chunked()) {
+  if (colour.chunked()) {
+    run_chunks(quads, t, depth, colour, rec, channels);
+  } else if (!run_depth_lanes(quads, t, depth, colour, rec, channels)) {
     for (const Quad& q : quads) {
       const std::size_t base = t.base(q);
       const std::uint8_t live = depth.run(q, base);
       const int interpolated = colour.run(q, base, live);
       if (rec) rec->quad(q.x, q.y, q.mask, live, interpolated, channels);
     }
-  } else {
-    run_chunks(quads, t, depth, colour, rec, channels);
   }
   depth_io.tested = depth.tested;
   depth_io.passed = depth.passed;

@@ -44,7 +44,8 @@ RasterCore::RasterCore(const RasterCoreConfig& cfg)
       bias_(make_depth_bias(cfg.depth_bias, cfg.precision, setup_cfg_.budgets)),
       interp_(make_interp_config(cfg.precision, setup_cfg_.budgets)),
       clear_depth_(depth_from_double(depth_cfg_.format, depth_cfg_.rounding, cfg.clear_depth)),
-      fb_(cfg.width, cfg.height, depth_cfg_.format, cfg.clear_rgba, clear_depth_) {
+      fb_(cfg.width, cfg.height, depth_cfg_.format, cfg.clear_rgba, clear_depth_),
+      lanes_(fused_back_end_lanes()) {
   reset_stats();
 }
 
@@ -92,7 +93,7 @@ bool fused_back_end_lanes() {
 template <class ColourStage>
 void RasterCore::walk(const SetupTriangle& tri, const back_end::Targets& targets,
                       ColourStage& colour) {
-  back_end::DepthStage depth(depth_cfg_, depth_eval_, targets);
+  back_end::DepthStage depth(depth_cfg_, depth_eval_, targets, lanes_);
   const std::size_t levels = raster_cfg_.tile_levels.size();
   // What the sink needs, behind one pointer (the std::function keeps it without allocating).
   struct Sink {

@@ -159,6 +159,7 @@ class RasterCore {
   DepthQuadEval depth_eval_;          // the current triangle's depth stepping
   FragmentShader* shader_ = nullptr;
   timing::WorkRecorder* rec_ = nullptr;
+  const bool lanes_;  // fused_back_end_lanes(), read once
 };
 
 }  // namespace fxr
