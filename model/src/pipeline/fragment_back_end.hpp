@@ -433,31 +433,6 @@ template <class ColourStage>
   }
 }
 
-// run_quads() for a colour stage that is not chunked() (the fixed colour path without
-// attributes: the flat colour, the depth-only passes): the depth stage of a chunk in vector lanes,
-// then the colour stage quad by quad (the pixels are distinct, as in run_chunk). False, with
-// nothing done, where the depth stage's lanes do not apply. Out of line, so that the other
-// instances of run_quads() stay as they were.
-template <class ColourStage>
-[[gnu::noinline]] bool run_depth_lanes(const std::vector<Quad>& quads, const Targets& t,
-                                       DepthStage& depth, ColourStage& colour,
-                                       timing::WorkRecorder* rec, int channels) {
-  LaneDepth lanes;
-  if (!depth.lanes(lanes)) return false;
-  constexpr int kChunk = Interpolator::kBatchQuads;
-  std::uint8_t live[kChunk];
-  for (std::size_t i = 0; i < quads.size(); i += kChunk) {
-    const int n = int(std::min<std::size_t>(kChunk, quads.size() - i));
-    const Quad* qs = quads.data() + i;
-    depth.run_lanes(qs, n, lanes, live);
-    for (int k = 0; k < n; ++k) {
-      const int interpolated = colour.run(qs[k], t.base(qs[k]), live[k]);
-      if (rec) rec->quad(qs[k].x, qs[k].y, qs[k].mask, live[k], interpolated, channels);
-    }
-  }
-  return true;
-}
-
 // A batch of quads through the depth stage and then the colour stage, each quad's work recorded
 // for the timing model when `rec` is set (after the colour stage, whose fragment program has
 // recorded its FragmentWork for the quad). The stages are run as local copies and their counts
@@ -468,9 +443,25 @@ void run_quads(const std::vector<Quad>& quads, const Targets& targets, DepthStag
   const Targets t = targets;
   DepthStage depth = depth_io;
   ColourStage colour = colour_io;
+  LaneDepth lanes;
   if (colour.chunked()) {
     run_chunks(quads, t, depth, colour, rec, channels);
-  } else if (!run_depth_lanes(quads, t, depth, colour, rec, channels)) {
+  } else if (depth.lanes(lanes)) {
+    // The depth stage of a chunk in vector lanes, then the colour stage quad by quad (the
+    // pixels are distinct, as in run_chunk): the fixed colour path without attributes (the
+    // flat colour, the depth-only passes).
+    constexpr int kChunk = Interpolator::kBatchQuads;
+    std::uint8_t live[kChunk];
+    for (std::size_t i = 0; i < quads.size(); i += kChunk) {
+      const int n = int(std::min<std::size_t>(kChunk, quads.size() - i));
+      const Quad* qs = quads.data() + i;
+      depth.run_lanes(qs, n, lanes, live);
+      for (int k = 0; k < n; ++k) {
+        const int interpolated = colour.run(qs[k], t.base(qs[k]), live[k]);
+        if (rec) rec->quad(qs[k].x, qs[k].y, qs[k].mask, live[k], interpolated, channels);
+      }
+    }
+  } else {
     for (const Quad& q : quads) {
       const std::size_t base = t.base(q);
       const std::uint8_t live = depth.run(q, base);
