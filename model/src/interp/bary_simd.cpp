@@ -9,12 +9,7 @@
 #include "fxr/interp/bary_avx512.hpp"
 
 #ifdef FXR_BARY_AVX512
-#define FXR_BARY_SIMD 1
-// GCC 12's AVX-512 headers start some intrinsics from _mm512_undefined_epi32(), which its
-// -Wuninitialized reports where they are inlined (GCC bug 105593); no value of ours is read
-// uninitialized.
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#define FXR_BARY_SIMD 1  // (bary_avx512.hpp turns off GCC 12's false -Wuninitialized reports)
 #endif
 
 namespace fxr::interp_detail {

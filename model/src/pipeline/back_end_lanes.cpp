@@ -22,12 +22,6 @@
 
 #include "fxr/interp/bary_avx512.hpp"
 
-#ifdef FXR_BARY_AVX512
-// As in bary_simd.cpp: GCC 12's AVX-512 headers trip -Wuninitialized where inlined (bug 105593).
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-
 namespace fxr::back_end {
 
 #ifdef FXR_BARY_AVX512

@@ -7,6 +7,12 @@
 #pragma once
 
 #if defined(__x86_64__) && defined(__GNUC__)
+// GCC 12's AVX-512 headers start some intrinsics from _mm512_undefined_epi32(), which its
+// -Wuninitialized reports where they are inlined (GCC bug 105593); no value of ours is read
+// uninitialized. Not popped: the helpers below are inlined into the includer's kernels, where
+// the report is made (this header is included only by AVX-512 translation units).
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
 
 #include <cstdint>

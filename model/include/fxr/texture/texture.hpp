@@ -260,7 +260,8 @@ struct CubeCoord {
 CubeCoord cube_face_coords(float rx, float ry, float rz, const TexturePrecision& p);
 // The (s, t) of a direction projected on a given face's plane (for derivatives across a face
 // edge): the same formula with the face forced, sc/|ma| and tc/|ma| clamped to
-// ±2^min(14, 31 - CF) so that (s, t) fit s15.CF's int32 at every CF. A zero or wrong-sign axis component gives valid = false, s = t = ½.
+// ±2^min(14, 31 - CF) so that (s, t) fit s15.CF's int32 at every CF. A zero or wrong-sign axis
+// component gives valid = false, s = t = ½.
 CubeCoord cube_project(CubeFace face, float rx, float ry, float rz, const TexturePrecision& p);
 
 // A quad of cube-map samples from four FP32 directions (mask order as sample_quad). Each live
