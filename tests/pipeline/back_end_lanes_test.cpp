@@ -102,15 +102,18 @@ TEST(BackEndLanes, FusedKernelEqualsTheScalarDatapath) {
   std::mt19937 rng(test::test_seed(41));
   // The last: a coarse reciprocal (a 4-bit seed table, no Newton-Raphson step), whose error of
   // either sign makes lambda_1 + lambda_2 pass 2^BF on many pixels.
+  // And a reciprocal wider than the interpolators' lanes take (R = 40 > 30): its triangles keep
+  // the scalar barycentrics, with the depth stage in lanes.
   struct Widths {
     int subpixel_bits, bary_frac_bits, attr_frac_bits;
     InterpMode mode;
-    int recip_table_bits, recip_iterations;
+    int recip_table_bits, recip_iterations, recip_output_bits;
   };
-  const Widths widths[] = {{8, 16, 16, InterpMode::Perspective, 8, 1},
-                           {4, 12, 8, InterpMode::Perspective, 8, 2},
-                           {8, 20, 12, InterpMode::Affine, 8, 1},
-                           {6, 16, 16, InterpMode::Perspective, 4, 0}};
+  const Widths widths[] = {{8, 16, 16, InterpMode::Perspective, 8, 1, 24},
+                           {4, 12, 8, InterpMode::Perspective, 8, 2, 24},
+                           {8, 20, 12, InterpMode::Affine, 8, 1, 24},
+                           {6, 16, 16, InterpMode::Perspective, 4, 0, 24},
+                           {8, 16, 16, InterpMode::Perspective, 8, 1, 40}};
   const DepthFormat formats[] = {DepthFormat::D24, DepthFormat::D16, DepthFormat::D32F};
   const fxp::Quant roundings[] = {fxp::Quant::RndConv, fxp::Quant::Trn};
   std::uniform_int_distribution<int> size(9, 70), func(0, 7), flag(0, 1);
@@ -131,6 +134,7 @@ TEST(BackEndLanes, FusedKernelEqualsTheScalarDatapath) {
           cfg.precision.interpolation = wd.mode;
           cfg.precision.recip_table_bits = wd.recip_table_bits;
           cfg.precision.recip_iterations = wd.recip_iterations;
+          cfg.precision.recip_output_bits = wd.recip_output_bits;
           cfg.precision.depth_format = f;
           cfg.precision.depth_rounding = q;
           cfg.depth_func = DepthFunc(func(rng));

@@ -124,8 +124,8 @@ class DepthStage {
     return true;
   }
 
-  // run() of quads qs[0..n) of one triangle in vector lanes (depth_lanes), `ld` from lanes(),
-  // where fixed_colour_lanes_cpu(): live[k] for quad k.
+  // run() of quads qs[0..n) of one triangle in vector lanes (depth_lanes), `ld` from lanes():
+  // live[k] for quad k.
   void run_lanes(const Quad* qs, int n, const LaneDepth& ld, std::uint8_t* live) {
     const LaneTargets lt{t_.coverage, t_.depth, reinterpret_cast<std::uint32_t*>(t_.color),
                          t_.width};
@@ -449,7 +449,8 @@ void run_quads(const std::vector<Quad>& quads, const Targets& targets, DepthStag
   } else if (depth.lanes(lanes)) {
     // The depth stage of a chunk in vector lanes, then the colour stage quad by quad (the
     // pixels are distinct, as in run_chunk): the fixed colour path without attributes (the
-    // flat colour, the depth-only passes).
+    // flat colour, the depth-only passes), and any stage whose interpolator widths keep it out
+    // of the interpolators' lanes.
     constexpr int kChunk = Interpolator::kBatchQuads;
     std::uint8_t live[kChunk];
     for (std::size_t i = 0; i < quads.size(); i += kChunk) {
