@@ -27,21 +27,17 @@ namespace fxr::back_end {
 #ifdef FXR_BARY_AVX512
 
 bool fixed_colour_lanes_cpu() {
-  return interp_detail::simd_bary_cpu() && __builtin_cpu_supports("avx512vl");
+  return interp_detail::simd_bary_cpu() && __builtin_cpu_supports("avx512vl") &&
+         __builtin_cpu_supports("popcnt");
 }
 
 namespace {
 
 using namespace interp_detail::avx512;
 
-// The kernel's target: bary_avx512.hpp's and AVX-512 VL, for the 128-bit masked accesses.
-#define FXR_AVX512VL __attribute__((target("avx512f,avx512dq,avx512cd,avx512vl")))
-
-// Set bits of an 8-bit mask (no popcount instruction is assumed of the host).
-inline unsigned bits8(unsigned m) {
-  static constexpr unsigned char kBits4[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
-  return kBits4[m & 0xF] + kBits4[(m >> 4) & 0xF];
-}
+// The kernels' target: bary_avx512.hpp's, AVX-512 VL for the 128-bit masked accesses, and POPCNT
+// for the lane masks' counts (__builtin_popcount is then the instruction).
+#define FXR_AVX512VL __attribute__((target("avx512f,avx512dq,avx512cd,avx512vl,popcnt")))
 
 // Writes the lanes of `mask` of v, eight pixels of two quads whose first pixels are at b0 and b1,
 // each row of a quad one masked 64-bit store.
@@ -61,26 +57,31 @@ struct DepthStep {
 };
 class DepthLanes {
  public:
-  FXR_AVX512VL DepthLanes(const LaneDepth& d, const LaneTargets& t)
-      : t_(t),
-        write_(d.write),
-        bx_(_mm512_set_epi64(1, 0, 1, 0, 1, 0, 1, 0)),  // lane j: j & 1
-        by_(_mm512_set_epi64(1, 1, 0, 0, 1, 1, 0, 0)),  // lane j: (j >> 1) & 1
-        org_(set1(d.z_org)),
-        sx_(set1(d.step_x)),
-        sy_(set1(d.step_y)),
-        x0_(set1(d.x0)),
-        y0_(set1(d.y0)),
-        lo_(set1(d.lo)),
-        hi_(set1(d.hi)),
-        half_(set1(d.rne ? (std::int64_t(1) << (d.frac - 1)) - 1 : 0)),
-        lsb_(set1(d.rne ? 1 : 0)),
-        max_(set1(d.max)),
-        frac_(_mm_cvtsi32_si128(d.frac)),
-        // The test table's three outcomes (less, equal, greater) as all-or-none lane masks.
-        lt_((d.test & 1u) ? 0xFF : 0),
-        eq_((d.test & 2u) ? 0xFF : 0),
-        gt_((d.test & 4u) ? 0xFF : 0) {}
+  // depth_quad's 64-bit form (depth_lanes_apply): Z = z_org + step_x (px - x0) + step_y
+  // (py - y0), clamped to [zmin, zmax] (each below 2^62 there), rounded at `frac` (half to even
+  // or truncated), at most the format's maximum; the test as depth_test_table.
+  FXR_AVX512VL DepthLanes(const DepthConfig& cfg, const DepthQuadEval& ev, const Targets& t)
+      : t_(t), write_(cfg.write) {
+    const bool rne = cfg.rounding == fxp::Quant::RndConv;
+    const unsigned test = depth_test_mask(cfg.func);
+    bx_ = _mm512_set_epi64(1, 0, 1, 0, 1, 0, 1, 0);  // lane j: j & 1
+    by_ = _mm512_set_epi64(1, 1, 0, 0, 1, 1, 0, 0);  // lane j: (j >> 1) & 1
+    org_ = set1(ev.z_org64);
+    sx_ = set1(ev.step_x64);
+    sy_ = set1(ev.step_y64);
+    x0_ = set1(ev.x0);
+    y0_ = set1(ev.y0);
+    lo_ = set1(std::int64_t(ev.zmin));
+    hi_ = set1(std::int64_t(ev.zmax));
+    half_ = set1(rne ? (std::int64_t(1) << (ev.frac - 1)) - 1 : 0);
+    lsb_ = set1(rne ? 1 : 0);
+    max_ = set1(depth_max_value(cfg.format));
+    frac_ = _mm_cvtsi32_si128(ev.frac);
+    // The test table's three outcomes (less, equal, greater) as all-or-none lane masks.
+    lt_ = (test & 1u) ? 0xFF : 0;
+    eq_ = (test & 2u) ? 0xFF : 0;
+    gt_ = (test & 4u) ? 0xFF : 0;
+  }
 
   // Quads q0 and q1 (pixels 0..3 and 4..7; m1: q1's mask, 0 where there is none): the coverage
   // count, the depth plane, clamp, rounding, test and write, as DepthStage::run. The framebuffer
@@ -95,8 +96,8 @@ class DepthLanes {
     s.covered = __mmask8(m0 | m1 << 4);
     s.px = _mm512_add_epi64(_mm512_mask_blend_epi64(0xF0, set1(q0.x), set1(q1.x)), bx_);
     s.py = _mm512_add_epi64(_mm512_mask_blend_epi64(0xF0, set1(q0.y), set1(q1.y)), by_);
-    b0 = std::size_t(q0.y) * t_.width + std::size_t(q0.x);
-    b1 = std::size_t(q1.y) * t_.width + std::size_t(q1.x);
+    b0 = t_.base(q0);
+    b1 = t_.base(q1);
     const std::size_t w = t_.width;
     auto load = [&](const std::uint32_t* buf) FXR_AVX512VL {
       const __m128i a = _mm_unpacklo_epi64(_mm_maskz_loadu_epi32(m0 & 3, buf + b0),
@@ -123,7 +124,7 @@ class DepthLanes {
   }
 
  private:
-  LaneTargets t_;
+  Targets t_;
   bool write_;
   __m512i bx_, by_, org_, sx_, sy_, x0_, y0_, lo_, hi_, half_, lsb_, max_;
   __m128i frac_;
@@ -132,16 +133,16 @@ class DepthLanes {
 
 }  // namespace
 
-FXR_AVX512VL void depth_lanes(const LaneDepth& d, const LaneTargets& t, const Quad* qs, int n,
-                              std::uint8_t* live, LaneCounts& counts) {
-  const DepthLanes depth(d, t);
+FXR_AVX512VL void depth_lanes(const DepthConfig& cfg, const DepthQuadEval& ev, const Targets& t,
+                              const Quad* qs, int n, std::uint8_t* live, LaneCounts& counts) {
+  const DepthLanes depth(cfg, ev, t);
   std::uint64_t tested = 0, passed = 0;
   for (int k = 0; k < n; k += 2) {
     const bool pair = k + 1 < n;
     std::size_t b0, b1;
     const DepthStep s = depth(qs[k], qs[pair ? k + 1 : k], pair ? qs[k + 1].mask : 0u, b0, b1);
-    tested += bits8(s.covered);
-    passed += bits8(s.pass);
+    tested += unsigned(__builtin_popcount(s.covered));
+    passed += unsigned(__builtin_popcount(s.pass));
     live[k] = std::uint8_t(s.pass & 0xF);
     if (pair) live[k + 1] = std::uint8_t(s.pass >> 4);
   }
@@ -150,20 +151,20 @@ FXR_AVX512VL void depth_lanes(const LaneDepth& d, const LaneTargets& t, const Qu
 }
 
 FXR_AVX512VL std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary& widths,
-                                              const std::uint64_t* seed_table, const LaneDepth& d,
-                                              const LanePlanes& p, const AttrBlend& blend,
-                                              int attr_frac_bits, const LaneTargets& t,
-                                              const Quad* qs, int n, std::uint8_t* live,
-                                              LaneCounts& counts) {
+                                              const std::uint64_t* seed_table,
+                                              const DepthConfig& cfg, const DepthQuadEval& ev,
+                                              const BaryPlanes& p, const AttrBlend& blend,
+                                              int attr_frac_bits, const Targets& t, const Quad* qs,
+                                              int n, std::uint8_t* live, LaneCounts& counts) {
   const Lambdas lambdas(widths, seed_table);
   const Rgba8 rgba8(blend.base.data(), blend.d1.data(), blend.d2.data(), widths.BF, attr_frac_bits);
-  const DepthLanes depth(d, t);
+  const DepthLanes depth(cfg, ev, t);
   const __m512i zero = _mm512_setzero_si512();
   __m512i n_org[3], n_dx[3], n_dy[3];
   for (int i = 0; i < 3; ++i) {
     n_org[i] = set1(p.n_org[i]);
-    n_dx[i] = set1(p.dx[i]);
-    n_dy[i] = set1(p.dy[i]);
+    n_dx[i] = set1(p.dx64[i]);
+    n_dy[i] = set1(p.dy64[i]);
   }
   const __m512i p_x0 = set1(p.x0), p_y0 = set1(p.y0);
   const std::int64_t bf_one = std::int64_t(1) << widths.BF;
@@ -180,8 +181,8 @@ FXR_AVX512VL std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary& wid
     const DepthStep step = depth(qs[k], qs[pair ? k + 1 : k], pair ? qs[k + 1].mask : 0u, b0, b1);
     const __mmask8 covered = step.covered, pass = step.pass;
     const __m512i px = step.px, py = step.py;
-    tested += bits8(covered);
-    passed += bits8(pass);
+    tested += unsigned(__builtin_popcount(covered));
+    passed += unsigned(__builtin_popcount(pass));
     live[k] = std::uint8_t(pass & 0xF);
     if (pair) live[k + 1] = std::uint8_t(pass >> 4);
     if (!pass) continue;
@@ -202,7 +203,7 @@ FXR_AVX512VL std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary& wid
     _mm512_storeu_si512(n2s + c, _mm512_maskz_compress_epi64(valid, nv[2]));
     _mm512_storeu_si512(sums + c, _mm512_maskz_compress_epi64(valid, sum));
     _mm512_storeu_si512(idxs + c, _mm512_maskz_compress_epi64(valid, idx));
-    c += int(bits8(valid));
+    c += __builtin_popcount(valid);
   }
   lanes += std::uint64_t(c);
   // The lambdas and colours of the packed lanes, eight a step, the steps independent of each
@@ -220,7 +221,8 @@ FXR_AVX512VL std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary& wid
     l2 = _mm512_mask_sub_epi64(l2, _mm512_cmpgt_epi64_mask(_mm512_add_epi64(l1, l2), l_one), l_one,
                                l1);
     const __mmask8 m = c - i >= 8 ? 0xFF : __mmask8((1u << (c - i)) - 1);
-    _mm512_mask_i64scatter_epi32(t.color, m, _mm512_load_si512(idxs + i),
+    _mm512_mask_i64scatter_epi32(reinterpret_cast<std::uint32_t*>(t.color), m,
+                                 _mm512_load_si512(idxs + i),
                                  _mm512_cvtepi64_epi32(rgba8.convex(l1, l2)), 4);
   }
   counts.tested += tested;
@@ -235,12 +237,13 @@ bool fixed_colour_lanes_cpu() {
   return false;
 }
 std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary&, const std::uint64_t*,
-                                 const LaneDepth&, const LanePlanes&, const AttrBlend&, int,
-                                 const LaneTargets&, const Quad*, int, std::uint8_t*, LaneCounts&) {
+                                 const DepthConfig&, const DepthQuadEval&, const BaryPlanes&,
+                                 const AttrBlend&, int, const Targets&, const Quad*, int,
+                                 std::uint8_t*, LaneCounts&) {
   std::abort();  // never called: Interpolator::vector_barycentrics() is false on this host
 }
-void depth_lanes(const LaneDepth&, const LaneTargets&, const Quad*, int, std::uint8_t*,
-                 LaneCounts&) {
+void depth_lanes(const DepthConfig&, const DepthQuadEval&, const Targets&, const Quad*, int,
+                 std::uint8_t*, LaneCounts&) {
   std::abort();  // never called: as above
 }
 

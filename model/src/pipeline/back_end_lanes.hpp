@@ -9,38 +9,33 @@
 // (fragment_back_end.hpp decides, per triangle and per chunk).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
+#include "fxr/depth/depth.hpp"
 #include "fxr/interp/bary_simd.hpp"
 #include "fxr/interp/interp.hpp"
+#include "fxr/pipeline/framebuffer.hpp"
 #include "fxr/raster/raster.hpp"
 
 namespace fxr::back_end {
 
-// The depth stage's 64-bit form (depth_quad's first branch): Z = z_org + step_x (px - x0) +
-// step_y (py - y0), clamped to [lo, hi], rounded at `frac` (half to even or truncated), at most
-// `max`; the test as depth_test_table(test, incoming, stored).
-struct LaneDepth {
-  std::int64_t z_org = 0, step_x = 0, step_y = 0, lo = 0, hi = 0;
-  int x0 = 0, y0 = 0, frac = 1;
-  bool rne = false, write = false;
-  std::uint32_t max = 0;
-  unsigned test = 0;
-};
-
-// BaryPlanes' narrow form: n_i = n_org_i + dx_i (px - x0) + dy_i (py - y0).
-struct LanePlanes {
-  std::int64_t n_org[3]{}, dx[3]{}, dy[3]{};
-  int x0 = 0, y0 = 0;
-};
-
-// The framebuffer's buffers, pixel (x, y) at index y * width + x.
-struct LaneTargets {
-  std::uint32_t* coverage = nullptr;
-  std::uint32_t* depth = nullptr;
-  std::uint32_t* color = nullptr;  // RGBA8, R in the low byte
-  std::size_t width = 0;
+// The framebuffer as the stages and the kernels address it: a quad's first pixel index and the
+// offsets of its four pixels (mask bit order of fxr/raster/raster.hpp).
+struct Targets {
+  explicit Targets(Framebuffer& fb)
+      : coverage(fb.coverage.data()),
+        depth(fb.depth.data_ptr()),
+        color(fb.color.data()),
+        width(std::size_t(fb.width)),
+        offset{0, 1, width, width + 1} {}
+  std::size_t base(const Quad& q) const { return std::size_t(q.y) * width + std::size_t(q.x); }
+  std::uint32_t* coverage;
+  std::uint32_t* depth;
+  std::array<std::uint8_t, 4>* color;
+  std::size_t width;
+  std::size_t offset[4];
 };
 
 struct LaneCounts {
@@ -49,24 +44,32 @@ struct LaneCounts {
   std::uint64_t lanes = 0;   // live samples whose barycentrics the lanes formed (sum > 0)
 };
 
-// True where this CPU runs the kernel: the interpolators' lanes (simd_bary_cpu) and AVX-512 VL.
+// True where this CPU runs the kernels: the interpolators' lanes (simd_bary_cpu), AVX-512 VL
+// and POPCNT.
 bool fixed_colour_lanes_cpu();
 
-// The depth stage alone (DepthStage::run of each quad) for quads qs[0..n) of one triangle
-// (distinct pixels), any n: live[k] is quad k's live mask; the counts' tested and passed grow.
-// Where fixed_colour_lanes_cpu().
-void depth_lanes(const LaneDepth& depth, const LaneTargets& t, const Quad* qs, int n,
-                 std::uint8_t* live, LaneCounts& counts);
+// Where the depth stage's lanes apply: depth_quad's 64-bit form (a narrow plane, UNORM, a
+// truncating or half-even rounding).
+inline bool depth_lanes_apply(const DepthConfig& cfg, const DepthQuadEval& ev) {
+  return ev.narrow && cfg.format != DepthFormat::D32F && unorm64_ok(cfg.rounding, ev.frac);
+}
 
-// Quads qs[0..n), n <= Interpolator::kBatchQuads, of one triangle (distinct pixels); live[k] is
-// quad k's live mask. Returns the live samples whose perspective sum is not positive (bit
-// 4k + pixel for quad k): their depth stage has run, their barycentrics and colours are the
-// caller's (the per-sample path, as quads_lambda_lanes hands them to it). `blend`'s channels
-// 0..3 are the colour.
+// The depth stage alone (DepthStage::run of each quad) for quads qs[0..n) of one triangle
+// (distinct pixels), any n, where depth_lanes_apply(cfg, ev) and fixed_colour_lanes_cpu():
+// live[k] is quad k's live mask; the counts' tested and passed grow.
+void depth_lanes(const DepthConfig& cfg, const DepthQuadEval& ev, const Targets& t, const Quad* qs,
+                 int n, std::uint8_t* live, LaneCounts& counts);
+
+// Quads qs[0..n), n <= Interpolator::kBatchQuads, of one triangle (distinct pixels), as
+// depth_lanes, then their perspective barycentrics from the planes' narrow form (`planes`:
+// every quad within its range) and RGBA8 colours from `blend`'s channels 0..3; live[k] is quad
+// k's live mask. Returns the live samples whose perspective sum is not positive (bit 4k + pixel
+// for quad k): their depth stage has run, their barycentrics and colours are the caller's (the
+// per-sample path, as quads_lambda_lanes hands them to it).
 std::uint64_t fixed_colour_lanes(const interp_detail::SimdBary& widths,
-                                 const std::uint64_t* seed_table, const LaneDepth& depth,
-                                 const LanePlanes& planes, const AttrBlend& blend,
-                                 int attr_frac_bits, const LaneTargets& t, const Quad* qs, int n,
-                                 std::uint8_t* live, LaneCounts& counts);
+                                 const std::uint64_t* seed_table, const DepthConfig& cfg,
+                                 const DepthQuadEval& ev, const BaryPlanes& planes,
+                                 const AttrBlend& blend, int attr_frac_bits, const Targets& t,
+                                 const Quad* qs, int n, std::uint8_t* live, LaneCounts& counts);
 
 }  // namespace fxr::back_end

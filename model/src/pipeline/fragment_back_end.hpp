@@ -39,22 +39,7 @@ inline int bits(unsigned mask4) {
   return kBits[mask4 & 0xF];
 }
 
-// The framebuffer as the stages address it: a quad's first pixel index and the offsets of its
-// four pixels (mask bit order of fxr/raster/raster.hpp).
-struct Targets {
-  explicit Targets(Framebuffer& fb)
-      : coverage(fb.coverage.data()),
-        depth(fb.depth.data_ptr()),
-        color(fb.color.data()),
-        width(std::size_t(fb.width)),
-        offset{0, 1, width, width + 1} {}
-  std::size_t base(const Quad& q) const { return std::size_t(q.y) * width + std::size_t(q.x); }
-  std::uint32_t* coverage;
-  std::uint32_t* depth;
-  std::array<std::uint8_t, 4>* color;
-  std::size_t width;
-  std::size_t offset[4];
-};
+// Targets, the framebuffer as the stages address it: back_end_lanes.hpp.
 
 // The stages keep copies of what their loops read (not references), and run_quads() works on
 // local copies of them: no store into the framebuffer can then alias a configuration field, so
@@ -102,35 +87,21 @@ class DepthStage {
     return std::uint8_t(live);
   }
 
-  // Where depth_quad's 64-bit form applies (a narrow plane, UNORM, a truncating or half-even
-  // rounding): its operands for the fused chunk kernel (back_end_lanes.hpp), which adds its
-  // counts to tested and passed.
-  bool lanes(LaneDepth& out) const {
-    if (!lanes_ || !eval_.narrow || cfg_.format == DepthFormat::D32F ||
-        !unorm64_ok(cfg_.rounding, eval_.frac))
-      return false;
-    out.z_org = eval_.z_org64;
-    out.step_x = eval_.step_x64;
-    out.step_y = eval_.step_y64;
-    out.lo = std::int64_t(eval_.zmin);
-    out.hi = std::int64_t(eval_.zmax);
-    out.x0 = eval_.x0;
-    out.y0 = eval_.y0;
-    out.frac = eval_.frac;
-    out.rne = cfg_.rounding == fxp::Quant::RndConv;
-    out.write = write_;
-    out.max = depth_max_value(cfg_.format);
-    out.test = test_;
-    return true;
-  }
+  // Whether run_lanes() applies: the host runs the lanes and depth_quad's 64-bit form applies
+  // (depth_lanes_apply).
+  bool lanes() const { return lanes_ && depth_lanes_apply(cfg_, eval_); }
 
-  // run() of quads qs[0..n) of one triangle in vector lanes (depth_lanes), `ld` from lanes():
+  // run() of quads qs[0..n) of one triangle in vector lanes (depth_lanes), where lanes():
   // live[k] for quad k.
-  void run_lanes(const Quad* qs, int n, const LaneDepth& ld, std::uint8_t* live) {
-    const LaneTargets lt{t_.coverage, t_.depth, reinterpret_cast<std::uint32_t*>(t_.color),
-                         t_.width};
+  void run_lanes(const Quad* qs, int n, std::uint8_t* live) {
     LaneCounts c;
-    depth_lanes(ld, lt, qs, n, live, c);
+    depth_lanes(cfg_, eval_, t_, qs, n, live, c);
+    add(c);
+  }
+  // What the fused kernel (fixed_colour_lanes) takes of the stage, and gives back.
+  const DepthConfig& config() const { return cfg_; }
+  const DepthQuadEval& eval() const { return eval_; }
+  void add(const LaneCounts& c) {
     tested += c.tested;
     passed += c.passed;
   }
@@ -240,32 +211,21 @@ class FixedColourStage {
   bool fused() const {
     return colour_attrs_ && interp_->vector_barycentrics() && setup_->planes.narrow;
   }
-  // A chunk of n <= kBatchQuads quads through the fused kernel, with the depth stage's part
-  // (`ld`: depth.lanes()) and counts; false (nothing done) where a quad lies outside the planes'
+  // A chunk of n <= kBatchQuads quads through the fused kernel, with the depth stage's part and
+  // counts (where depth.lanes()); false (nothing done) where a quad lies outside the planes'
   // narrow range, for the caller's chunk loop.
-  bool run_fused(const Quad* qs, int n, const LaneDepth& ld, DepthStage& depth,
-                 timing::WorkRecorder* rec, int channels) {
+  bool run_fused(const Quad* qs, int n, DepthStage& depth, timing::WorkRecorder* rec,
+                 int channels) {
     const BaryPlanes& p = setup_->planes;
     for (int k = 0; k < n; ++k)
       if (!(qs[k].x >= p.x0 && qs[k].x + 1 <= p.x1 && qs[k].y >= p.y0 && qs[k].y + 1 <= p.y1))
         return false;
-    LanePlanes lp;
-    for (int i = 0; i < 3; ++i) {
-      lp.n_org[i] = p.n_org[i];
-      lp.dx[i] = p.dx64[i];
-      lp.dy[i] = p.dy64[i];
-    }
-    lp.x0 = p.x0;
-    lp.y0 = p.y0;
-    const LaneTargets lt{t_.coverage, t_.depth, reinterpret_cast<std::uint32_t*>(t_.color),
-                         t_.width};
     LaneCounts c;
     std::uint8_t live[Interpolator::kBatchQuads];
     const std::uint64_t outside =
-        fixed_colour_lanes(interp_->simd_widths(), interp_->reciprocal().table().data(), ld, lp,
-                           setup_->blend, af_, lt, qs, n, live, c);
-    depth.tested += c.tested;
-    depth.passed += c.passed;
+        fixed_colour_lanes(interp_->simd_widths(), interp_->reciprocal().table().data(),
+                           depth.config(), depth.eval(), p, setup_->blend, af_, t_, qs, n, live, c);
+    depth.add(c);
     written += c.passed;
     stats_->fragments += c.lanes;
     stats_->reciprocals += c.lanes;
@@ -379,21 +339,21 @@ class ProgramColourStage {
 };
 
 // One chunk of n <= kBatchQuads quads of a chunked() colour stage: the depth stage over the
-// chunk's quads (in vector lanes where `ld` is given: DepthStage::run_lanes), their barycentrics
+// chunk's quads (in vector lanes where `lanes`: DepthStage::run_lanes), their barycentrics
 // (and fixed colours) together, then the colour stage quad by quad. The quads of a batch (one
 // triangle's) are distinct pixels, so the depth stage running ahead changes nothing the colour
 // stage reads.
 template <class ColourStage>
 [[gnu::always_inline]] inline void run_chunk(const Quad* qs, int n, const Targets& t,
-                                             DepthStage& depth, const LaneDepth* ld,
-                                             ColourStage& colour, QuadChunk& chunk,
-                                             timing::WorkRecorder* rec, int channels) {
+                                             DepthStage& depth, bool lanes, ColourStage& colour,
+                                             QuadChunk& chunk, timing::WorkRecorder* rec,
+                                             int channels) {
   std::size_t base[Interpolator::kBatchQuads];
   std::uint8_t live[Interpolator::kBatchQuads];
   for (int k = 0; k < n; ++k)
     base[k] = t.base(qs[k]);
-  if (ld && n > 2) {  // (one or two quads: the scalar loop costs less than the lanes' set-up)
-    depth.run_lanes(qs, n, *ld, live);
+  if (lanes && n > 2) {  // (one or two quads: the scalar loop costs less than the lanes' set-up)
+    depth.run_lanes(qs, n, live);
   } else {
     for (int k = 0; k < n; ++k)
       live[k] = depth.run(qs[k], base[k]);
@@ -415,21 +375,20 @@ template <class ColourStage>
                                               timing::WorkRecorder* rec, int channels) {
   constexpr int kChunk = Interpolator::kBatchQuads;
   QuadChunk chunk;
-  LaneDepth lanes;
-  const LaneDepth* ld = depth.lanes(lanes) ? &lanes : nullptr;
+  const bool lanes = depth.lanes();
   if constexpr (std::is_same_v<ColourStage, FixedColourStage>) {
-    if (ld && colour.fused()) {
+    if (lanes && colour.fused()) {
       for (std::size_t i = 0; i < quads.size(); i += kChunk) {
         const int n = int(std::min<std::size_t>(kChunk, quads.size() - i));
-        if (!colour.run_fused(quads.data() + i, n, lanes, depth, rec, channels))
-          run_chunk(quads.data() + i, n, t, depth, ld, colour, chunk, rec, channels);
+        if (!colour.run_fused(quads.data() + i, n, depth, rec, channels))
+          run_chunk(quads.data() + i, n, t, depth, lanes, colour, chunk, rec, channels);
       }
       return;
     }
   }
   for (std::size_t i = 0; i < quads.size(); i += kChunk) {
     const int n = int(std::min<std::size_t>(kChunk, quads.size() - i));
-    run_chunk(quads.data() + i, n, t, depth, ld, colour, chunk, rec, channels);
+    run_chunk(quads.data() + i, n, t, depth, lanes, colour, chunk, rec, channels);
   }
 }
 
@@ -443,10 +402,9 @@ void run_quads(const std::vector<Quad>& quads, const Targets& targets, DepthStag
   const Targets t = targets;
   DepthStage depth = depth_io;
   ColourStage colour = colour_io;
-  LaneDepth lanes;
   if (colour.chunked()) {
     run_chunks(quads, t, depth, colour, rec, channels);
-  } else if (depth.lanes(lanes)) {
+  } else if (depth.lanes()) {
     // The depth stage of a chunk in vector lanes, then the colour stage quad by quad (the
     // pixels are distinct, as in run_chunk): the fixed colour path without attributes (the
     // flat colour, the depth-only passes), and any stage whose interpolator widths keep it out
@@ -456,7 +414,7 @@ void run_quads(const std::vector<Quad>& quads, const Targets& targets, DepthStag
     for (std::size_t i = 0; i < quads.size(); i += kChunk) {
       const int n = int(std::min<std::size_t>(kChunk, quads.size() - i));
       const Quad* qs = quads.data() + i;
-      depth.run_lanes(qs, n, lanes, live);
+      depth.run_lanes(qs, n, live);
       for (int k = 0; k < n; ++k) {
         const int interpolated = colour.run(qs[k], t.base(qs[k]), live[k]);
         if (rec) rec->quad(qs[k].x, qs[k].y, qs[k].mask, live[k], interpolated, channels);
