@@ -114,6 +114,29 @@ u128 recip_input(std::int64_t sum, int M, int& ren) {
   return m;
 }
 
+int bit_length(u128 v) {
+  int n = 0;
+  for (; v; v >>= 1)
+    ++n;
+  return n;
+}
+
+// recip_input() for a sum of any width below 2^127.
+u128 recip_input_wide(u128 sum, int M, int& ren) {
+  const int lead = bit_length(sum) - 1;
+  ren = 0;
+  if (lead <= M) return sum << (M - lead);
+  const int sh = lead - M;
+  const u128 rest = sum & ((u128(1) << sh) - 1), half = u128(1) << (sh - 1);
+  u128 m = sum >> sh;
+  if (rest > half || (rest == half && (m & 1))) ++m;
+  if (m == (u128(2) << M)) {
+    m >>= 1;
+    ren = 1;
+  }
+  return m;
+}
+
 TEST(VectorLanes, WidthGate) {
   // The kernel's widths: the reciprocal's proven 64-bit datapath and R <= 30.
   for (const Widths& w : kVectorWidths) {
@@ -258,6 +281,128 @@ TEST(VectorLanes, TheStickyBitDecidesTheRounding) {
   EXPECT_GT(made, 1000u);
 }
 
+// Sums of 2^63 and more (perspective sums of large triangles with a wide 1/w range: the
+// textured floors of the gallery) go into the lanes narrowed by a shift
+// (interp_detail::narrow_wide_sums), and the lanes the kernel reports near a rounding's half
+// point again through the scalar path. Interpolator::sums_barycentrics() against the general
+// datapath (barycentrics_from_edges, 128 bits) over random wide sums and three kinds made so that
+// a wrong narrowing shows: n_i just above a rounding's half point, n_i * r = B for B = (j + 1/2)
+// 2^s rounded up to a multiple of r with bits below the shift (the narrowed product lies below
+// B: without the second pass it rounds down where the exact one rounds up); n_i whose narrowed
+// product is exactly on a half point with bits below the shift; sums whose rounding
+// to M + 1 bits is a tie but for their shifted-out bits (without the sticky bit m rounds to
+// even); n_i at and above 2^(lead+1) (helper pixels, the scalar path).
+TEST(VectorLanes, WideSumsEqualTheGeneralDatapath) {
+  if (!interp_detail::simd_bary_cpu()) GTEST_SKIP() << "this CPU has no AVX-512 F/DQ/CD";
+  Rng rng(test_seed(2026));
+  std::uint64_t samples = 0, crossings = 0, narrowed_ties = 0, sticky = 0, scalar_n = 0;
+  for (const Widths& w : kVectorWidths) {
+    SCOPED_TRACE(name(w));
+    const Interpolator ip = make_interpolator(precision(w));
+    if (!ip.vector_barycentrics()) GTEST_SKIP() << "FXR_SCALAR is set";
+    const int max_lead = std::min(120, 126 - w.R);  // n r below 2^127 in the general datapath
+    for (int round = 0; round < 300; ++round) {
+      constexpr int kCount = 150;  // more than one batch of lanes
+      i128 n1[kCount], n2[kCount], sum[kCount];
+      for (int j = 0; j < kCount; ++j) {
+        const int lead = int(uniform(rng, 63, max_lead)), k = lead - 62;
+        const u128 top = u128(1) << lead;
+        auto below = [&](int bits) {  // in [1, 2^bits): bits below the shift, some set
+          return u128(uniform(rng, 1, (std::int64_t(1) << std::min(bits, 62)) - 1));
+        };
+        u128 s = top | (u128(std::uint64_t(rng())) << 64 | rng()) % top;
+        const int kind = int(uniform(rng, 0, 6));
+        if (kind == 1) {
+          // The sum's rounding at bit lead - M a tie but for bits below k: m even, then half,
+          // then 0 < d < 2^k. Without the sticky bit it rounds down, exactly it rounds up.
+          const int sh = lead - w.M;  // >= k + 1 (M <= 61)
+          const u128 m = (s >> sh) & ~u128(1);
+          s = (m << sh) | (u128(1) << (sh - 1)) | below(k);
+          if ((s & ((u128(1) << k) - 1)) != 0) ++sticky;
+        }
+        sum[j] = i128(s);
+        auto random_wide_n = [&]() -> i128 {
+          switch (uniform(rng, 0, 6)) {
+            case 0:
+              return 0;
+            case 1:
+              return i128(s);
+            case 2:
+              return -i128(uniform(rng, 1, std::int64_t(1) << 62));
+            case 3:  // at or above 2^(lead+1): the scalar path
+              ++scalar_n;
+              return i128(u128(2) << lead) + i128(uniform(rng, 0, 5));
+            default:
+              return i128(((u128(std::uint64_t(rng())) << 64) | rng()) % (s + 1));
+          }
+        };
+        n1[j] = random_wide_n();
+        n2[j] = random_wide_n();
+        if (kind == 2) {
+          // n_1 r just above a half point B = (i + 1/2) 2^s: n_1 = ceil(B / r), with bits below
+          // k, so that floor(n_1 / 2^k) 2^k r < B <= n_1 r.
+          int ren = 0;
+          const u128 m = recip_input_wide(s, w.M, ren);
+          const u128 r = ip.reciprocal()(std::uint64_t(m));
+          const int sh = w.R + lead + ren - w.BF;  // the lambda's rounding shift s
+          const u128 span = (u128(s) * r) >> sh;   // lambda_1 * 2^BF at n_1 = sum: about one
+          if (span < 2) continue;
+          const u128 i = u128(uniform(rng, 0, std::int64_t(std::min<u128>(span - 1, 1u << 30))));
+          const u128 B = (i << sh) + (u128(1) << (sh - 1));
+          const u128 n = (B + r - 1) / r;
+          if ((n & ((u128(1) << k) - 1)) == 0 || n > s) continue;
+          n1[j] = i128(n);
+          n2[j] = 0;
+          // The narrowed product below the half point, the exact one at or above it.
+          const u128 h = (n >> k) << k;
+          if ((h * r) >> (sh - 1) != (n * r) >> (sh - 1)) ++crossings;
+        } else if (kind == 3) {
+          // The narrowed product h r exactly on a half point (h = 2^(s2-1) r^-1 mod 2^s2, r odd,
+          // s2 = s - k), n_1 = h 2^k + d with 0 < d < 2^k: the narrowed lambda is a tie (to
+          // even), the exact one above it.
+          int ren = 0;
+          const u128 m = recip_input_wide(s, w.M, ren);
+          const u128 r = ip.reciprocal()(std::uint64_t(m));
+          const int s2 = w.R + 62 + ren - w.BF;
+          if (!(r & 1) || s2 > 126) continue;
+          u128 inv = r;  // r^-1 mod 2^128 (Newton's iteration, exact for odd r)
+          for (int it = 0; it < 7; ++it)
+            inv *= 2 - r * inv;
+          const u128 h = ((u128(1) << (s2 - 1)) * inv) & ((u128(1) << s2) - 1);
+          const u128 n = (h << k) | below(k);
+          if ((h >> 63) != 0 || n > s) continue;
+          n1[j] = i128(n);
+          n2[j] = 0;
+          ++narrowed_ties;
+        }
+      }
+      std::array<std::int64_t, 3> got[kCount];
+      InterpStats st;
+      ip.sums_barycentrics(n1, n2, sum, kCount, got, st);
+      EXPECT_EQ(st.fragments, std::uint64_t(kCount));
+      EXPECT_EQ(st.reciprocals, std::uint64_t(kCount));
+      InterpStats ref;
+      for (int j = 0; j < kCount; ++j) {
+        const auto want =
+            ip.barycentrics_from_edges({sum[j] - n1[j] - n2[j], n1[j], n2[j]}, {1, 1, 1}, ref);
+        ASSERT_EQ(got[j], want) << "sum " << std::uint64_t(u128(sum[j]) >> 64) << ":"
+                                << std::uint64_t(sum[j]) << " lead "
+                                << bit_length(u128(sum[j])) - 1;
+        ++samples;
+      }
+    }
+  }
+  std::cout << "[vector lanes] " << samples << " wide-sum samples equal to the general datapath; "
+            << crossings << " made across a half point below the shift, " << narrowed_ties
+            << " whose narrowed product is a tie, " << sticky
+            << " sums rounded by their shifted-out bits, " << scalar_n
+            << " n_i at or above 2^(lead+1)\n";
+  EXPECT_GT(crossings, 1000u);
+  EXPECT_GT(narrowed_ties, 20u);
+  EXPECT_GT(sticky, 1000u);
+  EXPECT_GT(scalar_n, 1000u);
+}
+
 // The colour kernel against blend<4>() and pack_rgba8(), per BF and AF: attributes over the
 // whole int32 range and within [0, 1] (where the colours are not all clamped), lambdas at 0, at
 // one and random with l1 + l2 <= one.
@@ -290,7 +435,7 @@ TEST(VectorLanes, ColoursEqualTheScalarBlendAndPack) {
         const int count = int(uniform(rng, 1, 64));
         alignas(64) std::int64_t l1[64], l2[64];
         for (int j = 0; j < 64; ++j) {
-          const int kind = int(uniform(rng, 0, 5));
+          const int kind = int(uniform(rng, 0, 6));
           l1[j] = kind == 0 ? 0 : kind == 1 ? one : uniform(rng, 0, one);
           l2[j] = kind == 2 ? one - l1[j] : uniform(rng, 0, one - l1[j]);
         }

@@ -41,12 +41,15 @@ using namespace avx512;
 
 FXR_AVX512 void simd_bary_lambdas(const SimdBary& p, const std::uint64_t* table, SimdBaryLanes& s) {
   const Lambdas lambdas(p, table);
+  s.near = 0;
   for (int i = 0; i < s.count; i += 8) {
     __m512i l1, l2;
+    __mmask8 near = 0;
     lambdas(_mm512_load_si512(s.n1 + i), _mm512_load_si512(s.n2 + i), _mm512_load_si512(s.sum + i),
-            l1, l2);
+            l1, l2, &near);
     _mm512_store_si512(s.l1 + i, l1);
     _mm512_store_si512(s.l2 + i, l2);
+    s.near |= std::uint64_t(near) << i;
   }
 }
 

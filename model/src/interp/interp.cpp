@@ -137,6 +137,28 @@ void Interpolator::attributes(const SetupTriangle& tri, const std::array<std::in
   }
 }
 
+void Interpolator::sums_barycentrics(const i128* n1, const i128* n2, const i128* sum, int count,
+                                     std::array<std::int64_t, 3>* out, InterpStats& stats) const {
+  if (!simd_) {
+    for (int j = 0; j < count; ++j)
+      out[j] = from_sums(n1[j], n2[j], sum[j], stats);
+    return;
+  }
+  for (int j0 = 0; j0 < count; j0 += interp_detail::kSimdBaryLanes) {
+    LaneBatch b;
+    int dest[interp_detail::kSimdBaryLanes];
+    const int n = std::min(count - j0, interp_detail::kSimdBaryLanes);
+    for (int j = j0; j < j0 + n; ++j) {
+      if (add_lane(b, n1[j], n2[j], sum[j]))
+        dest[b.count - 1] = j;
+      else
+        out[j] = from_sums(n1[j], n2[j], sum[j], stats);
+    }
+    finish_lanes(b, stats,
+                 [&](int lane, const std::array<std::int64_t, 3>& l) { out[dest[lane]] = l; });
+  }
+}
+
 BaryPlanes Interpolator::planes(const SetupTriangle& tri) const {
   const bool affine = cfg_.precision.interpolation == InterpMode::Affine;
   const int step = cfg_.precision.subpixel_bits + 1;  // one pixel is 2^(S+1) internal units

@@ -42,8 +42,11 @@ FXR_AVX512 inline __m512i rne_signed(__m512i v, int s) {
 
 // lambda_i of eight samples: 0 for n_i <= 0; one where t = lead + 1 + renorm < 63 and
 // n_i >= 2^t; else RNE(x * r / 2^s2), x = n_i * 2^up (64 bits), s2 = R + 62 - BF + renorm.
+// `near` (optional): the lanes where x * r / 2^s2 lies within 2^-(s2 - 30) below the rounding's
+// half point or on it, so that adding less than 2^R to x * r could change the result (the wide
+// sums' lanes, Interpolator::quads_batch, take those again through the exact scalar path).
 FXR_AVX512 inline __m512i lambda8(const SimdBary& p, __m512i ni, __m512i r, __m512i up, __m512i t,
-                                  __m512i sp) {
+                                  __m512i sp, __mmask8* near = nullptr) {
   const __m512i one = set1(1), zero = _mm512_setzero_si512();
   const __mmask8 clamp =
       _mm512_cmplt_epi64_mask(t, set1(63)) & _mm512_cmpge_epi64_mask(ni, _mm512_sllv_epi64(one, t));
@@ -59,6 +62,15 @@ FXR_AVX512 inline __m512i lambda8(const SimdBary& p, __m512i ni, __m512i r, __m5
   const __mmask8 sticky = _mm512_test_epi64_mask(B, set1(0xffffffff));
   const __m512i C2 = _mm512_or_si512(_mm512_slli_epi64(C, 1), _mm512_maskz_mov_epi64(sticky, one));
   const __m512i half = _mm512_sub_epi64(_mm512_sllv_epi64(one, _mm512_sub_epi64(sp, one)), one);
+  if (near) {
+    // C2 = 2 floor(x r / 2^32) + sticky stands for Y = x r / 2^31: Y = C2 exactly where C2 is
+    // even, else Y in (C2 - 1, C2 + 1). Y + d with 0 <= d < 1/2 (d < 2^R / 2^31, R <= 30) rounds
+    // at sp differently from Y only where Y mod 2^sp lies in (2^(sp-1) - 1/2, 2^(sp-1)]: possible
+    // only where C2 mod 2^sp is 2^(sp-1) - 1 (= `half`) or 2^(sp-1).
+    const __m512i f = _mm512_and_si512(C2, _mm512_sub_epi64(_mm512_sllv_epi64(one, sp), one));
+    *near =
+        _mm512_cmpeq_epi64_mask(f, half) | _mm512_cmpeq_epi64_mask(f, _mm512_add_epi64(half, one));
+  }
   __m512i q = _mm512_srlv_epi64(_mm512_add_epi64(_mm512_add_epi64(C2, half),
                                                  _mm512_and_si512(_mm512_srlv_epi64(C2, sp), one)),
                                 sp);
@@ -91,7 +103,9 @@ struct Lambdas {
 
   // lambda_1 and lambda_2 of eight samples with sums in [1, 2^63), each as the scalar datapath's
   // lambda() gives it, clamped to [0, 2^BF] (the final l2 <= 2^BF - l1 is the caller's).
-  FXR_AVX512 void operator()(__m512i n1, __m512i n2, __m512i sum, __m512i& l1, __m512i& l2) const {
+  // `near` (optional): lambda8's near lanes of either lambda.
+  FXR_AVX512 void operator()(__m512i n1, __m512i n2, __m512i sum, __m512i& l1, __m512i& l2,
+                             __mmask8* near = nullptr) const {
     const __m512i one = set1(1);
     // lead = 63 - clz(sum), up = 62 - lead: sum' = sum * 2^up in [2^62, 2^63).
     const __m512i lz = _mm512_lzcnt_epi64(sum);  // 1..63 (0 < sum < 2^63)
@@ -118,6 +132,13 @@ struct Lambdas {
     r = _mm512_min_epi64(_mm512_max_epi64(rne_signed(r, p.W - p.R), r_lo), r_hi);
     const __m512i t = _mm512_add_epi64(_mm512_sub_epi64(t0, lz), ren);  // lead + 1 + renorm
     const __m512i sp = _mm512_add_epi64(sp0, ren);                      // s2 - 31, in [2, 58]
+    if (near) {
+      __mmask8 a = 0, b = 0;
+      l1 = lambda8(p, n1, r, up, t, sp, &a);
+      l2 = lambda8(p, n2, r, up, t, sp, &b);
+      *near = a | b;
+      return;
+    }
     l1 = lambda8(p, n1, r, up, t, sp);
     l2 = lambda8(p, n2, r, up, t, sp);
   }

@@ -28,6 +28,10 @@ struct SimdBaryLanes {
   alignas(64) std::int64_t sum[kSimdBaryLanes];
   alignas(64) std::int64_t l1[kSimdBaryLanes];  // out: lambda_1, clamped to [0, 2^BF]
   alignas(64) std::int64_t l2[kSimdBaryLanes];  // out: lambda_2, clamped to [0, 2^BF]
+  // out: bit j where lambda_1 or lambda_2 of lane j lies near its rounding's half point, so
+  // that n_i * r smaller than the exact product by less than 2^R could have rounded otherwise
+  // (the lanes of sums wider than 64 bits, narrowed by a shift: Interpolator::quads_batch).
+  std::uint64_t near = 0;
   int count = 0;
 };
 

@@ -110,6 +110,29 @@ inline int bit_length_u128(fxp::u128 v) {
   return hi ? 128 - __builtin_clzll(hi) : (lo ? 64 - __builtin_clzll(lo) : 0);
 }
 
+// A sample whose sum is 2^63 or more, narrowed for the lambda kernel (bary_simd.hpp): with
+// lead = bit_length(sum) - 1 and k = lead - 62 >= 1, h_i = floor(n_i / 2^k) (0 for n_i <= 0) and
+// sum' = floor(sum / 2^k) | (sum mod 2^k != 0), in [2^62, 2^63). False where some n_i >=
+// 2^(lead+1) (a helper pixel outside the triangle), which the scalar path takes.
+// Why the kernel then gives from_sums()' results (docs/interp.md, "Wide sums in the lanes"): the
+// sum's rounding to M + 1 bits is at bit 62 - M >= 2 of sum', so the shifted-out bits matter only
+// as its sticky bit, and m, the renormalization and r are the same; s - k is the kernel's s2, so
+// lambda_i = RNE(n_i r / 2^s) = RNE((h_i r + e) / 2^s2) with e = (n_i mod 2^k) r / 2^k in
+// [0, 2^R): the kernel's RNE(h_i r / 2^s2) is the same unless h_i r / 2^s2 lies just below the
+// half point or on it, the lanes the kernel reports `near`, which the caller takes again through
+// the scalar path. No clamp to one is lost: n_i < 2^(lead+1) <= 2^(lead+1+renorm).
+inline bool narrow_wide_sums(fxp::i128 n1, fxp::i128 n2, fxp::i128 sum, std::int64_t& h1,
+                             std::int64_t& h2, std::int64_t& s) {
+  const fxp::u128 us = fxp::u128(sum);
+  const int lead = bit_length_u128(us) - 1, k = lead - 62;
+  const fxp::i128 limit = fxp::i128(fxp::u128(1) << (lead + 1));
+  if (n1 >= limit || n2 >= limit) return false;
+  h1 = n1 > 0 ? std::int64_t(n1 >> k) : 0;
+  h2 = n2 > 0 ? std::int64_t(n2 >> k) : 0;
+  s = std::int64_t(us >> k) | std::int64_t((us & ((fxp::u128(1) << k) - 1)) != 0);
+  return true;
+}
+
 }  // namespace interp_detail
 
 class Interpolator {
@@ -157,6 +180,13 @@ class Interpolator {
   void quads_lambda_lanes(const SetupTriangle& tri, const BaryPlanes& p, const QuadT* quads,
                           const std::uint8_t* masks, int n, std::int64_t* l1, std::int64_t* l2,
                           InterpStats& stats) const;
+  // The barycentrics of `count` samples from their perspective sums n_1, n_2, sum = n_0 + n_1 +
+  // n_2 (sum > 0; BaryPlanes' values at the samples): exactly what quad_barycentrics() gives
+  // for those sums, with the same counts, through the same lanes as quads_barycentrics() (the
+  // sums below 2^63, and the wider ones narrowed: interp_detail::narrow_wide_sums). For tests of
+  // the lanes on sums no triangle of a test would hit.
+  void sums_barycentrics(const fxp::i128* n1, const fxp::i128* n2, const fxp::i128* sum, int count,
+                         std::array<std::int64_t, 3>* out, InterpStats& stats) const;
   // Whether quads_barycentrics() uses the vector lanes (for tests and reports).
   bool vector_barycentrics() const { return simd_; }
   // The widths the lanes run (bary_simd.hpp), where vector_barycentrics().
@@ -193,6 +223,20 @@ class Interpolator {
   template <class QuadT, class Put>
   void quads_batch(const SetupTriangle& tri, const BaryPlanes& p, const QuadT* quads,
                    const std::uint8_t* masks, int n, InterpStats& stats, Put&& put) const;
+  // The lanes quads_batch() and sums_barycentrics() fill: a sample's sums go into a lane (its
+  // 64-bit form, or the narrowed form of a wider sum, whose exact sums are kept), or to the
+  // scalar path; finish() runs the kernel and hands each lane's barycentrics to put(j, l).
+  struct LaneBatch {
+    interp_detail::SimdBaryLanes lanes;
+    std::uint64_t wide = 0;  // bit j: lane j holds narrowed sums, wide_n[j] the exact ones
+    std::array<fxp::i128, 3> wide_n[interp_detail::kSimdBaryLanes];
+    int count = 0;
+  };
+  // Puts (n1, n2, sum), sum > 0, into lane b.count (and returns true), or returns false where
+  // only the scalar path takes them.
+  static bool add_lane(LaneBatch& b, fxp::i128 n1, fxp::i128 n2, fxp::i128 sum);
+  template <class Put>
+  void finish_lanes(LaneBatch& b, InterpStats& stats, Put&& put) const;
 
   InterpConfig cfg_;
   Reciprocal recip_;
@@ -368,42 +412,68 @@ template <class QuadT, class Put>
                                                              const QuadT* quads,
                                                              const std::uint8_t* masks, int n,
                                                              InterpStats& stats, Put&& put) const {
-  interp_detail::SimdBaryLanes lanes;
+  LaneBatch b;
   std::uint8_t dest[interp_detail::kSimdBaryLanes];  // 4 * quad + pixel
-  int c = 0;
-  const fxp::i128 lo = -(fxp::i128(1) << 63), hi = (fxp::i128(1) << 63) - 1;  // int64's range
   for (int k = 0; k < n; ++k) {
     const int qx = quads[k].x, qy = quads[k].y;
     auto outside = [&](int bit) {  // the per-sample path and its fallback
       put(k, bit, barycentrics(tri, qx + (bit & 1), qy + (bit >> 1), stats));
     };
-    auto lane = [&](int bit, std::int64_t n1, std::int64_t n2, std::int64_t sum) {
-      lanes.n1[c] = n1;
-      lanes.n2[c] = n2;
-      lanes.sum[c] = sum;
-      dest[c++] = std::uint8_t(4 * k + bit);
-    };
     quad_sums(
         p, qx, qy, masks[k],
         [&](int bit, std::int64_t n1, std::int64_t n2, std::int64_t sum) {
-          if (sum > 0)
-            lane(bit, n1, n2, sum);
-          else
+          if (sum > 0) {
+            const int c = b.count++;
+            b.lanes.n1[c] = n1;
+            b.lanes.n2[c] = n2;
+            b.lanes.sum[c] = sum;
+            dest[c] = std::uint8_t(4 * k + bit);
+          } else {
             outside(bit);
+          }
         },
         [&](int bit, fxp::i128 n1, fxp::i128 n2, fxp::i128 sum) {
           if (sum <= 0) {
             outside(bit);
-          } else if (sum <= hi && n1 >= lo && n1 <= hi && n2 >= lo && n2 <= hi) {
-            // from_sums<i128> with a sum below 2^63 and n_1, n_2 in int64 is from_sums<int64>:
-            // its clamp n_i >= 2^t (t <= 64) is the same test, the rest the same datapath.
-            lane(bit, std::int64_t(n1), std::int64_t(n2), std::int64_t(sum));
+          } else if (add_lane(b, n1, n2, sum)) {
+            dest[b.count - 1] = std::uint8_t(4 * k + bit);
           } else {
             put(k, bit, from_sums(n1, n2, sum, stats));
           }
         });
   }
+  finish_lanes(b, stats, [&](int j, const std::array<std::int64_t, 3>& l) {
+    put(dest[j] >> 2, dest[j] & 3, l);
+  });
+}
+
+[[gnu::always_inline]] inline bool Interpolator::add_lane(LaneBatch& b, fxp::i128 n1, fxp::i128 n2,
+                                                          fxp::i128 sum) {
+  const fxp::i128 lo = -(fxp::i128(1) << 63), hi = (fxp::i128(1) << 63) - 1;  // int64's range
+  const int c = b.count;
+  if (sum <= hi) {
+    // from_sums<i128> with a sum below 2^63 and n_1, n_2 in int64 is from_sums<int64>: its clamp
+    // n_i >= 2^t (t <= 64) is the same test, the rest the same datapath.
+    if (n1 < lo || n1 > hi || n2 < lo || n2 > hi) return false;
+    b.lanes.n1[c] = std::int64_t(n1);
+    b.lanes.n2[c] = std::int64_t(n2);
+    b.lanes.sum[c] = std::int64_t(sum);
+  } else {
+    if (!interp_detail::narrow_wide_sums(n1, n2, sum, b.lanes.n1[c], b.lanes.n2[c], b.lanes.sum[c]))
+      return false;
+    b.wide |= std::uint64_t(1) << c;
+    b.wide_n[c] = {n1, n2, sum};
+  }
+  b.count = c + 1;
+  return true;
+}
+
+template <class Put>
+[[gnu::always_inline]] inline void Interpolator::finish_lanes(LaneBatch& b, InterpStats& stats,
+                                                              Put&& put) const {
+  const int c = b.count;
   if (c == 0) return;
+  interp_detail::SimdBaryLanes& lanes = b.lanes;
   for (int j = c; j % 8 != 0; ++j) {  // the last group's spare lanes: a valid sum
     lanes.n1[j] = lanes.n2[j] = 0;
     lanes.sum[j] = 1;
@@ -411,9 +481,16 @@ template <class QuadT, class Put>
   lanes.count = c;
   interp_detail::simd_bary_lambdas(simd_widths_, recip_.table().data(), lanes);
   const std::int64_t one = std::int64_t(1) << cfg_.precision.bary_frac_bits;
+  const std::uint64_t again = b.wide & lanes.near;  // narrowed lanes near a half point
   for (int j = 0; j < c; ++j) {
+    if ((again >> j) & 1) [[unlikely]] {
+      InterpStats counted;  // this lane's sample is counted below, with the others
+      const std::array<fxp::i128, 3>& w = b.wide_n[j];
+      put(j, from_sums(w[0], w[1], w[2], counted));
+      continue;
+    }
     const std::int64_t l1 = lanes.l1[j], l2 = l1 + lanes.l2[j] > one ? one - l1 : lanes.l2[j];
-    put(dest[j] >> 2, dest[j] & 3, {one - l1 - l2, l1, l2});
+    put(j, {one - l1 - l2, l1, l2});
   }
   stats.fragments += std::uint64_t(c);
   stats.reciprocals += std::uint64_t(c);
