@@ -86,6 +86,15 @@ TEST(TexturePyramid, Procedural) {
   EXPECT_EQ(cb.num_levels(), 4);
   EXPECT_EQ(cb.texel(1, 0, 0), a);  // one cell = 2x2 texels -> level 1 texel
   EXPECT_EQ(cb.texel(2, 0, 0), (Texel{128, 0, 128, 255}));  // (2·255 + 2)/4 = 128
+  // Cells that do not divide the size: texel (x, y) is in cell (x·cells/size, y·cells/size), a
+  // where the cell's coordinates sum to an even number.
+  for (const auto [size, cells] : {std::array<int, 2>{10, 3}, {37, 5}, {64, 64}, {5, 1}}) {
+    const Texture t = Texture::checkerboard(size, cells, a, b, false);
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x)
+        ASSERT_EQ(t.texel(0, x, y), (x * cells / size + y * cells / size) % 2 == 0 ? a : b)
+            << size << "/" << cells << " texel " << x << ", " << y;
+  }
   const Texel bg{10, 10, 10, 255}, ln{200, 200, 200, 255};
   const Texture g = Texture::grid(16, 4, 1, bg, ln, false);
   EXPECT_EQ(g.texel(0, 0, 3), ln);

@@ -126,18 +126,22 @@ Texture Texture::from_rgba8(int width, int height, std::vector<Texel> level0, bo
     const int fx = src.width > 1 ? 2 : 1, fy = src.height > 1 ? 2 : 1;
     const int n = fx * fy;  // 4, or 2 where one dimension is already 1
     const int shift = n == 4 ? 2 : 1;
+    // Each destination texel the rounded mean of its fx x fy source block, channel by channel.
+    const Texel* in = tex.texels_.data() + src.offset;
+    Texel* out = tex.texels_.data() + dst.offset;
+    const std::size_t sw = std::size_t(src.width);
     for (int y = 0; y < dst.height; ++y) {
+      const Texel* row0 = in + std::size_t(fy * y) * sw;
+      const Texel* row1 = fy == 2 ? row0 + sw : row0;
       for (int x = 0; x < dst.width; ++x) {
-        Texel out{};
+        const std::size_t x0 = std::size_t(fx * x), x1 = x0 + std::size_t(fx - 1);
+        Texel t{};
         for (std::size_t ch = 0; ch < 4; ++ch) {
-          int sum = 0;
-          for (int j = 0; j < fy; ++j)
-            for (int i = 0; i < fx; ++i)
-              sum += tex.texels_[src.offset + std::size_t(fy * y + j) * std::size_t(src.width) +
-                                 std::size_t(fx * x + i)][ch];
-          out[ch] = std::uint8_t((sum + n / 2) >> shift);  // round half up
+          int sum = row0[x0][ch] + (fx == 2 ? row0[x1][ch] : 0);
+          if (fy == 2) sum += row1[x0][ch] + (fx == 2 ? row1[x1][ch] : 0);
+          t[ch] = std::uint8_t((sum + n / 2) >> shift);  // round half up
         }
-        tex.texels_[dst.offset + std::size_t(y) * std::size_t(dst.width) + std::size_t(x)] = out;
+        out[std::size_t(y) * std::size_t(dst.width) + std::size_t(x)] = t;
       }
     }
   }
@@ -149,11 +153,17 @@ Texture Texture::checkerboard(int size, int cells, Texel a, Texel b, bool mipmap
   if (size < 1 || size > (1 << kMaxTextureSizeLog2)) throw tex_error(name, "size must be 1..32768");
   if (cells < 1 || cells > size) throw tex_error(name, "cells must be 1..size");
   std::vector<Texel> px(std::size_t(size) * std::size_t(size));
-  for (int y = 0; y < size; ++y)
-    for (int x = 0; x < size; ++x) {
-      const std::int64_t cx = std::int64_t(x) * cells / size, cy = std::int64_t(y) * cells / size;
-      px[std::size_t(y) * std::size_t(size) + std::size_t(x)] = ((cx + cy) % 2 == 0) ? a : b;
-    }
+  // Texel (x, y) is in cell (x * cells / size, y * cells / size): the parity of each column's
+  // cell once, then each row is that pattern or its complement.
+  std::vector<std::uint8_t> odd(std::size_t(size), 0);
+  for (int x = 0; x < size; ++x)
+    odd[std::size_t(x)] = std::uint8_t((std::int64_t(x) * cells / size) % 2);
+  for (int y = 0; y < size; ++y) {
+    const std::uint8_t row = std::uint8_t((std::int64_t(y) * cells / size) % 2);
+    Texel* line = px.data() + std::size_t(y) * std::size_t(size);
+    for (int x = 0; x < size; ++x)
+      line[x] = (odd[std::size_t(x)] ^ row) == 0 ? a : b;
+  }
   return from_rgba8(size, size, std::move(px), mipmaps, name);
 }
 
