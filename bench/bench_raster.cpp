@@ -77,7 +77,7 @@ void run(benchmark::State& state, const std::vector<WindowTriangle>& tris,
     state.PauseTiming();
     core.clear();
     state.ResumeTiming();
-    auto lap = fxr::RasterCore::HostClock::now();  // the lap form, as `fxraster raster`
+    auto lap = fxr::RasterCore::ticks();  // the lap form, as `fxraster raster`
     for (const WindowTriangle& t : tris)
       lap = core.draw(t, lap);
     benchmark::DoNotOptimize(core.framebuffer().color.data());

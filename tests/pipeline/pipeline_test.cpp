@@ -3,6 +3,7 @@
 // watertight meshes through the whole back end, and "only what is used".
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <random>
 #include <sstream>
@@ -61,6 +62,35 @@ TEST(Pipeline, PerVertexColourListIsInterpolated) {
   EXPECT_EQ(r.fb.color[r.fb.index(1, 0)], (C{207, 32, 16, 255}));
   EXPECT_EQ(r.fb.color[r.fb.index(7, 6)], (C{16, 32, 207, 255}));
   EXPECT_EQ(r.stats.interp.fragments, r.stats.rop.pixels_written);
+}
+
+// The per-step host times (RasterCore::ticks(), turned into seconds when settled): the steps of
+// a draw loop lie inside the time the core has lived, so setup + raster is positive and at most
+// the steady clock's time from before the core was built to after the times were settled; a
+// clear() drops the ticks not yet settled with the other counters.
+TEST(Pipeline, HostTimesLieInsideTheCoresLife) {
+  std::mt19937 rng(test::test_seed(11));
+  std::vector<WindowTriangle> tris;
+  for (int i = 0; i < 500; ++i)
+    tris.push_back(random_tri(rng, 0, 256));
+  const auto before = std::chrono::steady_clock::now();
+  RasterCore core(config(256, 256));
+  auto lap = RasterCore::ticks();
+  for (const WindowTriangle& t : tris)
+    lap = core.draw(t, lap);
+  core.settle_host_times();
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - before).count();
+  const HostTimes& h = core.stats().host;
+  EXPECT_GT(h.setup, 0);
+  EXPECT_GT(h.raster, 0);
+  EXPECT_LE(h.setup + h.raster, elapsed);
+  for (const WindowTriangle& t : tris)
+    core.draw(t);
+  core.clear();
+  core.settle_host_times();
+  EXPECT_EQ(core.stats().host.setup, 0);
+  EXPECT_EQ(core.stats().host.raster, 0);
 }
 
 TEST(Pipeline, SameInputGivesIdenticalBytes) {

@@ -15,8 +15,6 @@
 namespace fxr {
 namespace {
 
-using Clock = RasterCore::HostClock;
-
 // The framebuffer must fit the precision's max viewport and hold the viewport.
 const RasterCoreConfig& checked(const RasterCoreConfig& c) {
   const int vmax = 1 << c.precision.max_viewport_bits;
@@ -45,12 +43,26 @@ RasterCore::RasterCore(const RasterCoreConfig& cfg)
       interp_(make_interp_config(cfg.precision, setup_cfg_.budgets)),
       clear_depth_(depth_from_double(depth_cfg_.format, depth_cfg_.rounding, cfg.clear_depth)),
       fb_(cfg.width, cfg.height, depth_cfg_.format, cfg.clear_rgba, clear_depth_),
-      lanes_(fused_back_end_lanes()) {
+      lanes_(fused_back_end_lanes()),
+      built_(std::chrono::steady_clock::now()),
+      built_ticks_(ticks()) {
   reset_stats();
+}
+
+void RasterCore::settle_host_times() {
+  const auto now = std::chrono::steady_clock::now();
+  const Ticks t = ticks();
+  const double since = std::chrono::duration<double>(now - built_).count();
+  const double per_tick = t > built_ticks_ ? since / double(t - built_ticks_) : 0;
+  stats_.host.setup += double(setup_ticks_) * per_tick;
+  stats_.host.raster += double(raster_ticks_) * per_tick;
+  stats_.host.clip += double(clip_ticks_) * per_tick;
+  setup_ticks_ = raster_ticks_ = clip_ticks_ = 0;
 }
 
 void RasterCore::reset_stats() {
   stats_ = PipelineStats{};
+  setup_ticks_ = raster_ticks_ = clip_ticks_ = 0;
   stats_.raster.levels.resize(raster_cfg_.tile_levels.size());
   for (std::size_t i = 0; i < raster_cfg_.tile_levels.size(); ++i)
     stats_.raster.levels[i].tile_size = raster_cfg_.tile_levels[i];
@@ -121,21 +133,19 @@ void RasterCore::walk(const SetupTriangle& tri, const back_end::Targets& targets
   stats_.rop.pixels_written += colour.written;
 }
 
-RasterCore::HostClock::time_point RasterCore::draw(const WindowTriangle& tri,
-                                                   HostClock::time_point start) {
+RasterCore::Ticks RasterCore::draw(const WindowTriangle& tri, Ticks start) {
   return draw_t(tri, start);
 }
 
-RasterCore::HostClock::time_point RasterCore::draw(const WindowTriangle64& tri,
-                                                   HostClock::time_point start) {
+RasterCore::Ticks RasterCore::draw(const WindowTriangle64& tri, Ticks start) {
   return draw_t(tri, start);
 }
 
 template <class Tri>
-RasterCore::HostClock::time_point RasterCore::draw_t(const Tri& tri, HostClock::time_point start) {
+RasterCore::Ticks RasterCore::draw_t(const Tri& tri, Ticks start) {
   SetupResult st = setup_triangle(setup_cfg_, tri, stats_.setup);
-  const auto t1 = Clock::now();
-  stats_.host.setup += std::chrono::duration<double>(t1 - start).count();
+  const Ticks t1 = ticks();
+  setup_ticks_ += lap(start, t1);
   if (rec_) rec_->setup(st.outcome, tri.num_attributes);
   if (!st) return t1;
   apply_depth_bias(bias_, st->depth);  // polygon offset (no-op when off)
@@ -153,8 +163,8 @@ RasterCore::HostClock::time_point RasterCore::draw_t(const Tri& tri, HostClock::
     walk(*st, targets, colour);
   }
   // Host time is reported for setup and for raster + fragments together.
-  const auto t2 = Clock::now();
-  stats_.host.raster += std::chrono::duration<double>(t2 - t1).count();
+  const Ticks t2 = ticks();
+  raster_ticks_ += lap(t1, t2);
   return t2;
 }
 

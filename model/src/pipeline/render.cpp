@@ -11,7 +11,7 @@
 namespace fxr {
 namespace {
 
-using Clock = RasterCore::HostClock;
+using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -28,6 +28,7 @@ std::array<std::uint8_t, 4> to_rgba8(const std::array<double, 4>& c) {
 }
 
 RenderResult finish(RasterCore& core, Clock::time_point t0) {
+  core.settle_host_times();
   RenderResult r;
   r.stats = core.stats();
   r.stats.host.total = seconds_since(t0);
@@ -54,7 +55,7 @@ void clip_and_draw(const std::vector<ClipTriangleT<Real>>& tris, const ClipConfi
   if (programs && !programs->shaders.empty()) core.bind(programs->shaders[0]);
   // One clock reading per step, shared by the step that ends and the one that begins (the lap
   // form of RasterCore::draw): the clip time of a triangle runs from the end of the last draw.
-  auto lap = Clock::now();
+  auto lap = RasterCore::ticks();
   for (const ClipTriangleT<Real>& t : tris) {
     if (programs) {
       const std::size_t before = obj;
@@ -64,8 +65,8 @@ void clip_and_draw(const std::vector<ClipTriangleT<Real>>& tris, const ClipConfi
     }
     win.clear();
     const ClipOutcome outcome = clip_triangle(clip, t, win, core.stats().clip);
-    const auto clipped = Clock::now();
-    core.stats().host.clip += std::chrono::duration<double>(clipped - lap).count();
+    const RasterCore::Ticks clipped = RasterCore::ticks();
+    core.add_clip(lap, clipped);
     lap = clipped;
     if (rec) rec->clip(outcome, int(win.size()));
     for (const WindowTriangleT<Real>& w : win)
@@ -167,6 +168,7 @@ RenderResult draw_passes(const RasterCoreConfig& cfg, timing::WorkRecorder* rec,
     if (pass == passes - 1) core.record(rec);
     t0 = Clock::now();
     draw_list(core);
+    core.settle_host_times();
     const HostTimes& h = core.stats().host;
     times.push_back({h.setup + h.raster, seconds_since(t0)});
   }
@@ -195,7 +197,7 @@ template <class Tri>
 RenderResult draw_window_list(const std::vector<Tri>& tris, const RasterCoreConfig& cfg,
                               timing::WorkRecorder* rec, int passes) {
   return draw_passes(cfg, rec, passes, [&](RasterCore& core) {
-    auto lap = Clock::now();
+    auto lap = RasterCore::ticks();
     for (const Tri& w : tris)
       lap = core.draw(w, lap);
   });

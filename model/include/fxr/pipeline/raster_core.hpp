@@ -111,15 +111,27 @@ class RasterCore {
   // make_depth_config, make_interp_config). Throws ConfigError when the precision block has no
   // fitting width or the viewport does not fit the framebuffer or the precision's max viewport.
   explicit RasterCore(const RasterCoreConfig& cfg);
-  using HostClock = std::chrono::steady_clock;
+  // The clock of the per-step host timers: a tick count, read once per step — the CPU's
+  // time-stamp counter on x86-64 (rdtsc: 10 ns a reading on this VM against 25 ns for
+  // steady_clock::now(), which a triangle of two fragments paid three times), elsewhere
+  // steady_clock's count. The core turns its ticks into seconds when it settles them
+  // (settle_host_times()), by the steady_clock seconds and the ticks since it was built: only
+  // the counter's rate being constant over that time is assumed.
+  using Ticks = std::uint64_t;
+  static Ticks ticks();
   // Draws one triangle. The lap form: `start` is when its setup began (the end of the caller's
   // previous step, so that consecutive steps share one clock reading); returns when its walk
   // ended. Host times only: the model's results never depend on them.
-  HostClock::time_point draw(const WindowTriangle& tri, HostClock::time_point start);
-  void draw(const WindowTriangle& tri) { draw(tri, HostClock::now()); }
+  Ticks draw(const WindowTriangle& tri, Ticks start);
+  void draw(const WindowTriangle& tri) { draw(tri, ticks()); }
   // The same from the FP64 front end (precision.vertex_arithmetic = fp64).
-  HostClock::time_point draw(const WindowTriangle64& tri, HostClock::time_point start);
-  void draw(const WindowTriangle64& tri) { draw(tri, HostClock::now()); }
+  Ticks draw(const WindowTriangle64& tri, Ticks start);
+  void draw(const WindowTriangle64& tri) { draw(tri, ticks()); }
+  // The ticks from `start` to `end` as a clip step's time (the front end's clip_and_draw).
+  void add_clip(Ticks start, Ticks end) { clip_ticks_ += lap(start, end); }
+  // Adds the setup, raster and clip ticks counted since the last call to stats().host, in
+  // seconds, and clears them: call before reading those times.
+  void settle_host_times();
   // The framebuffer back to its clear values and every statistic to zero, as a newly built core
   // (for drawing the same list again: `fxraster raster --repeat`, the benchmarks).
   void clear();
@@ -140,7 +152,9 @@ class RasterCore {
  private:
   void reset_stats();
   template <class Tri>
-  HostClock::time_point draw_t(const Tri& tri, HostClock::time_point start);
+  Ticks draw_t(const Tri& tri, Ticks start);
+  // end - start, 0 where a thread moved to a core whose counter reads behind.
+  static Ticks lap(Ticks start, Ticks end) { return end > start ? end - start : 0; }
   template <class ColourStage>
   void walk(const SetupTriangle& tri, const back_end::Targets& targets, ColourStage& colour);
 
@@ -159,7 +173,18 @@ class RasterCore {
   DepthQuadEval depth_eval_;          // the current triangle's depth stepping
   FragmentShader* shader_ = nullptr;
   timing::WorkRecorder* rec_ = nullptr;
-  const bool lanes_;  // fused_back_end_lanes(), read once
+  const bool lanes_;                                           // fused_back_end_lanes(), read once
+  Ticks setup_ticks_ = 0, raster_ticks_ = 0, clip_ticks_ = 0;  // not yet settled
+  std::chrono::steady_clock::time_point built_;                // the ticks' calibration
+  Ticks built_ticks_ = 0;
 };
+
+inline RasterCore::Ticks RasterCore::ticks() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  return __builtin_ia32_rdtsc();
+#else
+  return Ticks(std::chrono::steady_clock::now().time_since_epoch().count());
+#endif
+}
 
 }  // namespace fxr
