@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <string_view>
 
+#include "fxr/common/host_cpu.hpp"
 #include "fxr/interp/bary_avx512.hpp"
 
 #ifdef FXR_BARY_AVX512
@@ -15,8 +16,7 @@
 namespace fxr::interp_detail {
 
 bool scalar_only() {
-  const char* v = std::getenv("FXR_SCALAR");
-  return v && *v && std::string_view(v) != "0";
+  return fxr::scalar_only();
 }
 
 bool simd_bary_fits(const Reciprocal& recip, int bary_frac_bits, SimdBary& out) {

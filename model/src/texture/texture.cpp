@@ -7,7 +7,18 @@
 #include <stdexcept>
 
 #include "filter.hpp"
+#include "fxr/common/host_cpu.hpp"
 #include "fxr/common/precision.hpp"
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// GCC 12's AVX-512 headers start some intrinsics from _mm512_undefined_epi32(), which its
+// -Wuninitialized reports where they are inlined (GCC bug 105593).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#define FXR_TEXTURE_LANES 1
+#endif
 
 namespace fxr {
 namespace {
@@ -145,6 +156,12 @@ Texture Texture::from_rgba8(int width, int height, std::vector<Texel> level0, bo
       }
     }
   }
+#ifdef FXR_TEXTURE_LANES
+  tex.lanes_ = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+               !scalar_only() &&
+               std::all_of(tex.levels_.begin(), tex.levels_.end(),
+                           [](const MipLevel& l) { return is_pow2(l.width) && is_pow2(l.height); });
+#endif
   return tex;
 }
 
@@ -226,6 +243,134 @@ std::int32_t quad_lod(const Texture& tex, const TexturePrecision& p,
 
 // ---- sampling ----
 
+#ifdef FXR_TEXTURE_LANES
+namespace {
+
+// An AVX-512 form of a wrap mode on eight integer texel coordinates, every size a power of two:
+// wrap_coord()'s floor_mod as the mask, the clamp and the mirror as its integers.
+__attribute__((target("avx512f,avx512dq"))) __m512i wrap_lanes(Wrap w, __m512i i, __m512i size) {
+  const __m512i one = _mm512_set1_epi64(1);
+  switch (w) {
+    case Wrap::Repeat:
+      return _mm512_and_si512(i, _mm512_sub_epi64(size, one));
+    case Wrap::ClampToEdge:
+      return _mm512_min_epi64(_mm512_max_epi64(i, _mm512_setzero_si512()),
+                              _mm512_sub_epi64(size, one));
+    case Wrap::MirroredRepeat: {
+      // m = i mod 2 size, a = m - size, mirror = a >= 0 ? a : -(1 + a) = a ^ (a >> 63).
+      const __m512i m = _mm512_and_si512(i, _mm512_sub_epi64(_mm512_slli_epi64(size, 1), one));
+      const __m512i a = _mm512_sub_epi64(m, size);
+      const __m512i mirror = _mm512_xor_si512(a, _mm512_srai_epi64(a, 63));
+      return _mm512_sub_epi64(_mm512_sub_epi64(size, one), mirror);
+    }
+  }
+  return _mm512_setzero_si512();
+}
+
+// The bilinear weight u0.SB from a CF-bit fraction, round half up (filter_level's quant).
+__attribute__((target("avx512f,avx512dq"))) __m512i quant_lanes(__m512i frac, int sb, int cf) {
+  if (sb >= cf) return _mm512_sllv_epi64(frac, _mm512_set1_epi64(sb - cf));
+  const int n = cf - sb;
+  return _mm512_srlv_epi64(_mm512_add_epi64(frac, _mm512_set1_epi64(std::int64_t(1) << (n - 1))),
+                           _mm512_set1_epi64(n));
+}
+
+// The RGBA8 texels at eight texel indices, each in a 64-bit lane (R in the low byte).
+__attribute__((target("avx512f,avx512dq"))) __m512i gather_texels(const void* base, __m512i idx) {
+  return _mm512_cvtepu32_epi64(_mm512_i64gather_epi32(idx, base, 4));
+}
+
+// sample_planned() of the four pixels of a quad with a bilinear plan (pl.filter linear), the
+// texture's every level a power of two in size, no sink: lane p holds pixel p at pl.level, lane
+// 4 + p pixel p at the next level (the trilinear blend's; pl.level again without it). Each
+// lane's integers are filter_level()'s: u = s * width, the footprint's corner and weights from
+// u - 1/2, the four texels' wrapped coordinates, the weighted sums per channel (below 2^40,
+// 64-bit lanes), then the blend (below 2^56), the rounding and the clamp of sample_planned();
+// the counts are those the scalar loop adds per live pixel.
+__attribute__((target("avx512f,avx512dq"))) void bilinear_quad_lanes(
+    const Texture& tex, const SamplerConfig& cfg, const texture_detail::LevelPlan& pl,
+    const std::array<std::int32_t, 4>& s, const std::array<std::int32_t, 4>& t, std::uint8_t live,
+    std::array<Texel, 4>& out, TextureStats& stats) {
+  const TexturePrecision& p = cfg.precision;
+  const int cf = p.coord_frac_bits, sb = p.subtexel_bits;
+  const int k0 = pl.level, k1 = pl.blend ? pl.level + 1 : pl.level;
+  const MipLevel& A = tex.level(k0);
+  const MipLevel& B = tex.level(k1);
+  const __mmask8 upper = 0xF0;
+  const __m512i W =
+      _mm512_mask_blend_epi64(upper, _mm512_set1_epi64(A.width), _mm512_set1_epi64(B.width));
+  const __m512i H =
+      _mm512_mask_blend_epi64(upper, _mm512_set1_epi64(A.height), _mm512_set1_epi64(B.height));
+  const __m512i O = _mm512_mask_blend_epi64(upper, _mm512_set1_epi64(std::int64_t(A.offset)),
+                                            _mm512_set1_epi64(std::int64_t(B.offset)));
+  const __m512i S = _mm512_set_epi64(s[3], s[2], s[1], s[0], s[3], s[2], s[1], s[0]);
+  const __m512i T = _mm512_set_epi64(t[3], t[2], t[1], t[0], t[3], t[2], t[1], t[0]);
+  const __m512i half = _mm512_set1_epi64(std::int64_t(1) << (cf - 1));
+  const __m512i fmask = _mm512_set1_epi64((std::int64_t(1) << cf) - 1);
+  const __m512i us = _mm512_sub_epi64(_mm512_mullo_epi64(S, W), half);
+  const __m512i vs = _mm512_sub_epi64(_mm512_mullo_epi64(T, H), half);
+  const __m512i a = quant_lanes(_mm512_and_si512(us, fmask), sb, cf);
+  const __m512i b = quant_lanes(_mm512_and_si512(vs, fmask), sb, cf);
+  const __m512i ocf = _mm512_set1_epi64(cf), one = _mm512_set1_epi64(1);
+  const __m512i i0 = _mm512_srav_epi64(us, ocf), j0 = _mm512_srav_epi64(vs, ocf);
+  const __m512i x0 = wrap_lanes(cfg.wrap_s, i0, W);
+  const __m512i x1 = wrap_lanes(cfg.wrap_s, _mm512_add_epi64(i0, one), W);
+  const __m512i r0 = _mm512_add_epi64(O, _mm512_mullo_epi64(wrap_lanes(cfg.wrap_t, j0, H), W));
+  const __m512i r1 = _mm512_add_epi64(
+      O, _mm512_mullo_epi64(wrap_lanes(cfg.wrap_t, _mm512_add_epi64(j0, one), H), W));
+  const void* base = tex.texels().data();
+  const __m512i c00 = gather_texels(base, _mm512_add_epi64(r0, x0));
+  const __m512i c10 = gather_texels(base, _mm512_add_epi64(r0, x1));
+  const __m512i c01 = gather_texels(base, _mm512_add_epi64(r1, x0));
+  const __m512i c11 = gather_texels(base, _mm512_add_epi64(r1, x1));
+  const __m512i full = _mm512_set1_epi64(std::int64_t(1) << sb);
+  const __m512i na = _mm512_sub_epi64(full, a), nb = _mm512_sub_epi64(full, b);
+  const __m512i w00 = _mm512_mullo_epi64(na, nb), w10 = _mm512_mullo_epi64(a, nb);
+  const __m512i w01 = _mm512_mullo_epi64(na, b), w11 = _mm512_mullo_epi64(a, b);
+  const __m512i byte = _mm512_set1_epi64(0xFF), max = _mm512_set1_epi64(255);
+  const std::int64_t lone = std::int64_t(1) << p.lod_frac_bits;
+  const __m512i d1 = _mm512_set1_epi64(pl.delta), d0 = _mm512_set1_epi64(lone - pl.delta);
+  const __m512i round = _mm512_set1_epi64(pl.shift > 0 ? std::int64_t(1) << (pl.shift - 1) : 0);
+  const __m512i shift = _mm512_set1_epi64(pl.shift);
+  __m512i word = _mm512_setzero_si512();
+  for (int ch = 0; ch < 4; ++ch) {
+    const __m512i sh = _mm512_set1_epi64(8 * ch);
+    const __m512i k00 = _mm512_and_si512(_mm512_srlv_epi64(c00, sh), byte);
+    const __m512i k10 = _mm512_and_si512(_mm512_srlv_epi64(c10, sh), byte);
+    const __m512i k01 = _mm512_and_si512(_mm512_srlv_epi64(c01, sh), byte);
+    const __m512i k11 = _mm512_and_si512(_mm512_srlv_epi64(c11, sh), byte);
+    __m512i sum = _mm512_add_epi64(
+        _mm512_add_epi64(_mm512_mullo_epi64(w00, k00), _mm512_mullo_epi64(w10, k10)),
+        _mm512_add_epi64(_mm512_mullo_epi64(w01, k01), _mm512_mullo_epi64(w11, k11)));
+    if (pl.blend) {  // lanes 0..3: (1 - delta) * level k0 + delta * level k0 + 1
+      const __m512i next = _mm512_shuffle_i64x2(sum, sum, 0x4E);
+      sum = _mm512_add_epi64(_mm512_mullo_epi64(d0, sum), _mm512_mullo_epi64(d1, next));
+    }
+    const __m512i v = _mm512_min_epi64(_mm512_srlv_epi64(_mm512_add_epi64(sum, round), shift), max);
+    word = _mm512_or_si512(word, _mm512_sllv_epi64(v, sh));
+  }
+  alignas(64) std::uint64_t w[8];
+  _mm512_store_si512(w, word);
+  const std::uint64_t n = std::uint64_t(__builtin_popcount(live & 0xFu));
+  for (int q = 0; q < 4; ++q) {
+    if (!((live >> q) & 1)) continue;
+    for (int ch = 0; ch < 4; ++ch)
+      out[std::size_t(q)][std::size_t(ch)] = std::uint8_t(w[q] >> (8 * ch));
+  }
+  stats.samples += n;
+  (pl.magnified ? stats.magnified : stats.minified) += n;
+  stats.level_samples[std::size_t(k0)] += n;
+  stats.texel_fetches += 4 * n;
+  if (pl.blend) {
+    stats.trilinear += n;
+    stats.level_samples[std::size_t(k1)] += n;
+    stats.texel_fetches += 4 * n;
+  }
+}
+
+}  // namespace
+#endif
+
 void sample_quad(const Texture& tex, const SamplerConfig& cfg, const std::array<std::int32_t, 4>& s,
                  const std::array<std::int32_t, 4>& t, std::uint8_t live_mask,
                  std::array<Texel, 4>& rgba_out, TextureStats& stats, TexelSink* sink) {
@@ -235,6 +380,12 @@ void sample_quad(const Texture& tex, const SamplerConfig& cfg, const std::array<
   const PlaneTexels tx(tex, cfg, sink);
   const texture_detail::LevelPlan pl =
       texture_detail::plan_levels(tx, cfg, quad_lod(tex, cfg.precision, s, t));
+#ifdef FXR_TEXTURE_LANES
+  if (tex.vector_lanes() && !sink && pl.filter == Filter::Linear) {
+    bilinear_quad_lanes(tex, cfg, pl, s, t, live_mask, rgba_out, stats);
+    return;
+  }
+#endif
   for (std::size_t i = 0; i < 4; ++i)
     if (live_mask & (1u << i))
       rgba_out[i] = texture_detail::sample_planned(tx, cfg, pl, s[i], t[i], stats);
@@ -247,3 +398,7 @@ Texel sample_lod(const Texture& tex, const SamplerConfig& cfg, std::int32_t s, s
 }
 
 }  // namespace fxr
+
+#ifdef FXR_TEXTURE_LANES
+#pragma GCC diagnostic pop
+#endif

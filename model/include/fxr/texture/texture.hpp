@@ -104,11 +104,16 @@ class Texture {
   }
   const std::string& name() const { return name_; }
   bool empty() const { return levels_.empty(); }
+  // Whether sample_quad() takes its bilinear footprints in vector lanes (the CPU has AVX-512 F
+  // and DQ, FXR_SCALAR is not set, every level's size a power of two: docs/texture.md, "The
+  // filter in vector lanes"); decided when the texture is built. The same texels either way.
+  bool vector_lanes() const { return lanes_; }
 
  private:
   std::vector<MipLevel> levels_;
   std::vector<Texel> texels_;
   std::string name_;
+  bool lanes_ = false;
 };
 
 // Where the texture unit reports the texels it reads, for the timing model's memory trace (only

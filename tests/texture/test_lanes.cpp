@@ -1,0 +1,159 @@
+// sample_quad()'s vector lanes (docs/texture.md, "The filter in vector lanes") against the exact
+// oracle (tests/texture/oracle.hpp) pixel by pixel, and against the scalar filter (the same
+// texture built with FXR_SCALAR set) in every counter: random quads over every wrap mode, filter
+// and mip mode, the precisions' ranges, the budget's extremes. Skipped, saying so, on a CPU
+// without AVX-512.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+
+#include "common/seed.hpp"
+#include "fxr/texture/texture.hpp"
+#include "texture/oracle.hpp"
+
+namespace fxr {
+namespace {
+
+// The same texels built twice: with the lanes where this host has them, and with FXR_SCALAR set.
+struct TwoWays {
+  Texture lanes, scalar;
+};
+TwoWays two_ways(int w, int h, std::uint64_t seed) {
+  std::mt19937_64 a(seed), b(seed);
+  TwoWays t{test::random_texture(a, w, h, true), {}};
+  const char* old = std::getenv("FXR_SCALAR");
+  const std::string keep = old ? old : "";
+  setenv("FXR_SCALAR", "1", 1);
+  t.scalar = test::random_texture(b, w, h, true);
+  if (old)
+    setenv("FXR_SCALAR", keep.c_str(), 1);
+  else
+    unsetenv("FXR_SCALAR");
+  return t;
+}
+
+void expect_same_counts(const TextureStats& a, const TextureStats& b) {
+  EXPECT_EQ(a.quads, b.quads);
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.texel_fetches, b.texel_fetches);
+  EXPECT_EQ(a.magnified, b.magnified);
+  EXPECT_EQ(a.minified, b.minified);
+  EXPECT_EQ(a.trilinear, b.trilinear);
+  EXPECT_EQ(a.level_samples, b.level_samples);
+}
+
+TEST(TextureLanes, SampleQuadEqualsTheExactOracle) {
+  const std::uint64_t seed = test::test_seed(0x1A7E5ull);
+  const std::array<TwoWays, 3> texs{two_ways(64, 32, seed), two_ways(1, 16, seed + 1),
+                                    two_ways(8, 8, seed + 2)};
+  if (!texs[0].lanes.vector_lanes()) {
+    GTEST_SKIP() << (std::getenv("FXR_SCALAR") ? "FXR_SCALAR is set"
+                                               : "this CPU has no AVX-512 F/DQ");
+  }
+  ASSERT_FALSE(texs[0].scalar.vector_lanes());
+  std::mt19937_64 rng(seed);
+  const std::array<int, 6> sbs{0, 1, 4, 8, 12, 16};
+  const std::array<int, 5> lfs{0, 1, 4, 8, 16};
+  const std::array<int, 5> cfs{4, 8, 12, 16, 24};
+  TextureStats all_lanes, all_scalar;
+  int pixels = 0;
+  for (int iter = 0; iter < 20000; ++iter) {
+    const TwoWays& tex = texs[rng() % texs.size()];
+    SamplerConfig cfg;
+    cfg.precision.subtexel_bits = sbs[rng() % sbs.size()];
+    cfg.precision.lod_frac_bits = lfs[rng() % lfs.size()];
+    cfg.precision.coord_frac_bits = cfs[rng() % cfs.size()];
+    cfg.wrap_s = Wrap(rng() % 3);
+    cfg.wrap_t = Wrap(rng() % 3);
+    cfg.mag = Filter(rng() % 2);
+    cfg.min = Filter(rng() % 2);
+    cfg.mip = MipFilter(rng() % 3);
+    const int cf = cfg.precision.coord_frac_bits;
+    // A quad's first coordinates within a few repeats (sometimes anywhere in int32), the steps
+    // to its neighbours from a texel's 1/8 to 16 texels, so that λ spans magnification, every
+    // level and the trilinear blends.
+    auto coord = [&]() -> std::int32_t {
+      if (rng() % 8 == 0) return std::int32_t(std::uint32_t(rng()));
+      return std::int32_t(std::int64_t(rng() % (6u << cf)) - (3 << cf));
+    };
+    auto step = [&](int size) -> std::int32_t {
+      const std::int64_t texel = (std::int64_t(1) << cf) / size;
+      return std::int32_t((texel * std::int64_t(rng() % 128)) / 8 * (rng() % 2 ? 1 : -1));
+    };
+    const std::int32_t s0 = coord(), t0 = coord();
+    const std::int32_t dsx = step(tex.lanes.width()), dsy = step(tex.lanes.width());
+    const std::int32_t dtx = step(tex.lanes.height()), dty = step(tex.lanes.height());
+    std::array<std::int32_t, 4> s{}, t{};
+    for (int p = 0; p < 4; ++p) {
+      s[std::size_t(p)] = std::int32_t(std::uint32_t(s0) + std::uint32_t((p & 1) * dsx) +
+                                       std::uint32_t((p >> 1) * dsy));
+      t[std::size_t(p)] = std::int32_t(std::uint32_t(t0) + std::uint32_t((p & 1) * dtx) +
+                                       std::uint32_t((p >> 1) * dty));
+    }
+    const std::uint8_t live = std::uint8_t(rng() % 16);
+    std::array<Texel, 4> got{}, scalar{};
+    TextureStats st_l, st_s;
+    sample_quad(tex.lanes, cfg, s, t, live, got, st_l);
+    sample_quad(tex.scalar, cfg, s, t, live, scalar, st_s);
+    expect_same_counts(st_l, st_s);
+    ASSERT_EQ(got, scalar) << "iteration " << iter;
+    const std::int32_t lod = quad_lod(tex.lanes, cfg.precision, s, t);
+    for (int p = 0; p < 4; ++p) {
+      const Texel want = (live >> p) & 1 ? test::oracle_sample(tex.lanes, cfg, s[std::size_t(p)],
+                                                               t[std::size_t(p)], lod)
+                                         : Texel{};
+      ASSERT_EQ(got[std::size_t(p)], want)
+          << "iteration " << iter << " pixel " << p << " SB " << cfg.precision.subtexel_bits
+          << " LF " << cfg.precision.lod_frac_bits << " CF " << cf;
+      pixels += (live >> p) & 1;
+    }
+    all_lanes += st_l;
+    all_scalar += st_s;
+  }
+  std::printf(
+      "[texture lanes] %d pixels equal to the exact oracle; %llu trilinear, %llu "
+      "magnified, %llu minified\n",
+      pixels, static_cast<unsigned long long>(all_lanes.trilinear),
+      static_cast<unsigned long long>(all_lanes.magnified),
+      static_cast<unsigned long long>(all_lanes.minified));
+  EXPECT_GT(all_lanes.trilinear, 2000u);
+  EXPECT_GT(all_lanes.magnified, 2000u);
+}
+
+// The budget's extremes in the lanes: SB = 16 (a weight of 2^32), LF = 16 trilinear (sums to
+// 255 * 2^48), CF = 4 on a 32768-wide texture with s at int32's ends (u = s * W up to 2^46).
+TEST(TextureLanes, WidestConfiguration) {
+  const TwoWays wide = two_ways(32768, 2, test::test_seed(48));
+  if (!wide.lanes.vector_lanes()) GTEST_SKIP() << "no vector lanes on this host";
+  SamplerConfig cfg;
+  cfg.precision.subtexel_bits = 16;
+  cfg.precision.lod_frac_bits = 16;
+  cfg.precision.coord_frac_bits = 4;
+  for (Wrap w : {Wrap::Repeat, Wrap::ClampToEdge, Wrap::MirroredRepeat}) {
+    cfg.wrap_s = cfg.wrap_t = w;
+    for (std::int32_t s : {INT32_MIN, INT32_MIN + 1, -1, 0, 1, INT32_MAX - 1, INT32_MAX}) {
+      // Steps of 0 (magnified) and of 2^k texels (level k; +1 LSB: a blend near it).
+      for (std::int32_t d : {0, 1, 2, 3, 16, 17, 1 << 10, (1 << 10) + 5}) {
+        const std::array<std::int32_t, 4> ss{s, std::int32_t(std::uint32_t(s) + std::uint32_t(d)),
+                                             s, std::int32_t(std::uint32_t(s) + std::uint32_t(d))};
+        const std::array<std::int32_t, 4> tt{INT32_MAX - 7, INT32_MAX - 7, INT32_MAX - 8,
+                                             INT32_MAX - 8};
+        std::array<Texel, 4> got{}, scalar{};
+        TextureStats a, b;
+        sample_quad(wide.lanes, cfg, ss, tt, 0xF, got, a);
+        sample_quad(wide.scalar, cfg, ss, tt, 0xF, scalar, b);
+        expect_same_counts(a, b);
+        const std::int32_t lod = quad_lod(wide.lanes, cfg.precision, ss, tt);
+        for (int p = 0; p < 4; ++p)
+          ASSERT_EQ(got[std::size_t(p)], test::oracle_sample(wide.lanes, cfg, ss[std::size_t(p)],
+                                                             tt[std::size_t(p)], lod))
+              << name(w) << " s " << s << " d " << d << " pixel " << p;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace fxr
