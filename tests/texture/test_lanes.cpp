@@ -1,8 +1,8 @@
 // sample_quad()'s vector lanes (docs/texture.md, "The filter in vector lanes") against the exact
 // oracle (tests/texture/oracle.hpp) pixel by pixel, and against the scalar filter (the same
-// texture built with FXR_SCALAR set) in every counter: random quads over every wrap mode, filter
-// and mip mode, the precisions' ranges, the budget's extremes. Skipped, saying so, on a CPU
-// without AVX-512.
+// texture built with FXR_SCALAR set) in every counter and every texel reported to a sink: random
+// quads over every wrap mode, filter and mip mode, the precisions' ranges, the budget's extremes.
+// Skipped, saying so, on a CPU without AVX-512.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -33,6 +33,12 @@ TwoWays two_ways(int w, int h, std::uint64_t seed) {
     unsetenv("FXR_SCALAR");
   return t;
 }
+
+// Every texel a sink is told of, in order.
+struct Taps final : TexelSink {
+  std::vector<std::array<int, 3>> taps;
+  void texel(const Texture&, int level, int x, int y) override { taps.push_back({level, x, y}); }
+};
 
 void expect_same_counts(const TextureStats& a, const TextureStats& b) {
   EXPECT_EQ(a.quads, b.quads);
@@ -95,10 +101,14 @@ TEST(TextureLanes, SampleQuadEqualsTheExactOracle) {
     const std::uint8_t live = std::uint8_t(rng() % 16);
     std::array<Texel, 4> got{}, scalar{};
     TextureStats st_l, st_s;
-    sample_quad(tex.lanes, cfg, s, t, live, got, st_l);
-    sample_quad(tex.scalar, cfg, s, t, live, scalar, st_s);
+    Taps taps_l, taps_s;  // a recorded render's sinks, in every other quad
+    const bool rec = iter % 2 == 1;
+    sample_quad(tex.lanes, cfg, s, t, live, got, st_l, rec ? &taps_l : nullptr);
+    sample_quad(tex.scalar, cfg, s, t, live, scalar, st_s, rec ? &taps_s : nullptr);
     expect_same_counts(st_l, st_s);
     ASSERT_EQ(got, scalar) << "iteration " << iter;
+    ASSERT_EQ(taps_l.taps, taps_s.taps) << "iteration " << iter;
+    EXPECT_EQ(taps_l.taps.size(), rec ? st_l.texel_fetches : 0u);
     const std::int32_t lod = quad_lod(tex.lanes, cfg.precision, s, t);
     for (int p = 0; p < 4; ++p) {
       const Texel want = (live >> p) & 1 ? test::oracle_sample(tex.lanes, cfg, s[std::size_t(p)],

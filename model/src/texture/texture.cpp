@@ -281,16 +281,17 @@ __attribute__((target("avx512f,avx512dq"))) __m512i gather_texels(const void* ba
 }
 
 // sample_planned() of the four pixels of a quad with a bilinear plan (pl.filter linear), the
-// texture's every level a power of two in size, no sink: lane p holds pixel p at pl.level, lane
+// texture's every level a power of two in size: lane p holds pixel p at pl.level, lane
 // 4 + p pixel p at the next level (the trilinear blend's; pl.level again without it). Each
 // lane's integers are filter_level()'s: u = s * width, the footprint's corner and weights from
 // u - 1/2, the four texels' wrapped coordinates, the weighted sums per channel (below 2^40,
 // 64-bit lanes), then the blend (below 2^56), the rounding and the clamp of sample_planned();
-// the counts are those the scalar loop adds per live pixel.
+// the counts are those the scalar loop adds per live pixel, and a sink gets the footprints in
+// the scalar loop's order.
 __attribute__((target("avx512f,avx512dq"))) void bilinear_quad_lanes(
     const Texture& tex, const SamplerConfig& cfg, const texture_detail::LevelPlan& pl,
     const std::array<std::int32_t, 4>& s, const std::array<std::int32_t, 4>& t, std::uint8_t live,
-    std::array<Texel, 4>& out, TextureStats& stats) {
+    std::array<Texel, 4>& out, TextureStats& stats, TexelSink* sink) {
   const TexturePrecision& p = cfg.precision;
   const int cf = p.coord_frac_bits, sb = p.subtexel_bits;
   const int k0 = pl.level, k1 = pl.blend ? pl.level + 1 : pl.level;
@@ -315,9 +316,25 @@ __attribute__((target("avx512f,avx512dq"))) void bilinear_quad_lanes(
   const __m512i i0 = _mm512_srav_epi64(us, ocf), j0 = _mm512_srav_epi64(vs, ocf);
   const __m512i x0 = wrap_lanes(cfg.wrap_s, i0, W);
   const __m512i x1 = wrap_lanes(cfg.wrap_s, _mm512_add_epi64(i0, one), W);
-  const __m512i r0 = _mm512_add_epi64(O, _mm512_mullo_epi64(wrap_lanes(cfg.wrap_t, j0, H), W));
-  const __m512i r1 = _mm512_add_epi64(
-      O, _mm512_mullo_epi64(wrap_lanes(cfg.wrap_t, _mm512_add_epi64(j0, one), H), W));
+  const __m512i y0 = wrap_lanes(cfg.wrap_t, j0, H);
+  const __m512i y1 = wrap_lanes(cfg.wrap_t, _mm512_add_epi64(j0, one), H);
+  const __m512i r0 = _mm512_add_epi64(O, _mm512_mullo_epi64(y0, W));
+  const __m512i r1 = _mm512_add_epi64(O, _mm512_mullo_epi64(y1, W));
+  if (sink) {
+    // The footprints in the scalar loop's order: per live pixel its level's, then the next's.
+    alignas(64) std::int64_t fx0[8], fx1[8], fy0[8], fy1[8];
+    _mm512_store_si512(fx0, x0);
+    _mm512_store_si512(fx1, x1);
+    _mm512_store_si512(fy0, y0);
+    _mm512_store_si512(fy1, y1);
+    for (int q = 0; q < 4; ++q) {
+      if (!((live >> q) & 1)) continue;
+      sink->footprint(tex, k0, int(fx0[q]), int(fx1[q]), int(fy0[q]), int(fy1[q]));
+      if (pl.blend)
+        sink->footprint(tex, k1, int(fx0[4 + q]), int(fx1[4 + q]), int(fy0[4 + q]),
+                        int(fy1[4 + q]));
+    }
+  }
   const void* base = tex.texels().data();
   const __m512i c00 = gather_texels(base, _mm512_add_epi64(r0, x0));
   const __m512i c10 = gather_texels(base, _mm512_add_epi64(r0, x1));
@@ -381,8 +398,8 @@ void sample_quad(const Texture& tex, const SamplerConfig& cfg, const std::array<
   const texture_detail::LevelPlan pl =
       texture_detail::plan_levels(tx, cfg, quad_lod(tex, cfg.precision, s, t));
 #ifdef FXR_TEXTURE_LANES
-  if (tex.vector_lanes() && !sink && pl.filter == Filter::Linear) {
-    bilinear_quad_lanes(tex, cfg, pl, s, t, live_mask, rgba_out, stats);
+  if (tex.vector_lanes() && pl.filter == Filter::Linear) {
+    bilinear_quad_lanes(tex, cfg, pl, s, t, live_mask, rgba_out, stats, sink);
     return;
   }
 #endif
