@@ -406,6 +406,46 @@ TEST(VectorLanes, WideSumsEqualTheGeneralDatapath) {
 // The colour kernel against blend<4>() and pack_rgba8(), per BF and AF: attributes over the
 // whole int32 range and within [0, 1] (where the colours are not all clamped), lambdas at 0, at
 // one and random with l1 + l2 <= one.
+// Interpolator::blend() of every channel in vector lanes against attributes(), the 128-bit sum of
+// l_i a_i that shares none of the blend's form (a0 2^BF + l1 (a1 - a0) + l2 (a2 - a0) in 64-bit
+// two's complement): 0 to 16 channels, attributes over the whole int32 range and small ones,
+// barycentrics at the corners, on the edges and inside, BF 4 to 30 (the key's range).
+TEST(VectorLanes, AttributeBlendEqualsTheWideSum) {
+  if (!interp_detail::simd_bary_cpu()) GTEST_SKIP() << "this CPU has no AVX-512 F/DQ/CD";
+  Rng rng(test_seed(2026));
+  std::uint64_t channels = 0;
+  for (const int BF : {4, 5, 12, 16, 24, 30}) {
+    SCOPED_TRACE("BF" + std::to_string(BF));
+    PrecisionConfig pc;
+    pc.bary_frac_bits = BF;
+    const Interpolator ip = make_interpolator(pc);
+    const std::int64_t one = std::int64_t(1) << BF;
+    for (int round = 0; round < 2000; ++round) {
+      SetupTriangle tri;
+      tri.num_attributes = int(uniform(rng, 0, kMaxAttributes));
+      const bool full_range = round % 2 == 0;
+      for (int c = 0; c < tri.num_attributes; ++c)
+        for (int i = 0; i < 3; ++i)
+          tri.attr[std::size_t(i)][std::size_t(c)] =
+              std::int32_t(full_range ? uniform(rng, std::numeric_limits<std::int32_t>::min(),
+                                                std::numeric_limits<std::int32_t>::max())
+                                      : uniform(rng, -300, 300));
+      const AttrBlend ab = ip.attr_blend(tri);
+      const int kind = int(uniform(rng, 0, 6));
+      const std::int64_t l1 = kind == 0 ? 0 : kind == 1 ? one : uniform(rng, 0, one);
+      const std::int64_t l2 = kind == 2 ? one - l1 : uniform(rng, 0, one - l1);
+      const std::array<std::int64_t, 3> bary{one - l1 - l2, l1, l2};
+      std::array<std::int32_t, kMaxAttributes> got{}, want{};
+      got.fill(-7);
+      ip.blend(ab, bary, got);
+      ip.attributes(tri, bary, want);
+      ASSERT_EQ(got, want) << "round " << round << ", " << tri.num_attributes << " channels";
+      channels += std::uint64_t(tri.num_attributes);
+    }
+  }
+  std::cout << "[vector lanes] " << channels << " attribute channels equal to the 128-bit sum\n";
+}
+
 TEST(VectorLanes, ColoursEqualTheScalarBlendAndPack) {
   if (!interp_detail::simd_bary_cpu()) GTEST_SKIP() << "this CPU has no AVX-512 F/DQ/CD";
   Rng rng(test_seed(2026));

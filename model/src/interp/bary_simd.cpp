@@ -64,6 +64,24 @@ FXR_AVX512 void simd_blend_rgba8(const std::uint64_t* base, const std::uint64_t*
   }
 }
 
+FXR_AVX512 void simd_blend_attrs(const std::uint64_t* base, const std::uint64_t* d1,
+                                 const std::uint64_t* d2, int count, int bary_frac_bits,
+                                 std::int64_t l1, std::int64_t l2, std::int32_t* out) {
+  const __m512i L1 = set1(l1), L2 = set1(l2);
+  for (int h = 0; h < 2; ++h) {
+    const int n = count - 8 * h;
+    const __mmask8 m = n >= 8 ? __mmask8(0xFF) : n <= 0 ? __mmask8(0) : __mmask8((1u << n) - 1);
+    // The scalar loop's uint64 sums (the low 64 bits of each product), its rounding, its cast.
+    const __m512i acc = _mm512_add_epi64(
+        _mm512_maskz_loadu_epi64(m, base + 8 * h),
+        _mm512_add_epi64(_mm512_mullo_epi64(L1, _mm512_maskz_loadu_epi64(m, d1 + 8 * h)),
+                         _mm512_mullo_epi64(L2, _mm512_maskz_loadu_epi64(m, d2 + 8 * h))));
+    // The channels from count on load as 0, so they round to 0.
+    const __m512i v = rne_signed(acc, bary_frac_bits);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + 8 * h), _mm512_cvtepi64_epi32(v));
+  }
+}
+
 #else
 
 bool simd_bary_cpu() {
@@ -72,6 +90,8 @@ bool simd_bary_cpu() {
 void simd_bary_lambdas(const SimdBary&, const std::uint64_t*, SimdBaryLanes&) {}
 void simd_blend_rgba8(const std::uint64_t*, const std::uint64_t*, const std::uint64_t*, int, int,
                       const std::int64_t*, const std::int64_t*, int, std::uint32_t*) {}
+void simd_blend_attrs(const std::uint64_t*, const std::uint64_t*, const std::uint64_t*, int, int,
+                      std::int64_t, std::int64_t, std::int32_t*) {}
 
 #endif
 

@@ -39,7 +39,8 @@ InterpConfig make_interp_config(const PrecisionConfig& p, const Budgets& b) {
 
 Interpolator::Interpolator(const InterpConfig& cfg)
     : cfg_(cfg), recip_(recip_config(cfg.precision)) {
-  simd_ = interp_detail::simd_bary_cpu() && !interp_detail::scalar_only() &&
+  blend_lanes_ = interp_detail::simd_bary_cpu() && !interp_detail::scalar_only();
+  simd_ = blend_lanes_ &&
           interp_detail::simd_bary_fits(recip_, cfg.precision.bary_frac_bits, simd_widths_);
 }
 
@@ -219,6 +220,11 @@ AttrBlend Interpolator::attr_blend(const SetupTriangle& tri) const {
 void Interpolator::blend(const AttrBlend& ab, const std::array<std::int64_t, 3>& bary,
                          std::array<std::int32_t, kMaxAttributes>& out) const {
   const int BF = cfg_.precision.bary_frac_bits;
+  if (blend_lanes_) {
+    interp_detail::simd_blend_attrs(ab.base.data(), ab.d1.data(), ab.d2.data(), ab.count, BF,
+                                    bary[1], bary[2], out.data());
+    return;
+  }
   const std::uint64_t l1 = std::uint64_t(bary[1]), l2 = std::uint64_t(bary[2]);
   out.fill(0);
   for (int c = 0; c < ab.count; ++c) {

@@ -55,4 +55,11 @@ void simd_blend_rgba8(const std::uint64_t* base, const std::uint64_t* d1, const 
                       int bary_frac_bits, int attr_frac_bits, const std::int64_t* l1,
                       const std::int64_t* l2, int count, std::uint32_t* out);
 
+// Channels 0..count-1 (count <= 16) of one sample's attribute blend from its lambda_1, lambda_2
+// (Interpolator::blend): RNE(base + l1 d1 + l2 d2, BF) as int32, each sum in 64-bit two's
+// complement, out[count..15] = 0. Only where simd_bary_cpu().
+void simd_blend_attrs(const std::uint64_t* base, const std::uint64_t* d1, const std::uint64_t* d2,
+                      int count, int bary_frac_bits, std::int64_t l1, std::int64_t l2,
+                      std::int32_t* out);
+
 }  // namespace fxr::interp_detail

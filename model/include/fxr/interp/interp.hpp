@@ -241,6 +241,7 @@ class Interpolator {
   InterpConfig cfg_;
   Reciprocal recip_;
   bool simd_ = false;
+  bool blend_lanes_ = false;  // blend() of all channels in vector lanes (the CPU, FXR_SCALAR)
   interp_detail::SimdBary simd_widths_{};
 };
 
