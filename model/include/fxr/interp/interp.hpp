@@ -121,15 +121,28 @@ inline int bit_length_u128(fxp::u128 v) {
 // [0, 2^R): the kernel's RNE(h_i r / 2^s2) is the same unless h_i r / 2^s2 lies just below the
 // half point or on it, the lanes the kernel reports `near`, which the caller takes again through
 // the scalar path. No clamp to one is lost: n_i < 2^(lead+1) <= 2^(lead+1+renorm).
+// In 64-bit words (sum in [2^63, 2^127), so k in [1, 64]): a value x < 2^(k+63) with words
+// (hi, lo) has floor(x / 2^k) = hi * 2^(64-k) + floor(lo / 2^k), which is (hi << up) | ((lo >> 1)
+// >> (63 - up)) with up = 64 - k in [0, 63] (no shift by 64), and x mod 2^k != 0 iff lo << up is
+// not 0; x >= 2^(k+63) iff hi >> (k - 1) is not 0.
 inline bool narrow_wide_sums(fxp::i128 n1, fxp::i128 n2, fxp::i128 sum, std::int64_t& h1,
                              std::int64_t& h2, std::int64_t& s) {
-  const fxp::u128 us = fxp::u128(sum);
-  const int lead = bit_length_u128(us) - 1, k = lead - 62;
-  const fxp::i128 limit = fxp::i128(fxp::u128(1) << (lead + 1));
-  if (n1 >= limit || n2 >= limit) return false;
-  h1 = n1 > 0 ? std::int64_t(n1 >> k) : 0;
-  h2 = n2 > 0 ? std::int64_t(n2 >> k) : 0;
-  s = std::int64_t(us >> k) | std::int64_t((us & ((fxp::u128(1) << k) - 1)) != 0);
+  const std::uint64_t shi = std::uint64_t(fxp::u128(sum) >> 64), slo = std::uint64_t(sum);
+  const int lead = shi ? 127 - __builtin_clzll(shi) : 63;
+  const int k = lead - 62, up = 64 - k;
+  auto narrow = [&](fxp::i128 n, std::int64_t& h) {
+    const std::int64_t nhi = std::int64_t(fxp::u128(n) >> 64);
+    const std::uint64_t nlo = std::uint64_t(n);
+    if (nhi < 0 || (std::uint64_t(nhi) | nlo) == 0) {  // n <= 0
+      h = 0;
+      return true;
+    }
+    if ((std::uint64_t(nhi) >> (k - 1)) != 0) return false;  // n >= 2^(lead+1)
+    h = std::int64_t((std::uint64_t(nhi) << up) | ((nlo >> 1) >> (63 - up)));
+    return true;
+  };
+  if (!narrow(n1, h1) || !narrow(n2, h2)) return false;
+  s = std::int64_t((shi << up) | ((slo >> 1) >> (63 - up))) | std::int64_t((slo << up) != 0);
   return true;
 }
 
