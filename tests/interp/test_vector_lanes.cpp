@@ -403,9 +403,6 @@ TEST(VectorLanes, WideSumsEqualTheGeneralDatapath) {
   EXPECT_GT(scalar_n, 1000u);
 }
 
-// The colour kernel against blend<4>() and pack_rgba8(), per BF and AF: attributes over the
-// whole int32 range and within [0, 1] (where the colours are not all clamped), lambdas at 0, at
-// one and random with l1 + l2 <= one.
 // Interpolator::blend() of every channel in vector lanes against attributes(), the 128-bit sum of
 // l_i a_i that shares none of the blend's form (a0 2^BF + l1 (a1 - a0) + l2 (a2 - a0) in 64-bit
 // two's complement): 0 to 16 channels, attributes over the whole int32 range and small ones,
@@ -446,6 +443,9 @@ TEST(VectorLanes, AttributeBlendEqualsTheWideSum) {
   std::cout << "[vector lanes] " << channels << " attribute channels equal to the 128-bit sum\n";
 }
 
+// The colour kernel against blend<4>() and pack_rgba8(), per BF and AF: attributes over the
+// whole int32 range and within [0, 1] (where the colours are not all clamped), lambdas at 0, at
+// one and random with l1 + l2 <= one.
 TEST(VectorLanes, ColoursEqualTheScalarBlendAndPack) {
   if (!interp_detail::simd_bary_cpu()) GTEST_SKIP() << "this CPU has no AVX-512 F/DQ/CD";
   Rng rng(test_seed(2026));

@@ -24,6 +24,38 @@ inline Texture random_texture(std::mt19937_64& rng, int w, int h, bool mips) {
   return Texture::from_rgba8(w, h, std::move(px), mips, "random");
 }
 
+// A random sampler: SB, LF and CF drawn from the given sets, then every wrap, filter and mip mode.
+template <std::size_t A, std::size_t B, std::size_t C>
+SamplerConfig random_sampler(std::mt19937_64& rng, const std::array<int, A>& sbs,
+                             const std::array<int, B>& lfs, const std::array<int, C>& cfs) {
+  SamplerConfig cfg;
+  cfg.precision.subtexel_bits = sbs[rng() % sbs.size()];
+  cfg.precision.lod_frac_bits = lfs[rng() % lfs.size()];
+  cfg.precision.coord_frac_bits = cfs[rng() % cfs.size()];
+  cfg.wrap_s = Wrap(rng() % 3);
+  cfg.wrap_t = Wrap(rng() % 3);
+  cfg.mag = Filter(rng() % 2);
+  cfg.min = Filter(rng() % 2);
+  cfg.mip = MipFilter(rng() % 3);
+  return cfg;
+}
+
+// The texture budget's widest configuration (docs/texture.md): SB = LF = 16, CF = 4.
+inline SamplerConfig widest_sampler() {
+  SamplerConfig cfg;
+  cfg.precision.subtexel_bits = 16;
+  cfg.precision.lod_frac_bits = 16;
+  cfg.precision.coord_frac_bits = 4;
+  return cfg;
+}
+
+// A texture coordinate with CF fraction bits: within ±3 repeats mostly, sometimes anywhere in
+// int32.
+inline std::int32_t random_coord(std::mt19937_64& rng, int cf) {
+  if (rng() % 8 == 0) return std::int32_t(std::uint32_t(rng()));
+  return std::int32_t(std::int64_t(rng() % (6u << cf)) - (3 << cf));
+}
+
 // Unsigned big integer, little-endian 32-bit limbs.
 struct BigU {
   std::vector<std::uint32_t> limb;

@@ -29,22 +29,9 @@ TEST(TextureFilter, RandomSamplesMatchExactOracle) {
   int checked = 0, trilinear = 0;
   for (int iter = 0; iter < 40000; ++iter) {
     const Texture& tex = texs[rng() % texs.size()];
-    SamplerConfig cfg;
-    cfg.precision.subtexel_bits = sbs[rng() % sbs.size()];
-    cfg.precision.lod_frac_bits = lfs[rng() % lfs.size()];
-    cfg.precision.coord_frac_bits = cfs[rng() % cfs.size()];
-    cfg.wrap_s = Wrap(rng() % 3);
-    cfg.wrap_t = Wrap(rng() % 3);
-    cfg.mag = Filter(rng() % 2);
-    cfg.min = Filter(rng() % 2);
-    cfg.mip = MipFilter(rng() % 3);
+    const SamplerConfig cfg = test::random_sampler(rng, sbs, lfs, cfs);
     const int cf = cfg.precision.coord_frac_bits;
-    // Coordinates within ±3 repeats mostly, sometimes anywhere in int32.
-    auto coord = [&]() -> std::int32_t {
-      if (rng() % 8 == 0) return std::int32_t(std::uint32_t(rng()));
-      return std::int32_t(std::int64_t(rng() % (6u << cf)) - (3 << cf));
-    };
-    const std::int32_t s = coord(), t = coord();
+    const std::int32_t s = test::random_coord(rng, cf), t = test::random_coord(rng, cf);
     const int lf = cfg.precision.lod_frac_bits;
     const std::int32_t lod = std::int32_t(std::int64_t(rng() % (9u << lf)) - (2 << lf));
     TextureStats st;
@@ -202,10 +189,7 @@ TEST(TextureQuad, LodFromQuadAndLiveMask) {
 TEST(TextureBudget, WidestConfiguration) {
   std::mt19937_64 rng(test::test_seed(47));
   const Texture wide = random_texture(rng, 32768, 2, true);
-  SamplerConfig cfg;
-  cfg.precision.subtexel_bits = 16;
-  cfg.precision.lod_frac_bits = 16;
-  cfg.precision.coord_frac_bits = 4;
+  SamplerConfig cfg = test::widest_sampler();
   for (Wrap w : {Wrap::Repeat, Wrap::ClampToEdge, Wrap::MirroredRepeat}) {
     cfg.wrap_s = cfg.wrap_t = w;
     for (std::int32_t s : {INT32_MIN, INT32_MIN + 1, -1, 0, 1, INT32_MAX - 1, INT32_MAX}) {

@@ -67,28 +67,16 @@ TEST(TextureLanes, SampleQuadEqualsTheExactOracle) {
   int pixels = 0;
   for (int iter = 0; iter < 20000; ++iter) {
     const TwoWays& tex = texs[rng() % texs.size()];
-    SamplerConfig cfg;
-    cfg.precision.subtexel_bits = sbs[rng() % sbs.size()];
-    cfg.precision.lod_frac_bits = lfs[rng() % lfs.size()];
-    cfg.precision.coord_frac_bits = cfs[rng() % cfs.size()];
-    cfg.wrap_s = Wrap(rng() % 3);
-    cfg.wrap_t = Wrap(rng() % 3);
-    cfg.mag = Filter(rng() % 2);
-    cfg.min = Filter(rng() % 2);
-    cfg.mip = MipFilter(rng() % 3);
+    const SamplerConfig cfg = test::random_sampler(rng, sbs, lfs, cfs);
     const int cf = cfg.precision.coord_frac_bits;
     // A quad's first coordinates within a few repeats (sometimes anywhere in int32), the steps
     // to its neighbours from a texel's 1/8 to 16 texels, so that λ spans magnification, every
     // level and the trilinear blends.
-    auto coord = [&]() -> std::int32_t {
-      if (rng() % 8 == 0) return std::int32_t(std::uint32_t(rng()));
-      return std::int32_t(std::int64_t(rng() % (6u << cf)) - (3 << cf));
-    };
     auto step = [&](int size) -> std::int32_t {
       const std::int64_t texel = (std::int64_t(1) << cf) / size;
       return std::int32_t((texel * std::int64_t(rng() % 128)) / 8 * (rng() % 2 ? 1 : -1));
     };
-    const std::int32_t s0 = coord(), t0 = coord();
+    const std::int32_t s0 = test::random_coord(rng, cf), t0 = test::random_coord(rng, cf);
     const std::int32_t dsx = step(tex.lanes.width()), dsy = step(tex.lanes.width());
     const std::int32_t dtx = step(tex.lanes.height()), dty = step(tex.lanes.height());
     std::array<std::int32_t, 4> s{}, t{};
@@ -137,10 +125,7 @@ TEST(TextureLanes, SampleQuadEqualsTheExactOracle) {
 TEST(TextureLanes, WidestConfiguration) {
   const TwoWays wide = two_ways(32768, 2, test::test_seed(48));
   if (!wide.lanes.vector_lanes()) GTEST_SKIP() << "no vector lanes on this host";
-  SamplerConfig cfg;
-  cfg.precision.subtexel_bits = 16;
-  cfg.precision.lod_frac_bits = 16;
-  cfg.precision.coord_frac_bits = 4;
+  SamplerConfig cfg = test::widest_sampler();
   for (Wrap w : {Wrap::Repeat, Wrap::ClampToEdge, Wrap::MirroredRepeat}) {
     cfg.wrap_s = cfg.wrap_t = w;
     for (std::int32_t s : {INT32_MIN, INT32_MIN + 1, -1, 0, 1, INT32_MAX - 1, INT32_MAX}) {
