@@ -5,9 +5,21 @@
 // v11) below the diagonal, then (v00, v11, v01)). `shading` and an optional `material` object.
 #pragma once
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <string>
 
 namespace fxr::test {
+
+// A temporary file name of the running test's own, `stem` and the test's name and process id in
+// it: ctest runs each test in a process of its own, several at once, so a name shared by two
+// tests is a race (two tests wrote and removed one such file while the other read it).
+inline std::string test_temp_path(const std::string& stem, const std::string& ext) {
+  const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+  return testing::TempDir() + stem + "_" + (info ? info->name() : "none") + "_" +
+         std::to_string(getpid()) + ext;
+}
 
 inline std::string tiny_scene(const std::string& shading, const std::string& material = "") {
   return R"({

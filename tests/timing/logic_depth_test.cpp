@@ -157,7 +157,7 @@ TEST(LogicDepth, WiderSubpixelsDeepenTheEdgeAndDepthUnits) {
 }
 
 timing::WorkTrace tiny_trace(const std::vector<std::string>& sets) {
-  const std::string path = testing::TempDir() + "fxr_logic_tiny.json";
+  const std::string path = fxr::test::test_temp_path("fxr_logic_tiny", ".json");
   FILE* f = std::fopen(path.c_str(), "w");
   std::fputs(fxr::test::tiny_scene("flat").c_str(), f);
   std::fclose(f);

@@ -249,7 +249,7 @@ timing::TimingReport time_scene(const std::string& json, const TimingConfig& cfg
                                 const std::vector<std::string>& sets = {}) {
   Scene s = parse_scene(json, "tiny.json");
   if (!sets.empty()) {  // the same scene with overrides, through the loader
-    const std::string path = testing::TempDir() + "fxr_timing_tiny.json";
+    const std::string path = fxr::test::test_temp_path("fxr_timing_tiny", ".json");
     FILE* f = std::fopen(path.c_str(), "w");
     std::fputs(json.c_str(), f);
     std::fclose(f);
