@@ -11,6 +11,7 @@
 #include <random>
 
 #include "common/blocks.hpp"
+#include "fxr/common/host_cpu.hpp"
 #include "fxr/interp/interp.hpp"
 #include "interp/recip_bound.hpp"
 #include "interp/tri_builder.hpp"
@@ -521,12 +522,12 @@ TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
   std::cout << "[interp] batched form: vector lanes in " << vector_lanes << " of "
             << 2 * std::size(kCases) << " cases ("
             << (!interp_detail::simd_bary_cpu() ? "not on this CPU"
-                : interp_detail::scalar_only()  ? "FXR_SCALAR set"
+                : scalar_only()                 ? "FXR_SCALAR set"
                                                 : "this CPU has them")
             << ")\n";
   // Where the CPU has them, the default widths and every other case within the kernel's widths
   // (proven64: M + R + 4 <= 62, R <= 28) take them: 5 of the 7 cases, in both modes.
-  if (interp_detail::simd_bary_cpu() && !interp_detail::scalar_only()) {
+  if (interp_detail::simd_bary_cpu() && !scalar_only()) {
     EXPECT_EQ(vector_lanes, 10);
   }
   EXPECT_GT(narrow, 10000u);

@@ -3,10 +3,6 @@
 // by lane, eight samples a step.
 #include "fxr/interp/bary_simd.hpp"
 
-#include <cstdlib>
-#include <string_view>
-
-#include "fxr/common/host_cpu.hpp"
 #include "fxr/interp/bary_avx512.hpp"
 
 #ifdef FXR_BARY_AVX512
@@ -14,10 +10,6 @@
 #endif
 
 namespace fxr::interp_detail {
-
-bool scalar_only() {
-  return fxr::scalar_only();
-}
 
 bool simd_bary_fits(const Reciprocal& recip, int bary_frac_bits, SimdBary& out) {
   const RecipConfig& c = recip.config();

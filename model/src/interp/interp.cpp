@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <string>
 
+#include "fxr/common/host_cpu.hpp"
+
 namespace fxr {
 
 using fxp::i128;
@@ -39,7 +41,7 @@ InterpConfig make_interp_config(const PrecisionConfig& p, const Budgets& b) {
 
 Interpolator::Interpolator(const InterpConfig& cfg)
     : cfg_(cfg), recip_(recip_config(cfg.precision)) {
-  blend_lanes_ = interp_detail::simd_bary_cpu() && !interp_detail::scalar_only();
+  blend_lanes_ = interp_detail::simd_bary_cpu() && !scalar_only();
   simd_ = blend_lanes_ &&
           interp_detail::simd_bary_fits(recip_, cfg.precision.bary_frac_bits, simd_widths_);
 }

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "fragment_back_end.hpp"
+#include "fxr/common/host_cpu.hpp"
 #include "work_trace.hpp"
 
 namespace fxr {
@@ -98,7 +99,7 @@ void RasterCore::record(timing::WorkRecorder* rec) {
 }
 
 bool fused_back_end_lanes() {
-  return back_end::fixed_colour_lanes_cpu() && !interp_detail::scalar_only();
+  return back_end::fixed_colour_lanes_cpu() && !scalar_only();
 }
 
 // The walk of one set-up triangle through the depth stage and `colour`.

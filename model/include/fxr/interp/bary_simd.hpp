@@ -35,9 +35,6 @@ struct SimdBaryLanes {
   int count = 0;
 };
 
-// True where the environment asks for the scalar datapath alone: FXR_SCALAR set to anything but
-// "" or "0" (the same integers either way; for comparing the two and their speed).
-bool scalar_only();
 // True where this CPU runs the kernel (AVX-512 F, DQ and CD, with the OS saving the registers).
 bool simd_bary_cpu();
 // True where the kernel computes these widths exactly (above); fills `out`.
