@@ -6,8 +6,12 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <optional>
+#include <random>
 #include <vector>
 
 #include "fxr/displace/displace.hpp"
@@ -515,6 +519,154 @@ TEST(Shadow, LookupReportsTheTexelsItCompares) {
     std::printf("pcf=%d: %llu compares reported, %d lookups at the map's edge\n", int(pcf),
                 (unsigned long long)with.texel_compares, edge);
   }
+}
+
+// The quad form (light_window_quad, then visibility_of per pixel) against the point form
+// (visibility() per pixel): for random points in and around the frustum and beyond it, special
+// values (NaN, infinities, huge coordinates, a point behind a spot light) and random normals
+// (zero and NaN among them), the same light clip and window coordinates bit for bit, the same
+// visibility, counters and reported texels, for both light kinds, D16/D24/D32F, with and without
+// PCF, both bias forms.
+bool same_bits(float a, float b) {
+  return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b) ||
+         (std::isnan(a) && std::isnan(b));
+}
+
+// A point on a side of the light frustum: clip coordinate i equal to sign * w exactly, found by
+// bisecting world coordinate k for the crossing and then trying the floats around it.
+std::optional<glm::vec3> on_frustum_side(const ShadowMap& map, glm::vec3 p, int i, float sign,
+                                         int k) {
+  ShadowStats st;
+  auto g = [&](float v) {
+    glm::vec3 q = p;
+    q[k] = v;
+    const glm::vec4 c = map.lookup(q, nullptr, st).clip;
+    return double(c[i]) - double(sign) * double(c[3]);
+  };
+  float lo = -50.0f, hi = 50.0f;
+  if ((g(lo) < 0) == (g(hi) < 0)) return std::nullopt;
+  for (int it = 0; it < 100 && std::nextafter(lo, hi) != hi; ++it) {
+    const float mid = 0.5f * (lo + hi);
+    ((g(mid) < 0) == (g(lo) < 0) ? lo : hi) = mid;
+  }
+  float v = lo;
+  for (int step = 0; step < 64; ++step, v = std::nextafter(v, -1e30f))
+    ;
+  for (int step = 0; step < 128; ++step, v = std::nextafter(v, 1e30f))
+    if (g(v) == 0) {
+      p[k] = v;
+      return p;
+    }
+  return std::nullopt;
+}
+
+TEST(Shadow, QuadLookupEqualsThePointLookup) {
+  const Scene s = square_over_floor();
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  const float specials[] = {std::numeric_limits<float>::quiet_NaN(),
+                            std::numeric_limits<float>::infinity(),
+                            -std::numeric_limits<float>::infinity(),
+                            3.0e38f,
+                            -3.0e38f,
+                            1.0e-40f,
+                            0.0f,
+                            -0.0f};
+  int quads = 0, inside = 0, outside = 0, shadowed = 0, partial = 0, on_side = 0;
+  for (const bool spot : {false, true})
+    for (const DepthFormat f : {DepthFormat::D16, DepthFormat::D24, DepthFormat::D32F})
+      for (const bool pcf : {false, true})
+        for (const ShadowConfig::Bias bias :
+             {ShadowConfig::Bias::PolygonOffset, ShadowConfig::Bias::Receiver}) {
+          ShadowLight l;
+          if (spot) {
+            l.kind = ShadowLight::Kind::Spot;
+            l.position = {0.3, 4, -0.2};
+            l.direction = {-0.1, -1, 0.05};
+            l.cone_deg = 80;
+          } else {
+            l.direction = {0.3, -1.0, 0.2};
+          }
+          ShadowConfig cfg;
+          cfg.size = 96;
+          cfg.format = f;
+          cfg.pcf = pcf;
+          cfg.bias_mode = bias;
+          const ShadowMap map = ShadowMap::render(s, l, cfg);
+          // Points exactly on the frustum's sides (|x|, |y| or |z| = w), where <= and < differ.
+          std::vector<glm::vec3> sides;
+          for (int i = 0; i < 3; ++i)
+            for (const float sign : {-1.0f, 1.0f})
+              for (int k = 0; k < 3; ++k)
+                for (int b = 0; b < 3; ++b) {
+                  const glm::vec3 base(0.7f * u(rng), 0.5f + 0.5f * u(rng), 0.7f * u(rng));
+                  if (const auto q = on_frustum_side(map, base, i, sign, k)) sides.push_back(*q);
+                }
+          on_side += int(sides.size());
+          ShadowStats quad_stats, point_stats;
+          RecordingSink quad_sink, point_sink;
+          quad_sink.map = point_sink.map = &map;
+          for (int k = 0; k < 400; ++k) {
+            std::array<glm::vec3, 4> P{}, N{};
+            for (int p = 0; p < 4; ++p) {
+              // Over the floor, under the square (shadowed), and far beyond (outside).
+              const float r = (k % 5 == 0) ? 40.0f : (k % 2 ? 2.6f : 0.7f);
+              P[std::size_t(p)] = {r * u(rng), 0.6f + 0.8f * u(rng), r * u(rng)};
+              N[std::size_t(p)] = {u(rng), u(rng), u(rng)};
+              if (k % 7 == 0) {  // a special value in one coordinate, or a zero / NaN normal
+                const std::size_t w = std::size_t(rng() % 3);
+                P[std::size_t(p)][int(w)] = specials[rng() % std::size(specials)];
+                N[std::size_t(p)] = rng() % 2 ? glm::vec3(0) : glm::vec3(specials[0]);
+              }
+              if (spot && k % 11 == 0) P[std::size_t(p)] = {0.3f, 6.0f, -0.2f};  // w <= 0
+              const std::size_t side = std::size_t(4 * k + p);
+              if (side < sides.size()) P[std::size_t(p)] = sides[side];
+            }
+            std::array<ShadowLookup, 4> q;
+            map.light_window_quad(P, q);
+            ++quads;
+            for (int p = 0; p < 4; ++p) {
+              const ShadowLookup want =
+                  map.lookup(P[std::size_t(p)], &N[std::size_t(p)], point_stats, nullptr);
+              ShadowLookup& got = q[std::size_t(p)];
+              ASSERT_EQ(got.inside, want.inside) << k << " " << p;
+              for (int i = 0; i < 4; ++i)
+                ASSERT_TRUE(same_bits(got.clip[i], want.clip[i])) << k << " " << p << " " << i;
+              for (int i = 0; i < 3; ++i)
+                ASSERT_TRUE(same_bits(got.window[i], want.window[i])) << k << " " << p;
+              const std::uint16_t v =
+                  map.visibility_of(got, N[std::size_t(p)], quad_stats, &quad_sink);
+              ASSERT_EQ(
+                  v, map.visibility(P[std::size_t(p)], N[std::size_t(p)], point_stats, &point_sink))
+                  << k << " " << p;
+              ASSERT_EQ(v, want.visibility);
+              // The receiver bias, the reference and the texel: the point form's.
+              ASSERT_TRUE(same_bits(got.bias, want.bias));
+              ASSERT_EQ(got.ref, want.ref);
+              ASSERT_EQ(got.tx, want.tx);
+              ASSERT_EQ(got.ty, want.ty);
+              inside += want.inside;
+              outside += !want.inside;
+              shadowed += want.visibility == 0;
+              partial += want.visibility != 0 && want.visibility != kShadowVisibilityOne;
+            }
+          }
+          ASSERT_EQ(quad_sink.taps, point_sink.taps);
+          // point_stats counted each point twice (lookup and visibility).
+          ShadowStats twice = quad_stats;
+          twice += quad_stats;
+          for (const auto& fld : kShadowStatsFields)
+            EXPECT_EQ(twice.*fld.member, point_stats.*fld.member) << fld.name;
+        }
+  std::printf(
+      "%d quads: %d points inside the light frustum (%d shadowed, %d partly lit), %d outside, "
+      "%d exactly on its sides\n",
+      quads, inside, shadowed, partial, outside, on_side);
+  EXPECT_GT(on_side, 300);
+  EXPECT_GT(inside, 20000);
+  EXPECT_GT(shadowed, 2000);
+  EXPECT_GT(partial, 100);
+  EXPECT_GT(outside, 5000);
 }
 
 // The map is pass 1's depth buffer itself (moved, not copied): its storage is the key pass 1

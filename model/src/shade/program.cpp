@@ -221,6 +221,11 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
       const std::size_t nl = s_.env.lights.size(), ns = std::min(s_.shadows.size(), nl);
       std::vector<float>& vis = vis_;
       vis.assign(4 * nl, 1.0f);
+      // The 2D maps' light coordinates for the quad's four pixels at once (no side effects;
+      // the look-ups complete below in their order).
+      shadow_windows_.resize(ns);
+      for (std::size_t i = 0; i < ns; ++i)
+        if (s_.shadows[i]) s_.shadows[i]->light_window_quad(P, shadow_windows_[i]);
       for (int p = 0; p < 4; ++p) {
         if (!(live & (1u << p))) continue;
         glm::vec3 ka = s_.material.ka, kd = s_.material.kd;
@@ -232,9 +237,10 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
         float* v = vis.data() + std::size_t(p) * nl;
         for (std::size_t i = 0; i < ns; ++i) {
           if (s_.shadows[i])
-            v[i] = float(s_.shadows[i]->visibility(P[p], N[p], st.shadow,
-                                                   rec ? &shadow_taps_[i] : nullptr)) /
-                   float(kShadowVisibilityOne);
+            v[i] =
+                float(s_.shadows[i]->visibility_of(shadow_windows_[i][std::size_t(p)], N[p],
+                                                   st.shadow, rec ? &shadow_taps_[i] : nullptr)) /
+                float(kShadowVisibilityOne);
           else if (!s_.cube_shadows.empty() && s_.cube_shadows[i])
             v[i] = float(s_.cube_shadows[i]->visibility(P[p], N[p], st.shadow,
                                                         rec ? &shadow_taps_[i] : nullptr)) /

@@ -2,12 +2,15 @@
 #include "fxr/shadow/shadow.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "fxr/clip/clip.hpp"
+#include "fxr/lighting/lighting_quad.hpp"
 #include "fxr/vertex/vertex.hpp"
 
 namespace fxr {
@@ -207,41 +210,109 @@ ShadowMap ShadowMap::render(const Scene& scene, const ShadowLight& light, const 
 }
 
 std::uint16_t ShadowMap::visibility(const glm::vec3& world_pos, ShadowStats& stats) const {
-  return lookup(world_pos, nullptr, stats).visibility;
+  return lookup_impl(world_pos, nullptr, stats, nullptr, false).visibility;
 }
 
 std::uint16_t ShadowMap::visibility(const glm::vec3& world_pos, const glm::vec3& world_normal,
                                     ShadowStats& stats, ShadowTexelSink* sink) const {
-  return lookup(world_pos, &world_normal, stats, sink).visibility;
+  return lookup_impl(world_pos, &world_normal, stats, sink, false).visibility;
 }
 
 ShadowLookup ShadowMap::lookup(const glm::vec3& world_pos, const glm::vec3* world_normal,
                                ShadowStats& stats, ShadowTexelSink* sink) const {
+  return lookup_impl(world_pos, world_normal, stats, sink, true);
+}
+
+ShadowLookup ShadowMap::lookup_impl(const glm::vec3& world_pos, const glm::vec3* world_normal,
+                                    ShadowStats& stats, ShadowTexelSink* sink, bool detail) const {
   ShadowLookup out;
-  ++stats.lookups;
+  light_window(world_pos, out);
+  finish(out, world_normal, stats, sink, detail);
+  return out;
+}
+
+void ShadowMap::light_window(const glm::vec3& world_pos, ShadowLookup& out) const {
   // Light clip space, FP32 (P*V rounded once, as the vertex stage rounds its matrices).
   const glm::vec4 c = vp_f_ * glm::vec4(world_pos, 1.0f);
   out.clip = c;
-  const bool inside = std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) &&
-                      std::isfinite(c.w) && c.w > 0 && std::abs(c.x) <= c.w &&
-                      std::abs(c.y) <= c.w && std::abs(c.z) <= c.w;
-  if (!inside) {  // outside the light frustum: lit
+  out.inside = std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) &&
+               std::isfinite(c.w) && c.w > 0 && std::abs(c.x) <= c.w && std::abs(c.y) <= c.w &&
+               std::abs(c.z) <= c.w;
+  if (out.inside) {
+    ClipVertex cv;
+    for (int i = 0; i < 4; ++i)
+      cv.pos[i] = c[i];
+    const WindowVertex wv = to_window(clip_cfg_, cv, 0);
+    out.window = glm::vec3(wv.x, wv.y, wv.z);
+  }
+}
+
+void ShadowMap::light_window_quad(const std::array<glm::vec3, 4>& world_pos,
+                                  std::array<ShadowLookup, 4>& out) const {
+  using namespace lighting_lanes;
+  // The map's viewport transform is render()'s: GL convention, clip depth in [-w, w]; any other
+  // is taken point by point.
+  if (clip_cfg_.convention != ViewportConvention::GL ||
+      clip_cfg_.clip_depth != ClipDepth::NegOneToOne) {
+    for (int p = 0; p < 4; ++p) {
+      out[std::size_t(p)] = ShadowLookup{};
+      light_window(world_pos[std::size_t(p)], out[std::size_t(p)]);
+    }
+    return;
+  }
+  // light_window's FP32 arithmetic with pixel p in lane p, operation for operation (each lane
+  // an IEEE single operation as the scalar one: glm's mat4 * vec4 is (m0 x + m1 y) + (m2 z +
+  // m3 w) column by column, to_window's viewport and depth maps as written in clip.cpp).
+  const std::array<glm::vec3, 4>& q = world_pos;
+  const F4 px{q[0].x, q[1].x, q[2].x, q[3].x}, py{q[0].y, q[1].y, q[2].y, q[3].y},
+      pz{q[0].z, q[1].z, q[2].z, q[3].z};  // built in registers (lane stores would stall)
+  const glm::mat4& m = vp_f_;
+  F4 c[4];
+  for (int r = 0; r < 4; ++r)
+    c[r] = (splat(m[0][r]) * px + splat(m[1][r]) * py) + (splat(m[2][r]) * pz + splat(m[3][r]));
+  const F4 w = c[3];
+  const I4 inside = finite4(c[0]) & finite4(c[1]) & finite4(c[2]) & finite4(w) & (w > 0) &
+                    (abs4(c[0]) <= w) & (abs4(c[1]) <= w) & (abs4(c[2]) <= w);
+  const F4 xn = c[0] / w, yn = c[1] / w, zn = c[2] / w;
+  const Rect& vp = clip_cfg_.viewport;
+  const float half = 0.5f, one = 1.0f;
+  const float half_w = float(vp.width()) * half, half_h = float(vp.height()) * half;
+  const F4 wx = (xn + one) * half_w + float(vp.x0);
+  const F4 wy = (yn + one) * half_h + float(vp.y0);
+  const float n = float(clip_cfg_.depth_near), f = float(clip_cfg_.depth_far);
+  const F4 wz = n + (f - n) * ((zn + one) * half);
+  for (int p = 0; p < 4; ++p) {
+    ShadowLookup& o = out[std::size_t(p)];
+    o = ShadowLookup{};
+    o.clip = glm::vec4(c[0][p], c[1][p], c[2][p], c[3][p]);
+    o.inside = inside[p] != 0;
+    if (o.inside) o.window = glm::vec3(wx[p], wy[p], wz[p]);
+  }
+}
+
+std::uint16_t ShadowMap::visibility_of(ShadowLookup& l, const glm::vec3& world_normal,
+                                       ShadowStats& stats, ShadowTexelSink* sink) const {
+  finish(l, &world_normal, stats, sink, false);
+  return l.visibility;
+}
+
+void ShadowMap::finish(ShadowLookup& out, const glm::vec3* world_normal, ShadowStats& stats,
+                       ShadowTexelSink* sink, bool detail) const {
+  ++stats.lookups;
+  if (!out.inside) {  // outside the light frustum: lit
     ++stats.outside;
     ++stats.lit;
-    return out;
+    return;
   }
-  out.inside = true;
-  ClipVertex cv;
-  for (int i = 0; i < 4; ++i)
-    cv.pos[i] = c[i];
-  const WindowVertex wv = to_window(clip_cfg_, cv, 0);
-  out.window = glm::vec3(wv.x, wv.y, wv.z);
+  const glm::vec4 c = out.clip;
+  const glm::vec3 wv = out.window;
 
   // Slope of the receiver's plane in light window space (depth per texel), FP32: two tangents
   // of the plane through the point are mapped by the Jacobian of clip -> window, and the plane
-  // z = z0 + a x + b y through them is solved for a, b; m = max(|a|, |b|), clamped.
+  // z = z0 + a x + b y through them is solved for a, b; m = max(|a|, |b|), clamped. Only the
+  // receiver bias uses m: a visibility query with the polygon-offset bias skips it.
   float m = 0;
-  if (world_normal) {
+  if (world_normal && (detail || cfg_.bias_mode == ShadowConfig::Bias::Receiver)) {
     const glm::vec3 n = *world_normal;
     const glm::vec3 an(std::abs(n.x), std::abs(n.y), std::abs(n.z));
     const glm::vec3 axis = (an.x <= an.y && an.x <= an.z) ? glm::vec3(1, 0, 0)
@@ -319,7 +390,6 @@ ShadowLookup ShadowMap::lookup(const glm::vec3& world_pos, const glm::vec3* worl
     ++stats.shadowed;
   else
     ++stats.partial;
-  return out;
 }
 
 }  // namespace fxr

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cstdint>
 
 #include "fxr/lighting/lighting.hpp"
@@ -32,6 +33,14 @@ inline F4 sqrt4(F4 v) {
 #else
   return F4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
 #endif
+}
+
+// |x| on each lane (the sign bit cleared); finite4: -1 on each lane whose x is finite.
+inline F4 abs4(F4 x) {
+  return std::bit_cast<F4>(std::bit_cast<I4>(x) & 0x7fffffff);
+}
+inline I4 finite4(F4 x) {
+  return (std::bit_cast<I4>(x) & 0x7fffffff) < 0x7f800000;
 }
 
 struct V3 {

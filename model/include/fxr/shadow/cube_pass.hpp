@@ -86,7 +86,7 @@ class CubeShadowMap {
                       ShadowTexelSink* sink = nullptr) const;
   std::uint16_t visibility(const glm::vec3& world_pos, const glm::vec3& world_normal,
                            ShadowStats& stats, ShadowTexelSink* sink = nullptr) const {
-    return lookup(world_pos, &world_normal, stats, sink).visibility;
+    return face(face_of(world_pos)).visibility(world_pos, world_normal, stats, sink);
   }
   const ShadowMap& face(CubeFace f) const { return faces_[std::size_t(f)]; }
   glm::vec3 position() const { return position_; }

@@ -18,6 +18,7 @@
 // A point outside the light frustum (clip-space x, y or z outside [-w, w], or w <= 0) is lit.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 
@@ -137,6 +138,15 @@ class ShadowMap {
                            ShadowStats& stats, ShadowTexelSink* sink = nullptr) const;
   ShadowLookup lookup(const glm::vec3& world_pos, const glm::vec3* world_normal, ShadowStats& stats,
                       ShadowTexelSink* sink = nullptr) const;
+  // A quad's four points at once, in two steps that give visibility()'s results, counters and
+  // sink calls: light_window_quad, without side effects, computes each point's light clip and
+  // window coordinates (ShadowLookup's clip, inside, window; pixel p in lane p of four FP32
+  // lanes, each lane the scalar arithmetic), then visibility_of, for each point in the order
+  // visibility() would have been called, completes it (the bias, the reference, the compares).
+  void light_window_quad(const std::array<glm::vec3, 4>& world_pos,
+                         std::array<ShadowLookup, 4>& out) const;
+  std::uint16_t visibility_of(ShadowLookup& l, const glm::vec3& world_normal, ShadowStats& stats,
+                              ShadowTexelSink* sink = nullptr) const;
 
   // The map: the depth buffer pass 1's raster core drew into, moved here (not copied), so its
   // storage, depth().data().data(), is the key under which pass 1 registered its depth surface
@@ -154,6 +164,16 @@ class ShadowMap {
   const ShadowStats& render_stats() const { return render_stats_; }  // texels_written
 
  private:
+  // lookup(); without `detail` (visibility()) the slope is left 0 where the bias does not use it.
+  ShadowLookup lookup_impl(const glm::vec3& world_pos, const glm::vec3* world_normal,
+                           ShadowStats& stats, ShadowTexelSink* sink, bool detail) const;
+  // A lookup's light clip and window coordinates (out.clip, inside, window).
+  void light_window(const glm::vec3& world_pos, ShadowLookup& out) const;
+  // The lookup after its light window coordinates (out.clip, inside, window): counters, slope,
+  // bias, reference, compares, visibility.
+  void finish(ShadowLookup& out, const glm::vec3* world_normal, ShadowStats& stats,
+              ShadowTexelSink* sink, bool detail) const;
+
   ShadowConfig cfg_;
   ShadowLight light_;
   std::optional<DepthConfig> depth_cfg_;  // set by render()
