@@ -5,8 +5,10 @@
 // Skipped, saying so, on a CPU without AVX-512.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <random>
 
 #include "common/seed.hpp"
@@ -148,6 +150,73 @@ TEST(TextureLanes, WidestConfiguration) {
       }
     }
   }
+}
+
+// sample_cube_quad() takes the lanes for a quad whose live pixels are all on the reference
+// face, without seamless edges (the face as a 2D texture clamped to its edge): against the same
+// cube built with FXR_SCALAR set (CubeTexels' scalar filter), in every texel, counter (faces
+// among them) and reported texel, for quads within a face, across its edges and corners, with
+// directions of zero length or not finite, seamless on and off, every filter and precision.
+TEST(TextureLanes, CubeQuadEqualsTheScalarFilter) {
+  const std::uint64_t seed = test::test_seed(0xC0BEull);
+  std::mt19937_64 rng(seed);
+  const int f = 32;
+  std::vector<Texel> px(std::size_t(4 * f) * std::size_t(3 * f));
+  for (Texel& t : px)
+    for (std::uint8_t& c : t)
+      c = std::uint8_t(rng());
+  const CubeMap lanes = CubeMap::from_cross_rgba8(4 * f, 3 * f, px, true);
+  const char* old = std::getenv("FXR_SCALAR");
+  const std::string keep = old ? old : "";
+  setenv("FXR_SCALAR", "1", 1);
+  const CubeMap scalar = CubeMap::from_cross_rgba8(4 * f, 3 * f, px, true);
+  if (old)
+    setenv("FXR_SCALAR", keep.c_str(), 1);
+  else
+    unsetenv("FXR_SCALAR");
+  if (!lanes.faces[0].vector_lanes()) GTEST_SKIP() << "no vector lanes on this host";
+  ASSERT_FALSE(scalar.faces[0].vector_lanes());
+  const std::array<int, 5> sbs{0, 1, 4, 8, 16};
+  const std::array<int, 4> lfs{0, 1, 8, 16};
+  const std::array<int, 4> cfs{8, 12, 16, 24};
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  TextureStats all;
+  int one_face = 0;
+  for (int iter = 0; iter < 20000; ++iter) {
+    SamplerConfig cfg = test::random_sampler(rng, sbs, lfs, cfs);
+    cfg.seamless = rng() % 4 == 0;
+    // A direction and its neighbours a small step away (1/4000 to 1/4 of the face), so that
+    // most quads stay on one face and some cross an edge or a corner.
+    const std::array<float, 3> d0{u(rng), u(rng), u(rng)};
+    const float step = std::ldexp(1.0f, -int(rng() % 12) - 2);
+    std::array<std::array<float, 3>, 4> dir{};
+    for (std::size_t p = 0; p < 4; ++p)
+      for (std::size_t c = 0; c < 3; ++c)
+        dir[p][c] = d0[c] + step * u(rng);
+    if (iter % 50 == 0) dir[rng() % 4] = {0.0f, 0.0f, 0.0f};
+    if (iter % 50 == 1) dir[rng() % 4][rng() % 3] = std::numeric_limits<float>::quiet_NaN();
+    const std::uint8_t live = std::uint8_t(rng() % 16);
+    std::array<Texel, 4> got{}, want{};
+    TextureStats st_l, st_s;
+    Taps taps_l, taps_s;
+    const bool rec = iter % 2 == 1;
+    sample_cube_quad(lanes, cfg, dir, live, got, st_l, rec ? &taps_l : nullptr);
+    sample_cube_quad(scalar, cfg, dir, live, want, st_s, rec ? &taps_s : nullptr);
+    expect_same_counts(st_l, st_s);
+    ASSERT_EQ(st_l.cube_faces, st_s.cube_faces) << "iteration " << iter;
+    ASSERT_EQ(got, want) << "iteration " << iter;
+    ASSERT_EQ(taps_l.taps, taps_s.taps) << "iteration " << iter;
+    int faces = 0;
+    for (std::uint64_t n : st_l.cube_faces)
+      faces += n > 0;
+    one_face += faces == 1 && !cfg.seamless;
+    all += st_l;
+  }
+  std::printf("[cube lanes] %llu samples (%d quads on one face, not seamless), %llu trilinear\n",
+              static_cast<unsigned long long>(all.samples), one_face,
+              static_cast<unsigned long long>(all.trilinear));
+  EXPECT_GT(one_face, 5000);
+  EXPECT_GT(all.trilinear, 2000u);
 }
 
 }  // namespace

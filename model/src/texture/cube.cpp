@@ -52,7 +52,8 @@ std::int64_t to_fixed(float v, int cf) {
   return fxp::from_double(double(v), cf, fxp::Quant::RndConv);
 }
 
-CubeCoord project(CubeFace face, const std::array<float, 3>& r, const TexturePrecision& p) {
+[[gnu::always_inline]] inline CubeCoord project(CubeFace face, const std::array<float, 3>& r,
+                                                const TexturePrecision& p) {
   const FaceAxes& a = kAxes[std::size_t(face)];
   CubeCoord c;
   c.face = face;
@@ -326,6 +327,26 @@ void sample_cube_quad(const CubeMap& cube, const SamplerConfig& cfg,
   // The faces' pyramids are alike (from_faces): one plan of levels for the quad.
   const texture_detail::LevelPlan pl =
       texture_detail::plan_levels(CubeTexels(cube, rc.face, cfg.seamless, sink), cfg, lod);
+  // Every live pixel on the reference face, clamped to its edge (not seamless): the face is a
+  // 2D texture with clamp-to-edge wrapping (CubeTexels' own clamps, reads and reports), so the
+  // 2D filter's lanes can take the quad.
+  if (!cfg.seamless) {
+    bool one_face = true;
+    std::array<std::int32_t, 4> fs{}, ft{};
+    for (std::size_t i = 0; i < 4; ++i) {
+      if (!(live_mask & (1u << i))) continue;
+      one_face = one_face && own[i].face == rc.face;
+      fs[i] = own[i].s;
+      ft[i] = own[i].t;
+    }
+    SamplerConfig clamped = cfg;
+    clamped.wrap_s = clamped.wrap_t = Wrap::ClampToEdge;
+    if (one_face && texture_detail::sample_planned_lanes(ref_tex, clamped, pl, fs, ft, live_mask,
+                                                         rgba_out, stats, sink)) {
+      stats.cube_faces[std::size_t(rc.face)] += std::uint64_t(__builtin_popcount(live_mask & 0xF));
+      return;
+    }
+  }
   for (std::size_t i = 0; i < 4; ++i) {
     if (!(live_mask & (1u << i))) continue;
     const CubeCoord& c = own[i];

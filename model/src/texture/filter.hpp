@@ -144,4 +144,13 @@ Texel sample_one(const Texels& tx, const SamplerConfig& cfg, std::int32_t s, std
   return sample_planned(tx, cfg, plan_levels(tx, cfg, lod), s, t, stats);
 }
 
+// sample_planned() of a quad's live pixels (bit p of `live`: pixel p) of `tex` with the
+// sampler's wrap modes, in vector lanes where they apply (tex.vector_lanes(), a linear plan):
+// true when taken, with the scalar loop's results, counts and sink calls (a footprint per level
+// per pixel, in its order); false, and nothing done, where not (texture.cpp).
+bool sample_planned_lanes(const Texture& tex, const SamplerConfig& cfg, const LevelPlan& pl,
+                          const std::array<std::int32_t, 4>& s,
+                          const std::array<std::int32_t, 4>& t, std::uint8_t live,
+                          std::array<Texel, 4>& out, TextureStats& stats, TexelSink* sink);
+
 }  // namespace fxr::texture_detail

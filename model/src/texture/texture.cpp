@@ -397,15 +397,27 @@ void sample_quad(const Texture& tex, const SamplerConfig& cfg, const std::array<
   const PlaneTexels tx(tex, cfg, sink);
   const texture_detail::LevelPlan pl =
       texture_detail::plan_levels(tx, cfg, quad_lod(tex, cfg.precision, s, t));
-#ifdef FXR_TEXTURE_LANES
-  if (tex.vector_lanes() && pl.filter == Filter::Linear) {
-    bilinear_quad_lanes(tex, cfg, pl, s, t, live_mask, rgba_out, stats, sink);
+  if (texture_detail::sample_planned_lanes(tex, cfg, pl, s, t, live_mask, rgba_out, stats, sink))
     return;
-  }
-#endif
   for (std::size_t i = 0; i < 4; ++i)
     if (live_mask & (1u << i))
       rgba_out[i] = texture_detail::sample_planned(tx, cfg, pl, s[i], t[i], stats);
+}
+
+bool texture_detail::sample_planned_lanes(const Texture& tex, const SamplerConfig& cfg,
+                                          const LevelPlan& pl, const std::array<std::int32_t, 4>& s,
+                                          const std::array<std::int32_t, 4>& t, std::uint8_t live,
+                                          std::array<Texel, 4>& out, TextureStats& stats,
+                                          TexelSink* sink) {
+#ifdef FXR_TEXTURE_LANES
+  if (tex.vector_lanes() && pl.filter == Filter::Linear) {
+    bilinear_quad_lanes(tex, cfg, pl, s, t, live, out, stats, sink);
+    return true;
+  }
+#else
+  (void)tex, (void)cfg, (void)pl, (void)s, (void)t, (void)live, (void)out, (void)stats, (void)sink;
+#endif
+  return false;
 }
 
 Texel sample_lod(const Texture& tex, const SamplerConfig& cfg, std::int32_t s, std::int32_t t,
