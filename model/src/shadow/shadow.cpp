@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "fxr/clip/clip.hpp"
-#include "fxr/lighting/lighting_quad.hpp"
+#include "fxr/common/float_lanes.hpp"
 #include "fxr/vertex/vertex.hpp"
 
 namespace fxr {
@@ -249,7 +249,7 @@ void ShadowMap::light_window(const glm::vec3& world_pos, ShadowLookup& out) cons
 
 void ShadowMap::light_window_quad(const std::array<glm::vec3, 4>& world_pos,
                                   std::array<ShadowLookup, 4>& out) const {
-  using namespace lighting_lanes;
+  using namespace lanes;
   // The map's viewport transform is render()'s: GL convention, clip depth in [-w, w]; any other
   // is taken point by point.
   if (clip_cfg_.convention != ViewportConvention::GL ||

@@ -3,45 +3,24 @@
 // Every lane takes the same IEEE single-precision operations in the same order as the scalar
 // illuminate() — glm::dot as (x*x' + y*y') + z*z', glm::length as the square root of it, each
 // `a ? b : c` as a per-lane select, std::max(x, 0) as x < 0 ? 0 : x — so each lane's result is
-// illuminate()'s bit for bit; only spec_pow()'s std::pow is called per lane, for the lanes whose
-// scalar evaluation calls it. Adding, multiplying, dividing and the square root of a vector are
-// the same correctly rounded operations as on one float (no fused multiply-add: the supported
-// build targets baseline x86-64).
+// illuminate()'s bit for bit (fxr/common/float_lanes.hpp); only spec_pow()'s std::pow is called
+// per lane, for the lanes whose scalar evaluation calls it.
 #pragma once
 
 #include <array>
-#include <bit>
 #include <cstdint>
 
+#include "fxr/common/float_lanes.hpp"
 #include "fxr/lighting/lighting.hpp"
 
 namespace fxr {
 namespace lighting_lanes {
 
-using F4 = float __attribute__((vector_size(16)));
-using I4 = std::int32_t __attribute__((vector_size(16)));
-
-inline F4 splat(float v) {
-  return F4{v, v, v, v};
-}
-inline F4 select(I4 m, F4 a, F4 b) {
-  return m ? a : b;  // per lane (GCC vector conditional)
-}
-inline F4 sqrt4(F4 v) {
-#if defined(__SSE__)
-  return __builtin_ia32_sqrtps(v);
-#else
-  return F4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
-#endif
-}
-
-// |x| on each lane (the sign bit cleared); finite4: -1 on each lane whose x is finite.
-inline F4 abs4(F4 x) {
-  return std::bit_cast<F4>(std::bit_cast<I4>(x) & 0x7fffffff);
-}
-inline I4 finite4(F4 x) {
-  return (std::bit_cast<I4>(x) & 0x7fffffff) < 0x7f800000;
-}
+using lanes::F4;
+using lanes::I4;
+using lanes::select;
+using lanes::splat;
+using lanes::sqrt4;
 
 struct V3 {
   F4 x, y, z;
