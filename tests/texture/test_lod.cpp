@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "common/seed.hpp"
 #include "fxr/texture/texture.hpp"
@@ -111,6 +112,49 @@ TEST(TextureLod, DerivativesMatchExactLog2) {
     EXPECT_LE((long double)got, lam + 1e-9L);
     EXPECT_GT((long double)got, lam - 1 - 1e-9L);
   }
+}
+
+// quad_plan_lod skips the logarithm only where λ < 0 (ρmax < 1): on quads whose steps are a
+// texel give or take a few LSB (ρ just below, at and just above 1) and on random ones, it is
+// quad_lod wherever quad_lod is positive and not positive wherever quad_lod is not.
+TEST(TextureLod, PlanLodSkipsOnlyMagnifiedQuads) {
+  std::mt19937_64 rng(test::test_seed(0x9A7ull));
+  int skipped = 0, positive = 0, at_one = 0;
+  std::vector<Texture> texs(11 * 11);
+  for (int iter = 0; iter < 40000; ++iter) {
+    TexturePrecision p;
+    p.lod_frac_bits = int(rng() % 17);
+    p.coord_frac_bits = 4 + int(rng() % 21);
+    const int lw = int(rng() % 11), lh = int(rng() % 11), w = 1 << lw, h = 1 << lh;
+    Texture& tex = texs[std::size_t(lw * 11 + lh)];  // only its size is read
+    if (tex.empty()) tex = Texture::from_rgba8(w, h, std::vector<Texel>(std::size_t(w) * h), false);
+    const std::int64_t one = std::int64_t(1) << p.coord_frac_bits;
+    // A step in s of about one texel (one / w), a few LSB either way, and small other steps.
+    auto step = [&](int size) -> std::int32_t {
+      const std::int64_t texel = one / size;
+      if (iter % 3 == 0) return std::int32_t(std::int64_t(rng() % 4096) - 2048);
+      return std::int32_t(texel + std::int64_t(rng() % 9) - 4);
+    };
+    const std::int32_t s0 = std::int32_t(rng() % 100000), t0 = std::int32_t(rng() % 100000);
+    const std::int32_t dsx = step(w), dty = iter % 2 ? step(h) : 0;
+    const std::int32_t dtx = std::int32_t(rng() % 3) - 1, dsy = std::int32_t(rng() % 3) - 1;
+    const std::array<std::int32_t, 4> s{s0, s0 + dsx, s0 + dsy, s0 + dsx + dsy};
+    const std::array<std::int32_t, 4> t{t0, t0 + dtx, t0 + dty, t0 + dtx + dty};
+    const std::int32_t want = quad_lod(tex, p, s, t), got = quad_plan_lod(tex, p, s, t);
+    if (want > 0) {
+      ASSERT_EQ(got, want) << "iteration " << iter;
+      ++positive;
+    } else {
+      ASSERT_LE(got, 0) << "iteration " << iter;
+      skipped += got != want;
+    }
+    at_one += want == 0;
+  }
+  std::printf("%d quads minified (plan λ = λ), %d magnified without the logarithm, %d at λ = 0\n",
+              positive, skipped, at_one);
+  EXPECT_GT(positive, 5000);
+  EXPECT_GT(skipped, 5000);
+  EXPECT_GT(at_one, 100);
 }
 
 // The widest inputs: int32 coordinate extremes on a 32768-texel texture (derivatives ±2^47,

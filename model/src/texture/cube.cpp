@@ -322,7 +322,7 @@ void sample_cube_quad(const CubeMap& cube, const SamplerConfig& cfg,
   }
   const Texture& ref_tex = cube.faces[std::size_t(rc.face)];
   const std::int32_t lod =
-      ok ? quad_lod(ref_tex, cfg.precision, ps, pt)
+      ok ? quad_plan_lod(ref_tex, cfg.precision, ps, pt)
          : std::int32_t((ref_tex.num_levels() - 1) << cfg.precision.lod_frac_bits);
   // The faces' pyramids are alike (from_faces): one plan of levels for the quad.
   const texture_detail::LevelPlan pl =

@@ -219,14 +219,22 @@ std::int32_t log2_fixed(u128 q, int frac_bits) {
   return std::int32_t(r);
 }
 
-std::int32_t lod_from_derivatives(std::int64_t dudx, std::int64_t dvdx, std::int64_t dudy,
-                                  std::int64_t dvdy, const TexturePrecision& p) {
+namespace {
+
+// ρmax² with 2·CF fraction bits from the four derivatives (texels per pixel, CF fraction bits).
+u128 rho_max2(std::int64_t dudx, std::int64_t dvdx, std::int64_t dudy, std::int64_t dvdy) {
   auto sq = [](std::int64_t d) {
     const u128 a = u128(d < 0 ? -d : d);
     return a * a;
   };
-  const u128 qx = sq(dudx) + sq(dvdx), qy = sq(dudy) + sq(dvdy);
-  const u128 q = std::max(qx, qy);  // ρmax² with 2·CF fraction bits
+  return std::max(sq(dudx) + sq(dvdx), sq(dudy) + sq(dvdy));
+}
+
+}  // namespace
+
+std::int32_t lod_from_derivatives(std::int64_t dudx, std::int64_t dvdx, std::int64_t dudy,
+                                  std::int64_t dvdy, const TexturePrecision& p) {
+  const u128 q = rho_max2(dudx, dvdx, dudy, dvdy);
   if (q == 0) return kLodMinusInfinity;
   const int lf = p.lod_frac_bits;
   // λ·2^LF = log2(q)·2^(LF−1) − CF·2^LF = floor(L / 4) − CF·2^LF with L = log2 q to LF+1 bits.
@@ -239,6 +247,17 @@ std::int32_t quad_lod(const Texture& tex, const TexturePrecision& p,
   const std::int64_t w = tex.width(), h = tex.height();
   return lod_from_derivatives((std::int64_t(s[1]) - s[0]) * w, (std::int64_t(t[1]) - t[0]) * h,
                               (std::int64_t(s[2]) - s[0]) * w, (std::int64_t(t[2]) - t[0]) * h, p);
+}
+
+std::int32_t quad_plan_lod(const Texture& tex, const TexturePrecision& p,
+                           const std::array<std::int32_t, 4>& s,
+                           const std::array<std::int32_t, 4>& t) {
+  const std::int64_t w = tex.width(), h = tex.height();
+  const std::int64_t dudx = (std::int64_t(s[1]) - s[0]) * w, dvdx = (std::int64_t(t[1]) - t[0]) * h;
+  const std::int64_t dudy = (std::int64_t(s[2]) - s[0]) * w, dvdy = (std::int64_t(t[2]) - t[0]) * h;
+  // ρmax < 1 (ρmax² below 2^(2 CF)): λ < 0 whatever its fraction bits, magnification.
+  if (rho_max2(dudx, dvdx, dudy, dvdy) < (u128(1) << (2 * p.coord_frac_bits))) return 0;
+  return lod_from_derivatives(dudx, dvdx, dudy, dvdy, p);
 }
 
 // ---- sampling ----
@@ -396,7 +415,7 @@ void sample_quad(const Texture& tex, const SamplerConfig& cfg, const std::array<
   ++stats.quads;
   const PlaneTexels tx(tex, cfg, sink);
   const texture_detail::LevelPlan pl =
-      texture_detail::plan_levels(tx, cfg, quad_lod(tex, cfg.precision, s, t));
+      texture_detail::plan_levels(tx, cfg, quad_plan_lod(tex, cfg.precision, s, t));
   if (texture_detail::sample_planned_lanes(tex, cfg, pl, s, t, live_mask, rgba_out, stats, sink))
     return;
   for (std::size_t i = 0; i < 4; ++i)

@@ -207,6 +207,12 @@ std::int32_t lod_from_derivatives(std::int64_t dudx, std::int64_t dvdx, std::int
 // pixel centre whether or not the pixel is covered (helper pixels).
 std::int32_t quad_lod(const Texture& tex, const TexturePrecision& p,
                       const std::array<std::int32_t, 4>& s, const std::array<std::int32_t, 4>& t);
+// λ as the samplers' level plan reads it, which is only whether λ <= 0 where λ is not
+// positive: quad_lod() where it is positive; where it is not, quad_lod() or 0 — 0 without the
+// logarithm where the quad is certainly magnified (ρmax < 1, ρmax² below 2^(2 CF)).
+std::int32_t quad_plan_lod(const Texture& tex, const TexturePrecision& p,
+                           const std::array<std::int32_t, 4>& s,
+                           const std::array<std::int32_t, 4>& t);
 
 // Filter the four pixels of a quad: λ from quad_lod, then per live pixel (bit i of live_mask)
 // mag/min choice, level selection, nearest or bilinear per level, trilinear blend. Dead pixels'
