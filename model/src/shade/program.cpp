@@ -56,6 +56,16 @@ std::uint32_t ShadowTaps::register_surface(const ShadowMap& map) {
 ObjectProgram::ObjectProgram(const ProgramSetup& s) : s_(s) {
   af_ = s_.precision.attr_frac_bits;
   inv_scale_ = std::ldexp(1.0f, -af_);
+  // A skybox reads only the position, unless a bump or normal map runs before it.
+  use_normals_ = !s_.effects.skybox || s_.bump || s_.normal_map;
+  // Whether an RGBA8 texel through texel_f and unorm8_x4 is itself again, for every value (so a
+  // skybox pixel, the texel as its colour, can take the texel).
+  texel_round_trip_ = true;
+  for (int v = 0; v < 256; ++v) {
+    const std::uint8_t b = std::uint8_t(v);
+    const glm::vec4 c = texel_f({b, b, b, b});
+    texel_round_trip_ = texel_round_trip_ && unorm8_x4({c.x, c.y, c.z, c.w}) == Texel{b, b, b, b};
+  }
   if (timing::WorkRecorder* rec = s_.recorder) {
     if (s_.texture) texture_taps_ = TextureTaps(rec, s_.texture);
     if (s_.bump) bump_taps_ = TextureTaps(rec, s_.bump);
@@ -138,8 +148,8 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
     if (!(need & (1u << p))) continue;
     const auto& a = attr[std::size_t(p)];
     if (L.position >= 0) P[p] = vec3_at(a, L.position);
-    if (L.normal >= 0) N[p] = safe_normalize(vec3_at(a, L.normal));
-    if (L.tangent >= 0) T[p] = safe_normalize(vec3_at(a, L.tangent));
+    if (L.normal >= 0 && use_normals_) N[p] = safe_normalize(vec3_at(a, L.normal));
+    if (L.tangent >= 0 && use_normals_) T[p] = safe_normalize(vec3_at(a, L.tangent));
     if (L.color >= 0) {
       base[p] = glm::vec4(vec3_at(a, L.color), float(a[std::size_t(L.color + 3)]) * inv_scale_);
     } else {
@@ -166,7 +176,7 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
   }
   if (s_.bump) {
     const Texture& h = *s_.bump;
-    const std::int32_t lod = quad_lod(h, s_.bump_sampler.precision, s, t);
+    const std::int32_t lod = quad_plan_lod(h, s_.bump_sampler.precision, s, t);  // for sample_lod
     const int cf = s_.bump_sampler.precision.coord_frac_bits;
     const std::int32_t du = std::int32_t((std::int64_t(1) << cf) / h.width());
     const std::int32_t dv = std::int32_t((std::int64_t(1) << cf) / h.height());
@@ -204,9 +214,14 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
     std::array<Texel, 4> tx{};
     sample_cube_quad(*s_.cube, s_.cube_sampler, dir, live, tx, st.skybox,
                      rec ? &cube_taps_ : nullptr);
+    st.skybox_fragments += std::uint64_t(__builtin_popcount(live));
+    if (texel_round_trip_) {  // unorm8_x4(texel_f(t)) == t: the texel itself
+      for (int p = 0; p < 4; ++p)
+        if (live & (1u << p)) out[std::size_t(p)] = tx[std::size_t(p)];
+      return;
+    }
     for (int p = 0; p < 4; ++p)
       if (live & (1u << p)) c[p] = texel_f(tx[std::size_t(p)]);
-    st.skybox_fragments += std::uint64_t(__builtin_popcount(live));
   } else {
     if (s_.effects.fragment_lighting()) {
       // Per pixel its material and its lights' visibility (the shadow look-ups in pixel order,
