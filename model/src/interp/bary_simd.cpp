@@ -60,7 +60,10 @@ FXR_AVX512 void simd_blend_attrs(const std::uint64_t* base, const std::uint64_t*
                                  const std::uint64_t* d2, int count, int bary_frac_bits,
                                  std::int64_t l1, std::int64_t l2, std::int32_t* out) {
   const __m512i L1 = set1(l1), L2 = set1(l2);
-  for (int h = 0; h < 2; ++h) {
+  // Channels 8-15 when there are none: zeros (as the loop would round them), without the work.
+  const int halves = count > 8 ? 2 : 1;
+  if (halves == 1) _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + 8), _mm256_setzero_si256());
+  for (int h = 0; h < halves; ++h) {
     const int n = count - 8 * h;
     const __mmask8 m = n >= 8 ? __mmask8(0xFF) : n <= 0 ? __mmask8(0) : __mmask8((1u << n) - 1);
     // The scalar loop's uint64 sums (the low 64 bits of each product), its rounding, its cast.
