@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -262,7 +261,8 @@ void ShadowMap::light_window_quad(const std::array<glm::vec3, 4>& world_pos,
   }
   // light_window's FP32 arithmetic with pixel p in lane p, operation for operation (each lane
   // an IEEE single operation as the scalar one: glm's mat4 * vec4 is (m0 x + m1 y) + (m2 z +
-  // m3 w) column by column, to_window's viewport and depth maps as written in clip.cpp).
+  // m3 w) column by column, m3 w = m3 exactly for w = 1; to_window's viewport and depth maps as
+  // written in clip.cpp).
   const std::array<glm::vec3, 4>& q = world_pos;
   const F4 px{q[0].x, q[1].x, q[2].x, q[3].x}, py{q[0].y, q[1].y, q[2].y, q[3].y},
       pz{q[0].z, q[1].z, q[2].z, q[3].z};  // built in registers (lane stores would stall)

@@ -242,22 +242,33 @@ std::int32_t lod_from_derivatives(std::int64_t dudx, std::int64_t dvdx, std::int
   return (l >> 2) - (p.coord_frac_bits << lf);
 }
 
+namespace {
+
+// The quad's coarse derivatives in level-0 texels: d/dx = p1 - p0, d/dy = p2 - p0 (du/dx, dv/dx,
+// du/dy, dv/dy).
+std::array<std::int64_t, 4> quad_derivatives(const Texture& tex,
+                                             const std::array<std::int32_t, 4>& s,
+                                             const std::array<std::int32_t, 4>& t) {
+  const std::int64_t w = tex.width(), h = tex.height();
+  return {(std::int64_t(s[1]) - s[0]) * w, (std::int64_t(t[1]) - t[0]) * h,
+          (std::int64_t(s[2]) - s[0]) * w, (std::int64_t(t[2]) - t[0]) * h};
+}
+
+}  // namespace
+
 std::int32_t quad_lod(const Texture& tex, const TexturePrecision& p,
                       const std::array<std::int32_t, 4>& s, const std::array<std::int32_t, 4>& t) {
-  const std::int64_t w = tex.width(), h = tex.height();
-  return lod_from_derivatives((std::int64_t(s[1]) - s[0]) * w, (std::int64_t(t[1]) - t[0]) * h,
-                              (std::int64_t(s[2]) - s[0]) * w, (std::int64_t(t[2]) - t[0]) * h, p);
+  const std::array<std::int64_t, 4> d = quad_derivatives(tex, s, t);
+  return lod_from_derivatives(d[0], d[1], d[2], d[3], p);
 }
 
 std::int32_t quad_plan_lod(const Texture& tex, const TexturePrecision& p,
                            const std::array<std::int32_t, 4>& s,
                            const std::array<std::int32_t, 4>& t) {
-  const std::int64_t w = tex.width(), h = tex.height();
-  const std::int64_t dudx = (std::int64_t(s[1]) - s[0]) * w, dvdx = (std::int64_t(t[1]) - t[0]) * h;
-  const std::int64_t dudy = (std::int64_t(s[2]) - s[0]) * w, dvdy = (std::int64_t(t[2]) - t[0]) * h;
+  const std::array<std::int64_t, 4> d = quad_derivatives(tex, s, t);
   // ρmax < 1 (ρmax² below 2^(2 CF)): λ < 0 whatever its fraction bits, magnification.
-  if (rho_max2(dudx, dvdx, dudy, dvdy) < (u128(1) << (2 * p.coord_frac_bits))) return 0;
-  return lod_from_derivatives(dudx, dvdx, dudy, dvdy, p);
+  if (rho_max2(d[0], d[1], d[2], d[3]) < (u128(1) << (2 * p.coord_frac_bits))) return 0;
+  return lod_from_derivatives(d[0], d[1], d[2], d[3], p);
 }
 
 // ---- sampling ----
