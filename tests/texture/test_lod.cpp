@@ -34,6 +34,23 @@ TEST(TextureLog2, ExactForPowersOfTwoAndSmallValues) {
   EXPECT_EQ(log2_fixed(0, 8), kLodMinusInfinity);
 }
 
+// The fraction bits come in order, one squaring each: log2_fixed(q, F + 2) >> 2 is
+// log2_fixed(q, F) bit for bit, and log2_fixed(q, 1) >> 2 is log2_fixed(q, 0) >> 1 (what
+// lod_from_derivatives relies on to take LF − 1 bits instead of LF + 1), for random q of every
+// width and every F.
+TEST(TextureLog2, FewerBitsArePrefixes) {
+  std::mt19937_64 rng(test::test_seed(0x9F1ull));
+  for (int iter = 0; iter < 20000; ++iter) {
+    const int bits = 1 + int(rng() % 127);
+    u128 q = (u128(rng()) << 64) | rng();
+    q >>= 128 - bits;
+    if (q == 0) q = 1;
+    for (int f = 0; f <= 22; ++f)
+      ASSERT_EQ(log2_fixed(q, f + 2) >> 2, log2_fixed(q, f)) << "F=" << f;
+    ASSERT_EQ(log2_fixed(q, 1) >> 2, log2_fixed(q, 0) >> 1);
+  }
+}
+
 TEST(TextureLog2, RandomWideValuesMatchExactFloor) {
   std::mt19937_64 rng(test::test_seed(0x1062ull));
   int n = 0;

@@ -238,8 +238,12 @@ std::int32_t lod_from_derivatives(std::int64_t dudx, std::int64_t dvdx, std::int
   if (q == 0) return kLodMinusInfinity;
   const int lf = p.lod_frac_bits;
   // λ·2^LF = log2(q)·2^(LF−1) − CF·2^LF = floor(L / 4) − CF·2^LF with L = log2 q to LF+1 bits.
-  const std::int32_t l = log2_fixed(q, lf + 1);
-  return (l >> 2) - (p.coord_frac_bits << lf);
+  // log2_fixed finds its fraction bits in order, one squaring each, so log2_fixed(q, F + 2) >> 2
+  // is log2_fixed(q, F) bit for bit (the same first F squarings): floor(L / 4) is
+  // log2_fixed(q, LF − 1), two squarings fewer, and for LF = 0 floor((2 msb + b) / 4) =
+  // floor(msb / 2) = log2_fixed(q, 0) >> 1.
+  const std::int32_t l4 = lf >= 1 ? log2_fixed(q, lf - 1) : log2_fixed(q, 0) >> 1;
+  return l4 - (p.coord_frac_bits << lf);
 }
 
 namespace {
