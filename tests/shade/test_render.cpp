@@ -215,6 +215,36 @@ TEST(Texture, CheckerFloorUsesMipLevelsAndRepeats) {
   EXPECT_GT(t.level_samples[3], 0u);
 }
 
+// A program that only textures takes its own path (base * texel in four lanes, program.cpp
+// shade_plain_texture); the same object with an environment map of reflectivity 0 takes the
+// general one, whose mix (1 - 0) c + 0 e is c exactly: the two images are the same bytes, with
+// vertex colours (a lit Gouraud floor) and with the object's colour (an unlit Phong one).
+TEST(Texture, PlainTextureProgramIsTheGeneralOne) {
+  for (const std::string shading : {"gouraud", "phong"}) {
+    auto scene = [&](const std::string& extra) {
+      return parse_scene(R"({"camera": {"eye": [0, 1, 4], "target": [0, 0, -4]},
+        "projection": {"type": "perspective", "fovy_deg": 50, "near": 0.5, "far": 50},
+        "framebuffer": {"width": 128, "height": 96}, )" +
+                             std::string(shading == "gouraud" ? kLights : "") +
+                             R"("objects": [{"type": "grid", "nx": 4, "ny": 4,
+          "transform": {"scale": 20}, "shading": ")" +
+                             shading + R"(", "color": [0.9, 0.7, 0.4],
+          "material": {"texture": {"pattern": "checker", "size": 256, "cells": 16,
+                                   "mip": "linear", "color0": [1, 0.5, 0.25]},
+                       "uv_scale": [8, 8])" +
+                             extra + "}}]}",
+                         "floor.json");
+    };
+    const EffectsResult plain = render_effects(scene(""));
+    const EffectsResult general = render_effects(
+        scene(R"(, "environment_map": {"pattern": "sky", "size": 16}, "reflectivity": 0)"));
+    EXPECT_EQ(general.effects.environment.samples, plain.effects.texture.samples);
+    EXPECT_EQ(plain.effects.environment.samples, 0u);
+    EXPECT_EQ(plain.main.fb.color, general.main.fb.color) << shading;
+    EXPECT_GT(colours(plain.main.fb).size(), 50u) << shading;
+  }
+}
+
 TEST(Shadows, OccluderDarkensTheFloorBelowIt) {
   const Scene s = parse_scene(R"({"camera": {"eye": [0, 4, 6], "target": [0, 0, 0]},
     "projection": {"type": "perspective", "fovy_deg": 45, "near": 1, "far": 30},

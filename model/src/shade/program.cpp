@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fxr/common/float_lanes.hpp"
 #include "fxr/common/unorm8.hpp"
 #include "fxr/lighting/lighting_quad.hpp"
 #include "program.hpp"
@@ -58,6 +59,9 @@ ObjectProgram::ObjectProgram(const ProgramSetup& s) : s_(s) {
   inv_scale_ = std::ldexp(1.0f, -af_);
   // A skybox reads only the position, unless a bump or normal map runs before it.
   use_normals_ = !s_.effects.skybox || s_.bump || s_.normal_map;
+  // A program whose colour is base * texel and nothing else (shade_plain_texture).
+  plain_texture_ = s_.texture && s_.layout.uv >= 0 && !s_.bump && !s_.normal_map &&
+                   !s_.effects.skybox && !s_.effects.environment && !s_.effects.fragment_lighting();
   // Whether an RGBA8 texel through texel_f and unorm8_x4 is itself again, for every value (so a
   // skybox pixel, the texel as its colour, can take the texel).
   texel_round_trip_ = true;
@@ -138,7 +142,43 @@ void ObjectProgram::shade_quad(const QuadAttributes& attr, std::uint8_t live, Qu
   s_.recorder->fragment(fragment_work(before, work_counters(*s_.stats)));
 }
 
+void ObjectProgram::shade_plain_texture(const QuadAttributes& attr, std::uint8_t live,
+                                        QuadColors& out) {
+  // shade()'s steps for a program that only textures: base * texel_f(texel), then unorm8_x4,
+  // each pixel's four channels in four float lanes (each lane the scalar product: float(a_i) *
+  // 2^-AF, t_i * (1/255), their product; the integers convert exactly as one float each).
+  const AttributeLayout& L = s_.layout;
+  std::array<std::int32_t, 4> s{}, t{};
+  for (int p = 0; p < 4; ++p) {
+    s[p] = to_coord(attr[std::size_t(p)][std::size_t(L.uv)]);
+    t[p] = to_coord(attr[std::size_t(p)][std::size_t(L.uv + 1)]);
+  }
+  std::array<Texel, 4> tx{};
+  sample_quad(*s_.texture, s_.texture_sampler, s, t, live, tx, s_.stats->texture,
+              s_.recorder ? &texture_taps_ : nullptr);
+  using lanes::F4;
+  using lanes::I4;
+  using lanes::splat;
+  const F4 object = {s_.object_color.r, s_.object_color.g, s_.object_color.b, s_.object_color.a};
+  for (int p = 0; p < 4; ++p) {
+    if (!(live & (1u << p))) continue;
+    F4 base = object;
+    if (L.color >= 0) {
+      const std::int32_t* a = attr[std::size_t(p)].data() + L.color;
+      base = __builtin_convertvector((I4{a[0], a[1], a[2], a[3]}), F4) * splat(inv_scale_);
+    }
+    const Texel& x = tx[std::size_t(p)];
+    const F4 texc =
+        __builtin_convertvector((I4{x[0], x[1], x[2], x[3]}), F4) * splat(1.0f / 255.0f);
+    out[std::size_t(p)] = unorm8_f4(base * texc);
+  }
+}
+
 void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadColors& out) {
+  if (plain_texture_) {
+    shade_plain_texture(attr, live, out);
+    return;
+  }
   const AttributeLayout& L = s_.layout;
   const std::uint8_t need = s_.effects.needs_quad() ? 0xF : live;
   EffectStats& st = *s_.stats;

@@ -99,12 +99,14 @@ class ObjectProgram final : public FragmentShader {
 
  private:
   void shade(const QuadAttributes& attr, std::uint8_t live, QuadColors& out);
+  void shade_plain_texture(const QuadAttributes& attr, std::uint8_t live, QuadColors& out);
   std::int32_t to_coord(std::int32_t a) const;
   glm::vec3 vec3_at(const std::array<std::int32_t, kMaxAttributes>& a, int slot) const;
   ProgramSetup s_;
   int af_ = 16;
   float inv_scale_ = 1;
   bool use_normals_ = true;       // the program reads N (and T): not a plain skybox
+  bool plain_texture_ = false;    // colour = base * texel, nothing else
   bool texel_round_trip_ = true;  // unorm8_x4(texel_f(t)) == t for every RGBA8 t
   std::vector<float> vis_;        // scratch: per-light visibility
   std::vector<std::array<ShadowLookup, 4>> shadow_windows_;  // scratch: per-light quad look-ups
