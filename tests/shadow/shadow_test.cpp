@@ -14,6 +14,7 @@
 #include <random>
 #include <vector>
 
+#include "common/seed.hpp"
 #include "fxr/displace/displace.hpp"
 #include "fxr/shadow/shadow.hpp"
 #include "fxr/timing/trace.hpp"
@@ -562,7 +563,7 @@ std::optional<glm::vec3> on_frustum_side(const ShadowMap& map, glm::vec3 p, int 
 
 TEST(Shadow, QuadLookupEqualsThePointLookup) {
   const Scene s = square_over_floor();
-  std::mt19937_64 rng(20261225);
+  std::mt19937_64 rng(test::test_seed(20261225));
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   const float specials[] = {std::numeric_limits<float>::quiet_NaN(),
                             std::numeric_limits<float>::infinity(),
