@@ -26,6 +26,20 @@ glm::vec4 texel_f(const Texel& t) {
   return glm::vec4(t[0], t[1], t[2], t[3]) * (1.0f / 255.0f);
 }
 
+// Whether an RGBA8 texel through texel_f and unorm8_x4 is itself again, for every value (so a
+// skybox pixel, the texel as its colour, can take the texel); checked once per process.
+bool texel_round_trip() {
+  static const bool ok = [] {
+    for (int v = 0; v < 256; ++v) {
+      const std::uint8_t b = std::uint8_t(v);
+      const glm::vec4 c = texel_f({b, b, b, b});
+      if (unorm8_x4({c.x, c.y, c.z, c.w}) != Texel{b, b, b, b}) return false;
+    }
+    return true;
+  }();
+  return ok;
+}
+
 }  // namespace
 
 TextureTaps::TextureTaps(timing::WorkRecorder* rec, const Texture* tex) : rec_(rec), first_(tex) {}
@@ -62,14 +76,6 @@ ObjectProgram::ObjectProgram(const ProgramSetup& s) : s_(s) {
   // A program whose colour is base * texel and nothing else (shade_plain_texture).
   plain_texture_ = s_.texture && s_.layout.uv >= 0 && !s_.bump && !s_.normal_map &&
                    !s_.effects.skybox && !s_.effects.environment && !s_.effects.fragment_lighting();
-  // Whether an RGBA8 texel through texel_f and unorm8_x4 is itself again, for every value (so a
-  // skybox pixel, the texel as its colour, can take the texel).
-  texel_round_trip_ = true;
-  for (int v = 0; v < 256; ++v) {
-    const std::uint8_t b = std::uint8_t(v);
-    const glm::vec4 c = texel_f({b, b, b, b});
-    texel_round_trip_ = texel_round_trip_ && unorm8_x4({c.x, c.y, c.z, c.w}) == Texel{b, b, b, b};
-  }
   if (timing::WorkRecorder* rec = s_.recorder) {
     if (s_.texture) texture_taps_ = TextureTaps(rec, s_.texture);
     if (s_.bump) bump_taps_ = TextureTaps(rec, s_.bump);
@@ -255,7 +261,7 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
     sample_cube_quad(*s_.cube, s_.cube_sampler, dir, live, tx, st.skybox,
                      rec ? &cube_taps_ : nullptr);
     st.skybox_fragments += std::uint64_t(__builtin_popcount(live));
-    if (texel_round_trip_) {  // unorm8_x4(texel_f(t)) == t: the texel itself
+    if (texel_round_trip()) {  // unorm8_x4(texel_f(t)) == t: the texel itself
       for (int p = 0; p < 4; ++p)
         if (live & (1u << p)) out[std::size_t(p)] = tx[std::size_t(p)];
       return;

@@ -105,10 +105,9 @@ class ObjectProgram final : public FragmentShader {
   ProgramSetup s_;
   int af_ = 16;
   float inv_scale_ = 1;
-  bool use_normals_ = true;       // the program reads N (and T): not a plain skybox
-  bool plain_texture_ = false;    // colour = base * texel, nothing else
-  bool texel_round_trip_ = true;  // unorm8_x4(texel_f(t)) == t for every RGBA8 t
-  std::vector<float> vis_;        // scratch: per-light visibility
+  bool use_normals_ = true;     // the program reads N (and T): not a plain skybox
+  bool plain_texture_ = false;  // colour = base * texel, nothing else
+  std::vector<float> vis_;      // scratch: per-light visibility
   std::vector<std::array<ShadowLookup, 4>> shadow_windows_;  // scratch: per-light quad look-ups
   // The taps' sinks, used only when s_.recorder is set.
   TextureTaps texture_taps_, bump_taps_, normal_taps_, cube_taps_;

@@ -339,12 +339,15 @@ void sample_cube_quad(const CubeMap& cube, const SamplerConfig& cfg,
       fs[i] = own[i].s;
       ft[i] = own[i].t;
     }
-    SamplerConfig clamped = cfg;
-    clamped.wrap_s = clamped.wrap_t = Wrap::ClampToEdge;
-    if (one_face && texture_detail::sample_planned_lanes(ref_tex, clamped, pl, fs, ft, live_mask,
-                                                         rgba_out, stats, sink)) {
-      stats.cube_faces[std::size_t(rc.face)] += std::uint64_t(__builtin_popcount(live_mask & 0xF));
-      return;
+    if (one_face) {
+      SamplerConfig clamped = cfg;
+      clamped.wrap_s = clamped.wrap_t = Wrap::ClampToEdge;
+      if (texture_detail::sample_planned_lanes(ref_tex, clamped, pl, fs, ft, live_mask, rgba_out,
+                                               stats, sink)) {
+        stats.cube_faces[std::size_t(rc.face)] +=
+            std::uint64_t(__builtin_popcount(live_mask & 0xF));
+        return;
+      }
     }
   }
   for (std::size_t i = 0; i < 4; ++i) {

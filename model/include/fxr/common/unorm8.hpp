@@ -7,6 +7,8 @@
 #include <array>
 #include <cstdint>
 
+#include "fxr/common/float_lanes.hpp"
+
 namespace fxr {
 
 inline std::uint8_t unorm8(float c) {
@@ -23,9 +25,9 @@ inline std::uint8_t unorm8(float c) {
 // unorm8() of each channel (unorm8_f4: of each lane). The clamp comes first (c <= 0 or NaN: 0; c >=
 // 1: 1, whose 255.0 has no fraction), so every lane converts a value in [0, 255] and the rest is
 // unorm8()'s.
-inline std::array<std::uint8_t, 4> unorm8_f4(float __attribute__((vector_size(16))) v) {
-  using F4 = float __attribute__((vector_size(16)));
-  using I4 = std::int32_t __attribute__((vector_size(16)));
+inline std::array<std::uint8_t, 4> unorm8_f4(lanes::F4 v) {
+  using lanes::F4;
+  using lanes::I4;
   const F4 zero{0, 0, 0, 0}, one{1, 1, 1, 1}, half{0.5f, 0.5f, 0.5f, 0.5f};
   const F4 cc = v > zero ? (v < one ? v : one) : zero;
   const F4 x = cc * F4{255.0f, 255.0f, 255.0f, 255.0f};
@@ -36,8 +38,7 @@ inline std::array<std::uint8_t, 4> unorm8_f4(float __attribute__((vector_size(16
   return {std::uint8_t(r[0]), std::uint8_t(r[1]), std::uint8_t(r[2]), std::uint8_t(r[3])};
 }
 inline std::array<std::uint8_t, 4> unorm8_x4(const std::array<float, 4>& c) {
-  using F4 = float __attribute__((vector_size(16)));
-  return unorm8_f4(F4{c[0], c[1], c[2], c[3]});
+  return unorm8_f4(lanes::F4{c[0], c[1], c[2], c[3]});
 }
 
 }  // namespace fxr
