@@ -119,8 +119,13 @@ TEST(Setup, CullingForEveryModeAndWinding) {
 // Attributes in s15.AF: round half to even from the float's exact value, saturate, NaN 0, for
 // every AF; the oracle is the fixed-point library's general conversion (fxp::from_double with
 // the format's RndConv and Sat), over random magnitudes, exact halves of the last place, the
-// saturation bounds and their neighbours, zeros, infinities and NaN.
-TEST(Setup, AttributesAreTheFixedPointLibrarysConversion) {
+// saturation bounds and their neighbours, zeros, infinities and NaN. Both datapaths: the
+// scalar one (FXR_SCALAR) and, on a CPU with AVX-512, the vector lanes (SetupConfig::lanes),
+// with every channel count 0..16 (the lanes' masked tail: channels from the count on stay 0).
+class SetupAttributes : public ::testing::TestWithParam<bool> {};
+
+TEST_P(SetupAttributes, AreTheFixedPointLibrarysConversion) {
+  const bool scalar = GetParam();
   std::mt19937_64 rng(test_seed(0xA77Bu));
   std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
   std::uniform_int_distribution<int> expo(-30, 40);
@@ -128,7 +133,14 @@ TEST(Setup, AttributesAreTheFixedPointLibrarysConversion) {
   for (int af = 4; af <= 16; ++af) {
     PrecisionConfig p = ctx_precision(8, TieRule::TopLeft);
     p.attr_frac_bits = af;
+    if (scalar) setenv("FXR_SCALAR", "1", 1);
     const Ctx c = make_ctx(p, Rect{0, 0, 64, 64});
+    if (scalar) {
+      unsetenv("FXR_SCALAR");
+      ASSERT_FALSE(c.setup.lanes);
+    } else if (!c.setup.lanes) {
+      GTEST_SKIP() << "no lanes (no AVX-512, or FXR_SCALAR set): the scalar run covers it";
+    }
     const fxp::Format s15{16 + af, af, true, fxp::Quant::RndConv, fxp::Overflow::Sat};
     const float top = std::ldexp(1.0f, 15);
     const float ulp = std::ldexp(1.0f, -af);
@@ -166,23 +178,33 @@ TEST(Setup, AttributesAreTheFixedPointLibrarysConversion) {
       for (int i = 0; i < 3; ++i)
         for (int k = 0; k < kMaxAttributes; ++k)
           w.v[i].attr[std::size_t(k)] = vals[std::size_t(k)];
+      // Every count in turn (all sixteen in most rounds, so that each value is compared).
+      const int n = round % 3 == 0 ? (round / 3) % (kMaxAttributes + 1) : kMaxAttributes;
+      w.num_attributes = n;
       SetupStats st;
       const auto t = setup_triangle(c.setup, w, st);
       ASSERT_TRUE(t);
       for (int k = 0; k < kMaxAttributes; ++k) {
         const float v = vals[std::size_t(k)];
-        const std::int32_t want = std::isnan(v) ? 0
+        const std::int32_t want = k >= n          ? 0
+                                  : std::isnan(v) ? 0
                                   : std::isinf(v)
                                       ? std::int32_t(std::signbit(v) ? s15.min() : s15.max())
                                       : std::int32_t(fxp::from_double(double(v), s15));
         for (int i = 0; i < 3; ++i)
-          ASSERT_EQ(t->attr[std::size_t(i)][std::size_t(k)], want) << "AF " << af << " value " << v;
-        ++compared;
+          ASSERT_EQ(t->attr[std::size_t(i)][std::size_t(k)], want)
+              << "AF " << af << " value " << v << " channel " << k << " of " << n;
+        compared += k < n;
       }
     }
   }
-  EXPECT_EQ(compared, 13 * 300 * kMaxAttributes);
+  EXPECT_GT(compared, 13 * 200 * kMaxAttributes);
 }
+
+INSTANTIATE_TEST_SUITE_P(Datapaths, SetupAttributes, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& i) {
+                           return std::string(i.param ? "Scalar" : "Lanes");
+                         });
 
 TEST(Setup, ClockwiseInputIsReorderedWithItsVertexData) {
   Ctx c = make_ctx(8, TieRule::TopLeft, Rect{0, 0, 64, 64});

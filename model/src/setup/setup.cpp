@@ -10,7 +10,18 @@
 #include <bit>
 #include <cmath>
 
+#include "fxr/common/host_cpu.hpp"
 #include "fxr/depth/depth.hpp"
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// GCC 12's AVX-512 headers start some intrinsics from _mm512_undefined_epi32(), which its
+// -Wuninitialized reports where they are inlined (GCC bug 105593).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#define FXR_SETUP_LANES 1
+#endif
 
 namespace fxr {
 
@@ -80,6 +91,34 @@ std::int32_t attribute_fixed(float v, int AF) {
   return std::int32_t(fxp::from_double(c, AF, fxp::Quant::RndConv));
 }
 
+#ifdef FXR_SETUP_LANES
+// attribute_fixed() of channels [0, n) of one vertex, eight a step in double lanes: each lane
+// the scalar operations (a NaN to 0; the clamp to [-32768, 32768 - 2^-AF]; the exact scale by
+// 2^AF; round half to even, which roundscale does exactly for every double and from_double's
+// fast path does for these, |x| < 2^52; the integer, below 2^31 in magnitude, converted
+// exactly). Channels from n on are neither read nor written.
+__attribute__((target("avx512f"))) void attributes_fixed_lanes(const float* in, int n, int AF,
+                                                               std::int32_t* out) {
+  static_assert(kMaxAttributes <= 16);
+  const __m512d lo = _mm512_set1_pd(-32768.0);
+  const __m512d hi =
+      _mm512_set1_pd(32768.0 - std::bit_cast<double>(std::uint64_t(1023 - AF) << 52));
+  const __m512d scale = _mm512_set1_pd(std::bit_cast<double>(std::uint64_t(1023 + AF) << 52));
+  const __mmask16 m = __mmask16((1u << n) - 1);  // n in [0, 16]
+  const __m512 f = _mm512_maskz_loadu_ps(m, in);
+  auto half = [&](__m256 h) __attribute__((target("avx512f"))) {
+    const __m512d v = _mm512_cvtps_pd(h);
+    const __mmask8 ordered = _mm512_cmp_pd_mask(v, v, _CMP_ORD_Q);
+    const __m512d x = _mm512_mul_pd(_mm512_min_pd(_mm512_max_pd(v, lo), hi), scale);
+    const __m512d r = _mm512_roundscale_pd(x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+    return _mm512_maskz_cvtpd_epi32(ordered, r);
+  };
+  const __m256i q0 = half(_mm512_castps512_ps256(f));
+  const __m256i q1 = half(_mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(f), 1)));
+  _mm512_mask_storeu_epi32(out, m, _mm512_inserti64x4(_mm512_castsi256_si512(q0), q1, 1));
+}
+#endif
+
 // Block-normalized 1/w: the largest of the three scaled into [2^(QF-1), 2^QF), the others by the
 // same power of two; each clamped to [1, 2^QF - 1] so that no vertex weight is 0 and the u0.QF
 // width holds. Non-positive or non-finite 1/w (clip prevents them) fall back to equal weights.
@@ -118,7 +157,11 @@ SetupConfig make_setup_config(const PrecisionConfig& p, const Budgets& b, const 
   s.y0 = std::max(s.y0, viewport.y0);
   s.x1 = std::min(s.x1, viewport.x1);
   s.y1 = std::min(s.y1, viewport.y1);
-  return SetupConfig(p, b, cull, front_ccw, viewport, s);
+  bool lanes = false;
+#ifdef FXR_SETUP_LANES
+  lanes = __builtin_cpu_supports("avx512f") && !scalar_only();
+#endif
+  return SetupConfig(p, b, cull, front_ccw, viewport, s, lanes);
 }
 
 const char* name(SetupOutcome o) {
@@ -223,9 +266,18 @@ SetupResult setup_triangle_t(const SetupConfig& cfg, const WindowTriangleT<Real>
 
   t.num_attributes = std::clamp(in.num_attributes, 0, kMaxAttributes);
   t.flat_rgba = in.flat_rgba;
-  for (int i = 0; i < 3; ++i) {  // none for a flat-coloured triangle ("only what is used")
-    for (int c = 0; c < t.num_attributes; ++c)
-      t.attr[i][c] = attribute_fixed(in.v[order[i]].attr[c], p.attr_frac_bits);
+#ifdef FXR_SETUP_LANES
+  if (cfg.lanes) {
+    for (int i = 0; i < 3; ++i)
+      attributes_fixed_lanes(in.v[order[i]].attr.data(), t.num_attributes, p.attr_frac_bits,
+                             t.attr[i].data());
+  } else
+#endif
+  {
+    for (int i = 0; i < 3; ++i) {  // none for a flat-coloured triangle ("only what is used")
+      for (int c = 0; c < t.num_attributes; ++c)
+        t.attr[i][c] = attribute_fixed(in.v[order[i]].attr[c], p.attr_frac_bits);
+    }
   }
   // The 1/w weights are set even without attributes (three conversions): barycentrics stay
   // well defined for any consumer.
@@ -252,3 +304,7 @@ SetupResult setup_triangle(const SetupConfig& cfg, const WindowTriangle64& in, S
 }
 
 }  // namespace fxr
+
+#ifdef FXR_SETUP_LANES
+#pragma GCC diagnostic pop
+#endif

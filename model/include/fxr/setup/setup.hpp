@@ -31,11 +31,15 @@ class SetupConfig {
   const bool front_ccw;  // GL default: counter-clockwise in window space is front-facing
   const Rect viewport;   // in window pixels
   const Rect scissor;    // clamped to the viewport; equal to it when scissor is off
+  // The attributes' conversion to s15.AF in AVX-512 lanes, a vertex's channels at once (the same
+  // integers: docs/setup.md, "Attributes in vector lanes"): where the CPU has them and
+  // FXR_SCALAR is unset (fxr/common/host_cpu.hpp), read when the configuration is made.
+  const bool lanes;
 
  private:
   SetupConfig(const PrecisionConfig& p, const Budgets& b, CullMode c, bool ccw, const Rect& v,
-              const Rect& s)
-      : precision(p), budgets(b), cull(c), front_ccw(ccw), viewport(v), scissor(s) {}
+              const Rect& s, bool l)
+      : precision(p), budgets(b), cull(c), front_ccw(ccw), viewport(v), scissor(s), lanes(l) {}
   friend SetupConfig make_setup_config(const PrecisionConfig&, const Budgets&, const Rect&,
                                        const std::optional<Rect>&, CullMode, bool);
 };
