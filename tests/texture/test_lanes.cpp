@@ -122,6 +122,74 @@ TEST(TextureLanes, SampleQuadEqualsTheExactOracle) {
   EXPECT_GT(all_lanes.magnified, 2000u);
 }
 
+// sample_lod_sets() (the bump map's three heights of a quad at one λ) against sample_lod() called
+// pixel by pixel, set by set, on the scalar texture: the same texels (also against the exact
+// oracle), counts and, with a sink, the same texels reported in the same order; without a sink
+// the lanes texture takes the vector lanes set by set. λ over magnification, every level, the
+// blends and past the last level; one to three sets; every live mask.
+TEST(TextureLanes, LodSetsEqualSampleLodOneByOne) {
+  const std::uint64_t seed = test::test_seed(0xB0B5ull);
+  const std::array<TwoWays, 3> texs{two_ways(64, 32, seed), two_ways(16, 1, seed + 1),
+                                    two_ways(8, 8, seed + 2)};
+  std::mt19937_64 rng(seed);
+  const std::array<int, 4> sbs{0, 4, 8, 16};
+  const std::array<int, 4> lfs{0, 1, 8, 16};
+  const std::array<int, 4> cfs{8, 12, 16, 24};
+  int samples = 0;
+  for (int iter = 0; iter < 6000; ++iter) {
+    const TwoWays& tex = texs[rng() % texs.size()];
+    const SamplerConfig cfg = test::random_sampler(rng, sbs, lfs, cfs);
+    const int cf = cfg.precision.coord_frac_bits, lf = cfg.precision.lod_frac_bits;
+    const int k = 1 + int(rng() % 3);
+    std::array<std::array<std::int32_t, 4>, 3> s{}, t{};
+    for (auto& a : s)
+      for (auto& v : a)
+        v = test::random_coord(rng, cf);
+    for (auto& a : t)
+      for (auto& v : a)
+        v = test::random_coord(rng, cf);
+    // λ: magnified (or -infinity), within the levels (a blend where its fraction is not 0), or
+    // past the last level.
+    const int pick = int(rng() % 4);
+    const std::int32_t lod =
+        pick == 0   ? (rng() % 2 ? kLodMinusInfinity : -std::int32_t(rng() % 1000))
+        : pick == 3 ? std::int32_t((tex.lanes.num_levels() + int(rng() % 3)) << lf)
+                    : std::int32_t(rng() % (std::uint64_t(tex.lanes.num_levels()) << lf));
+    const std::uint8_t live = std::uint8_t(rng() % 16);
+    const bool rec = iter % 2 == 1;
+    std::array<std::array<Texel, 4>, 3> want{}, got{}, got_scalar{};
+    TextureStats st_w, st_l, st_s;
+    Taps taps_w, taps_l, taps_s;
+    for (std::size_t p = 0; p < 4; ++p) {
+      if (!((live >> p) & 1)) continue;
+      for (int j = 0; j < k; ++j)
+        want[std::size_t(j)][p] =
+            sample_lod(tex.scalar, cfg, s[std::size_t(j)][p], t[std::size_t(j)][p], lod, st_w,
+                       rec ? &taps_w : nullptr);
+    }
+    sample_lod_sets(tex.lanes, cfg, s.data(), t.data(), k, lod, live, got.data(), st_l,
+                    rec ? &taps_l : nullptr);
+    sample_lod_sets(tex.scalar, cfg, s.data(), t.data(), k, lod, live, got_scalar.data(), st_s,
+                    rec ? &taps_s : nullptr);
+    ASSERT_EQ(got, want) << "iteration " << iter;
+    ASSERT_EQ(got_scalar, want) << "iteration " << iter;
+    expect_same_counts(st_l, st_w);
+    expect_same_counts(st_s, st_w);
+    ASSERT_EQ(taps_l.taps, taps_w.taps) << "iteration " << iter;
+    ASSERT_EQ(taps_s.taps, taps_w.taps) << "iteration " << iter;
+    for (int j = 0; j < k; ++j)
+      for (std::size_t p = 0; p < 4; ++p)
+        if ((live >> p) & 1) {
+          ASSERT_EQ(
+              got[std::size_t(j)][p],
+              test::oracle_sample(tex.lanes, cfg, s[std::size_t(j)][p], t[std::size_t(j)][p], lod))
+              << "iteration " << iter;
+          ++samples;
+        }
+  }
+  EXPECT_GT(samples, 15000);
+}
+
 // The budget's extremes in the lanes: SB = 16 (a weight of 2^32), LF = 16 trilinear (sums to
 // 255 * 2^48), CF = 4 on a 32768-wide texture with s at int32's ends (u = s * W up to 2^46).
 TEST(TextureLanes, WidestConfiguration) {

@@ -227,13 +227,21 @@ void ObjectProgram::shade(const QuadAttributes& attr, std::uint8_t live, QuadCol
     const std::int32_t du = std::int32_t((std::int64_t(1) << cf) / h.width());
     const std::int32_t dv = std::int32_t((std::int64_t(1) << cf) / h.height());
     TexelSink* const sink = rec ? &bump_taps_ : nullptr;
+    // The three heights of each live pixel, h at (s, t), (s + du, t), (s, t + dv) (sample_lod
+    // of each, in that order per pixel; the sums wrap as int32 additions do on this target).
+    std::array<std::array<std::int32_t, 4>, 3> ss{s, s, s}, ts{t, t, t};
+    for (std::size_t p = 0; p < 4; ++p) {
+      ss[1][p] = std::int32_t(std::uint32_t(s[p]) + std::uint32_t(du));
+      ts[2][p] = std::int32_t(std::uint32_t(t[p]) + std::uint32_t(dv));
+    }
+    std::array<std::array<Texel, 4>, 3> hts;
+    sample_lod_sets(h, s_.bump_sampler, ss.data(), ts.data(), 3, lod, live, hts.data(), st.bump,
+                    sink);
     for (int p = 0; p < 4; ++p) {
       if (!(live & (1u << p))) continue;
-      const float h0 = sample_lod(h, s_.bump_sampler, s[p], t[p], lod, st.bump, sink)[0] / 255.0f;
-      const float hu =
-          sample_lod(h, s_.bump_sampler, s[p] + du, t[p], lod, st.bump, sink)[0] / 255.0f;
-      const float hv =
-          sample_lod(h, s_.bump_sampler, s[p], t[p] + dv, lod, st.bump, sink)[0] / 255.0f;
+      const float h0 = hts[0][std::size_t(p)][0] / 255.0f;
+      const float hu = hts[1][std::size_t(p)][0] / 255.0f;
+      const float hv = hts[2][std::size_t(p)][0] / 255.0f;
       const glm::vec3 B = glm::cross(N[p], T[p]);
       N[p] = safe_normalize(N[p] - s_.bump_scale * ((hu - h0) * T[p] + (hv - h0) * B));
       ++st.bump_fragments;

@@ -460,6 +460,30 @@ Texel sample_lod(const Texture& tex, const SamplerConfig& cfg, std::int32_t s, s
   return texture_detail::sample_one(PlaneTexels(tex, cfg, sink), cfg, s, t, lod, stats);
 }
 
+void sample_lod_sets(const Texture& tex, const SamplerConfig& cfg,
+                     const std::array<std::int32_t, 4>* s, const std::array<std::int32_t, 4>* t,
+                     int k, std::int32_t lod, std::uint8_t live_mask, std::array<Texel, 4>* out,
+                     TextureStats& stats, TexelSink* sink) {
+  for (int j = 0; j < k; ++j)
+    out[j] = {};
+  if ((live_mask & 0xF) == 0 || tex.empty()) return;
+  const PlaneTexels tx(tex, cfg, sink);
+  const texture_detail::LevelPlan pl = texture_detail::plan_levels(tx, cfg, lod);
+  if (!sink) {
+    int j = 0;
+    while (j < k && texture_detail::sample_planned_lanes(tex, cfg, pl, s[j], t[j], live_mask,
+                                                         out[j], stats, nullptr))
+      ++j;
+    if (j == k) return;
+    // (The lanes apply to every set or to none: the plan and the texture decide.)
+  }
+  for (std::size_t p = 0; p < 4; ++p) {
+    if (!(live_mask & (1u << p))) continue;
+    for (int j = 0; j < k; ++j)
+      out[j][p] = texture_detail::sample_planned(tx, cfg, pl, s[j][p], t[j][p], stats);
+  }
+}
+
 }  // namespace fxr
 
 #ifdef FXR_TEXTURE_LANES

@@ -226,6 +226,16 @@ void sample_quad(const Texture& tex, const SamplerConfig& cfg, const std::array<
 Texel sample_lod(const Texture& tex, const SamplerConfig& cfg, std::int32_t s, std::int32_t t,
                  std::int32_t lod, TextureStats& stats, TexelSink* sink = nullptr);
 
+// sample_lod() of k coordinate sets of one quad at one λ: for each live pixel p in order (bit p
+// of live_mask) and each set j in order, out[j][p] = sample_lod(tex, cfg, s[j][p], t[j][p], lod,
+// stats, sink) — the same texels, counts and sink calls in that order, the level plan formed
+// once. Without a sink, set by set in vector lanes where sample_quad() takes them (the same
+// texels and counts; only the sink's order would differ). Dead pixels' outputs are {0, 0, 0, 0}.
+void sample_lod_sets(const Texture& tex, const SamplerConfig& cfg,
+                     const std::array<std::int32_t, 4>* s, const std::array<std::int32_t, 4>* t,
+                     int k, std::int32_t lod, std::uint8_t live_mask, std::array<Texel, 4>* out,
+                     TextureStats& stats, TexelSink* sink = nullptr);
+
 // ---- cube maps ----
 
 // Face order = Vulkan layer order: +X, −X, +Y, −Y, +Z, −Z.
