@@ -466,16 +466,16 @@ void sample_lod_sets(const Texture& tex, const SamplerConfig& cfg,
                      TextureStats& stats, TexelSink* sink) {
   for (int j = 0; j < k; ++j)
     out[j] = {};
-  if ((live_mask & 0xF) == 0 || tex.empty()) return;
+  if (k <= 0 || (live_mask & 0xF) == 0 || tex.empty()) return;
   const PlaneTexels tx(tex, cfg, sink);
   const texture_detail::LevelPlan pl = texture_detail::plan_levels(tx, cfg, lod);
-  if (!sink) {
-    int j = 0;
-    while (j < k && texture_detail::sample_planned_lanes(tex, cfg, pl, s[j], t[j], live_mask,
-                                                         out[j], stats, nullptr))
-      ++j;
-    if (j == k) return;
-    // (The lanes apply to every set or to none: the plan and the texture decide.)
+  // Whether the lanes take a set depends on the texture and the plan alone: all sets or none.
+  if (!sink && texture_detail::sample_planned_lanes(tex, cfg, pl, s[0], t[0], live_mask, out[0],
+                                                    stats, nullptr)) {
+    for (int j = 1; j < k; ++j)
+      texture_detail::sample_planned_lanes(tex, cfg, pl, s[j], t[j], live_mask, out[j], stats,
+                                           nullptr);
+    return;
   }
   for (std::size_t p = 0; p < 4; ++p) {
     if (!(live_mask & (1u << p))) continue;
