@@ -251,7 +251,9 @@ class Walker {
   std::uint32_t group_tests_ = 0;  // their number, all levels
   std::array<std::int64_t, 3> a_{}, b_{}, c_{}, dx_{}, dy_{};
   std::array<int, kMaxTileLevels> size_{};
-  std::array<std::array<std::int64_t, 3>, kMaxTileLevels> hi_{}, lo_{};
+  // The corner offsets of levels [0, levels_), set by the constructor (not zeroed first: the
+  // 480 bytes' clearing was a tenth of the walk's set-up for a triangle of one or two quads).
+  std::array<std::array<std::int64_t, 3>, kMaxTileLevels> hi_, lo_;
 };
 
 }  // namespace
