@@ -414,6 +414,12 @@ TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
       const Interpolator ip = make_interpolator(pc);
       Rng rng(seed);
       InterpStats per_sample, stepped, batched, lanes;
+      // The in-place forms into one object reused from triangle to triangle (the back end's):
+      // every member as a new one's, whatever the triangle before (narrow or wide form, more
+      // channels or fewer).
+      BaryPlanes reused;
+      AttrBlend reused_ab;
+      int reuses = 0;
       for (int n = 0; n < 600; ++n) {
         TriInput in = random_input(rng, c);
         in.num_attributes = int(uniform(rng, 1, kMaxAttributes));
@@ -429,6 +435,25 @@ TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
         if (!t || t->bbox.empty()) continue;
         const BaryPlanes planes = ip.planes(*t);
         const AttrBlend ab = ip.attr_blend(*t);
+        ip.planes_into(*t, reused);
+        ip.attr_blend_into(*t, reused_ab);
+        ASSERT_EQ(reused.a, planes.a);
+        ASSERT_EQ(reused.b, planes.b);
+        ASSERT_EQ(reused.c, planes.c);
+        ASSERT_EQ(reused.dx, planes.dx);
+        ASSERT_EQ(reused.dy, planes.dy);
+        ASSERT_EQ(reused.narrow, planes.narrow);
+        const std::array<int, 4> box_reused{reused.x0, reused.y0, reused.x1, reused.y1};
+        const std::array<int, 4> box_new{planes.x0, planes.y0, planes.x1, planes.y1};
+        ASSERT_EQ(box_reused, box_new);
+        ASSERT_EQ(reused.n_org, planes.n_org);
+        ASSERT_EQ(reused.dx64, planes.dx64);
+        ASSERT_EQ(reused.dy64, planes.dy64);
+        ASSERT_EQ(reused_ab.count, ab.count);
+        ASSERT_EQ(reused_ab.base, ab.base);
+        ASSERT_EQ(reused_ab.d1, ab.d1);
+        ASSERT_EQ(reused_ab.d2, ab.d2);
+        ++reuses;
         // The same quads through the batched form too, in chunks of 16 and 8 (a mask of 0
         // included): the same barycentrics of every masked pixel, the same counts.
         constexpr int kQuads = 24;
@@ -512,6 +537,7 @@ TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
       EXPECT_EQ(stepped.fragments, per_sample.fragments);
       EXPECT_EQ(stepped.reciprocals, per_sample.reciprocals);
       EXPECT_EQ(stepped.clamped_outside, per_sample.clamped_outside);
+      EXPECT_GT(reuses, 300);
     }
   }
   std::cout << "[interp] stepped vs per-sample: " << narrow << " samples with sum < 2^63, " << wide

@@ -163,9 +163,19 @@ void Interpolator::sums_barycentrics(const i128* n1, const i128* n2, const i128*
 }
 
 BaryPlanes Interpolator::planes(const SetupTriangle& tri) const {
+  BaryPlanes p;
+  planes_into(tri, p);
+  return p;
+}
+
+void Interpolator::planes_into(const SetupTriangle& tri, BaryPlanes& p) const {
   const bool affine = cfg_.precision.interpolation == InterpMode::Affine;
   const int step = cfg_.precision.subpixel_bits + 1;  // one pixel is 2^(S+1) internal units
-  BaryPlanes p;
+  // The members the narrow form sets, as a new BaryPlanes has them until then.
+  p.narrow = false;
+  p.x0 = p.y0 = 0;
+  p.x1 = p.y1 = -1;
+  p.n_org = p.dx64 = p.dy64 = {};
   for (int i = 0; i < 3; ++i) {
     const i128 q = affine ? i128(1) : i128(tri.q[std::size_t(i)]);
     const EdgeEq& e = tri.edge[std::size_t(i)];
@@ -177,7 +187,7 @@ BaryPlanes Interpolator::planes(const SetupTriangle& tri) const {
   }
   // The narrow form over the bounding box widened to whole quads (a quad's first pixel is even).
   const Rect& bb = tri.bbox;
-  if (bb.empty()) return p;
+  if (bb.empty()) return;
   const int x0 = bb.x0 & ~1, y0 = bb.y0 & ~1, x1 = (bb.x1 - 1) | 1, y1 = (bb.y1 - 1) | 1;
   const int S = cfg_.precision.subpixel_bits;
   const i128 limit = i128(1) << 61;
@@ -191,7 +201,7 @@ BaryPlanes Interpolator::planes(const SetupTriangle& tri) const {
         const i128 v = value(i, px, py);
         fits = fits && v <= limit && v >= -limit;
       }
-  if (!fits) return p;
+  if (!fits) return;
   p.narrow = true;
   p.x0 = x0;
   p.y0 = y0;
@@ -203,12 +213,16 @@ BaryPlanes Interpolator::planes(const SetupTriangle& tri) const {
     p.dx64[i] = std::int64_t(p.dx[i]);
     p.dy64[i] = std::int64_t(p.dy[i]);
   }
-  return p;
 }
 
 AttrBlend Interpolator::attr_blend(const SetupTriangle& tri) const {
-  const int BF = cfg_.precision.bary_frac_bits;
   AttrBlend ab;
+  attr_blend_into(tri, ab);
+  return ab;
+}
+
+void Interpolator::attr_blend_into(const SetupTriangle& tri, AttrBlend& ab) const {
+  const int BF = cfg_.precision.bary_frac_bits;
   ab.count = std::clamp(tri.num_attributes, 0, kMaxAttributes);
   for (int c = 0; c < ab.count; ++c) {
     const std::int64_t a0 = tri.attr[0][c], a1 = tri.attr[1][c], a2 = tri.attr[2][c];
@@ -216,7 +230,8 @@ AttrBlend Interpolator::attr_blend(const SetupTriangle& tri) const {
     ab.d1[c] = std::uint64_t(a1 - a0);
     ab.d2[c] = std::uint64_t(a2 - a0);
   }
-  return ab;
+  for (int c = ab.count; c < kMaxAttributes; ++c)  // 0 from count on, as in a new one
+    ab.base[c] = ab.d1[c] = ab.d2[c] = 0;
 }
 
 void Interpolator::blend(const AttrBlend& ab, const std::array<std::int64_t, 3>& bary,

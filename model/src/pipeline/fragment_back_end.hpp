@@ -119,13 +119,12 @@ class DepthStage {
 
 // A triangle's interpolation set-up, formed once per triangle by draw() and read by the colour
 // stages through a pointer (run_quads copies the stages per batch of quads; this stays put).
+// (The planes and the blend live in the raster core, one pair for all its triangles, each
+// assigned in place per triangle: Interpolator::planes_into, attr_blend_into.)
 struct InterpSetup {
-  BaryPlanes planes;
-  AttrBlend blend;
+  const BaryPlanes& planes;
+  const AttrBlend& blend;
 };
-inline InterpSetup interp_setup(const Interpolator& interp, const SetupTriangle& tri) {
-  return {interp.planes(tri), interp.attr_blend(tri)};
-}
 
 // What run_quads() keeps of a chunk of quads for the colour stage (chunked()): their
 // barycentrics, or, from the fixed colour path with colour attributes, their colours.

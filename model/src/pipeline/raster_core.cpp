@@ -7,7 +7,6 @@
 #include "fxr/pipeline/raster_core.hpp"
 
 #include <chrono>
-#include <optional>
 
 #include "fragment_back_end.hpp"
 #include "fxr/common/host_cpu.hpp"
@@ -153,13 +152,17 @@ RasterCore::Ticks RasterCore::draw_t(const Tri& tri, Ticks start) {
   depth_eval_ = depth_quad_setup(st->depth, st->bbox, cfg_.precision.subpixel_bits);
   if (rec_) rec_->walk_begin();
   const back_end::Targets targets(fb_);
-  std::optional<back_end::InterpSetup> is;  // only for a triangle that interpolates
-  if (st->num_attributes > 0 || shader_) is = back_end::interp_setup(interp_, *st);
+  const back_end::InterpSetup is{planes_, blend_};
+  const bool interpolates = st->num_attributes > 0 || shader_;  // set up only then
+  if (interpolates) {
+    interp_.planes_into(*st, planes_);
+    interp_.attr_blend_into(*st, blend_);
+  }
   if (shader_) {
-    back_end::ProgramColourStage colour(*st, interp_, *is, stats_.interp, *shader_, targets);
+    back_end::ProgramColourStage colour(*st, interp_, is, stats_.interp, *shader_, targets);
     walk(*st, targets, colour);
   } else {
-    back_end::FixedColourStage colour(*st, interp_, is ? &*is : nullptr, stats_.interp,
+    back_end::FixedColourStage colour(*st, interp_, interpolates ? &is : nullptr, stats_.interp,
                                       cfg_.precision.attr_frac_bits, targets);
     walk(*st, targets, colour);
   }

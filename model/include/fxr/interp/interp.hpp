@@ -172,6 +172,10 @@ class Interpolator {
   // configurations.
   BaryPlanes planes(const SetupTriangle& tri) const;
   AttrBlend attr_blend(const SetupTriangle& tri) const;
+  // The same into an existing object, every member assigned (the fragment back end keeps one of
+  // each for all its triangles instead of zeroing and copying a new one per triangle).
+  void planes_into(const SetupTriangle& tri, BaryPlanes& p) const;
+  void attr_blend_into(const SetupTriangle& tri, AttrBlend& ab) const;
   void quad_barycentrics(const SetupTriangle& tri, const BaryPlanes& p, int qx, int qy,
                          unsigned mask, std::array<std::array<std::int64_t, 3>, 4>& out,
                          InterpStats& stats) const;

@@ -171,6 +171,8 @@ class RasterCore {
   std::vector<std::uint32_t> emits_;  // scratch: where the walk found them (with a recorder)
   std::vector<WalkTest> tests_;       // scratch: the triangle's tile tests (with a recorder)
   DepthQuadEval depth_eval_;          // the current triangle's depth stepping
+  BaryPlanes planes_;                 // the current triangle's barycentric planes and
+  AttrBlend blend_;                   // attribute blend, where it interpolates
   FragmentShader* shader_ = nullptr;
   timing::WorkRecorder* rec_ = nullptr;
   const bool lanes_;                                           // fused_back_end_lanes(), read once
