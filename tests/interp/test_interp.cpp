@@ -9,6 +9,7 @@
 #include <iostream>
 #include <limits>
 #include <random>
+#include <tuple>
 
 #include "common/blocks.hpp"
 #include "fxr/common/host_cpu.hpp"
@@ -437,22 +438,14 @@ TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
         const AttrBlend ab = ip.attr_blend(*t);
         ip.planes_into(*t, reused);
         ip.attr_blend_into(*t, reused_ab);
-        ASSERT_EQ(reused.a, planes.a);
-        ASSERT_EQ(reused.b, planes.b);
-        ASSERT_EQ(reused.c, planes.c);
-        ASSERT_EQ(reused.dx, planes.dx);
-        ASSERT_EQ(reused.dy, planes.dy);
-        ASSERT_EQ(reused.narrow, planes.narrow);
-        const std::array<int, 4> box_reused{reused.x0, reused.y0, reused.x1, reused.y1};
-        const std::array<int, 4> box_new{planes.x0, planes.y0, planes.x1, planes.y1};
-        ASSERT_EQ(box_reused, box_new);
-        ASSERT_EQ(reused.n_org, planes.n_org);
-        ASSERT_EQ(reused.dx64, planes.dx64);
-        ASSERT_EQ(reused.dy64, planes.dy64);
-        ASSERT_EQ(reused_ab.count, ab.count);
-        ASSERT_EQ(reused_ab.base, ab.base);
-        ASSERT_EQ(reused_ab.d1, ab.d1);
-        ASSERT_EQ(reused_ab.d2, ab.d2);
+        // Every member, as one tuple each (BaryPlanes and AttrBlend have no operator==).
+        auto members = [](const BaryPlanes& q) {
+          return std::tie(q.a, q.b, q.c, q.dx, q.dy, q.narrow, q.x0, q.y0, q.x1, q.y1, q.n_org,
+                          q.dx64, q.dy64);
+        };
+        auto channels = [](const AttrBlend& q) { return std::tie(q.count, q.base, q.d1, q.d2); };
+        ASSERT_TRUE(members(reused) == members(planes)) << "triangle " << n;
+        ASSERT_TRUE(channels(reused_ab) == channels(ab)) << "triangle " << n;
         ++reuses;
         // The same quads through the batched form too, in chunks of 16 and 8 (a mask of 0
         // included): the same barycentrics of every masked pixel, the same counts.
