@@ -2,6 +2,7 @@
 // scene calls for"), determinism, texturing, shadows, environment maps, and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 #include <string>
 
@@ -177,6 +178,50 @@ TEST(Composition, UnusedCubeShadowCostsNothing) {
   EXPECT_EQ(a.main.stats.raster.fragments, b.main.stats.raster.fragments);
   EXPECT_EQ(a.main.stats.depth.passed, b.main.stats.depth.passed);
   EXPECT_EQ(a.effects.programs, b.effects.programs);
+}
+
+// A fragment program's pixels do not depend on what the raster core drew before them: the
+// attributes and colours of a quad pass through one scratch pair the core keeps for all its
+// triangles (fragment_back_end.hpp, ProgramColourStage), whose slots a program is not handed
+// hold earlier quads' values. Eight small textured, bump-mapped squares (every pixel of a quad
+// interpolated, for the derivatives), each of two triangles drawn right after another object,
+// and a lit sphere without a texture (the live pixels only): each object's pixels are the same
+// bytes drawn alone (after nothing: zeros) as drawn after the others, in two orders. (Fails
+// where the stage leaves a quad's helper pixels out, or the program does not ask for them.)
+TEST(Composition, AProgramsPixelsDoNotDependOnTheObjectsDrawnBefore) {
+  std::vector<std::string> objects{
+      R"({"type": "sphere", "slices": 24, "stacks": 12, "shading": "phong",
+    "transform": {"translate": [1.1, 0, 0], "scale": 0.9}, "color": [0.8, 0.4, 0.3]})"};
+  for (int k = 0; k < 8; ++k) {
+    objects.push_back(R"({"type": "plane", "shading": "phong", "transform": {"translate": [)" +
+                      std::to_string(-1.9 + 0.45 * (k % 4)) + ", " +
+                      std::to_string(k < 4 ? 0.5 : -0.5) +
+                      R"(, 0], "scale": 0.15, "rotate_deg": [0, 0, )" + std::to_string(10 * k) +
+                      R"(]}, "material": {"texture": {"pattern": "checker", "size": 64,
+      "cells": 8}, "uv_scale": [3, 3], "bump_map": {"pattern": "grid", "size": 64, "cells": 4},
+      "bump_scale": 4}})");
+  }
+  auto image = [&](const std::vector<std::string>& list) {
+    std::string text;
+    for (const std::string& o : list)
+      text += (text.empty() ? "" : ", ") + o;
+    return render_effects(scene_of(std::string(kLights) + "\"objects\": [" + text + "]")).main.fb;
+  };
+  std::vector<std::string> after = objects;  // the sphere last
+  std::rotate(after.begin(), after.begin() + 1, after.end());
+  const Framebuffer all = image(objects), all_after = image(after);
+  for (const std::string& o : objects) {
+    const Framebuffer alone = image({o});
+    std::size_t pixels = 0;
+    for (std::size_t i = 0; i < alone.color.size(); ++i) {
+      if (alone.coverage[i] == 0) continue;
+      ++pixels;
+      ASSERT_EQ(all.coverage[i], alone.coverage[i]) << "objects overlap at pixel " << i;
+      ASSERT_EQ(all.color[i], alone.color[i]) << o << "\npixel " << i;
+      ASSERT_EQ(all_after.color[i], alone.color[i]) << o << "\npixel " << i;
+    }
+    EXPECT_GT(pixels, 20u) << o;
+  }
 }
 
 TEST(Determinism, SameSceneSameImage) {

@@ -43,7 +43,7 @@ inline int bits(unsigned mask4) {
 
 // The stages keep copies of what their loops read (not references), and run_quads() works on
 // local copies of them: no store into the framebuffer can then alias a configuration field, so
-// the compiler keeps them in registers.
+// the compiler keeps them in registers (except where a fragment program runs: run_quads()).
 
 // The depth / ROP stage of one quad: each covered sample is counted in the coverage buffer and
 // tested against the stored depth; those that pass are live and, with depth writes on, stored.
@@ -275,18 +275,25 @@ class FixedColourStage {
 };
 
 // A fragment program (early z: a program never changes depth, so the depth stage ran first).
-// Returns the pixels whose attributes were interpolated.
+// Returns the pixels whose attributes were interpolated. `attr` and `out`, what the program
+// reads and writes of a quad, are the raster core's, one pair for all its triangles (not zeroed
+// per triangle nor copied per batch): the stage assigns every channel of the pixels the program
+// reads (the live ones, or all four where it needs the quad: FragmentShader::needs_quad) and
+// the program writes the live ones' colours, so the other slots' stale values are never read.
 class ProgramColourStage {
  public:
   ProgramColourStage(const SetupTriangle& tri, const Interpolator& interp, const InterpSetup& setup,
-                     InterpStats& stats, FragmentShader& shader, const Targets& t)
+                     InterpStats& stats, FragmentShader& shader, const Targets& t,
+                     QuadAttributes& attr, QuadColors& out)
       : tri_(&tri),
         interp_(&interp),
         setup_(&setup),
         stats_(&stats),
         shader_(&shader),
         all4_(shader.needs_quad()),
-        t_(t) {}
+        t_(t),
+        attr_(&attr),
+        out_(&out) {}
 
   bool chunked() const { return interp_->vector_barycentrics(); }  // as FixedColourStage's
 
@@ -320,18 +327,20 @@ class ProgramColourStage {
   FragmentShader* shader_;
   bool all4_;
   Targets t_;
+  QuadAttributes* attr_;
+  QuadColors* out_;
   const QuadChunk* chunk_ = nullptr;  // prepare()'s
-  QuadAttributes attr_{};
-  QuadColors out_{};
 
   int shade(std::size_t base, std::uint8_t live, const Interpolator::QuadBary& bary) {
     const unsigned mask = all4_ ? 0xFu : live;
+    QuadAttributes& attr = *attr_;
+    QuadColors& out = *out_;
     for (int bit = 0; bit < 4; ++bit)
       if (mask & (1u << bit))
-        interp_->blend(setup_->blend, bary[std::size_t(bit)], attr_[std::size_t(bit)]);
-    shader_->shade_quad(attr_, live, out_);  // records its FragmentWork when recording
+        interp_->blend(setup_->blend, bary[std::size_t(bit)], attr[std::size_t(bit)]);
+    shader_->shade_quad(attr, live, out);  // records its FragmentWork when recording
     for (int bit = 0; bit < 4; ++bit)
-      if (live & (1u << bit)) t_.color[base + t_.offset[bit]] = out_[std::size_t(bit)];
+      if (live & (1u << bit)) t_.color[base + t_.offset[bit]] = out[std::size_t(bit)];
     written += unsigned(bits(live));
     return all4_ ? 4 : bits(live);
   }
@@ -394,11 +403,20 @@ template <class ColourStage>
 // A batch of quads through the depth stage and then the colour stage, each quad's work recorded
 // for the timing model when `rec` is set (after the colour stage, whose fragment program has
 // recorded its FragmentWork for the quad). The stages are run as local copies and their counts
-// handed back at the end.
+// handed back at the end; except a fragment program's chunks: its call per quad (virtual, out
+// of line) lets the compiler keep no field of either stage in a register across it, so copies
+// would only cost their two block copies per batch (a batch is one triangle's, of one or two
+// quads on the small triangles of a displaced mesh).
 template <class ColourStage>
 void run_quads(const std::vector<Quad>& quads, const Targets& targets, DepthStage& depth_io,
                ColourStage& colour_io, timing::WorkRecorder* rec, int channels) {
   const Targets t = targets;
+  if constexpr (std::is_same_v<ColourStage, ProgramColourStage>) {
+    if (colour_io.chunked()) {
+      run_chunks(quads, t, depth_io, colour_io, rec, channels);
+      return;
+    }
+  }
   DepthStage depth = depth_io;
   ColourStage colour = colour_io;
   if (colour.chunked()) {

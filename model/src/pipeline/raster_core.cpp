@@ -159,7 +159,8 @@ RasterCore::Ticks RasterCore::draw_t(const Tri& tri, Ticks start) {
     interp_.attr_blend_into(*st, blend_);
   }
   if (shader_) {
-    back_end::ProgramColourStage colour(*st, interp_, is, stats_.interp, *shader_, targets);
+    back_end::ProgramColourStage colour(*st, interp_, is, stats_.interp, *shader_, targets,
+                                        program_attr_, program_out_);
     walk(*st, targets, colour);
   } else {
     back_end::FixedColourStage colour(*st, interp_, interpolates ? &is : nullptr, stats_.interp,

@@ -179,6 +179,10 @@ class RasterCore {
   Ticks setup_ticks_ = 0, raster_ticks_ = 0, clip_ticks_ = 0;  // not yet settled
   std::chrono::steady_clock::time_point built_;                // the ticks' calibration
   Ticks built_ticks_ = 0;
+  // Scratch: a fragment program's quad, its attributes and colours (ProgramColourStage: only
+  // what the program reads is assigned).
+  alignas(64) QuadAttributes program_attr_{};
+  alignas(64) QuadColors program_out_{};
 };
 
 inline RasterCore::Ticks RasterCore::ticks() {
