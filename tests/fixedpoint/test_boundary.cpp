@@ -219,4 +219,51 @@ TEST(Boundary, DivRoundLargeDivisor) {
   EXPECT_EQ(fxp::div_round(-oracle::pow2(125), h, Quant::RndInf), -1);
 }
 
+// div_round's two datapaths meet where n or d leaves 64 bits (core.hpp): every mode, every
+// sign, on numerators and divisors at and next to +-2^63 (inside, on and past the edge: a
+// 64-bit division, or the 128-bit one), with small, tie-making and random partners, against
+// the oracle (which takes d > 0: n / d = (-n) / (-d)).
+TEST(Boundary, DivRoundAtTheSixtyFourBitEdge) {
+  const i128 e = oracle::pow2(63);
+  std::vector<i128> ns{0, 1, 2, 3, 5, 7, 1000003, oracle::pow2(62), oracle::pow2(62) + 1};
+  for (i128 k = -3; k <= 3; ++k)
+    ns.push_back(e + k);
+  std::uint64_t state = 0x9e3779b97f4a7c15u;
+  for (int k = 0; k < 24; ++k) {
+    state = state * 6364136223846793005u + 1442695040888963407u;
+    ns.push_back(i128(state >> (k % 40)));
+  }
+  const std::size_t half = ns.size();
+  for (std::size_t i = 0; i < half; ++i)
+    ns.push_back(-ns[i]);
+  std::vector<i128> ds{1, 2, 3, 4, 7, 10, 65536, 1000003, oracle::pow2(32) + 1, oracle::pow2(62)};
+  for (i128 k = -2; k <= 2; ++k)
+    ds.push_back(e + k);
+  const std::size_t dn = ds.size();
+  for (std::size_t i = 0; i < dn; ++i)
+    ds.push_back(-ds[i]);
+  std::size_t cases = 0, wide = 0;
+  for (Quant q : oracle::kQuants) {
+    for (const i128 n : ns) {
+      for (const i128 d : ds) {
+        const i128 want = d > 0 ? oracle::round_div(n, d, q) : oracle::round_div(-n, -d, q);
+        ASSERT_EQ(fxp::div_round(n, d, q), want)
+            << oracle::str(n) << " / " << oracle::str(d) << " " << fxp::name(q);
+        // Ties: n = (2m + 1) d / 2 for even d, where the modes part.
+        if (d % 2 == 0 && oracle::abs128(n) < oracle::pow2(60) && oracle::abs128(d) < e) {
+          const i128 t = (2 * n + 1) * (d / 2);
+          const i128 tw = d > 0 ? oracle::round_div(t, d, q) : oracle::round_div(-t, -d, q);
+          ASSERT_EQ(fxp::div_round(t, d, q), tw)
+              << oracle::str(t) << " / " << oracle::str(d) << " " << fxp::name(q);
+          ++cases;
+        }
+        ++cases;
+        wide += oracle::abs128(n) >= e || oracle::abs128(d) >= e;
+      }
+    }
+  }
+  EXPECT_GT(wide, 1000u);  // both datapaths ran
+  EXPECT_GT(cases - wide, 1000u);
+}
+
 }  // namespace

@@ -121,14 +121,22 @@ constexpr i128 round_shift(i128 v, int s, Quant q) {
 }
 
 // n / d rounded by mode q, for d != 0 and n, d != the most negative i128. Exact rational
-// rounding.
+// rounding. Where n and d (d made positive) both fit 64 bits, the quotient and remainder come
+// from one 64-bit division: the same integers as the 128-bit operators give (d > 0, so no
+// quotient overflows), without the library call.
 constexpr i128 div_round(i128 n, i128 d, Quant q) {
   if (d < 0) {
     n = -n;
     d = -d;
   }
-  i128 fl = n / d;
-  i128 rem = n % d;
+  i128 fl, rem;
+  if (n == i128(std::int64_t(n)) && d == i128(std::int64_t(d))) {
+    fl = std::int64_t(n) / std::int64_t(d);
+    rem = std::int64_t(n) % std::int64_t(d);
+  } else {
+    fl = n / d;
+    rem = n % d;
+  }
   if (rem < 0) {  // make floor and rem in [0, d)
     fl -= 1;
     rem += d;
