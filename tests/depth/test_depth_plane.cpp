@@ -385,8 +385,28 @@ TEST(DepthPlane, Float32PlaneComparison) {
   }
 }
 
+// The 64-bit form's condition by its definition (depth_unit.cpp, depth_quad_setup): the plane's
+// range, the steps, and the plane at the pixels a quad of the box may reach (one before the
+// first column and row to one past the last), within +-2^62; here at a grid of them that holds
+// the four corners, the edges' neighbours and the origin.
+bool narrow_by_definition(const DepthQuadEval& ev, const Rect& bb) {
+  const i128 lim = i128(1) << 62;
+  const i128 w = std::max(bb.width() - 1, 0), h = std::max(bb.height() - 1, 0);
+  bool ok = true;
+  for (const i128 v : {ev.zmin, ev.zmax, ev.step_x, ev.step_y})
+    ok = ok && v > -lim && v < lim;
+  for (const i128 i : {i128(-1), i128(0), i128(1), w / 2, w, w + 1}) {
+    for (const i128 j : {i128(-1), i128(0), i128(1), h / 2, h, h + 1}) {
+      const i128 v = ev.z_org + i * ev.step_x + j * ev.step_y;
+      ok = ok && v > -lim && v < lim;
+    }
+  }
+  return ok;
+}
+
 // The fragment path's quad evaluator (one evaluation, exact steps) gives the same stored value
-// as the per-sample depth_at on every pixel of every quad, for every case.
+// as the per-sample depth_at on every pixel of every quad, for every case; the 64-bit form is
+// taken exactly where its condition holds.
 TEST(DepthPlane, QuadStepperEqualsPerSampleEvaluation) {
   Rng rng(test_seed("DepthPlane.QuadStepperEqualsPerSampleEvaluation", 41));
   for (const DepthCase& c : accuracy_cases()) {
@@ -407,6 +427,7 @@ TEST(DepthPlane, QuadStepperEqualsPerSampleEvaluation) {
       for (const Rect& bb : {box, tight}) {
         const DepthQuadEval ev = depth_quad_setup(t->plane, bb, c.S);
         (ev.narrow ? narrow : wide) += 1;
+        ASSERT_EQ(ev.narrow, narrow_by_definition(ev, bb)) << c.name << " triangle " << k;
         for (int s = 0; s < 8; ++s) {
           const int qx = bb.x0 + 2 * int(uniform(rng, 0, (bb.width() - 2) / 2));
           const int qy = bb.y0 + 2 * int(uniform(rng, 0, (bb.height() - 2) / 2));
@@ -424,6 +445,36 @@ TEST(DepthPlane, QuadStepperEqualsPerSampleEvaluation) {
     std::cout << "[depth] " << c.name << ": quad stepper compared " << compared << " samples, "
               << narrow << " planes on the 64-bit path, " << wide << " on the 128-bit path\n";
     EXPECT_GT(compared, 1000) << c.name;
+  }
+}
+
+// The 64-bit form's condition covers every pixel a quad of the box may reach, the corners
+// (one past the last column, one before the first row) and (one before the first column, one
+// past the last row) included. Hand-derived, on a one-pixel box (its quad's pixels reach i, j in
+// -1..1), z_org = c, step_x = A, step_y = -A, A = 0.6 L, L = 2^62: the plane at (i, j) is
+// c + (i - j) A; with c = 0.3 L it is within +-L everywhere but at (1, -1), c + 2A = 1.5 L; with
+// c = -0.3 L everywhere but at (-1, 1), -1.5 L. Either takes the 128-bit form. (The condition
+// before issue 13's twelfth round missed both corners and took the 64-bit form in each.)
+// Without the cross slope every value is within |c| + A = 0.9 L: the 64-bit form.
+TEST(DepthPlane, QuadSetupCoversEveryPixelAQuadReaches) {
+  const int S = 8;
+  const i128 unit = i128(1) << (S + 1);
+  const i128 L = i128(1) << 62;
+  const i128 slope = (L / 10 * 6) / unit;  // step = slope * unit, about 0.6 L
+  for (const int sign : {1, -1}) {
+    DepthPlane pl;
+    pl.x_ref = sample_coord(10, S);
+    pl.y_ref = sample_coord(20, S);
+    pl.z0 = sign * (L / 10 * 3);
+    pl.dzdx = slope;
+    pl.dzdy = -slope;
+    const Rect one{10, 20, 11, 21};
+    const DepthQuadEval ev = depth_quad_setup(pl, one, S);
+    ASSERT_EQ(ev.z_org, pl.z0);
+    ASSERT_EQ(ev.step_x, slope * unit);
+    EXPECT_FALSE(ev.narrow) << "c = " << sign << " * 0.3 L";
+    pl.dzdy = 0;
+    EXPECT_TRUE(depth_quad_setup(pl, one, S).narrow) << "c = " << sign << " * 0.3 L";
   }
 }
 

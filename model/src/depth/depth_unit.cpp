@@ -195,11 +195,15 @@ DepthQuadEval depth_quad_setup(const DepthPlane& plane, const Rect& bbox, int su
                        ev.z_org + ev.step_y * h, ev.z_org + ev.step_x * w + ev.step_y * h}) {
     narrow = narrow && v > -lim && v < lim;
   }
-  // The quad's fourth pixel may lie one step past the box's last row or column.
+  // A quad's pixels reach from one step before the box's first column and row (a quad starts
+  // on an even pixel) to one step past its last: the rectangle's four corners (the last two of
+  // the list, (w + 1, -1) and (-1, h + 1), were missing until the twelfth round of issue 13;
+  // the plane is linear, so its corners bound every value inside).
   for (const i128 v :
        {ev.z_org + ev.step_x * (w + 1) + ev.step_y * (h + 1), ev.z_org + ev.step_x * (w + 1),
         ev.z_org + ev.step_y * (h + 1), ev.z_org - ev.step_x - ev.step_y, ev.z_org - ev.step_x,
-        ev.z_org - ev.step_y}) {
+        ev.z_org - ev.step_y, ev.z_org + ev.step_x * (w + 1) - ev.step_y,
+        ev.z_org - ev.step_x + ev.step_y * (h + 1)}) {
     narrow = narrow && v > -lim && v < lim;
   }
   ev.narrow = narrow;

@@ -111,8 +111,9 @@ fxp::i128 depth_plane_value(const DepthPlane& plane, std::int64_t xs, std::int64
 // Per-triangle state of the fragment path's depth evaluation. The plane is re-expressed per
 // pixel step from the bounding box origin: Z(px, py) = z_org + step_x*(px - x0) + step_y*(py - y0)
 // with step = slope * 2^(S+1), the same exact integers as depth_at. When the plane's values at
-// the four bounding-box corners lie within +-2^62, every partial sum inside the box does too (the
-// plane is linear), and the 64-bit path is proven bit-identical (the clamp range [zmin, zmax] must
+// the four corners of the pixels the box's quads reach (one before its first column and row to
+// one past its last) lie within +-2^62, every partial sum there does too (the plane is linear),
+// and the 64-bit path is proven bit-identical (the steps and the clamp range [zmin, zmax] must
 // fit as well); otherwise 128 bits are used.
 struct DepthQuadEval {
   bool narrow = false;
