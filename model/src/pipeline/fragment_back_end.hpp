@@ -118,7 +118,7 @@ class DepthStage {
 };
 
 // A triangle's interpolation set-up, formed once per triangle by draw() and read by the colour
-// stages through a pointer (run_quads copies the stages per batch of quads; this stays put).
+// stages through a pointer (run_quads may copy the stages per batch of quads; this stays put).
 // (The planes and the blend live in the raster core, one pair for all its triangles, each
 // assigned in place per triangle: Interpolator::planes_into, attr_blend_into.)
 struct InterpSetup {
