@@ -40,21 +40,29 @@ for s in $scenes; do
 done
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
+run=0
 for s in $scenes; do
   : > "$tmp/times"
   for _ in $(seq "$rounds"); do
     for pad in 0 8 16 24 32 40 48 56; do
       p="$(printf '%*s' "$pad" '' | tr ' ' x)"
+      # Each run takes a fresh copy of each binary (its pages newly placed in memory: copies of
+      # one binary read up to 5 % apart), at a path of one length for all (the stack again);
+      # the previous run's copies are removed only after, so that the new ones get other pages.
+      run=$((run + 1))
       i=0
       for b in "$@"; do
+        copy="$(printf '%s/c%06d-%02d' "$tmp" "$run" "$i")"
+        cp "$b" "$copy"
         rm -rf "$tmp/out"
-        env FXR_COMPARE_PAD="$p" "$b" render "$root/scenes/$s.json" --repeat "$repeat" \
+        env FXR_COMPARE_PAD="$p" "$copy" render "$root/scenes/$s.json" --repeat "$repeat" \
           -o "$tmp/out" > /dev/null
         python3 -c 'import json,sys; d=json.load(open(sys.argv[1]))
 print(sys.argv[2], d["stats"]["host"]["repeat"]["back_end_s"]["min"] * 1e3)' \
           "$tmp/out/$s.stats.json" "$i" >> "$tmp/times"
         i=$((i + 1))
       done
+      rm -f "$(printf '%s/c%06d-' "$tmp" "$((run - 1))")"*
     done
   done
   python3 - "$s" "$#" "$tmp/times" <<'PY'
