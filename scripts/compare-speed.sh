@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Side-by-side host speed of two or more builds of `fxraster` on the scenes of scenes/: each
 # binary renders each scene with `--repeat N` (default 20), alternating binary by binary, under
-# eight sizes of environment (0, 8, ..., 56 bytes of an unused variable), and the figure is
-# `stats.host.repeat.back_end_s.min` of the main pass: its median (and range) over all the runs.
+# eight sizes of environment (0, 8, ..., 56 bytes of an unused variable), each run from a fresh
+# copy of the binary, and the figure is `stats.host.repeat.back_end_s.min` of the main pass: its
+# median (and range) over all the runs.
 #
 #   scripts/compare-speed.sh [-r ROUNDS] [-n REPEAT] -s "SCENE..." BIN_A BIN_B [BIN...]
 #   e.g. scripts/compare-speed.sh -s "fx-bump-displace default" old/fxraster build/model/fxraster
@@ -11,9 +12,14 @@
 # and of argv moves the initial stack, and with it the alignment of every stack frame; on the
 # 2-core Zen 4 machine the same binary read 19.40-19.68 ms on fx-bump-displace.json under four
 # names of different lengths, and two builds compared under one name each can read several per
-# cent apart for that reason alone. Copy the binaries to paths of equal length as well. Run it
-# on an idle machine (no build, no CI beside it). Prints one line per scene: each binary's median
-# [min-max] in ms, then each one's ratio to the first.
+# cent apart for that reason alone. Why the fresh copies ("Thirteenth round"): five copies of one
+# binary, each run from its own file, read 19.85-20.95 ms on the same scene (likely where a file's
+# pages lie in physical memory, which moves the hot code's cache sets; not proven); run from a
+# fresh copy each time, the five read 19.92-19.97 ms. (The twelfth round's four names were four
+# copies too, so its spread may have been this rather than the stack.) The copies all have paths
+# of one length.
+# Run it on an idle machine (no build, no CI beside it). Prints one line per scene: each
+# binary's median [min-max] in ms, then each one's ratio to the first.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 rounds=1
