@@ -190,20 +190,17 @@ DepthQuadEval depth_quad_setup(const DepthPlane& plane, const Rect& bbox, int su
   ev.step_y = plane.dzdy * unit;
   const i128 lim = i128(1) << 62;
   const i128 w = std::max(bbox.width() - 1, 0), h = std::max(bbox.height() - 1, 0);
-  bool narrow = true;
-  for (const i128 v : {ev.zmin, ev.zmax, ev.z_org, ev.step_x, ev.step_y, ev.z_org + ev.step_x * w,
-                       ev.z_org + ev.step_y * h, ev.z_org + ev.step_x * w + ev.step_y * h}) {
-    narrow = narrow && v > -lim && v < lim;
-  }
   // A quad's pixels reach from one step before the box's first column and row (a quad starts
-  // on an even pixel) to one step past its last: the rectangle's four corners (the last two of
-  // the list, (w + 1, -1) and (-1, h + 1), were missing until the twelfth round of issue 13;
-  // the plane is linear, so its corners bound every value inside).
+  // on an even pixel) to one step past its last. The plane is linear, so its values over that
+  // rectangle lie between those at its four corners, and the values the 64-bit path forms (the
+  // origin, every partial sum of a quad's value, the quads' pixels) lie inside it. (Until the
+  // twelfth round of issue 13 the list named sixteen values, two corners of the reach missing;
+  // the thirteenth round reduced it to the corners, the same decision for every plane.)
+  bool narrow = true;
   for (const i128 v :
-       {ev.z_org + ev.step_x * (w + 1) + ev.step_y * (h + 1), ev.z_org + ev.step_x * (w + 1),
-        ev.z_org + ev.step_y * (h + 1), ev.z_org - ev.step_x - ev.step_y, ev.z_org - ev.step_x,
-        ev.z_org - ev.step_y, ev.z_org + ev.step_x * (w + 1) - ev.step_y,
-        ev.z_org - ev.step_x + ev.step_y * (h + 1)}) {
+       {ev.zmin, ev.zmax, ev.step_x, ev.step_y, ev.z_org - ev.step_x - ev.step_y,
+        ev.z_org + ev.step_x * (w + 1) - ev.step_y, ev.z_org - ev.step_x + ev.step_y * (h + 1),
+        ev.z_org + ev.step_x * (w + 1) + ev.step_y * (h + 1)}) {
     narrow = narrow && v > -lim && v < lim;
   }
   ev.narrow = narrow;
