@@ -8,6 +8,12 @@
 #   scripts/compare-speed.sh [-r ROUNDS] [-n REPEAT] -s "SCENE..." BIN_A BIN_B [BIN...]
 #   e.g. scripts/compare-speed.sh -s "fx-bump-displace default" old/fxraster build/model/fxraster
 #
+# With -b FILTER instead of -s the binaries are builds of bench/'s `fxr_bench`, run the same way
+# with --benchmark_filter=FILTER (--benchmark_min_time=0.3); the figure is each matched
+# benchmark's real time per iteration:
+#   scripts/compare-speed.sh -b 'BM_GouraudClipMesh8192|BM_GridMesh8192$' old/fxr_bench \
+#       build/bench/fxr_bench
+#
 # Why the environment sizes (docs/performance.md, "Twelfth round"): the size of the environment
 # and of argv moves the initial stack, and with it the alignment of every stack frame; on the
 # 2-core Zen 4 machine the same binary read 19.40-19.68 ms on fx-bump-displace.json under four
@@ -22,20 +28,24 @@
 # binary's median [min-max] in ms, then each one's ratio to the first.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
+usage="usage: $0 [-r ROUNDS] [-n REPEAT] (-s \"SCENE...\" | -b FILTER) BIN_A BIN_B [BIN...]"
 rounds=1
 repeat=20
 scenes=""
-while getopts "r:n:s:" opt; do
+filter=""
+while getopts "r:n:s:b:" opt; do
   case "$opt" in
     r) rounds="$OPTARG" ;;
     n) repeat="$OPTARG" ;;
     s) scenes="$OPTARG" ;;
-    *) echo "usage: $0 [-r ROUNDS] [-n REPEAT] -s \"SCENE...\" BIN_A BIN_B [BIN...]" >&2; exit 2 ;;
+    b) filter="$OPTARG" ;;
+    *) echo "$usage" >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
-if [ -z "$scenes" ] || [ $# -lt 2 ]; then
-  echo "usage: $0 [-r ROUNDS] [-n REPEAT] -s \"SCENE...\" BIN_A BIN_B [BIN...]" >&2
+if { [ -z "$scenes" ] && [ -z "$filter" ]; } || { [ -n "$scenes" ] && [ -n "$filter" ]; } ||
+  [ $# -lt 2 ]; then
+  echo "$usage" >&2
   exit 2
 fi
 for b in "$@"; do
@@ -46,8 +56,38 @@ for s in $scenes; do
 done
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
+
+# One run of binary number $2 (a fresh copy at $1) under environment padding $3 on item $4 (a
+# scene, or the benchmark filter): appends "KEY INDEX MILLISECONDS" lines to $tmp/times.
+measure() {
+  local copy="$1" i="$2" p="$3" item="$4"
+  rm -rf "$tmp/out"
+  if [ -n "$filter" ]; then
+    env FXR_COMPARE_PAD="$p" "$copy" --benchmark_filter="$item" --benchmark_min_time=0.3 \
+      --benchmark_format=json > "$tmp/bench.json" 2> /dev/null || true
+    if ! grep -q '"real_time"' "$tmp/bench.json"; then
+      echo "compare-speed: --benchmark_filter='$item' matched no benchmark of ${bins[$i]}" >&2
+      exit 1
+    fi
+    python3 -c 'import json,sys
+scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
+for b in json.load(open(sys.argv[1]))["benchmarks"]:
+    print(b["name"], sys.argv[2], b["real_time"] * scale[b["time_unit"]])' \
+      "$tmp/bench.json" "$i" >> "$tmp/times"
+  else
+    env FXR_COMPARE_PAD="$p" "$copy" render "$root/scenes/$item.json" --repeat "$repeat" \
+      -o "$tmp/out" > /dev/null
+    python3 -c 'import json,sys; d=json.load(open(sys.argv[1]))
+print(sys.argv[3], sys.argv[2], d["stats"]["host"]["repeat"]["back_end_s"]["min"] * 1e3)' \
+      "$tmp/out/$item.stats.json" "$i" "$item" >> "$tmp/times"
+  fi
+}
+
+bins=("$@")
+items="$scenes"
+[ -n "$filter" ] && items="$filter"
 run=0
-for s in $scenes; do
+for item in $items; do
   : > "$tmp/times"
   for _ in $(seq "$rounds"); do
     for pad in 0 8 16 24 32 40 48 56; do
@@ -60,27 +100,26 @@ for s in $scenes; do
       for b in "$@"; do
         copy="$(printf '%s/c%06d-%02d' "$tmp" "$run" "$i")"
         cp "$b" "$copy"
-        rm -rf "$tmp/out"
-        env FXR_COMPARE_PAD="$p" "$copy" render "$root/scenes/$s.json" --repeat "$repeat" \
-          -o "$tmp/out" > /dev/null
-        python3 -c 'import json,sys; d=json.load(open(sys.argv[1]))
-print(sys.argv[2], d["stats"]["host"]["repeat"]["back_end_s"]["min"] * 1e3)' \
-          "$tmp/out/$s.stats.json" "$i" >> "$tmp/times"
+        measure "$copy" "$i" "$p" "$item"
         i=$((i + 1))
       done
       rm -f "$(printf '%s/c%06d-' "$tmp" "$((run - 1))")"*
     done
   done
-  python3 - "$s" "$#" "$tmp/times" <<'PY'
+  python3 - "$#" "$tmp/times" <<'PY'
 import statistics, sys
-scene, n, path = sys.argv[1], int(sys.argv[2]), sys.argv[3]
-runs = [[] for _ in range(n)]
+n, path = int(sys.argv[1]), sys.argv[2]
+runs = {}  # key -> per binary, its figures
 for line in open(path):
-    i, v = line.split()
-    runs[int(i)].append(float(v))
-med = [statistics.median(r) for r in runs]
-cells = [f"{m:.3f} [{min(r):.2f}-{max(r):.2f}]" for m, r in zip(med, runs)]
-ratios = [f"{med[0] / m:.3f}x" for m in med[1:]]
-print(f"{scene}: " + "  ".join(cells) + "  (first / each: " + " ".join(ratios) + ")")
+    key, i, v = line.split()
+    runs.setdefault(key, [[] for _ in range(n)])[int(i)].append(float(v))
+for key, per in runs.items():
+    if any(not r for r in per):
+        print(f"{key}: not measured by every binary")
+        continue
+    med = [statistics.median(r) for r in per]
+    cells = [f"{m:.3f} [{min(r):.2f}-{max(r):.2f}]" for m, r in zip(med, per)]
+    ratios = [f"{med[0] / m:.3f}x" for m in med[1:]]
+    print(f"{key}: " + "  ".join(cells) + "  (first / each: " + " ".join(ratios) + ")")
 PY
 done
