@@ -104,6 +104,18 @@ struct WalkOracle {
   }
 };
 
+// A walk's recorded tile tests (rasterize_streamed's `tests`) equal the oracle's: level, outcome
+// and quads of each, in order. n names the triangle in a failure.
+inline void expect_same_tests(const std::vector<WalkTest>& got, const std::vector<WalkTest>& want,
+                              int n) {
+  ASSERT_EQ(got.size(), want.size()) << "triangle " << n;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(got[i].level, want[i].level) << "triangle " << n << " test " << i;
+    ASSERT_EQ(int(got[i].outcome), int(want[i].outcome)) << "triangle " << n << " test " << i;
+    ASSERT_EQ(got[i].quads, want[i].quads) << "triangle " << n << " test " << i;
+  }
+}
+
 // A random window triangle in a 512 x 512 viewport for the walk tests: a tile-level set from
 // `level_sets`, S in {2, 4, 8}, a size from half a pixel to 300 pixels, a third of them slivers
 // along their first edge.

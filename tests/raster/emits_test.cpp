@@ -150,13 +150,8 @@ TEST(Walk, BoxesInsideOneLastLevelTileEqualAnIndependentWalk) {
           },
           record ? &emits : nullptr, record ? &tests : nullptr));
       if (record) {
-        ASSERT_EQ(tests.size(), o.tests.size()) << "triangle " << n;
-        for (std::size_t i = 0; i < tests.size(); ++i) {
-          ASSERT_EQ(tests[i].level, o.tests[i].level) << "triangle " << n << " test " << i;
-          ASSERT_EQ(int(tests[i].outcome), int(o.tests[i].outcome))
-              << "triangle " << n << " test " << i;
-          ASSERT_EQ(tests[i].quads, o.tests[i].quads) << "triangle " << n << " test " << i;
-        }
+        expect_same_tests(tests, o.tests, n);
+        if (::testing::Test::HasFatalFailure()) return;
       }
       // One test per level from the top until the walk ends: the counts of the oracle's tests.
       for (std::size_t l = 0; l < levels.size(); ++l) {

@@ -70,15 +70,6 @@ std::vector<std::pair<Key, std::uint32_t>> rtl_order(const WalkOracle& o, int de
   return out;
 }
 
-void expect_same(const std::vector<WalkTest>& got, const std::vector<WalkTest>& want, int n) {
-  ASSERT_EQ(got.size(), want.size()) << "triangle " << n;
-  for (std::size_t i = 0; i < got.size(); ++i) {
-    ASSERT_EQ(got[i].level, want[i].level) << "triangle " << n << " test " << i;
-    ASSERT_EQ(int(got[i].outcome), int(want[i].outcome)) << "triangle " << n << " test " << i;
-    ASSERT_EQ(got[i].quads, want[i].quads) << "triangle " << n << " test " << i;
-  }
-}
-
 TEST(Sequencer, RecordedTestsAndOrderEqualIndependentOnes) {
   std::mt19937_64 rng(test_seed(20261224));
   const std::vector<std::vector<int>> level_sets = {{8}, {16, 4}, {64, 16, 4}, {32, 8, 2}};
@@ -92,7 +83,7 @@ TEST(Sequencer, RecordedTestsAndOrderEqualIndependentOnes) {
     rasterize_streamed(
         ctx.raster, st, scratch, rs, [](const std::vector<Quad>&, const TileCounts&) {}, nullptr,
         &got);
-    expect_same(got, o.tests, n);
+    expect_same_tests(got, o.tests, n);
     tests += long(got.size());
 
     // delay 1: the walk's own depth-first order.
