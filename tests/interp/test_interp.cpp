@@ -392,6 +392,95 @@ TEST(Interp, StatsAccumulate) {
 }
 
 // pack_rgba8 over every raw value in [-2^AF - 300, 2^AF + 300] for each AF, and the int32
+// BaryPlanes (Interpolator::planes_into) against the exact 128-bit forms computed here: n_i =
+// E_i q_i has coefficients a_i q_i, b_i q_i, c_i q_i and steps a_i q_i 2^(S+1), b_i q_i 2^(S+1);
+// the narrow form is taken iff n_i lies within +-2^61 at the four corner pixels of the box
+// widened to whole quads, and then n_org is n_i at (x0, y0). Triangles from a few pixels to the
+// whole guard band, q up to 2^QF, so that the values meet every width an int64 evaluation of them
+// would have to tell apart: a coefficient beyond int64, a corner's product or sum beyond it with
+// the coefficients inside, every corner in int64 but one beyond 2^61, and the narrow form.
+TEST(Interp, PlanesIntoEqualsTheExactCornerValues) {
+  const std::uint64_t seed = test_seed("Interp.PlanesIntoEqualsTheExactCornerValues", 61);
+  std::uint64_t coeff_wide = 0, corner_wide = 0, beyond_61 = 0, narrow = 0;
+  const i128 i64_max = std::numeric_limits<std::int64_t>::max();
+  const i128 i64_min = std::numeric_limits<std::int64_t>::min();
+  auto in_i64 = [&](i128 v) { return v >= i64_min && v <= i64_max; };
+  for (const InterpCase& c : kCases) {
+    for (const InterpMode mode : {InterpMode::Perspective, InterpMode::Affine}) {
+      SCOPED_TRACE(std::string(c.name) + (mode == InterpMode::Affine ? " affine" : ""));
+      PrecisionConfig pc = c.precision();
+      pc.interpolation = mode;
+      const Interpolator ip = make_interpolator(pc);
+      Rng rng(seed);
+      BaryPlanes p;
+      const std::int64_t lim = std::int64_t(1) << (c.S + c.g + 1);
+      for (int n = 0; n < 1500; ++n) {
+        // Vertices anywhere in the guard band, their spread log-uniform up to all of it.
+        const std::int64_t size = std::int64_t(1) << uniform(rng, c.S + 2, c.S + c.g + 1);
+        const std::int64_t cx = uniform(rng, -lim, lim), cy = uniform(rng, -lim, lim);
+        TriInput in;
+        for (int v = 0; v < 3; ++v) {
+          in.x[v] = std::clamp<std::int64_t>(cx + uniform(rng, -size, size), -lim, lim);
+          in.y[v] = std::clamp<std::int64_t>(cy + uniform(rng, -size, size), -lim, lim);
+          in.q[v] = n % 4 == 0 ? (std::int64_t(1) << c.QF) - 1 : random_q(rng, c.QF);
+        }
+        const auto t = build_triangle(in, c.S);
+        if (!t || t->bbox.empty()) continue;
+        ip.planes_into(*t, p);
+        // The exact forms.
+        std::array<i128, 3> A{}, B{}, C{};
+        bool coeffs64 = true;
+        for (int i = 0; i < 3; ++i) {
+          const i128 q = mode == InterpMode::Affine ? 1 : t->q[std::size_t(i)];
+          A[i] = i128(t->edge[i].a) * q;
+          B[i] = i128(t->edge[i].b) * q;
+          C[i] = i128(t->edge[i].c) * q;
+          coeffs64 = coeffs64 && in_i64(A[i]) && in_i64(B[i]) && in_i64(C[i]);
+          ASSERT_TRUE(p.a[i] == A[i] && p.b[i] == B[i] && p.c[i] == C[i]) << "triangle " << n;
+          ASSERT_TRUE(p.dx[i] == A[i] * (i128(1) << (c.S + 1)) &&
+                      p.dy[i] == B[i] * (i128(1) << (c.S + 1)))
+              << "triangle " << n;
+        }
+        const Rect& bb = t->bbox;
+        const int x0 = bb.x0 & ~1, y0 = bb.y0 & ~1, x1 = (bb.x1 - 1) | 1, y1 = (bb.y1 - 1) | 1;
+        bool fits = true, products64 = true;
+        for (int i = 0; i < 3; ++i)
+          for (const int px : {x0, x1})
+            for (const int py : {y0, y1}) {
+              const i128 u = A[i] * sample_coord(px, c.S), w = B[i] * sample_coord(py, c.S);
+              const i128 v = u + w + C[i];
+              products64 = products64 && in_i64(u) && in_i64(w) && in_i64(u + w) && in_i64(v);
+              fits = fits && v <= (i128(1) << 61) && v >= -(i128(1) << 61);
+            }
+        coeff_wide += !coeffs64;
+        corner_wide += coeffs64 && !products64;
+        beyond_61 += coeffs64 && products64 && !fits;
+        narrow += fits;
+        ASSERT_EQ(p.narrow, fits) << "triangle " << n;
+        if (!fits) {
+          ASSERT_TRUE(p.x0 == 0 && p.y0 == 0 && p.x1 == -1 && p.y1 == -1) << "triangle " << n;
+          for (int i = 0; i < 3; ++i)
+            ASSERT_TRUE(p.n_org[i] == 0 && p.dx64[i] == 0 && p.dy64[i] == 0) << "triangle " << n;
+          continue;
+        }
+        ASSERT_TRUE(p.x0 == x0 && p.y0 == y0 && p.x1 == x1 && p.y1 == y1) << "triangle " << n;
+        for (int i = 0; i < 3; ++i) {
+          const i128 org = A[i] * sample_coord(x0, c.S) + B[i] * sample_coord(y0, c.S) + C[i];
+          ASSERT_TRUE(p.n_org[i] == org && p.dx64[i] == p.dx[i] && p.dy64[i] == p.dy[i])
+              << "triangle " << n << " plane " << i;
+        }
+      }
+    }
+  }
+  std::cout << "[interp] planes: " << coeff_wide << " with a coefficient beyond int64, "
+            << corner_wide << " with a corner beyond it, " << beyond_61 << " in int64 beyond 2^61, "
+            << narrow << " narrow\n";
+  EXPECT_GT(coeff_wide, 1000u);
+  EXPECT_GT(corner_wide, 100u);
+  EXPECT_GT(beyond_61, 30u);
+  EXPECT_GT(narrow, 5000u);
+}
+
 // The stepped forms of the fragment back end against the per-sample datapath they replace: for
 // every configuration of kCases, perspective and affine, random triangles of every size (so that
 // the perspective sum takes both the normalized 64-bit path, sum < 2^63, and the 128-bit one),
