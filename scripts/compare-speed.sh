@@ -16,14 +16,14 @@
 #
 # Why the environment sizes (docs/performance.md, "Twelfth round"): the size of the environment
 # and of argv moves the initial stack, and with it the alignment of every stack frame; on the
-# 2-core Zen 4 machine the same binary read 19.40-19.68 ms on fx-bump-displace.json under four
-# names of different lengths, and two builds compared under one name each can read several per
-# cent apart for that reason alone. Why the fresh copies ("Thirteenth round"): five copies of one
-# binary, each run from its own file, read 19.85-20.95 ms on the same scene (likely where a file's
-# pages lie in physical memory, which moves the hot code's cache sets; not proven); run from a
-# fresh copy each time, the five read 19.92-19.97 ms. (The twelfth round's four names were four
-# copies too, so its spread may have been this rather than the stack.) The copies all have paths
-# of one length.
+# 2-core AMD EPYC machine (CPU family 26) the same binary read 19.40-19.68 ms on
+# fx-bump-displace.json under four names of different lengths, and two builds compared under one
+# name each can read several per cent apart for that reason alone. Why the fresh copies
+# ("Thirteenth round"): five copies of one binary, each run from its own file, read 19.85-20.95 ms
+# on the same scene (likely where a file's pages lie in physical memory, which moves the hot
+# code's cache sets; not proven); run from a fresh copy each time, the five read 19.92-19.97 ms.
+# (The twelfth round's four names were four copies too, so its spread may have been this rather
+# than the stack.) The copies all have paths of one length.
 # Run it on an idle machine (no build, no CI beside it). Prints one line per scene: each
 # binary's median [min-max] in ms, then each one's ratio to the first.
 set -euo pipefail
