@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <random>
+#include <span>
 
 #include "fxr/pipeline/pipeline.hpp"
 
@@ -77,9 +78,8 @@ void run(benchmark::State& state, const std::vector<WindowTriangle>& tris,
     state.PauseTiming();
     core.clear();
     state.ResumeTiming();
-    auto lap = fxr::RasterCore::ticks();  // the lap form, as `fxraster raster`
-    for (const WindowTriangle& t : tris)
-      lap = core.draw(t, lap);
+    // The whole list in one call (set up a batch at a time), as `fxraster raster` draws it.
+    core.draw(std::span<const WindowTriangle>(tris), fxr::RasterCore::ticks());
     benchmark::DoNotOptimize(core.framebuffer().color.data());
     frags += core.stats().raster.fragments;
     triangles += tris.size();

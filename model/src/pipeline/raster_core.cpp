@@ -6,6 +6,7 @@
 // (work_trace.hpp).
 #include "fxr/pipeline/raster_core.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "fragment_back_end.hpp"
@@ -148,29 +149,66 @@ RasterCore::Ticks RasterCore::draw_t(const Tri& tri, Ticks start) {
   setup_ticks_ += lap(start, t1);
   if (rec_) rec_->setup(st.outcome, tri.num_attributes);
   if (!st) return t1;
-  apply_depth_bias(bias_, st->depth);  // polygon offset (no-op when off)
-  depth_eval_ = depth_quad_setup(st->depth, st->bbox, cfg_.precision.subpixel_bits);
-  if (rec_) rec_->walk_begin();
-  const back_end::Targets targets(fb_);
-  const back_end::InterpSetup is{planes_, blend_};
-  const bool interpolates = st->num_attributes > 0 || shader_;  // set up only then
-  if (interpolates) {
-    interp_.planes_into(*st, planes_);
-    interp_.attr_blend_into(*st, blend_);
-  }
-  if (shader_) {
-    back_end::ProgramColourStage colour(*st, interp_, is, stats_.interp, *shader_, targets,
-                                        program_attr_, program_out_);
-    walk(*st, targets, colour);
-  } else {
-    back_end::FixedColourStage colour(*st, interp_, interpolates ? &is : nullptr, stats_.interp,
-                                      cfg_.precision.attr_frac_bits, targets);
-    walk(*st, targets, colour);
-  }
+  draw_set_up(*st);
   // Host time is reported for setup and for raster + fragments together.
   const Ticks t2 = ticks();
   raster_ticks_ += lap(t1, t2);
   return t2;
+}
+
+RasterCore::Ticks RasterCore::draw(std::span<const WindowTriangle> tris, Ticks start) {
+  return draw_batch_t(tris, start);
+}
+
+RasterCore::Ticks RasterCore::draw(std::span<const WindowTriangle64> tris, Ticks start) {
+  return draw_batch_t(tris, start);
+}
+
+template <class Tri>
+RasterCore::Ticks RasterCore::draw_batch_t(std::span<const Tri> tris, Ticks start) {
+  if (rec_) {
+    for (const Tri& t : tris)
+      start = draw_t(t, start);
+    return start;
+  }
+  // Setup has no state but its statistics, which are sums, so setting up triangles ahead of
+  // the walks before them changes nothing the model produces.
+  if (batch_.size() < kSetupBatch) batch_.resize(kSetupBatch);
+  for (std::size_t b = 0; b < tris.size(); b += kSetupBatch) {
+    const std::size_t n = std::min(kSetupBatch, tris.size() - b);
+    for (std::size_t k = 0; k < n; ++k)
+      batch_[k] = setup_triangle(setup_cfg_, tris[b + k], stats_.setup);
+    const Ticks t1 = ticks();
+    setup_ticks_ += lap(start, t1);
+    for (std::size_t k = 0; k < n; ++k)
+      if (batch_[k]) draw_set_up(*batch_[k]);
+    const Ticks t2 = ticks();
+    raster_ticks_ += lap(t1, t2);
+    start = t2;
+  }
+  return start;
+}
+
+void RasterCore::draw_set_up(SetupTriangle& tri) {
+  apply_depth_bias(bias_, tri.depth);  // polygon offset (no-op when off)
+  depth_eval_ = depth_quad_setup(tri.depth, tri.bbox, cfg_.precision.subpixel_bits);
+  if (rec_) rec_->walk_begin();
+  const back_end::Targets targets(fb_);
+  const back_end::InterpSetup is{planes_, blend_};
+  const bool interpolates = tri.num_attributes > 0 || shader_;  // set up only then
+  if (interpolates) {
+    interp_.planes_into(tri, planes_);
+    interp_.attr_blend_into(tri, blend_);
+  }
+  if (shader_) {
+    back_end::ProgramColourStage colour(tri, interp_, is, stats_.interp, *shader_, targets,
+                                        program_attr_, program_out_);
+    walk(tri, targets, colour);
+  } else {
+    back_end::FixedColourStage colour(tri, interp_, interpolates ? &is : nullptr, stats_.interp,
+                                      cfg_.precision.attr_frac_bits, targets);
+    walk(tri, targets, colour);
+  }
 }
 
 }  // namespace fxr

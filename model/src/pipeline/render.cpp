@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <type_traits>
 
@@ -56,6 +57,49 @@ void clip_and_draw(const std::vector<ClipTriangleT<Real>>& tris, const ClipConfi
   // One clock reading per step, shared by the step that ends and the one that begins (the lap
   // form of RasterCore::draw): the clip time of a triangle runs from the end of the last draw.
   auto lap = RasterCore::ticks();
+  if (!rec) {
+    // Without a recorder, a batch of triangles is clipped and then drawn (the same triangles in
+    // the same order, each under its object's program), so that the clip code and the raster
+    // core's do not take turns in the instruction caches triangle by triangle (performance.md,
+    // "Fourteenth round"). With one, triangle by triangle: its events keep that order.
+    constexpr std::size_t kBatch = 64;
+    std::vector<std::pair<std::size_t, std::size_t>> ends;  // per clipped triangle: win end, obj
+    ends.reserve(kBatch);
+    std::size_t bound = obj;
+    for (std::size_t b = 0; b < tris.size(); b += kBatch) {
+      const std::size_t e = std::min(tris.size(), b + kBatch);
+      win.clear();
+      ends.clear();
+      for (std::size_t k = b; k < e; ++k) {
+        const ClipTriangleT<Real>& t = tris[k];
+        if (programs) {
+          while (obj + 1 < programs->first_id.size() && t.id >= programs->first_id[obj + 1])
+            ++obj;
+        }
+        clip_triangle(clip, t, win, core.stats().clip);
+        ends.emplace_back(win.size(), obj);
+      }
+      const RasterCore::Ticks clipped = RasterCore::ticks();
+      core.add_clip(lap, clipped);
+      lap = clipped;
+      // Each run of one object's triangles drawn as one list (set up a batch at a time).
+      std::size_t w0 = 0;
+      for (std::size_t i = 0; i < ends.size();) {
+        const std::size_t o = ends[i].second;
+        while (i + 1 < ends.size() && ends[i + 1].second == o)
+          ++i;
+        const std::size_t w1 = ends[i].first;
+        ++i;
+        if (programs && o != bound) {
+          core.bind(programs->shaders[o]);
+          bound = o;
+        }
+        lap = core.draw(std::span<const WindowTriangleT<Real>>(win.data() + w0, w1 - w0), lap);
+        w0 = w1;
+      }
+    }
+    return;
+  }
   for (const ClipTriangleT<Real>& t : tris) {
     if (programs) {
       const std::size_t before = obj;
@@ -197,9 +241,7 @@ template <class Tri>
 RenderResult draw_window_list(const std::vector<Tri>& tris, const RasterCoreConfig& cfg,
                               timing::WorkRecorder* rec, int passes) {
   return draw_passes(cfg, rec, passes, [&](RasterCore& core) {
-    auto lap = RasterCore::ticks();
-    for (const Tri& w : tris)
-      lap = core.draw(w, lap);
+    core.draw(std::span<const Tri>(tris), RasterCore::ticks());
   });
 }
 

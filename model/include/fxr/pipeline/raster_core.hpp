@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "fxr/clip/clip.hpp"  // ClipStats
@@ -127,6 +128,14 @@ class RasterCore {
   // The same from the FP64 front end (precision.vertex_arithmetic = fp64).
   Ticks draw(const WindowTriangle64& tri, Ticks start);
   void draw(const WindowTriangle64& tri) { draw(tri, ticks()); }
+  // Draws tris in order, with the same outputs and statistics as draw() of each in turn. Without
+  // a recorder the triangles are set up a batch at a time (kSetupBatch) and then walked, so that
+  // each block's code stays in the instruction caches over a batch (docs/performance.md,
+  // "Fourteenth round"); with one, one by one (the recorder's events keep the per-triangle order).
+  // The lap form as draw(): returns when the last walk ended.
+  static constexpr std::size_t kSetupBatch = 32;
+  Ticks draw(std::span<const WindowTriangle> tris, Ticks start);
+  Ticks draw(std::span<const WindowTriangle64> tris, Ticks start);
   // The ticks from `start` to `end` as a clip step's time (the front end's clip_and_draw).
   void add_clip(Ticks start, Ticks end) { clip_ticks_ += lap(start, end); }
   // Adds the setup, raster and clip ticks counted since the last call to stats().host, in
@@ -153,6 +162,10 @@ class RasterCore {
   void reset_stats();
   template <class Tri>
   Ticks draw_t(const Tri& tri, Ticks start);
+  template <class Tri>
+  Ticks draw_batch_t(std::span<const Tri> tris, Ticks start);
+  // What draw_t does after setup, for an accepted triangle (its depth plane biased in place).
+  void draw_set_up(SetupTriangle& tri);
   // end - start, 0 where a thread moved to a core whose counter reads behind.
   static Ticks lap(Ticks start, Ticks end) { return end > start ? end - start : 0; }
   template <class ColourStage>
@@ -170,6 +183,7 @@ class RasterCore {
   std::vector<Quad> quads_;           // scratch: one top-level tile's quads
   std::vector<std::uint32_t> emits_;  // scratch: where the walk found them (with a recorder)
   std::vector<WalkTest> tests_;       // scratch: the triangle's tile tests (with a recorder)
+  std::vector<SetupResult> batch_;    // scratch: a batch's set-up triangles (draw(span))
   DepthQuadEval depth_eval_;          // the current triangle's depth stepping
   BaryPlanes planes_;                 // the current triangle's barycentric planes and
   AttrBlend blend_;                   // attribute blend, where it interpolates
