@@ -36,6 +36,10 @@ nlohmann::ordered_json without_host(nlohmann::ordered_json j) {
   return j;
 }
 
+// A recorded render draws triangle by triangle; an unrecorded one clips a batch of triangles, sets
+// up a batch, walks each and defers its programs' quads to the end of the batch
+// (RasterCore::draw(span)). The two must give the same bytes and every count the same: this
+// compares them on scenes of several objects with programs, shadow and cube passes.
 TEST(WorkTrace, RecorderLeavesEveryOutputUntouched) {
   const std::vector<Scene> scenes = {
       scene_file("default.json"),

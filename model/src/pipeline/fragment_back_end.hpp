@@ -274,6 +274,21 @@ class FixedColourStage {
   }
 };
 
+// The programs of the deferred quads d.q[0, d.n), in order, each one's live colours written as
+// ProgramColourStage::shade writes them; leaves d empty. (No stage reads the colour buffer, so
+// writing a quad's colours after later quads' depth tests changes nothing: the writes keep
+// their order.)
+inline constexpr std::size_t kMaxDeferred = 256;
+inline void shade_deferred(DeferredQuads& d, const Targets& t, QuadColors& out) {
+  for (std::size_t i = 0; i < d.n; ++i) {
+    const DeferredQuad& dq = d.q[i];
+    dq.shader->shade_quad(dq.attr, dq.live, out);
+    for (int bit = 0; bit < 4; ++bit)
+      if (dq.live & (1u << bit)) t.color[dq.base + t.offset[bit]] = out[std::size_t(bit)];
+  }
+  d.n = 0;
+}
+
 // A fragment program (early z: a program never changes depth, so the depth stage ran first).
 // Returns the pixels whose attributes were interpolated. `attr` and `out`, what the program
 // reads and writes of a quad, are the raster core's, one pair for all its triangles (not zeroed
@@ -282,9 +297,11 @@ class FixedColourStage {
 // the program writes the live ones' colours, so the other slots' stale values are never read.
 class ProgramColourStage {
  public:
+  // `defer` (optional): each quad's attributes go there and its program runs later
+  // (shade_deferred(), in draw order; the buffer is shaded here whenever it is full).
   ProgramColourStage(const SetupTriangle& tri, const Interpolator& interp, const InterpSetup& setup,
                      InterpStats& stats, FragmentShader& shader, const Targets& t,
-                     QuadAttributes& attr, QuadColors& out)
+                     QuadAttributes& attr, QuadColors& out, DeferredQuads* defer = nullptr)
       : tri_(&tri),
         interp_(&interp),
         setup_(&setup),
@@ -293,7 +310,8 @@ class ProgramColourStage {
         all4_(shader.needs_quad()),
         t_(t),
         attr_(&attr),
-        out_(&out) {}
+        out_(&out),
+        defer_(defer) {}
 
   bool chunked() const { return interp_->vector_barycentrics(); }  // as FixedColourStage's
 
@@ -329,10 +347,25 @@ class ProgramColourStage {
   Targets t_;
   QuadAttributes* attr_;
   QuadColors* out_;
+  DeferredQuads* defer_;
   const QuadChunk* chunk_ = nullptr;  // prepare()'s
 
   int shade(std::size_t base, std::uint8_t live, const Interpolator::QuadBary& bary) {
     const unsigned mask = all4_ ? 0xFu : live;
+    if (defer_) {
+      DeferredQuads& d = *defer_;
+      if (d.n == kMaxDeferred) shade_deferred(d, t_, *out_);
+      if (d.q.size() <= d.n) d.q.resize(kMaxDeferred);
+      DeferredQuad& dq = d.q[d.n++];
+      for (int bit = 0; bit < 4; ++bit)
+        if (mask & (1u << bit))
+          interp_->blend(setup_->blend, bary[std::size_t(bit)], dq.attr[std::size_t(bit)]);
+      dq.shader = shader_;
+      dq.base = base;
+      dq.live = live;
+      written += unsigned(bits(live));
+      return all4_ ? 4 : bits(live);
+    }
     QuadAttributes& attr = *attr_;
     QuadColors& out = *out_;
     for (int bit = 0; bit < 4; ++bit)

@@ -172,8 +172,11 @@ RasterCore::Ticks RasterCore::draw_batch_t(std::span<const Tri> tris, Ticks star
     return start;
   }
   // Setup has no state but its statistics, which are sums, so setting up triangles ahead of
-  // the walks before them changes nothing the model produces.
+  // the walks before them changes nothing the model produces; nor does running the programs of
+  // the batch's quads at its end (back_end::shade_deferred: the colour writes keep their order,
+  // and nothing reads the colour buffer).
   if (batch_.size() < kSetupBatch) batch_.resize(kSetupBatch);
+  deferred_.n = 0;  // (empty unless a batch before ended in an exception)
   for (std::size_t b = 0; b < tris.size(); b += kSetupBatch) {
     const std::size_t n = std::min(kSetupBatch, tris.size() - b);
     for (std::size_t k = 0; k < n; ++k)
@@ -181,7 +184,8 @@ RasterCore::Ticks RasterCore::draw_batch_t(std::span<const Tri> tris, Ticks star
     const Ticks t1 = ticks();
     setup_ticks_ += lap(start, t1);
     for (std::size_t k = 0; k < n; ++k)
-      if (batch_[k]) draw_set_up(*batch_[k]);
+      if (batch_[k]) draw_set_up(*batch_[k], true);
+    if (deferred_.n) back_end::shade_deferred(deferred_, back_end::Targets(fb_), program_out_);
     const Ticks t2 = ticks();
     raster_ticks_ += lap(t1, t2);
     start = t2;
@@ -189,7 +193,7 @@ RasterCore::Ticks RasterCore::draw_batch_t(std::span<const Tri> tris, Ticks star
   return start;
 }
 
-void RasterCore::draw_set_up(SetupTriangle& tri) {
+void RasterCore::draw_set_up(SetupTriangle& tri, bool defer) {
   apply_depth_bias(bias_, tri.depth);  // polygon offset (no-op when off)
   depth_eval_ = depth_quad_setup(tri.depth, tri.bbox, cfg_.precision.subpixel_bits);
   if (rec_) rec_->walk_begin();
@@ -202,7 +206,7 @@ void RasterCore::draw_set_up(SetupTriangle& tri) {
   }
   if (shader_) {
     back_end::ProgramColourStage colour(tri, interp_, is, stats_.interp, *shader_, targets,
-                                        program_attr_, program_out_);
+                                        program_attr_, program_out_, defer ? &deferred_ : nullptr);
     walk(tri, targets, colour);
   } else {
     back_end::FixedColourStage colour(tri, interp_, interpolates ? &is : nullptr, stats_.interp,

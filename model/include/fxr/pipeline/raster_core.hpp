@@ -86,6 +86,21 @@ class FragmentShader {
   virtual void shade_quad(const QuadAttributes& attr, std::uint8_t live, QuadColors& out) = 0;
 };
 
+// A fragment program's quad whose shading waits for the end of its batch (RasterCore::draw(span)
+// without a recorder): its attributes as the program reads them, which pixels are live, where
+// the quad lies in the framebuffer, and the program.
+struct alignas(64) DeferredQuad {
+  QuadAttributes attr;
+  FragmentShader* shader = nullptr;
+  std::size_t base = 0;
+  std::uint8_t live = 0;
+};
+// The quads waiting, in draw order: q[0, n) (q is only grown, never shrunk).
+struct DeferredQuads {
+  std::vector<DeferredQuad> q;
+  std::size_t n = 0;
+};
+
 struct RasterCoreConfig {
   int width = 640, height = 480;  // framebuffer
   Rect viewport{0, 0, 640, 480};
@@ -129,10 +144,11 @@ class RasterCore {
   Ticks draw(const WindowTriangle64& tri, Ticks start);
   void draw(const WindowTriangle64& tri) { draw(tri, ticks()); }
   // Draws tris in order, with the same outputs and statistics as draw() of each in turn. Without
-  // a recorder the triangles are set up a batch at a time (kSetupBatch) and then walked, so that
-  // each block's code stays in the instruction caches over a batch (docs/performance.md,
-  // "Fourteenth round"); with one, one by one (the recorder's events keep the per-triangle order).
-  // The lap form as draw(): returns when the last walk ended.
+  // a recorder the triangles are set up a batch at a time (kSetupBatch), then walked, and the
+  // fragment program's quads of the batch shaded at its end, so that each block's code runs
+  // over a batch, not once per triangle (docs/performance.md, "Fourteenth round"); with one,
+  // one by one (the recorder's events keep the per-triangle order). The lap form as draw():
+  // returns when the last walk ended.
   static constexpr std::size_t kSetupBatch = 32;
   Ticks draw(std::span<const WindowTriangle> tris, Ticks start);
   Ticks draw(std::span<const WindowTriangle64> tris, Ticks start);
@@ -165,7 +181,8 @@ class RasterCore {
   template <class Tri>
   Ticks draw_batch_t(std::span<const Tri> tris, Ticks start);
   // What draw_t does after setup, for an accepted triangle (its depth plane biased in place).
-  void draw_set_up(SetupTriangle& tri);
+  // `defer`: a program's quads go to deferred_, shaded at the end of the batch (draw(span)).
+  void draw_set_up(SetupTriangle& tri, bool defer = false);
   // end - start, 0 where a thread moved to a core whose counter reads behind.
   static Ticks lap(Ticks start, Ticks end) { return end > start ? end - start : 0; }
   template <class ColourStage>
@@ -184,6 +201,7 @@ class RasterCore {
   std::vector<std::uint32_t> emits_;  // scratch: where the walk found them (with a recorder)
   std::vector<WalkTest> tests_;       // scratch: the triangle's tile tests (with a recorder)
   std::vector<SetupResult> batch_;    // scratch: a batch's set-up triangles (draw(span))
+  DeferredQuads deferred_;            // a batch's program quads not yet shaded (draw(span))
   DepthQuadEval depth_eval_;          // the current triangle's depth stepping
   BaryPlanes planes_;                 // the current triangle's barycentric planes and
   AttrBlend blend_;                   // attribute blend, where it interpolates
