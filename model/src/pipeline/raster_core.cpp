@@ -183,8 +183,17 @@ RasterCore::Ticks RasterCore::draw_batch_t(std::span<const Tri> tris, Ticks star
       batch_[k] = setup_triangle(setup_cfg_, tris[b + k], stats_.setup);
     const Ticks t1 = ticks();
     setup_ticks_ += lap(start, t1);
-    for (std::size_t k = 0; k < n; ++k)
-      if (batch_[k]) draw_set_up(*batch_[k], true);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!batch_[k]) continue;
+      // Small triangles' program quads wait (their code would otherwise take turns with the
+      // walk's and setup's every quad or two); a larger one's are shaded as its walk hands them
+      // over, after those waiting (its quads in the buffer would only cost memory traffic).
+      const Rect& bb = batch_[k]->bbox;
+      const bool small = std::int64_t(bb.x1 - bb.x0) * (bb.y1 - bb.y0) <= kDeferArea;
+      if (!small && deferred_.n)
+        back_end::shade_deferred(deferred_, back_end::Targets(fb_), program_out_);
+      draw_set_up(*batch_[k], small);
+    }
     if (deferred_.n) back_end::shade_deferred(deferred_, back_end::Targets(fb_), program_out_);
     const Ticks t2 = ticks();
     raster_ticks_ += lap(t1, t2);
