@@ -62,7 +62,7 @@ void clip_and_draw(const std::vector<ClipTriangleT<Real>>& tris, const ClipConfi
     // the same order, each under its object's program), so that the clip code and the raster
     // core's do not take turns in the instruction caches triangle by triangle (performance.md,
     // "Fourteenth round"). With one, triangle by triangle: its events keep that order.
-    constexpr std::size_t kBatch = 256;
+    constexpr std::size_t kBatch = 64;
     std::vector<std::pair<std::size_t, std::size_t>> ends;  // per clipped triangle: win end, obj
     ends.reserve(kBatch);
     std::size_t bound = obj;

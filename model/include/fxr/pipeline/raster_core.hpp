@@ -149,7 +149,7 @@ class RasterCore {
   // over a batch, not once per triangle (docs/performance.md, "Fourteenth round"); with one,
   // one by one (the recorder's events keep the per-triangle order). The lap form as draw():
   // returns when the last walk ended.
-  static constexpr std::size_t kSetupBatch = 256;
+  static constexpr std::size_t kSetupBatch = 32;
   static constexpr std::int64_t kDeferArea = 64;  // the boxes (pixels) whose program quads wait
   Ticks draw(std::span<const WindowTriangle> tris, Ticks start);
   Ticks draw(std::span<const WindowTriangle64> tris, Ticks start);
