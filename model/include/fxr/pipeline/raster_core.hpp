@@ -2,11 +2,11 @@
 // interpolators -> depth/ROP, with the framebuffer it draws into.
 //
 // RasterCore builds each block's configuration once (from the precision block, its budgets and
-// the viewport), then draws window triangles one at a time: setup returns its outcome, the tile
-// walk streams each top-level tile's quads and tile counts into the fragment back end (one depth
-// stage, then the fixed colour path or the bound fragment program; model/src/pipeline/
-// fragment_back_end.hpp). Only what a triangle uses is run: a triangle with no attribute
-// channels skips attribute setup and interpolation altogether (flat colour).
+// the viewport), then draws window triangles (one at a time, or a list in batches: draw(span)):
+// setup returns its outcome, the tile walk streams each top-level tile's quads and tile counts
+// into the fragment back end (one depth stage, then the fixed colour path or the bound fragment
+// program; model/src/pipeline/fragment_back_end.hpp). Only what a triangle uses is run: a triangle
+// with no attribute channels skips attribute setup and interpolation altogether (flat colour).
 //
 // A work recorder (fxr/timing/trace.hpp) may be attached: null records nothing; set, it copies
 // out each block's returned outcome and counts and the output stays bit-identical.
