@@ -392,6 +392,16 @@ TEST(Interp, StatsAccumulate) {
 }
 
 // pack_rgba8 over every raw value in [-2^AF - 300, 2^AF + 300] for each AF, and the int32
+// The loops over kCases in both modes: a case's name and its interpolator in `mode`.
+std::string case_name(const InterpCase& c, InterpMode mode) {
+  return std::string(c.name) + (mode == InterpMode::Affine ? " affine" : "");
+}
+Interpolator case_interpolator(const InterpCase& c, InterpMode mode) {
+  PrecisionConfig pc = c.precision();
+  pc.interpolation = mode;
+  return make_interpolator(pc);
+}
+
 // BaryPlanes (Interpolator::planes_into) against the exact 128-bit forms computed here: n_i =
 // E_i q_i has coefficients a_i q_i, b_i q_i, c_i q_i and steps a_i q_i 2^(S+1), b_i q_i 2^(S+1);
 // the narrow form is taken iff n_i lies within +-2^61 at the four corner pixels of the box
@@ -407,10 +417,8 @@ TEST(Interp, PlanesIntoEqualsTheExactCornerValues) {
   auto in_i64 = [&](i128 v) { return v >= i64_min && v <= i64_max; };
   for (const InterpCase& c : kCases) {
     for (const InterpMode mode : {InterpMode::Perspective, InterpMode::Affine}) {
-      SCOPED_TRACE(std::string(c.name) + (mode == InterpMode::Affine ? " affine" : ""));
-      PrecisionConfig pc = c.precision();
-      pc.interpolation = mode;
-      const Interpolator ip = make_interpolator(pc);
+      SCOPED_TRACE(case_name(c, mode));
+      const Interpolator ip = case_interpolator(c, mode);
       Rng rng(seed);
       BaryPlanes p;
       const std::int64_t lim = std::int64_t(1) << (c.S + c.g + 1);
@@ -498,10 +506,8 @@ TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
   int vector_lanes = 0;  // cases whose batched form took the vector lanes
   for (const InterpCase& c : kCases) {
     for (const InterpMode mode : {InterpMode::Perspective, InterpMode::Affine}) {
-      SCOPED_TRACE(std::string(c.name) + (mode == InterpMode::Affine ? " affine" : ""));
-      PrecisionConfig pc = c.precision();
-      pc.interpolation = mode;
-      const Interpolator ip = make_interpolator(pc);
+      SCOPED_TRACE(case_name(c, mode));
+      const Interpolator ip = case_interpolator(c, mode);
       Rng rng(seed);
       InterpStats per_sample, stepped, batched, lanes;
       // The in-place forms into one object reused from triangle to triangle (the back end's):

@@ -60,8 +60,9 @@ void clip_and_draw(const std::vector<ClipTriangleT<Real>>& tris, const ClipConfi
   if (!rec) {
     // Without a recorder, a batch of triangles is clipped and then drawn (the same triangles in
     // the same order, each under its object's program), so that the clip code and the raster
-    // core's do not take turns in the instruction caches triangle by triangle (performance.md,
-    // "Fourteenth round"). With one, triangle by triangle: its events keep that order.
+    // core's do not take turns triangle by triangle (likely in the instruction caches:
+    // performance.md, "Fourteenth round"). With one, triangle by triangle: its events keep that
+    // order.
     constexpr std::size_t kBatch = 64;
     std::vector<std::pair<std::size_t, std::size_t>> ends;  // per clipped triangle: win end, obj
     ends.reserve(kBatch);
