@@ -391,7 +391,6 @@ TEST(Interp, StatsAccumulate) {
   EXPECT_EQ(a.clamped_outside, 33u);
 }
 
-// pack_rgba8 over every raw value in [-2^AF - 300, 2^AF + 300] for each AF, and the int32
 // The loops over kCases in both modes: a case's name and its interpolator in `mode`.
 std::string case_name(const InterpCase& c, InterpMode mode) {
   return std::string(c.name) + (mode == InterpMode::Affine ? " affine" : "");
@@ -653,6 +652,7 @@ TEST(Interp, SteppedFormsEqualThePerSampleDatapath) {
   EXPECT_LE(max_n64, i128(1) << 61);
 }
 
+// pack_rgba8 over every raw value in [-2^AF - 300, 2^AF + 300] for each AF, and the int32
 // extremes, against the FPU: c / 2^AF * 255 is exact in float64 and nearbyint rounds half-even.
 TEST(PackRgba8, ExhaustiveAgainstExactOracle) {
   for (int AF = 4; AF <= 16; ++AF) {

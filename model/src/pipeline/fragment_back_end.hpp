@@ -354,8 +354,7 @@ class ProgramColourStage {
     const unsigned mask = all4_ ? 0xFu : live;
     if (defer_) {
       DeferredQuads& d = *defer_;
-      if (d.n == kMaxDeferred) shade_deferred(d, t_, *out_);
-      if (d.q.size() <= d.n) d.q.resize(kMaxDeferred);
+      if (d.n == d.q.size()) shade_deferred(d, t_, *out_);
       DeferredQuad& dq = d.q[d.n++];
       for (int bit = 0; bit < 4; ++bit)
         if (mask & (1u << bit))

@@ -176,6 +176,7 @@ RasterCore::Ticks RasterCore::draw_batch_t(std::span<const Tri> tris, Ticks star
   // the batch's quads at its end (back_end::shade_deferred: the colour writes keep their order,
   // and nothing reads the colour buffer).
   if (batch_.size() < kSetupBatch) batch_.resize(kSetupBatch);
+  if (deferred_.q.size() < back_end::kMaxDeferred) deferred_.q.resize(back_end::kMaxDeferred);
   deferred_.n = 0;  // (empty unless a batch before ended in an exception)
   for (std::size_t b = 0; b < tris.size(); b += kSetupBatch) {
     const std::size_t n = std::min(kSetupBatch, tris.size() - b);

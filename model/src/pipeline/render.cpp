@@ -54,6 +54,11 @@ void clip_and_draw(const std::vector<ClipTriangleT<Real>>& tris, const ClipConfi
   std::vector<WindowTriangleT<Real>> win;
   std::size_t obj = 0;
   if (programs && !programs->shaders.empty()) core.bind(programs->shaders[0]);
+  auto advance = [&](const ClipTriangleT<Real>& t) {  // obj becomes t's object
+    if (!programs) return;
+    while (obj + 1 < programs->first_id.size() && t.id >= programs->first_id[obj + 1])
+      ++obj;
+  };
   // One clock reading per step, shared by the step that ends and the one that begins (the lap
   // form of RasterCore::draw): the clip time of a triangle runs from the end of the last draw.
   auto lap = RasterCore::ticks();
@@ -64,56 +69,43 @@ void clip_and_draw(const std::vector<ClipTriangleT<Real>>& tris, const ClipConfi
     // performance.md, "Fourteenth round"). With one, triangle by triangle: its events keep that
     // order.
     constexpr std::size_t kBatch = 64;
-    std::vector<std::pair<std::size_t, std::size_t>> ends;  // per clipped triangle: win end, obj
-    ends.reserve(kBatch);
+    std::vector<std::pair<std::size_t, std::size_t>> runs;  // per object: first of win, object
     std::size_t bound = obj;
     for (std::size_t b = 0; b < tris.size(); b += kBatch) {
       const std::size_t e = std::min(tris.size(), b + kBatch);
       win.clear();
-      ends.clear();
+      runs.clear();
       for (std::size_t k = b; k < e; ++k) {
-        const ClipTriangleT<Real>& t = tris[k];
-        if (programs) {
-          while (obj + 1 < programs->first_id.size() && t.id >= programs->first_id[obj + 1])
-            ++obj;
-        }
-        clip_triangle(clip, t, win, core.stats().clip);
-        ends.emplace_back(win.size(), obj);
+        advance(tris[k]);
+        if (runs.empty() || runs.back().second != obj) runs.emplace_back(win.size(), obj);
+        clip_triangle(clip, tris[k], win, core.stats().clip);
       }
       const RasterCore::Ticks clipped = RasterCore::ticks();
       core.add_clip(lap, clipped);
       lap = clipped;
       // Each run of one object's triangles drawn as one list (set up a batch at a time).
-      std::size_t w0 = 0;
-      for (std::size_t i = 0; i < ends.size();) {
-        const std::size_t o = ends[i].second;
-        while (i + 1 < ends.size() && ends[i + 1].second == o)
-          ++i;
-        const std::size_t w1 = ends[i].first;
-        ++i;
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        const auto [w0, o] = runs[i];
+        const std::size_t w1 = i + 1 < runs.size() ? runs[i + 1].first : win.size();
         if (programs && o != bound) {
           core.bind(programs->shaders[o]);
           bound = o;
         }
         lap = core.draw(std::span<const WindowTriangleT<Real>>(win.data() + w0, w1 - w0), lap);
-        w0 = w1;
       }
     }
     return;
   }
   for (const ClipTriangleT<Real>& t : tris) {
-    if (programs) {
-      const std::size_t before = obj;
-      while (obj + 1 < programs->first_id.size() && t.id >= programs->first_id[obj + 1])
-        ++obj;
-      if (obj != before) core.bind(programs->shaders[obj]);
-    }
+    const std::size_t before = obj;
+    advance(t);
+    if (obj != before) core.bind(programs->shaders[obj]);
     win.clear();
     const ClipOutcome outcome = clip_triangle(clip, t, win, core.stats().clip);
     const RasterCore::Ticks clipped = RasterCore::ticks();
     core.add_clip(lap, clipped);
     lap = clipped;
-    if (rec) rec->clip(outcome, int(win.size()));
+    rec->clip(outcome, int(win.size()));
     for (const WindowTriangleT<Real>& w : win)
       lap = core.draw(w, lap);
   }

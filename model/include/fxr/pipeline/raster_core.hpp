@@ -95,7 +95,7 @@ struct alignas(64) DeferredQuad {
   std::size_t base = 0;
   std::uint8_t live = 0;
 };
-// The quads waiting, in draw order: q[0, n) (q is only grown, never shrunk).
+// The quads waiting, in draw order: q[0, n), at most q.size() (set by RasterCore::draw(span)).
 struct DeferredQuads {
   std::vector<DeferredQuad> q;
   std::size_t n = 0;
